@@ -1,0 +1,48 @@
+//! The built-in functions of the expression language and their arities.
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Builtin {
+    Exp,
+    Log,
+    Sqrt,
+    Abs,
+    Min,
+    Max,
+    Clamp,
+    /// Heaviside step: 1 when the argument is >= 0, else 0.
+    Step,
+    /// Unit ramp: clamp(x, 0, 1).
+    Ramp,
+    Sum,
+    ArgMax,
+    ArgMin,
+}
+
+pub const NAMES: &[(&str, Builtin)] = &[
+    ("exp", Builtin::Exp),
+    ("log", Builtin::Log),
+    ("sqrt", Builtin::Sqrt),
+    ("abs", Builtin::Abs),
+    ("min", Builtin::Min),
+    ("max", Builtin::Max),
+    ("clamp", Builtin::Clamp),
+    ("step", Builtin::Step),
+    ("ramp", Builtin::Ramp),
+    ("sum", Builtin::Sum),
+    ("argmax", Builtin::ArgMax),
+    ("argmin", Builtin::ArgMin),
+];
+
+pub fn lookup(name: &str) -> Option<Builtin> {
+    NAMES.iter().find(|(n, _)| *n == name).map(|(_, b)| *b)
+}
+
+impl Builtin {
+    /// Takes a whole species family, e.g. `max(C)`, `argmax(C)`, `sum(C)`.
+    pub fn can_aggregate(self) -> bool {
+        matches!(
+            self,
+            Builtin::Min | Builtin::Max | Builtin::Sum | Builtin::ArgMax | Builtin::ArgMin
+        )
+    }
+}

@@ -1,0 +1,198 @@
+//! Merging units into one [`Model`]: every definition gets a symbol; duplicates, misplaced
+//! experiment blocks and overrides of unknown parameters are reported.
+
+use super::model::*;
+use super::suggest;
+use crate::ast::{self, Item};
+use crate::diagnostic::Diagnostic;
+use crate::loader::Loaded;
+use crate::span::Span;
+use crate::units::Dim;
+
+pub fn collect(loaded: &Loaded) -> (Model, Vec<Diagnostic>) {
+    let mut m = Model::default();
+    let mut errors = Vec::new();
+    let mut defined_at: std::collections::BTreeMap<String, Span> = Default::default();
+    for (unit_index, unit) in loaded.units.iter().enumerate() {
+        for item in &unit.ast.items {
+            add_item(&mut m, item, unit_index == 0, &mut defined_at, &mut errors);
+        }
+    }
+    for unit in &loaded.units {
+        apply_overrides(&mut m, &unit.overrides, &mut errors);
+    }
+    (m, errors)
+}
+
+fn define(
+    m: &mut Model,
+    name: &ast::Ident,
+    sym: Symbol,
+    defined_at: &mut std::collections::BTreeMap<String, Span>,
+    errors: &mut Vec<Diagnostic>,
+) -> bool {
+    if let Some(first) = defined_at.get(&name.node) {
+        errors.push(
+            Diagnostic::error("SW002", format!("`{}` is defined twice", name.node))
+                .at(name.span, "second definition")
+                .at(*first, "first definition here")
+                .help("every parameter, species, function and observable needs its own name"),
+        );
+        return false;
+    }
+    if super::builtins::lookup(&name.node).is_some() {
+        errors.push(
+            Diagnostic::error(
+                "SW002",
+                format!(
+                    "`{}` is a built-in function and cannot be redefined",
+                    name.node
+                ),
+            )
+            .at(name.span, "shadows a built-in"),
+        );
+        return false;
+    }
+    defined_at.insert(name.node.clone(), name.span);
+    m.symbols.insert(name.node.clone(), sym);
+    true
+}
+
+fn add_item(
+    m: &mut Model,
+    item: &Item,
+    is_root: bool,
+    at: &mut std::collections::BTreeMap<String, Span>,
+    errors: &mut Vec<Diagnostic>,
+) {
+    match item {
+        Item::Import(_) => {}
+        Item::Param(a) => {
+            if define(m, &a.name, Symbol::Param(m.params.len()), at, errors) {
+                m.params.push(ParamDef {
+                    name: a.name.clone(),
+                    default: a.value.clone(),
+                    import_override: None,
+                    dim: Dim::NONE,
+                });
+            }
+        }
+        Item::Let {
+            name,
+            binders,
+            value,
+        } => {
+            if define(m, name, Symbol::Let(m.lets.len()), at, errors) {
+                m.lets.push(LetDef {
+                    name: name.clone(),
+                    binders: binders.clone(),
+                    value: value.clone(),
+                });
+            }
+        }
+        Item::Fn { name, params, body } => {
+            if define(m, name, Symbol::Fn(m.fns.len()), at, errors) {
+                m.fns.push(FnDef {
+                    name: name.clone(),
+                    params: params.clone(),
+                    body: body.clone(),
+                });
+            }
+        }
+        Item::Species {
+            name,
+            binders,
+            initial,
+        } => {
+            if define(m, name, Symbol::Species(m.species.len()), at, errors) {
+                m.species.push(SpeciesDef {
+                    name: name.clone(),
+                    binders: binders.clone(),
+                    initial: initial.clone(),
+                });
+            }
+        }
+        Item::Size(e) => {
+            if let Some(first) = &m.size {
+                errors.push(
+                    Diagnostic::error("SW002", "the system size is set twice")
+                        .at(e.span, "second size")
+                        .at(first.span, "first size here"),
+                );
+            } else {
+                m.size = Some(e.clone());
+            }
+        }
+        Item::Reaction(r) => add_reaction(m, r, errors),
+        Item::At(ev) => m.events.push(ev.clone()),
+        Item::Experiment(x) => add_experiment(m, x, is_root, at, errors),
+    }
+}
+
+fn add_reaction(m: &mut Model, r: &ast::Reaction, errors: &mut Vec<Diagnostic>) {
+    if let Some(first) = m.reactions.iter().find(|q| q.name.node == r.name.node) {
+        errors.push(
+            Diagnostic::error(
+                "SW002",
+                format!("reaction `{}` is defined twice", r.name.node),
+            )
+            .at(r.name.span, "second definition")
+            .at(first.name.span, "first definition here"),
+        );
+        return;
+    }
+    m.reactions.push(r.clone());
+}
+
+fn add_experiment(
+    m: &mut Model,
+    x: &ast::Experiment,
+    is_root: bool,
+    at: &mut std::collections::BTreeMap<String, Span>,
+    errors: &mut Vec<Diagnostic>,
+) {
+    let span = x.span.expect("parsed experiments have a span");
+    if !is_root {
+        errors.push(
+            Diagnostic::error(
+                "SW009",
+                "a module imported by another file cannot declare an experiment",
+            )
+            .at(span, "experiment in a module")
+            .help("move the experiment into the scenario that imports this module"),
+        );
+        return;
+    }
+    if let Some(first) = m.experiment.span {
+        errors.push(
+            Diagnostic::error("SW002", "the experiment is declared twice")
+                .at(span, "second experiment")
+                .at(first, "first experiment here"),
+        );
+        return;
+    }
+    for (k, o) in x.observables.iter().enumerate() {
+        define(m, &o.name, Symbol::Observable(k), at, errors);
+    }
+    m.experiment = x.clone();
+}
+
+fn apply_overrides(m: &mut Model, overrides: &[ast::Assign], errors: &mut Vec<Diagnostic>) {
+    for o in overrides {
+        match m.param_index(&o.name.node) {
+            Some(i) => m.params[i].import_override = Some(o.value.clone()),
+            None => {
+                let names = m.params.iter().map(|p| p.name.node.as_str());
+                let mut d = Diagnostic::error(
+                    "SW001",
+                    format!("the imported module has no parameter `{}`", o.name.node),
+                )
+                .at(o.name.span, "unknown parameter");
+                if let Some(s) = suggest(&o.name.node, names) {
+                    d = d.help(format!("did you mean `{s}`?"));
+                }
+                errors.push(d);
+            }
+        }
+    }
+}

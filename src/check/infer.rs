@@ -1,0 +1,814 @@
+//! Type and unit inference. Every expression is checked in the context it appears in (a
+//! rate must be per-time or plain, an initial count constant and plain, a stop condition a
+//! truth value, ...). User functions are checked at each call with the argument types.
+
+use super::builtins::{self, Builtin};
+use super::model::*;
+use super::suggest;
+use crate::ast::{BinaryOp, Binders, Expr, ExprKind, RateLaw, SweepValues, UnaryOp};
+use crate::diagnostic::Diagnostic;
+use crate::span::Span;
+use crate::units::Dim;
+use std::collections::BTreeSet;
+
+/// What is known of an expression: its type, whether it reads the state or the clock, and
+/// whether it is a bare `0` (which fits any unit).
+#[derive(Clone, Copy, Debug)]
+pub struct Info {
+    pub ty: Ty,
+    pub species: bool,
+    pub time: bool,
+    zero: bool,
+}
+
+impl Info {
+    fn num(dim: Dim) -> Info {
+        Info {
+            ty: Ty::Num(dim),
+            species: false,
+            time: false,
+            zero: false,
+        }
+    }
+    fn join(self, other: Info, ty: Ty) -> Info {
+        Info {
+            ty,
+            species: self.species || other.species,
+            time: self.time || other.time,
+            zero: false,
+        }
+    }
+}
+
+/// What a context requires.
+#[derive(Clone, Copy)]
+enum Want {
+    Bool,
+    Num(Dim),
+    /// A rate: per time, or a plain number meaning per unit of model time.
+    Rate,
+    AnyNum,
+}
+
+/// Returns the names used, the diagnostics, and each parameter's dimension.
+pub fn infer_model(m: &Model) -> (BTreeSet<String>, Vec<Diagnostic>, Vec<Dim>) {
+    let mut cx = Inferer::new(m);
+    cx.run();
+    let dims = (0..m.params.len()).map(|i| cx.param_dim(i)).collect();
+    (cx.used, cx.errors, dims)
+}
+
+struct Inferer<'a> {
+    m: &'a Model,
+    errors: Vec<Diagnostic>,
+    used: BTreeSet<String>,
+    params: Vec<Option<Option<Info>>>,
+    lets: Vec<Option<Option<Info>>>,
+    observables: Vec<Option<Option<Info>>>,
+    in_progress: Vec<String>,
+    locals: Vec<(String, Info)>,
+}
+
+impl<'a> Inferer<'a> {
+    fn new(m: &'a Model) -> Self {
+        Inferer {
+            m,
+            errors: vec![],
+            used: BTreeSet::new(),
+            params: vec![None; m.params.len()],
+            lets: vec![None; m.lets.len()],
+            observables: vec![None; m.experiment.observables.len()],
+            in_progress: vec![],
+            locals: vec![],
+        }
+    }
+
+    fn run(&mut self) {
+        let m = self.m;
+        for i in 0..m.params.len() {
+            let dim = self.param_dim(i);
+            if let Some(o) = &m.params[i].import_override {
+                self.constant(o, Want::Num(dim), "a parameter value");
+            }
+        }
+        for i in 0..m.lets.len() {
+            self.let_info(i);
+        }
+        if let Some(s) = &m.size {
+            self.constant(s, Want::Num(Dim::NONE), "the system size");
+        }
+        for s in &m.species {
+            self.with_binders(&s.binders, |cx| {
+                cx.constant(&s.initial, Want::Num(Dim::NONE), "an initial count")
+            });
+        }
+        for r in &m.reactions {
+            self.reaction(r);
+        }
+        for ev in &m.events {
+            self.constant(&ev.time, Want::Num(Dim::TIME), "the time of a timed change");
+            for (target, value) in &ev.assignments {
+                self.species_target(target);
+                self.expect(value, Want::Num(Dim::NONE), "a species count");
+            }
+        }
+        self.experiment();
+    }
+
+    fn reaction(&mut self, r: &crate::ast::Reaction) {
+        self.with_binders(&r.binders, |cx| {
+            for term in r.reactants.iter().chain(&r.products) {
+                cx.species_target(&term.species);
+                if let Some(c) = &term.coefficient {
+                    cx.constant(c, Want::Num(Dim::NONE), "a stoichiometric coefficient");
+                }
+            }
+            match &r.law {
+                RateLaw::MassAction(e) => cx.expect(e, Want::Rate, "a rate constant"),
+                RateLaw::Propensity(e) => cx.expect(e, Want::Rate, "a propensity"),
+            };
+        });
+    }
+
+    fn experiment(&mut self) {
+        let x = &self.m.experiment;
+        if let Some(e) = &x.replicates {
+            self.constant(e, Want::Num(Dim::NONE), "the number of replicates");
+        }
+        if let Some(e) = &x.seed {
+            self.constant(e, Want::Num(Dim::NONE), "the seed");
+        }
+        if let Some(e) = &x.sample_every {
+            self.constant(e, Want::Num(Dim::TIME), "the sampling interval");
+        }
+        if let Some(e) = &x.stop {
+            self.expect(e, Want::Bool, "a stop condition");
+        }
+        for k in 0..x.observables.len() {
+            self.observable(k);
+        }
+        for o in &x.outcomes {
+            if let Some(w) = &o.when {
+                self.expect(w, Want::Bool, "an outcome condition");
+            }
+        }
+        for s in &x.sweeps {
+            self.sweep(s);
+        }
+    }
+
+    fn sweep(&mut self, s: &crate::ast::Sweep) {
+        let Some(i) = self.m.param_index(&s.name.node) else {
+            let names = self.m.params.iter().map(|p| p.name.node.as_str());
+            let mut d = Diagnostic::error(
+                "SW001",
+                format!("cannot sweep `{}`: it is not a parameter", s.name.node),
+            )
+            .at(s.name.span, "not a parameter");
+            if let Some(sug) = suggest(&s.name.node, names) {
+                d = d.help(format!("did you mean `{sug}`?"));
+            }
+            self.errors.push(d);
+            return;
+        };
+        let dim = self.param_dim(i);
+        let what = "a swept value";
+        match &s.values {
+            SweepValues::List(vs) => vs.iter().for_each(|v| {
+                self.constant(v, Want::Num(dim), what);
+            }),
+            SweepValues::Range { from, to, step } => {
+                for v in [from, to, step] {
+                    self.constant(v, Want::Num(dim), what);
+                }
+            }
+        }
+    }
+
+    // ---- globals, memoised ----------------------------------------------------------------
+
+    fn enter(&mut self, name: &str, span: Span) -> bool {
+        if self.in_progress.iter().any(|n| n == name) {
+            let chain = self.in_progress.join(" -> ");
+            self.errors.push(
+                Diagnostic::error("SW014", format!("`{name}` is defined in terms of itself"))
+                    .at(span, "used here")
+                    .help(format!("definition chain: {chain} -> {name}")),
+            );
+            return false;
+        }
+        self.in_progress.push(name.to_string());
+        true
+    }
+
+    fn param(&mut self, i: usize) -> Option<Info> {
+        if let Some(done) = self.params[i] {
+            return done;
+        }
+        let p = &self.m.params[i];
+        if !self.enter(&p.name.node, p.name.span) {
+            return None;
+        }
+        let saved = std::mem::take(&mut self.locals);
+        let info = self.constant(&p.default, Want::AnyNum, "a parameter default");
+        self.locals = saved;
+        self.in_progress.pop();
+        let info = info.map(|i| Info { zero: false, ..i });
+        self.params[i] = Some(info);
+        info
+    }
+
+    fn param_dim(&mut self, i: usize) -> Dim {
+        match self.param(i) {
+            Some(Info { ty: Ty::Num(d), .. }) => d,
+            _ => Dim::NONE,
+        }
+    }
+
+    fn let_info(&mut self, i: usize) -> Option<Info> {
+        if let Some(done) = self.lets[i] {
+            return done;
+        }
+        let l = &self.m.lets[i];
+        if !self.enter(&l.name.node, l.name.span) {
+            return None;
+        }
+        let saved = std::mem::take(&mut self.locals);
+        let info = self.with_binders(&l.binders, |cx| cx.infer(&l.value));
+        self.locals = saved;
+        self.in_progress.pop();
+        self.lets[i] = Some(info);
+        info
+    }
+
+    fn observable(&mut self, k: usize) -> Option<Info> {
+        if let Some(done) = self.observables[k] {
+            return done;
+        }
+        let o = &self.m.experiment.observables[k];
+        if !self.enter(&o.name.node, o.name.span) {
+            return None;
+        }
+        let info = self.expect(&o.value, Want::AnyNum, "an observable");
+        self.in_progress.pop();
+        self.observables[k] = Some(info);
+        info
+    }
+
+    // ---- contexts -------------------------------------------------------------------------
+
+    fn with_binders<T>(&mut self, b: &Binders, f: impl FnOnce(&mut Self) -> T) -> T {
+        let depth = self.locals.len();
+        for v in &b.vars {
+            self.constant(&v.lo, Want::Num(Dim::NONE), "an index bound");
+            self.constant(&v.hi, Want::Num(Dim::NONE), "an index bound");
+            self.locals
+                .push((v.name.node.clone(), Info::num(Dim::NONE)));
+        }
+        if let Some(g) = &b.guard {
+            self.constant(g, Want::Bool, "an index guard");
+        }
+        let out = f(self);
+        self.locals.truncate(depth);
+        out
+    }
+
+    /// Check `e` against `want`, in a context that may read the state and the clock.
+    fn expect(&mut self, e: &Expr, want: Want, what: &str) -> Option<Info> {
+        let info = self.infer(e)?;
+        self.fits(e, info, want, what).then_some(info)
+    }
+
+    /// As [`Self::expect`], for contexts evaluated once per condition (no species, no `t`).
+    fn constant(&mut self, e: &Expr, want: Want, what: &str) -> Option<Info> {
+        let info = self.expect(e, want, what)?;
+        if info.species || info.time {
+            let reads = if info.species {
+                "species counts"
+            } else {
+                "the time `t`"
+            };
+            self.errors.push(
+                Diagnostic::error(
+                    "SW006",
+                    format!("{what} must be a constant, but this reads {reads}"),
+                )
+                .at(e.span, "not constant")
+                .help("constants may use parameters, `let` values and index variables only"),
+            );
+            return None;
+        }
+        Some(info)
+    }
+
+    fn fits(&mut self, e: &Expr, info: Info, want: Want, what: &str) -> bool {
+        let ok = match (want, info.ty) {
+            (Want::Bool, Ty::Bool) => true,
+            (Want::AnyNum, Ty::Num(_)) => true,
+            (Want::Num(d), Ty::Num(have)) => have == d || info.zero,
+            (Want::Rate, Ty::Num(have)) => have == Dim::RATE || have.is_none(),
+            _ => false,
+        };
+        if !ok {
+            let expected = match want {
+                Want::Bool => "a truth value".to_string(),
+                Want::Num(d) => Ty::Num(d).to_string(),
+                Want::Rate => "a rate (per time, e.g. `0.5 /s`, or a plain number)".to_string(),
+                Want::AnyNum => "a number".to_string(),
+            };
+            let code = if matches!((want, info.ty), (Want::Num(_) | Want::Rate, Ty::Num(_))) {
+                "SW005"
+            } else {
+                "SW004"
+            };
+            self.errors.push(
+                Diagnostic::error(
+                    code,
+                    format!("{what} must be {expected}, but this is {}", info.ty),
+                )
+                .at(e.span, format!("this is {}", info.ty)),
+            );
+        }
+        ok
+    }
+
+    fn species_target(&mut self, r: &crate::ast::SpeciesRef) {
+        match self.m.symbols.get(&r.name.node) {
+            Some(Symbol::Species(i)) => {
+                self.used.insert(r.name.node.clone());
+                let arity = self.m.species[*i].binders.vars.len();
+                self.check_arity(&r.name.node, arity, r.indices.len(), r.span, "indices");
+                for ix in &r.indices {
+                    self.index_expr(ix);
+                }
+            }
+            Some(_) => self.errors.push(
+                Diagnostic::error("SW004", format!("`{}` is not a species", r.name.node)).at(
+                    r.name.span,
+                    "reactions and timed changes act on species only",
+                ),
+            ),
+            None => self.undefined(&r.name.node, r.name.span, true),
+        }
+    }
+
+    fn check_arity(&mut self, name: &str, want: usize, got: usize, span: Span, what: &str) -> bool {
+        if want != got {
+            self.errors.push(
+                Diagnostic::error(
+                    "SW003",
+                    format!("`{name}` takes {want} {what}, but {got} were given"),
+                )
+                .at(span, format!("expected {want} {what}")),
+            );
+        }
+        want == got
+    }
+
+    fn index_expr(&mut self, ix: &Expr) {
+        self.constant(ix, Want::Num(Dim::NONE), "an index");
+    }
+
+    fn undefined(&mut self, name: &str, span: Span, species_only: bool) {
+        let globals: Vec<&str> = self
+            .m
+            .symbols
+            .iter()
+            .filter(|(_, s)| !species_only || matches!(s, Symbol::Species(_)))
+            .map(|(n, _)| n.as_str())
+            .chain(self.locals.iter().map(|(n, _)| n.as_str()))
+            .collect();
+        let mut d =
+            Diagnostic::error("SW001", format!("`{name}` is not defined")).at(span, "unknown name");
+        if let Some(s) = suggest(name, globals.into_iter()) {
+            d = d.help(format!("did you mean `{s}`?"));
+        }
+        self.errors.push(d);
+    }
+
+    // ---- expressions ----------------------------------------------------------------------
+
+    fn infer(&mut self, e: &Expr) -> Option<Info> {
+        match &e.node {
+            ExprKind::Number(v, d) => Some(Info {
+                zero: *v == 0.0 && d.is_none(),
+                ..Info::num(*d)
+            }),
+            ExprKind::Bool(_) => Some(Info {
+                ty: Ty::Bool,
+                ..Info::num(Dim::NONE)
+            }),
+            ExprKind::Time => Some(Info {
+                time: true,
+                ..Info::num(Dim::TIME)
+            }),
+            ExprKind::Name(n) => self.name(n, e.span),
+            ExprKind::Index(name, ix) => self.indexed(name, ix, e.span),
+            ExprKind::Call(name, args) => self.call(name, args, e.span),
+            ExprKind::Unary(op, a) => self.unary(*op, a),
+            ExprKind::Binary(op, a, b) => self.binary(*op, a, b, e.span),
+            ExprKind::If(c, a, b) => self.if_expr(c, a, b),
+        }
+    }
+
+    fn name(&mut self, n: &str, span: Span) -> Option<Info> {
+        if let Some((_, info)) = self.locals.iter().rev().find(|(l, _)| l == n) {
+            return Some(*info);
+        }
+        let Some(sym) = self.m.symbols.get(n).copied() else {
+            self.undefined(n, span, false);
+            return None;
+        };
+        self.used.insert(n.to_string());
+        match sym {
+            Symbol::Param(i) => self.param(i),
+            Symbol::Observable(k) => self.observable(k),
+            Symbol::Let(i) if self.m.lets[i].binders.vars.is_empty() => self.let_info(i),
+            Symbol::Species(i) if self.m.species[i].binders.vars.is_empty() => Some(Info {
+                species: true,
+                ..Info::num(Dim::NONE)
+            }),
+            Symbol::Let(i) | Symbol::Species(i) => {
+                let kind = if matches!(sym, Symbol::Let(_)) {
+                    "values"
+                } else {
+                    "species"
+                };
+                let arity = if matches!(sym, Symbol::Let(_)) {
+                    self.m.lets[i].binders.vars.len()
+                } else {
+                    self.m.species[i].binders.vars.len()
+                };
+                let _ = arity;
+                self.errors.push(
+                    Diagnostic::error("SW004", format!("`{n}` is a family of {kind}; pick one with an index, e.g. `{n}[i]`"))
+                        .at(span, "needs an index")
+                        .help("a whole species family can be used in sum(..), max(..), min(..), argmax(..) and argmin(..)"),
+                );
+                None
+            }
+            Symbol::Fn(_) => {
+                self.errors.push(
+                    Diagnostic::error(
+                        "SW004",
+                        format!("`{n}` is a function; call it with arguments, e.g. `{n}(i)`"),
+                    )
+                    .at(span, "function used as a value"),
+                );
+                None
+            }
+        }
+    }
+
+    fn indexed(&mut self, name: &crate::ast::Ident, ix: &[Expr], span: Span) -> Option<Info> {
+        for i in ix {
+            self.index_expr(i);
+        }
+        let Some(sym) = self.m.symbols.get(&name.node).copied() else {
+            self.undefined(&name.node, name.span, false);
+            return None;
+        };
+        self.used.insert(name.node.clone());
+        match sym {
+            Symbol::Let(i) => {
+                let arity = self.m.lets[i].binders.vars.len();
+                self.check_arity(&name.node, arity, ix.len(), span, "indices")
+                    .then_some(())?;
+                self.let_info(i)
+            }
+            Symbol::Species(i) => {
+                let arity = self.m.species[i].binders.vars.len();
+                self.check_arity(&name.node, arity, ix.len(), span, "indices")
+                    .then_some(())?;
+                Some(Info {
+                    species: true,
+                    ..Info::num(Dim::NONE)
+                })
+            }
+            _ => {
+                self.errors.push(
+                    Diagnostic::error("SW004", format!("`{}` cannot be indexed", name.node))
+                        .at(name.span, "only species and `let` families take indices"),
+                );
+                None
+            }
+        }
+    }
+
+    fn call(&mut self, name: &crate::ast::Ident, args: &[Expr], span: Span) -> Option<Info> {
+        if let Some(b) = builtins::lookup(&name.node) {
+            return self.builtin(b, name, args, span);
+        }
+        match self.m.symbols.get(&name.node).copied() {
+            Some(Symbol::Fn(i)) => {
+                self.used.insert(name.node.clone());
+                self.user_call(i, args, span)
+            }
+            Some(_) => {
+                let d = Diagnostic::error("SW004", format!("`{}` is not a function", name.node))
+                    .at(name.span, "called here");
+                self.errors
+                    .push(d.help("use square brackets to index a family: `v[i]`"));
+                None
+            }
+            None => {
+                let names = builtins::NAMES
+                    .iter()
+                    .map(|(n, _)| *n)
+                    .chain(self.m.fns.iter().map(|f| f.name.node.as_str()));
+                let mut d =
+                    Diagnostic::error("SW001", format!("`{}` is not a function", name.node))
+                        .at(name.span, "unknown function");
+                if let Some(s) = suggest(&name.node, names) {
+                    d = d.help(format!("did you mean `{s}`?"));
+                }
+                self.errors.push(d);
+                None
+            }
+        }
+    }
+
+    fn user_call(&mut self, i: usize, args: &[Expr], span: Span) -> Option<Info> {
+        let f = &self.m.fns[i];
+        let infos: Vec<Option<Info>> = args.iter().map(|a| self.infer(a)).collect();
+        if !self.check_arity(&f.name.node, f.params.len(), args.len(), span, "arguments") {
+            return None;
+        }
+        let infos: Option<Vec<Info>> = infos.into_iter().collect();
+        let infos = infos?;
+        if !self.enter(&f.name.node, span) {
+            return None;
+        }
+        let saved = std::mem::take(&mut self.locals);
+        self.locals = f.params.iter().map(|p| p.node.clone()).zip(infos).collect();
+        let out = self.infer(&f.body);
+        self.locals = saved;
+        self.in_progress.pop();
+        out
+    }
+
+    fn family_arg(&mut self, arg: &Expr) -> Option<Info> {
+        if let ExprKind::Name(n) = &arg.node
+            && self.locals.iter().all(|(l, _)| l != n)
+            && let Some(Symbol::Species(i)) = self.m.symbols.get(n).copied()
+            && !self.m.species[i].binders.vars.is_empty()
+        {
+            self.used.insert(n.clone());
+            return Some(Info {
+                species: true,
+                ..Info::num(Dim::NONE)
+            });
+        }
+        None
+    }
+
+    fn builtin(
+        &mut self,
+        b: Builtin,
+        name: &crate::ast::Ident,
+        args: &[Expr],
+        span: Span,
+    ) -> Option<Info> {
+        if b.can_aggregate() && args.len() == 1 {
+            if let Some(info) = self.family_arg(&args[0]) {
+                return Some(info);
+            }
+            if matches!(b, Builtin::Sum | Builtin::ArgMax | Builtin::ArgMin) {
+                self.errors.push(
+                    Diagnostic::error(
+                        "SW004",
+                        format!(
+                            "`{}` takes a species family, e.g. `{}(C)`",
+                            name.node, name.node
+                        ),
+                    )
+                    .at(args[0].span, "not a species family"),
+                );
+                return None;
+            }
+        }
+        let infos: Vec<Info> = args
+            .iter()
+            .map(|a| self.infer(a))
+            .collect::<Option<Vec<_>>>()?;
+        let arity_ok = match b {
+            Builtin::Min | Builtin::Max => args.len() >= 2,
+            Builtin::Clamp => args.len() == 3,
+            Builtin::Sum | Builtin::ArgMax | Builtin::ArgMin => false,
+            _ => args.len() == 1,
+        };
+        if !arity_ok {
+            let want = match b {
+                Builtin::Min | Builtin::Max => "two or more arguments (or one species family)",
+                Builtin::Clamp => "three arguments: clamp(x, low, high)",
+                _ => "one argument",
+            };
+            self.errors.push(
+                Diagnostic::error("SW003", format!("`{}` takes {want}", name.node))
+                    .at(span, format!("{} given", args.len())),
+            );
+            return None;
+        }
+        let mut acc = infos[0];
+        for (k, i) in infos.iter().enumerate() {
+            if !self.numeric(&args[k], *i) {
+                return None;
+            }
+            acc = acc.join(*i, acc.ty);
+        }
+        let dim = |i: &Info| if let Ty::Num(d) = i.ty { d } else { Dim::NONE };
+        let out_dim = match b {
+            Builtin::Exp | Builtin::Log | Builtin::Ramp => {
+                self.fits(
+                    &args[0],
+                    infos[0],
+                    Want::Num(Dim::NONE),
+                    &format!("the argument of `{}`", name.node),
+                )
+                .then_some(())?;
+                Dim::NONE
+            }
+            Builtin::Step => Dim::NONE,
+            Builtin::Abs => dim(&infos[0]),
+            Builtin::Sqrt => self.sqrt_dim(&args[0], dim(&infos[0]))?,
+            Builtin::Min | Builtin::Max | Builtin::Clamp => self.same_dims(args, &infos)?,
+            Builtin::Sum | Builtin::ArgMax | Builtin::ArgMin => unreachable!("checked above"),
+        };
+        Some(Info {
+            ty: Ty::Num(out_dim),
+            zero: false,
+            ..acc
+        })
+    }
+
+    fn sqrt_dim(&mut self, arg: &Expr, d: Dim) -> Option<Dim> {
+        if d.time % 2 != 0 || d.length % 2 != 0 {
+            self.errors.push(
+                Diagnostic::error("SW005", format!("the square root of {d} has no unit"))
+                    .at(arg.span, format!("this is {d}")),
+            );
+            return None;
+        }
+        Some(Dim {
+            time: d.time / 2,
+            length: d.length / 2,
+        })
+    }
+
+    fn same_dims(&mut self, args: &[Expr], infos: &[Info]) -> Option<Dim> {
+        let first = infos
+            .iter()
+            .find(|i| !i.zero)
+            .map(|i| i.ty)
+            .unwrap_or(Ty::Num(Dim::NONE));
+        let Ty::Num(d) = first else { return None };
+        for (a, i) in args.iter().zip(infos) {
+            if !i.zero && i.ty != first {
+                self.errors.push(
+                    Diagnostic::error("SW005", format!("cannot compare {} with {}", i.ty, first))
+                        .at(a.span, format!("this is {}", i.ty)),
+                );
+                return None;
+            }
+        }
+        Some(d)
+    }
+
+    fn numeric(&mut self, e: &Expr, i: Info) -> bool {
+        if i.ty == Ty::Bool {
+            self.errors.push(
+                Diagnostic::error("SW004", "expected a number, found a truth value")
+                    .at(e.span, "a truth value"),
+            );
+            return false;
+        }
+        true
+    }
+
+    fn unary(&mut self, op: UnaryOp, a: &Expr) -> Option<Info> {
+        let i = self.infer(a)?;
+        match op {
+            UnaryOp::Neg => self.numeric(a, i).then_some(Info { zero: i.zero, ..i }),
+            UnaryOp::Not => self
+                .fits(a, i, Want::Bool, "the operand of `not`")
+                .then_some(i),
+        }
+    }
+
+    fn binary(&mut self, op: BinaryOp, a: &Expr, b: &Expr, span: Span) -> Option<Info> {
+        let (ia, ib) = (self.infer(a), self.infer(b));
+        let (ia, ib) = (ia?, ib?);
+        if op.is_logical() {
+            let ok = self.fits(
+                a,
+                ia,
+                Want::Bool,
+                &format!("the operand of `{}`", op.symbol()),
+            ) & self.fits(
+                b,
+                ib,
+                Want::Bool,
+                &format!("the operand of `{}`", op.symbol()),
+            );
+            return ok.then_some(ia.join(ib, Ty::Bool));
+        }
+        if !(self.numeric(a, ia) & self.numeric(b, ib)) {
+            return None;
+        }
+        let (Ty::Num(da), Ty::Num(db)) = (ia.ty, ib.ty) else {
+            return None;
+        };
+        let dim = match op {
+            BinaryOp::Mul => da.mul(db),
+            BinaryOp::Div => da.div(db),
+            BinaryOp::Pow => self.pow_dim(b, da, db)?,
+            _ => {
+                if da != db && !ia.zero && !ib.zero {
+                    let verb = if op.is_comparison() {
+                        "compare"
+                    } else {
+                        "combine"
+                    };
+                    self.errors.push(
+                        Diagnostic::error(
+                            "SW005",
+                            format!(
+                                "cannot {verb} {} with {} using `{}`",
+                                ia.ty,
+                                ib.ty,
+                                op.symbol()
+                            ),
+                        )
+                        .at(a.span, format!("{}", ia.ty))
+                        .at(b.span, format!("{}", ib.ty))
+                        .help(unit_help(da, db)),
+                    );
+                    return None;
+                }
+                if ia.zero { db } else { da }
+            }
+        };
+        let _ = span;
+        let ty = if op.is_comparison() {
+            Ty::Bool
+        } else {
+            Ty::Num(dim)
+        };
+        Some(ia.join(ib, ty))
+    }
+
+    fn pow_dim(&mut self, exponent: &Expr, base: Dim, exp_dim: Dim) -> Option<Dim> {
+        if !exp_dim.is_none() {
+            self.errors.push(
+                Diagnostic::error("SW005", "an exponent must be a plain number")
+                    .at(exponent.span, format!("this is {exp_dim}")),
+            );
+            return None;
+        }
+        if base.is_none() {
+            return Some(Dim::NONE);
+        }
+        match exponent.node {
+            ExprKind::Number(k, _) if k.fract() == 0.0 && k.abs() < 8.0 => Some(base.powi(k as i8)),
+            _ => {
+                self.errors.push(
+                    Diagnostic::error(
+                        "SW005",
+                        format!(
+                            "a quantity of {base} can only be raised to a whole-number literal"
+                        ),
+                    )
+                    .at(exponent.span, "not a whole-number literal"),
+                );
+                None
+            }
+        }
+    }
+
+    fn if_expr(&mut self, c: &Expr, a: &Expr, b: &Expr) -> Option<Info> {
+        let ic = self.expect(c, Want::Bool, "the condition of `if`");
+        let (ia, ib) = (self.infer(a)?, self.infer(b)?);
+        let ic = ic?;
+        let ty = if ia.zero { ib.ty } else { ia.ty };
+        if ia.ty != ib.ty && !ia.zero && !ib.zero {
+            self.errors.push(
+                Diagnostic::error(
+                    "SW005",
+                    format!("the branches of `if` differ: {} and {}", ia.ty, ib.ty),
+                )
+                .at(a.span, format!("{}", ia.ty))
+                .at(b.span, format!("{}", ib.ty)),
+            );
+            return None;
+        }
+        Some(ic.join(ia, ty).join(ib, ty))
+    }
+}
+
+fn unit_help(a: Dim, b: Dim) -> String {
+    if (a == Dim::TIME && b.is_none()) || (b == Dim::TIME && a.is_none()) {
+        "give the plain number a time unit, e.g. `10 s`, `5 min` or `2 h`".to_string()
+    } else {
+        "both sides need the same unit".to_string()
+    }
+}

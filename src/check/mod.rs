@@ -1,0 +1,53 @@
+//! The checker: merges the loaded units into one namespace ([`collect`]), then infers the type
+//! and unit of every expression in its context ([`infer`]). All problems are reported at once.
+
+pub mod builtins;
+mod collect;
+mod infer;
+pub mod model;
+
+pub use model::{Model, Symbol, Ty};
+
+use crate::diagnostic::{self, Diagnostic};
+use crate::loader::Loaded;
+use std::collections::BTreeSet;
+
+/// The result of checking: the model (when there is one to lint or lower), every diagnostic,
+/// and which global names were used (for the unused-definition lints).
+pub struct Checked {
+    pub model: Model,
+    pub diagnostics: Vec<Diagnostic>,
+    pub used: BTreeSet<String>,
+}
+
+impl Checked {
+    pub fn has_errors(&self) -> bool {
+        diagnostic::has_errors(&self.diagnostics)
+    }
+}
+
+pub fn check(loaded: &Loaded) -> Checked {
+    let (mut model, mut diagnostics) = collect::collect(loaded);
+    let (used, mut more, dims) = infer::infer_model(&model);
+    for (p, d) in model.params.iter_mut().zip(dims) {
+        p.dim = d;
+    }
+    diagnostics.append(&mut more);
+    diagnostic::normalise(&mut diagnostics);
+    Checked {
+        model,
+        diagnostics,
+        used,
+    }
+}
+
+/// "did you mean" for a misspelt name, among `candidates`.
+pub fn suggest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Option<String> {
+    let limit = (name.chars().count() / 3).max(1);
+    candidates
+        .filter(|c| *c != name)
+        .map(|c| (strsim::damerau_levenshtein(name, c), c))
+        .filter(|(d, _)| *d <= limit)
+        .min()
+        .map(|(_, c)| c.to_string())
+}

@@ -1,0 +1,85 @@
+//! The checked model: every definition of the scenario and its imports, merged into one
+//! namespace, with names known to resolve, arities, types and units known to agree.
+//! Still symbolic (index families unexpanded, parameters unevaluated) and still spanned, so
+//! that lowering can point at the generic source line when a value is out of range.
+
+use crate::ast::{self, Binders, Expr, Ident};
+use crate::units::Dim;
+use std::collections::BTreeMap;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Ty {
+    Num(Dim),
+    Bool,
+}
+
+impl std::fmt::Display for Ty {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Ty::Num(d) if d.is_none() => write!(f, "a plain number"),
+            Ty::Num(d) => write!(f, "a quantity of {d}"),
+            Ty::Bool => write!(f, "a truth value"),
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct ParamDef {
+    pub name: Ident,
+    pub default: Expr,
+    /// The value an importing file set with `import ... with { name = value }`.
+    pub import_override: Option<Expr>,
+    pub dim: Dim,
+}
+
+#[derive(Clone, Debug)]
+pub struct LetDef {
+    pub name: Ident,
+    pub binders: Binders,
+    pub value: Expr,
+}
+
+#[derive(Clone, Debug)]
+pub struct FnDef {
+    pub name: Ident,
+    pub params: Vec<Ident>,
+    pub body: Expr,
+}
+
+#[derive(Clone, Debug)]
+pub struct SpeciesDef {
+    pub name: Ident,
+    pub binders: Binders,
+    pub initial: Expr,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Symbol {
+    Param(usize),
+    Let(usize),
+    Fn(usize),
+    Species(usize),
+    Observable(usize),
+}
+
+#[derive(Clone, Debug, Default)]
+pub struct Model {
+    pub params: Vec<ParamDef>,
+    pub lets: Vec<LetDef>,
+    pub fns: Vec<FnDef>,
+    pub size: Option<Expr>,
+    pub species: Vec<SpeciesDef>,
+    pub reactions: Vec<ast::Reaction>,
+    pub events: Vec<ast::TimedEvent>,
+    pub experiment: ast::Experiment,
+    pub symbols: BTreeMap<String, Symbol>,
+}
+
+impl Model {
+    pub fn param_index(&self, name: &str) -> Option<usize> {
+        match self.symbols.get(name) {
+            Some(Symbol::Param(i)) => Some(*i),
+            _ => None,
+        }
+    }
+}

@@ -1,0 +1,50 @@
+//! `swarm check FILE`: errors only. `--explain` prints the conventions the engine uses.
+
+use super::{EXIT_FAILURE, EXIT_OK, report};
+use std::path::PathBuf;
+
+#[derive(clap::Args, Debug)]
+pub struct CheckArgs {
+    /// The scenario file
+    #[arg(required_unless_present = "explain")]
+    pub file: Option<PathBuf>,
+    /// Print the mass-action and time conventions and exit
+    #[arg(long)]
+    pub explain: bool,
+}
+
+pub const CONVENTIONS: &str = "\
+Conventions of the ssa back-end
+  Mass action with system size S (`size S`; 1 when unset), rate constant c:
+    0 -> ...        propensity c * S
+    A -> ...        propensity c * A
+    A + B -> ...    propensity c * A * B / S
+    2A -> ...       propensity c * A * (A - 1) / (2 S)
+    in general      c * S^(1 - order) * prod_s  X_s (X_s - 1) ... (X_s - m_s + 1) / m_s!
+  `propensity a` gives the propensity itself, used as written.
+  Time: plain rates are per unit of model time (the second); `t` is in seconds.
+  Rates that depend on t are simulated exactly: jumps (step, comparisons) are breakpoints,
+  continuous changes are thinned against interval bounds valid over each window.
+  Trajectories: the value at a sampling time is the state after every event up to it.
+";
+
+pub fn execute(a: CheckArgs) -> i32 {
+    if a.explain {
+        print!("{CONVENTIONS}");
+        if a.file.is_none() {
+            return EXIT_OK;
+        }
+    }
+    let file = a.file.expect("clap requires a file unless --explain");
+    let (sources, checked) = crate::load_and_check(&file);
+    let diagnostics = match checked {
+        Ok(c) => c.diagnostics.into_iter().filter(|d| d.is_error()).collect(),
+        Err(e) => e,
+    };
+    if report(&sources, &diagnostics) {
+        EXIT_FAILURE
+    } else {
+        println!("{}: ok", file.display());
+        EXIT_OK
+    }
+}

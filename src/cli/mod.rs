@@ -1,0 +1,67 @@
+//! The `swarm` command line: clap arguments -> a [`Command`] whose variants each live in
+//! their own file and hold no simulation logic. Exit codes: 0 success, 1 diagnostics with
+//! errors or a failed run, 2 usage errors.
+
+mod check;
+mod lint;
+mod run;
+
+use clap::{Parser, Subcommand};
+use std::path::PathBuf;
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "swarm",
+    version,
+    about = "Check, lint and run swarmlang scenarios"
+)]
+pub struct Args {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Check a scenario for errors (names, types, units, indices)
+    Check(check::CheckArgs),
+    /// Check and lint scenarios: errors and warnings, with stable rule codes
+    Lint(lint::LintArgs),
+    /// Run the experiment a scenario declares and print a summary
+    Run(run::RunArgs),
+}
+
+pub const EXIT_OK: i32 = 0;
+pub const EXIT_FAILURE: i32 = 1;
+pub const EXIT_USAGE: i32 = 2;
+
+/// Run a parsed command; returns the process exit code.
+pub fn execute(args: Args) -> i32 {
+    match args.command {
+        Command::Check(a) => check::execute(a),
+        Command::Lint(a) => lint::execute(a),
+        Command::Run(a) => run::execute(a),
+    }
+}
+
+fn use_color() -> bool {
+    use std::io::IsTerminal;
+    std::io::stderr().is_terminal() && std::env::var_os("NO_COLOR").is_none()
+}
+
+/// Print diagnostics to stderr; returns whether any was an error.
+fn report(
+    sources: &crate::source::SourceMap,
+    diagnostics: &[crate::diagnostic::Diagnostic],
+) -> bool {
+    eprint!(
+        "{}",
+        crate::diagnostic::render(sources, diagnostics, use_color())
+    );
+    crate::diagnostic::has_errors(diagnostics)
+}
+
+#[derive(clap::Args, Debug)]
+pub struct FileArg {
+    /// The scenario file
+    pub file: PathBuf,
+}

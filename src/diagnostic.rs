@@ -1,0 +1,207 @@
+//! Diagnostics: a code, a severity, a message and labelled spans. Every pass returns a list of
+//! them (users see every problem at once); [`render`] turns them into miette reports at the edge.
+
+use crate::source::SourceMap;
+use crate::span::Span;
+use miette::{GraphicalReportHandler, GraphicalTheme, LabeledSpan, NamedSource};
+use std::fmt;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Severity {
+    Warning,
+    Error,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Label {
+    pub span: Span,
+    pub text: String,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Diagnostic {
+    /// Stable code, e.g. `SW001`; see [`crate::lint::registry`] for the list.
+    pub code: &'static str,
+    pub severity: Severity,
+    pub message: String,
+    pub labels: Vec<Label>,
+    pub help: Option<String>,
+}
+
+impl Diagnostic {
+    pub fn error(code: &'static str, message: impl Into<String>) -> Self {
+        Diagnostic {
+            code,
+            severity: Severity::Error,
+            message: message.into(),
+            labels: vec![],
+            help: None,
+        }
+    }
+
+    pub fn warning(code: &'static str, message: impl Into<String>) -> Self {
+        Diagnostic {
+            severity: Severity::Warning,
+            ..Self::error(code, message)
+        }
+    }
+
+    pub fn at(mut self, span: Span, text: impl Into<String>) -> Self {
+        self.labels.push(Label {
+            span,
+            text: text.into(),
+        });
+        self
+    }
+
+    pub fn help(mut self, text: impl Into<String>) -> Self {
+        self.help = Some(text.into());
+        self
+    }
+
+    pub fn is_error(&self) -> bool {
+        self.severity == Severity::Error
+    }
+
+    pub fn primary_span(&self) -> Option<Span> {
+        self.labels.first().map(|l| l.span)
+    }
+}
+
+pub fn has_errors(diagnostics: &[Diagnostic]) -> bool {
+    diagnostics.iter().any(Diagnostic::is_error)
+}
+
+/// Sort by file and position and drop exact duplicates (a user function checked at two call
+/// sites reports its own mistake once).
+pub fn normalise(diagnostics: &mut Vec<Diagnostic>) {
+    diagnostics.sort_by_key(|d| (d.primary_span().map(|s| (s.file, s.start, s.end)), d.code));
+    diagnostics.dedup();
+}
+
+/// The miette view of one diagnostic: its labels in the file of its primary span.
+struct Report {
+    diagnostic: Diagnostic,
+    source: Option<NamedSource<String>>,
+    labels: Vec<LabeledSpan>,
+    help: Option<String>,
+}
+
+impl fmt::Debug for Report {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.diagnostic.message)
+    }
+}
+
+impl fmt::Display for Report {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.diagnostic.message)
+    }
+}
+
+impl std::error::Error for Report {}
+
+impl miette::Diagnostic for Report {
+    fn code<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
+        Some(Box::new(self.diagnostic.code))
+    }
+    fn severity(&self) -> Option<miette::Severity> {
+        Some(match self.diagnostic.severity {
+            Severity::Error => miette::Severity::Error,
+            Severity::Warning => miette::Severity::Warning,
+        })
+    }
+    fn help<'a>(&'a self) -> Option<Box<dyn fmt::Display + 'a>> {
+        self.help
+            .as_ref()
+            .map(|h| Box::new(h) as Box<dyn fmt::Display>)
+    }
+    fn source_code(&self) -> Option<&dyn miette::SourceCode> {
+        self.source.as_ref().map(|s| s as &dyn miette::SourceCode)
+    }
+    fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
+        if self.labels.is_empty() {
+            None
+        } else {
+            Some(Box::new(self.labels.iter().cloned()))
+        }
+    }
+}
+
+fn report(sources: &SourceMap, diagnostic: &Diagnostic) -> Report {
+    let primary = diagnostic.primary_span();
+    let mut labels = Vec::new();
+    let mut notes = Vec::new();
+    for label in &diagnostic.labels {
+        if Some(label.span.file) == primary.map(|p| p.file) {
+            let len = label.span.end - label.span.start;
+            labels.push(LabeledSpan::new(
+                Some(label.text.clone()),
+                label.span.start,
+                len,
+            ));
+        } else {
+            let file = &sources.file(label.span.file).name;
+            notes.push(format!(
+                "{} ({}:{})",
+                label.text,
+                file,
+                sources.line_of(label.span)
+            ));
+        }
+    }
+    let source = primary.map(|p| {
+        let file = sources.file(p.file);
+        NamedSource::new(file.name.clone(), file.text.clone())
+    });
+    let help = match (&diagnostic.help, notes.is_empty()) {
+        (Some(h), true) => Some(h.clone()),
+        (h, false) => Some(
+            h.iter()
+                .cloned()
+                .chain(notes)
+                .collect::<Vec<_>>()
+                .join("\n"),
+        ),
+        (None, true) => None,
+    };
+    Report {
+        diagnostic: diagnostic.clone(),
+        source,
+        labels,
+        help,
+    }
+}
+
+/// Render diagnostics as text. `color` picks the terminal theme; without it the output is
+/// plain ASCII-free of escape codes, stable for snapshots.
+pub fn render(sources: &SourceMap, diagnostics: &[Diagnostic], color: bool) -> String {
+    let theme = if color {
+        GraphicalTheme::unicode()
+    } else {
+        GraphicalTheme::unicode_nocolor()
+    };
+    let handler = GraphicalReportHandler::new_themed(theme).with_width(100);
+    let mut out = String::new();
+    for d in diagnostics {
+        let r = report(sources, d);
+        handler
+            .render_report(&mut out, &r)
+            .expect("writing to a String cannot fail");
+    }
+    out
+}
+
+/// The one-line `file:line: severity[code]: message` form, used by tests and `--format short`.
+pub fn render_short(sources: &SourceMap, diagnostics: &[Diagnostic]) -> String {
+    let mut out = String::new();
+    for d in diagnostics {
+        let place = match d.primary_span() {
+            Some(s) => format!("{}:{}", sources.file(s.file).name, sources.line_of(s)),
+            None => "<scenario>".to_string(),
+        };
+        let sev = if d.is_error() { "error" } else { "warning" };
+        out.push_str(&format!("{place}: {sev}[{}]: {}\n", d.code, d.message));
+    }
+    out
+}

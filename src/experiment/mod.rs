@@ -1,0 +1,167 @@
+//! The experiment runner: expands the sweep into conditions, lowers each, runs every
+//! replicate (in parallel, each on its own seeded stream) and gathers the results in a fixed
+//! order, so results are identical for any number of threads.
+
+pub mod output;
+pub mod stats;
+pub mod summary;
+
+use crate::check::Model;
+use crate::diagnostic::Diagnostic;
+use crate::lower::{self, ParamValues, Plan, Settings};
+use crate::ssa::{self, Network, RunResult, Stream};
+use rayon::prelude::*;
+use std::collections::BTreeMap;
+
+/// One point of the sweep.
+#[derive(Clone, Debug)]
+pub struct Condition {
+    pub index: usize,
+    /// The swept parameters and their values here (base units).
+    pub swept: Vec<(String, f64)>,
+    pub params: ParamValues,
+    pub plan: Plan,
+}
+
+#[derive(Clone, Debug)]
+pub struct Experiment {
+    pub settings: Settings,
+    pub param_names: Vec<String>,
+    pub conditions: Vec<Condition>,
+}
+
+/// What the command line may change.
+#[derive(Clone, Debug, Default)]
+pub struct Overrides {
+    /// `--set name=value`, already resolved to parameter indices.
+    pub params: BTreeMap<usize, f64>,
+    pub replicates: Option<u64>,
+    pub seed: Option<u64>,
+}
+
+/// Resolve settings and every condition's plan. All lowering errors are returned together.
+pub fn prepare(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<Diagnostic>> {
+    let mut settings = lower::settings(model)?;
+    settings
+        .sweeps
+        .retain(|axis| !overrides.params.contains_key(&axis.param));
+    settings.replicates = overrides.replicates.unwrap_or(settings.replicates);
+    settings.seed = overrides.seed.unwrap_or(settings.seed);
+    let mut conditions = Vec::new();
+    let mut errors = Vec::new();
+    for (index, swept) in grid(&settings).into_iter().enumerate() {
+        let mut fixed = overrides.params.clone();
+        for (axis, v) in settings.sweeps.iter().zip(&swept) {
+            fixed.insert(axis.param, *v);
+        }
+        let result = lower::resolve_params(model, &fixed)
+            .and_then(|params| Ok((lower::lower(model, &params)?, params)));
+        match result {
+            Ok((plan, params)) => {
+                let swept = settings
+                    .sweeps
+                    .iter()
+                    .map(|a| a.name.clone())
+                    .zip(swept)
+                    .collect();
+                conditions.push(Condition {
+                    index,
+                    swept,
+                    params,
+                    plan,
+                });
+            }
+            Err(mut e) => errors.append(&mut e),
+        }
+        if errors.len() > 50 {
+            break;
+        }
+    }
+    crate::diagnostic::normalise(&mut errors);
+    if !errors.is_empty() {
+        return Err(errors);
+    }
+    let param_names = model.params.iter().map(|p| p.name.node.clone()).collect();
+    Ok(Experiment {
+        settings,
+        param_names,
+        conditions,
+    })
+}
+
+/// The cartesian product of the sweep axes, first axis slowest.
+fn grid(settings: &Settings) -> Vec<Vec<f64>> {
+    let mut points = vec![vec![]];
+    for axis in &settings.sweeps {
+        points = points
+            .into_iter()
+            .flat_map(|p| {
+                axis.values
+                    .iter()
+                    .map(move |v| [p.clone(), vec![*v]].concat())
+            })
+            .collect();
+    }
+    points
+}
+
+/// A replicate that failed at run time (e.g. a propensity went negative).
+#[derive(Clone, Debug)]
+pub struct RunFailure {
+    pub condition: usize,
+    pub replicate: u64,
+    pub error: ssa::RunError,
+}
+
+pub struct Results {
+    /// `runs[c][k]`: condition c, replicate k.
+    pub runs: Vec<Vec<RunResult>>,
+}
+
+/// Run every replicate of every condition on `threads` threads (0 = all cores).
+pub fn run(x: &Experiment, threads: usize, progress: bool) -> Result<Results, RunFailure> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("a thread pool can be built");
+    let networks: Vec<Network> = x.conditions.iter().map(|c| Network::new(&c.plan)).collect();
+    let reps = x.settings.replicates;
+    let jobs: Vec<(usize, u64)> = (0..x.conditions.len())
+        .flat_map(|c| (0..reps).map(move |k| (c, k)))
+        .collect();
+    let bar = progress_bar(jobs.len() as u64, progress);
+    let flat: Result<Vec<RunResult>, RunFailure> = pool.install(|| {
+        jobs.par_iter()
+            .map(|&(c, k)| {
+                let mut rng = Stream::new(x.settings.seed, c as u64, k);
+                let r = ssa::run_replicate(&x.conditions[c].plan, &networks[c], &mut rng);
+                bar.inc(1);
+                r.map_err(|error| RunFailure {
+                    condition: c,
+                    replicate: k,
+                    error,
+                })
+            })
+            .collect()
+    });
+    bar.finish_and_clear();
+    let mut flat = flat?.into_iter();
+    let runs = x
+        .conditions
+        .iter()
+        .map(|_| flat.by_ref().take(reps as usize).collect())
+        .collect();
+    Ok(Results { runs })
+}
+
+fn progress_bar(len: u64, show: bool) -> indicatif::ProgressBar {
+    if !show {
+        return indicatif::ProgressBar::hidden();
+    }
+    let bar = indicatif::ProgressBar::new(len);
+    let style =
+        indicatif::ProgressStyle::with_template("{bar:40} {pos}/{len} replicates ({eta} left)")
+            .expect("a valid template");
+    bar.set_style(style);
+    bar
+}

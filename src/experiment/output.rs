@@ -1,0 +1,201 @@
+//! Files written by `swarm run --out DIR`: `replicates.csv` (one row per run),
+//! `conditions.csv` (one row per condition and outcome), `trajectories.csv` (when the
+//! experiment samples), and `manifest.json` (everything needed to reproduce the results).
+//! Files are written into a temporary sibling directory that is renamed into place only
+//! when everything succeeded, so a failure never leaves partial output.
+
+use super::summary::{ConditionSummary, num, outcome_names};
+use super::{Experiment, Results};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+pub struct Provenance {
+    pub scenario: String,
+    /// SHA-256 of every source file (root and imports), in load order.
+    pub scenario_hash: String,
+    pub command: Vec<String>,
+    pub threads: usize,
+}
+
+pub fn write_all(
+    dir: &Path,
+    force: bool,
+    x: &Experiment,
+    r: &Results,
+    summaries: &[ConditionSummary],
+    prov: &Provenance,
+) -> Result<(), String> {
+    if dir.exists()
+        && !force
+        && std::fs::read_dir(dir)
+            .map(|mut d| d.next().is_some())
+            .unwrap_or(true)
+    {
+        return Err(format!(
+            "output directory `{}` exists and is not empty; pass --force to replace it",
+            dir.display()
+        ));
+    }
+    let tmp = temp_sibling(dir);
+    let result = write_into(&tmp, x, r, summaries, prov).and_then(|_| replace(&tmp, dir));
+    if result.is_err() {
+        let _ = std::fs::remove_dir_all(&tmp);
+    }
+    result
+}
+
+fn temp_sibling(dir: &Path) -> PathBuf {
+    let name = dir
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_else(|| "out".into());
+    dir.with_file_name(format!(".{name}.partial-{}", std::process::id()))
+}
+
+fn replace(tmp: &Path, dir: &Path) -> Result<(), String> {
+    if dir.exists() {
+        std::fs::remove_dir_all(dir)
+            .map_err(|e| format!("cannot replace `{}`: {e}", dir.display()))?;
+    }
+    std::fs::rename(tmp, dir).map_err(|e| format!("cannot create `{}`: {e}", dir.display()))
+}
+
+fn write_into(
+    tmp: &Path,
+    x: &Experiment,
+    r: &Results,
+    summaries: &[ConditionSummary],
+    prov: &Provenance,
+) -> Result<(), String> {
+    std::fs::create_dir_all(tmp).map_err(|e| format!("cannot create `{}`: {e}", tmp.display()))?;
+    let write = |name: &str, text: String| {
+        std::fs::write(tmp.join(name), text).map_err(|e| format!("cannot write {name}: {e}"))
+    };
+    write("replicates.csv", replicates_csv(x, r))?;
+    write("conditions.csv", conditions_csv(x, summaries))?;
+    if x.conditions.iter().any(|c| c.plan.sample_every.is_some()) {
+        write("trajectories.csv", trajectories_csv(x, r))?;
+    }
+    write("manifest.json", manifest(x, prov))
+}
+
+fn swept_header(x: &Experiment) -> String {
+    x.settings
+        .sweeps
+        .iter()
+        .map(|a| format!(",{}", a.name))
+        .collect()
+}
+
+fn swept_values(c: &super::Condition) -> String {
+    c.swept
+        .iter()
+        .map(|(_, v)| format!(",{}", num(*v)))
+        .collect()
+}
+
+fn replicates_csv(x: &Experiment, r: &Results) -> String {
+    let obs: Vec<&str> = x
+        .conditions
+        .first()
+        .map(|c| c.plan.observables.iter().map(|(n, _)| n.as_str()).collect())
+        .unwrap_or_default();
+    let mut out = format!(
+        "condition{},replicate,outcome,stop_time,events{}\n",
+        swept_header(x),
+        obs.iter().map(|o| format!(",{o}")).collect::<String>()
+    );
+    for (c, runs) in x.conditions.iter().zip(&r.runs) {
+        let names = outcome_names(c);
+        for (k, run) in runs.iter().enumerate() {
+            let vals: String = run.final_values.iter().map(|v| format!(",{v}")).collect();
+            let _ = writeln!(
+                out,
+                "{}{},{k},{},{},{}{vals}",
+                c.index + 1,
+                swept_values(c),
+                names[run.outcome],
+                run.stop_time,
+                run.events
+            );
+        }
+    }
+    out
+}
+
+fn conditions_csv(x: &Experiment, summaries: &[ConditionSummary]) -> String {
+    let mut out = format!(
+        "condition{},replicates,outcome,count,fraction,ci_low,ci_high,time_mean,time_sd,time_median\n",
+        swept_header(x)
+    );
+    for (c, s) in x.conditions.iter().zip(summaries) {
+        for row in &s.rows {
+            let t = row
+                .time
+                .map(|m| format!("{},{},{}", m.mean, m.sd, m.median))
+                .unwrap_or_else(|| ",,".into());
+            let _ = writeln!(
+                out,
+                "{}{},{},{},{},{},{},{},{t}",
+                c.index + 1,
+                swept_values(c),
+                s.replicates,
+                row.outcome,
+                row.count,
+                row.fraction,
+                row.ci.0,
+                row.ci.1
+            );
+        }
+    }
+    out
+}
+
+fn trajectories_csv(x: &Experiment, r: &Results) -> String {
+    let obs: Vec<&str> = x
+        .conditions
+        .first()
+        .map(|c| c.plan.observables.iter().map(|(n, _)| n.as_str()).collect())
+        .unwrap_or_default();
+    let mut out = format!(
+        "condition{},replicate,time{}\n",
+        swept_header(x),
+        obs.iter().map(|o| format!(",{o}")).collect::<String>()
+    );
+    for (c, runs) in x.conditions.iter().zip(&r.runs) {
+        for (k, run) in runs.iter().enumerate() {
+            for (t, vals) in &run.samples {
+                let vals: String = vals.iter().map(|v| format!(",{v}")).collect();
+                let _ = writeln!(out, "{}{},{k},{t}{vals}", c.index + 1, swept_values(c));
+            }
+        }
+    }
+    out
+}
+
+fn manifest(x: &Experiment, prov: &Provenance) -> String {
+    use serde_json::json;
+    let conditions: Vec<_> = x
+        .conditions
+        .iter()
+        .map(|c| {
+            let params: serde_json::Map<String, serde_json::Value> = x.param_names.iter().cloned().zip(c.params.iter().map(|v| json!(v))).collect();
+            json!({ "condition": c.index + 1, "swept": c.swept.iter().map(|(n, v)| json!({"name": n, "value": v})).collect::<Vec<_>>(), "parameters": params })
+        })
+        .collect();
+    let m = json!({
+        "tool": "swarmlang",
+        "version": env!("CARGO_PKG_VERSION"),
+        "scenario": prov.scenario,
+        "scenario_sha256": prov.scenario_hash,
+        "command": prov.command,
+        "backend": x.settings.backend,
+        "seed": x.settings.seed,
+        "replicates": x.settings.replicates,
+        "threads": prov.threads,
+        "rng": "Xoshiro256++ per replicate, seeded by SplitMix64(seed, condition, replicate)",
+        "units": "time in seconds, length in metres",
+        "conditions": conditions,
+    });
+    serde_json::to_string_pretty(&m).expect("JSON values serialise") + "\n"
+}

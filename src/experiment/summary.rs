@@ -1,0 +1,142 @@
+//! Per-condition summaries: for each outcome its count, fraction with a 95 % Wilson interval
+//! and the statistics of the stop (decision) time, plus the human-readable table.
+
+use super::stats::{self, Moments};
+use super::{Condition, Experiment, Results};
+use crate::ssa::RunResult;
+use std::fmt::Write;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct OutcomeRow {
+    pub outcome: String,
+    pub count: usize,
+    pub fraction: f64,
+    pub ci: (f64, f64),
+    pub time: Option<Moments>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct ConditionSummary {
+    pub index: usize,
+    pub swept: Vec<(String, f64)>,
+    pub replicates: usize,
+    pub rows: Vec<OutcomeRow>,
+    pub mean_events: f64,
+}
+
+/// Outcome names of a plan; a plan without outcomes has the single class `done`.
+pub fn outcome_names(c: &Condition) -> Vec<String> {
+    let mut names: Vec<String> = c.plan.outcomes.iter().map(|(n, _)| n.clone()).collect();
+    if c.plan.outcomes.iter().all(|(_, w)| w.is_some()) {
+        names.push(if names.is_empty() {
+            "done".into()
+        } else {
+            "unclassified".into()
+        });
+    }
+    names
+}
+
+pub fn summarise(c: &Condition, runs: &[RunResult]) -> ConditionSummary {
+    let names = outcome_names(c);
+    let n = runs.len();
+    let rows = names
+        .iter()
+        .enumerate()
+        .map(|(k, name)| {
+            let times: Vec<f64> = runs
+                .iter()
+                .filter(|r| r.outcome == k)
+                .map(|r| r.stop_time)
+                .collect();
+            OutcomeRow {
+                outcome: name.clone(),
+                count: times.len(),
+                fraction: times.len() as f64 / n.max(1) as f64,
+                ci: stats::wilson(times.len(), n),
+                time: stats::moments(&times),
+            }
+        })
+        .collect();
+    let mean_events = runs.iter().map(|r| r.events as f64).sum::<f64>() / n.max(1) as f64;
+    ConditionSummary {
+        index: c.index,
+        swept: c.swept.clone(),
+        replicates: n,
+        rows,
+        mean_events,
+    }
+}
+
+pub fn summarise_all(x: &Experiment, r: &Results) -> Vec<ConditionSummary> {
+    x.conditions
+        .iter()
+        .zip(&r.runs)
+        .map(|(c, runs)| summarise(c, runs))
+        .collect()
+}
+
+/// Format a number compactly and stably (at most 4 significant decimals).
+pub fn num(v: f64) -> String {
+    if v == v.trunc() && v.abs() < 1e12 {
+        format!("{}", v as i64)
+    } else {
+        let s = format!("{v:.4}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
+
+/// The text shown on stdout after `swarm run`.
+pub fn render(title: &str, x: &Experiment, summaries: &[ConditionSummary]) -> String {
+    let mut out = String::new();
+    let s = &x.settings;
+    let _ = writeln!(
+        out,
+        "{title}: {} condition(s) x {} replicate(s), back-end {}, seed {}",
+        summaries.len(),
+        s.replicates,
+        s.backend,
+        s.seed
+    );
+    for c in summaries {
+        let label = if c.swept.is_empty() {
+            "all runs".to_string()
+        } else {
+            c.swept
+                .iter()
+                .map(|(n, v)| format!("{n} = {}", num(*v)))
+                .collect::<Vec<_>>()
+                .join(", ")
+        };
+        let _ = writeln!(
+            out,
+            "\ncondition {}: {label}  (mean {} events per run)",
+            c.index + 1,
+            num(c.mean_events.round())
+        );
+        let _ = writeln!(
+            out,
+            "  {:<14} {:>6} {:>8}  {:<18} {:>10} {:>10} {:>10}",
+            "outcome", "runs", "share", "95% interval", "mean t", "sd t", "median t"
+        );
+        for r in &c.rows {
+            let interval = format!("[{:.3}, {:.3}]", r.ci.0, r.ci.1);
+            let (mean, sd, median) = match r.time {
+                Some(m) => (num(m.mean), num(m.sd), num(m.median)),
+                None => ("-".into(), "-".into(), "-".into()),
+            };
+            let _ = writeln!(
+                out,
+                "  {:<14} {:>6} {:>7.1}%  {:<18} {:>10} {:>10} {:>10}",
+                r.outcome,
+                r.count,
+                100.0 * r.fraction,
+                interval,
+                mean,
+                sd,
+                median
+            );
+        }
+    }
+    out
+}

@@ -1,0 +1,51 @@
+//! # swarmlang
+//!
+//! A declarative scenario language for swarm robotics and its interpreter.
+//!
+//! # Steps
+//! 1. [`syntax`]: text -> spanned [`ast`] (the only code touching pest; grammar in `grammar/`).
+//! 2. [`loader`]: the scenario and its `import`s, each parsed once, into a [`source::SourceMap`].
+//! 3. [`check`]: names, arity, types and units -> a checked [`check::Model`].
+//! 4. [`lint`]: a registry of rules with stable codes over the checked model and its sweep.
+//! 5. [`lower`]: model + one condition's parameters -> a span-free [`lower::Plan`].
+//! 6. [`ssa`]: the exact stochastic simulator runs a plan, one seeded stream per replicate.
+//! 7. [`experiment`]: sweeps, replicates in parallel, summaries and output files.
+//!
+//! Diagnostics from every stage are [`diagnostic::Diagnostic`]s, rendered by miette at the edge.
+//!
+//! # Determinism contract
+//! For a given scenario text, parameter overrides and seed, every result (outcomes, times,
+//! counts, trajectories) is bit-for-bit identical whatever the number of threads: replicate
+//! k of condition c draws only from its own stream `Stream::new(seed, c, k)`, conditions and
+//! reactions are iterated in source order, and results are gathered in (c, k) order.
+
+pub mod ast;
+pub mod check;
+pub mod cli;
+pub mod diagnostic;
+pub mod experiment;
+pub mod lint;
+pub mod loader;
+pub mod lower;
+pub mod source;
+pub mod span;
+pub mod ssa;
+pub mod syntax;
+pub mod units;
+
+/// Load and check a scenario file: the sources (for rendering) and the checked model, or the
+/// diagnostics that stopped loading.
+pub fn load_and_check(
+    path: &std::path::Path,
+) -> (
+    source::SourceMap,
+    Result<check::Checked, Vec<diagnostic::Diagnostic>>,
+) {
+    match loader::load(path) {
+        Ok(loaded) => {
+            let checked = check::check(&loaded);
+            (loaded.sources, Ok(checked))
+        }
+        Err((loaded, errors)) => (loaded.sources, Err(errors)),
+    }
+}

@@ -1,0 +1,82 @@
+//! SW105 species-never-produced and SW106 species-never-consumed.
+//!
+//! **What it does.** Reports a species family none of whose members is ever increased (by a
+//! reaction or a timed change), or ever decreased by a reaction, in the default condition.
+//!
+//! **Why is this bad.** Often intended (a pure-death process), but as often a reaction
+//! written the wrong way round or a product forgotten. The warning names the species so the
+//! intent can be checked.
+//!
+//! **Example.** `reaction recruit[i in 1..n]: C[i] + U -> C[i] + U rate ...` changes nothing.
+
+use super::Context;
+use crate::diagnostic::Diagnostic;
+
+pub fn never_produced(cx: &Context) -> Vec<Diagnostic> {
+    family_check(
+        cx,
+        |d| d > 0,
+        true,
+        "SW105",
+        "is never produced",
+        "no reaction or timed change increases it",
+    )
+}
+
+pub fn never_consumed(cx: &Context) -> Vec<Diagnostic> {
+    family_check(
+        cx,
+        |d| d < 0,
+        false,
+        "SW106",
+        "is never consumed",
+        "no reaction decreases it",
+    )
+}
+
+fn family_check(
+    cx: &Context,
+    changes: fn(i64) -> bool,
+    timed_counts: bool,
+    code: &'static str,
+    what: &str,
+    label: &str,
+) -> Vec<Diagnostic> {
+    let Some(x) = cx.experiment else {
+        return vec![];
+    };
+    let Some(c) = x.conditions.first() else {
+        return vec![];
+    };
+    let net = &c.plan.net;
+    let mut touched = vec![false; net.species.len()];
+    for r in &net.reactions {
+        for (s, d) in &r.delta {
+            touched[*s as usize] |= changes(*d);
+        }
+    }
+    if timed_counts {
+        for ch in &net.changes {
+            for (s, _) in &ch.sets {
+                touched[*s as usize] = true;
+            }
+        }
+    }
+    let model = &cx.checked.model;
+    model
+        .species
+        .iter()
+        .filter(|s| cx.checked.used.contains(&s.name.node))
+        .filter(|s| {
+            let prefix = format!("{}[", s.name.node);
+            let members: Vec<usize> = (0..net.species.len())
+                .filter(|&k| net.species[k] == s.name.node || net.species[k].starts_with(&prefix))
+                .collect();
+            !members.is_empty() && members.iter().all(|&k| !touched[k])
+        })
+        .map(|s| {
+            Diagnostic::warning(code, format!("species `{}` {what}", s.name.node))
+                .at(s.name.span, label.to_string())
+        })
+        .collect()
+}

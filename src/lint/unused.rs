@@ -1,0 +1,59 @@
+//! SW101 unused-parameter, SW102 unused-species, SW107 unused-definition.
+//!
+//! **What it does.** Reports parameters, species, `let` values and functions that nothing
+//! refers to.
+//!
+//! **Why is this bad.** An unused parameter is usually a typo elsewhere (`kapa` for
+//! `kappa`), and sweeping it silently changes nothing. An unused species is dead state.
+//!
+//! **Example.** `param tau0 = 5 s` in a file whose rates never mention `tau0`.
+
+use super::Context;
+use crate::diagnostic::Diagnostic;
+
+pub fn parameters(cx: &Context) -> Vec<Diagnostic> {
+    let m = &cx.checked.model;
+    m.params
+        .iter()
+        .filter(|p| !cx.checked.used.contains(&p.name.node))
+        .map(|p| {
+            Diagnostic::warning(
+                "SW101",
+                format!("parameter `{}` is never used", p.name.node),
+            )
+            .at(p.name.span, "unused parameter")
+            .help("remove it, or check for a misspelt use")
+        })
+        .collect()
+}
+
+pub fn species(cx: &Context) -> Vec<Diagnostic> {
+    let m = &cx.checked.model;
+    m.species
+        .iter()
+        .filter(|s| !cx.checked.used.contains(&s.name.node))
+        .map(|s| {
+            Diagnostic::warning(
+                "SW102",
+                format!(
+                    "species `{}` takes part in no reaction and is never observed",
+                    s.name.node
+                ),
+            )
+            .at(s.name.span, "unused species")
+        })
+        .collect()
+}
+
+pub fn definitions(cx: &Context) -> Vec<Diagnostic> {
+    let m = &cx.checked.model;
+    let lets = m.lets.iter().map(|l| (&l.name, "value"));
+    let fns = m.fns.iter().map(|f| (&f.name, "function"));
+    lets.chain(fns)
+        .filter(|(n, _)| !cx.checked.used.contains(&n.node))
+        .map(|(n, kind)| {
+            Diagnostic::warning("SW107", format!("{kind} `{}` is never used", n.node))
+                .at(n.span, format!("unused {kind}"))
+        })
+        .collect()
+}

@@ -1,0 +1,221 @@
+//! Loads a scenario and, transitively, the modules it imports (`stdlib/...` or paths relative to
+//! the importing file), parsing each once. Import cycles and missing files are diagnostics.
+
+use crate::ast::{self, Item};
+use crate::diagnostic::Diagnostic;
+use crate::source::SourceMap;
+use crate::span::{FileId, Span};
+use crate::syntax;
+use std::path::{Path, PathBuf};
+
+/// A parsed file and the overrides its importer gave it (empty for the root).
+#[derive(Clone, Debug)]
+pub struct Unit {
+    pub file: FileId,
+    pub ast: ast::File,
+    pub overrides: Vec<ast::Assign>,
+    /// The import statement that brought this unit in (None for the root).
+    pub imported_at: Option<Span>,
+}
+
+#[derive(Debug, Default)]
+pub struct Loaded {
+    pub sources: SourceMap,
+    /// Root first, then imports in the order they were first reached.
+    pub units: Vec<Unit>,
+}
+
+/// Where `stdlib/...` imports are looked up: `$SWARMLANG_STDLIB`, a `stdlib/` folder in an
+/// ancestor of the importing file, then the one shipped with this crate.
+fn stdlib_roots(importer: &Path) -> Vec<PathBuf> {
+    let mut roots = Vec::new();
+    if let Ok(dir) = std::env::var("SWARMLANG_STDLIB") {
+        roots.push(PathBuf::from(dir));
+    }
+    let mut dir = importer.parent().map(Path::to_path_buf);
+    while let Some(d) = dir {
+        roots.push(d.join("stdlib"));
+        dir = d.parent().map(Path::to_path_buf);
+    }
+    roots.push(Path::new(env!("CARGO_MANIFEST_DIR")).join("stdlib"));
+    roots
+}
+
+fn resolve(importer: &Path, module: &str) -> Vec<PathBuf> {
+    let with_ext = if module.ends_with(".swarm") {
+        module.to_string()
+    } else {
+        format!("{module}.swarm")
+    };
+    if let Some(rest) = with_ext.strip_prefix("stdlib/") {
+        stdlib_roots(importer)
+            .into_iter()
+            .map(|r| r.join(rest))
+            .collect()
+    } else {
+        vec![importer.parent().unwrap_or(Path::new(".")).join(with_ext)]
+    }
+}
+
+/// Load `path` from disk. An unreadable root file is reported as a diagnostic with no span.
+pub fn load(path: &Path) -> Result<Loaded, (Loaded, Vec<Diagnostic>)> {
+    let mut loaded = Loaded::default();
+    let text = match std::fs::read_to_string(path) {
+        Ok(t) => t,
+        Err(e) => {
+            let d = Diagnostic::error(
+                "SW010",
+                format!("cannot read scenario `{}`: {e}", path.display()),
+            );
+            return Err((loaded, vec![d]));
+        }
+    };
+    let mut errors = Vec::new();
+    load_text(
+        &mut loaded,
+        path.to_path_buf(),
+        path.display().to_string(),
+        text,
+        vec![],
+        None,
+        &mut errors,
+        &mut vec![],
+    );
+    if errors.is_empty() {
+        Ok(loaded)
+    } else {
+        Err((loaded, errors))
+    }
+}
+
+/// Load a scenario given as text (tests, `--set` checks); imports resolve from `path`.
+pub fn load_source(path: &Path, text: String) -> Result<Loaded, (Loaded, Vec<Diagnostic>)> {
+    let mut loaded = Loaded::default();
+    let mut errors = Vec::new();
+    load_text(
+        &mut loaded,
+        path.to_path_buf(),
+        path.display().to_string(),
+        text,
+        vec![],
+        None,
+        &mut errors,
+        &mut vec![],
+    );
+    if errors.is_empty() {
+        Ok(loaded)
+    } else {
+        Err((loaded, errors))
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
+fn load_text(
+    loaded: &mut Loaded,
+    path: PathBuf,
+    name: String,
+    text: String,
+    overrides: Vec<ast::Assign>,
+    imported_at: Option<Span>,
+    errors: &mut Vec<Diagnostic>,
+    stack: &mut Vec<PathBuf>,
+) {
+    let file = loaded.sources.add(name, path.clone(), text);
+    let ast = match syntax::parse_file(file, &loaded.sources.file(file).text) {
+        Ok(ast) => ast,
+        Err(mut e) => {
+            errors.append(&mut e);
+            return;
+        }
+    };
+    let imports: Vec<ast::Import> = ast
+        .items
+        .iter()
+        .filter_map(|i| {
+            if let Item::Import(imp) = i {
+                Some(imp.clone())
+            } else {
+                None
+            }
+        })
+        .collect();
+    loaded.units.push(Unit {
+        file,
+        ast,
+        overrides,
+        imported_at,
+    });
+    stack.push(canonical(&path));
+    for imp in imports {
+        load_import(loaded, &path, imp, errors, stack);
+    }
+    stack.pop();
+}
+
+fn canonical(p: &Path) -> PathBuf {
+    p.canonicalize().unwrap_or_else(|_| p.to_path_buf())
+}
+
+fn load_import(
+    loaded: &mut Loaded,
+    importer: &Path,
+    imp: ast::Import,
+    errors: &mut Vec<Diagnostic>,
+    stack: &mut Vec<PathBuf>,
+) {
+    let candidates = resolve(importer, &imp.path.node);
+    let Some(found) = candidates.iter().find(|p| p.is_file()) else {
+        let tried: Vec<String> = candidates.iter().map(|p| p.display().to_string()).collect();
+        errors.push(
+            Diagnostic::error("SW011", format!("cannot find module `{}`", imp.path.node))
+                .at(imp.path.span, "no such module")
+                .help(format!("looked in: {}", tried.join(", "))),
+        );
+        return;
+    };
+    let key = canonical(found);
+    if stack.contains(&key) {
+        errors.push(
+            Diagnostic::error(
+                "SW012",
+                format!("module `{}` imports itself", imp.path.node),
+            )
+            .at(imp.path.span, "import cycle"),
+        );
+        return;
+    }
+    if loaded
+        .units
+        .iter()
+        .any(|u| canonical(&loaded.sources.file(u.file).path) == key)
+    {
+        errors.push(
+            Diagnostic::error(
+                "SW013",
+                format!("module `{}` is imported twice", imp.path.node),
+            )
+            .at(imp.path.span, "second import")
+            .help("import each module once; its definitions are shared by every file"),
+        );
+        return;
+    }
+    match std::fs::read_to_string(found) {
+        Ok(text) => load_text(
+            loaded,
+            found.clone(),
+            imp.path.node.clone(),
+            text,
+            imp.overrides,
+            Some(imp.path.span),
+            errors,
+            stack,
+        ),
+        Err(e) => errors.push(
+            Diagnostic::error(
+                "SW011",
+                format!("cannot read module `{}`: {e}", imp.path.node),
+            )
+            .at(imp.path.span, "unreadable"),
+        ),
+    }
+}

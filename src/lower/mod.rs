@@ -1,0 +1,412 @@
+//! Lowering: a checked [`Model`] plus one condition's parameter values become a span-free,
+//! index-resolved [`Plan`]: the reaction set, the stop rule, outcomes, observables and timed
+//! changes, with every expression as an [`Ex`]. Values that are only known now (an index out
+//! of range, a negative count) are diagnosed here, pointing at the generic source line.
+
+pub mod ex;
+pub mod interval;
+mod plan;
+mod settings;
+
+pub use ex::Ex;
+pub use plan::{Law, LoweredReaction, Plan, ReactionSet, TimedChange};
+pub use settings::{Settings, SweepAxis, settings};
+
+use crate::ast::{Binders, Expr, ExprKind, UnaryOp};
+use crate::check::builtins::{self, Builtin};
+use crate::check::{Model, Symbol};
+use crate::diagnostic::Diagnostic;
+use crate::span::Span;
+use std::collections::BTreeMap;
+
+/// Parameter values (base units) for one condition, indexed like `model.params`.
+pub type ParamValues = Vec<f64>;
+
+/// Resolve every parameter: an explicit override (sweep, `--set`) first, then the value an
+/// importing file gave, then the default, which may refer to other parameters.
+pub fn resolve_params(
+    model: &Model,
+    overrides: &BTreeMap<usize, f64>,
+) -> Result<ParamValues, Vec<Diagnostic>> {
+    let mut lw = Lowerer::new(model, vec![None; model.params.len()]);
+    for (i, v) in overrides {
+        lw.params[*i] = Some(*v);
+    }
+    let values: Vec<f64> = (0..model.params.len())
+        .map(|i| lw.param(i).unwrap_or(f64::NAN))
+        .collect();
+    if lw.errors.is_empty() {
+        Ok(values)
+    } else {
+        Err(lw.errors)
+    }
+}
+
+pub fn lower(model: &Model, params: &ParamValues) -> Result<Plan, Vec<Diagnostic>> {
+    let mut lw = Lowerer::new(model, params.iter().map(|v| Some(*v)).collect());
+    lw.layout_species();
+    let plan = plan::build(&mut lw);
+    if lw.errors.is_empty() {
+        Ok(plan)
+    } else {
+        Err(lw.errors)
+    }
+}
+
+/// One species family laid out: each index tuple's flat species number.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct Layout {
+    pub flat: BTreeMap<Vec<i64>, u32>,
+    pub ids: Vec<u32>,
+}
+
+pub(crate) struct Lowerer<'a> {
+    pub model: &'a Model,
+    params: Vec<Option<f64>>,
+    pub layouts: Vec<Layout>,
+    pub species_names: Vec<String>,
+    pub locals: Vec<(String, Ex)>,
+    pub errors: Vec<Diagnostic>,
+    depth: usize,
+}
+
+/// Function and `let` substitution deeper than this is reported rather than overflowing.
+const MAX_DEPTH: usize = 64;
+
+impl<'a> Lowerer<'a> {
+    fn new(model: &'a Model, params: Vec<Option<f64>>) -> Self {
+        Lowerer {
+            model,
+            params,
+            layouts: vec![],
+            species_names: vec![],
+            locals: vec![],
+            errors: vec![],
+            depth: 0,
+        }
+    }
+
+    pub fn error(&mut self, d: Diagnostic) {
+        self.errors.push(d);
+    }
+
+    fn param(&mut self, i: usize) -> Option<f64> {
+        if let Some(v) = self.params[i] {
+            return Some(v);
+        }
+        let p = &self.model.params[i];
+        let e = p.import_override.as_ref().unwrap_or(&p.default);
+        let saved = std::mem::take(&mut self.locals);
+        let v = self.constant(e, "a parameter value");
+        self.locals = saved;
+        self.params[i] = v;
+        v
+    }
+
+    fn layout_species(&mut self) {
+        for s in &self.model.species {
+            let tuples = self.enumerate(&s.binders).unwrap_or_default();
+            let mut layout = Layout::default();
+            for tuple in tuples {
+                let id = self.species_names.len() as u32;
+                self.species_names.push(display_name(&s.name.node, &tuple));
+                layout.flat.insert(tuple, id);
+                layout.ids.push(id);
+            }
+            self.layouts.push(layout);
+        }
+    }
+
+    /// Every index tuple of a binder list that passes its guard, in lexicographic order.
+    /// Later bounds may use earlier variables (`j in i+1..n`).
+    pub fn enumerate(&mut self, b: &Binders) -> Option<Vec<Vec<i64>>> {
+        let mut out = Vec::new();
+        self.enumerate_from(b, 0, &mut vec![], &mut out)?;
+        Some(out)
+    }
+
+    fn enumerate_from(
+        &mut self,
+        b: &Binders,
+        k: usize,
+        prefix: &mut Vec<i64>,
+        out: &mut Vec<Vec<i64>>,
+    ) -> Option<()> {
+        if k == b.vars.len() {
+            let keep = match &b.guard {
+                Some(g) => {
+                    self.with_indices(b, prefix, |lw| lw.constant(g, "an index guard"))? != 0.0
+                }
+                None => true,
+            };
+            if keep {
+                out.push(prefix.clone());
+            }
+            return Some(());
+        }
+        let v = &b.vars[k];
+        let (lo, hi) =
+            self.with_indices(b, prefix, |lw| Some((lw.index(&v.lo)?, lw.index(&v.hi)?)))?;
+        if hi - lo > 1_000_000 {
+            self.error(
+                Diagnostic::error("SW008", format!("the range {lo}..{hi} is too large"))
+                    .at(v.hi.span, "more than a million indices"),
+            );
+            return None;
+        }
+        for i in lo..=hi {
+            prefix.push(i);
+            self.enumerate_from(b, k + 1, prefix, out)?;
+            prefix.pop();
+        }
+        Some(())
+    }
+
+    /// Run `f` with the first `values.len()` binder variables bound.
+    pub fn with_indices<T>(
+        &mut self,
+        b: &Binders,
+        values: &[i64],
+        f: impl FnOnce(&mut Self) -> T,
+    ) -> T {
+        let depth = self.locals.len();
+        for (v, x) in b.vars.iter().zip(values) {
+            self.locals
+                .push((v.name.node.clone(), Ex::Const(*x as f64)));
+        }
+        let out = f(self);
+        self.locals.truncate(depth);
+        out
+    }
+
+    /// Lower an expression that must fold to a constant.
+    pub fn constant(&mut self, e: &Expr, what: &str) -> Option<f64> {
+        match self.ex(e)? {
+            Ex::Const(v) if v.is_finite() => Some(v),
+            Ex::Const(v) => {
+                self.error(
+                    Diagnostic::error("SW008", format!("{what} is {v}, not a finite number"))
+                        .at(e.span, "evaluates to a non-finite value"),
+                );
+                None
+            }
+            _ => {
+                self.error(
+                    Diagnostic::error("SW006", format!("{what} must be a constant"))
+                        .at(e.span, "depends on the state or the time"),
+                );
+                None
+            }
+        }
+    }
+
+    /// A constant that must be a whole number (indices, counts).
+    pub fn index(&mut self, e: &Expr) -> Option<i64> {
+        let v = self.constant(e, "an index")?;
+        if v.fract() != 0.0 || v.abs() > 1e15 {
+            self.error(
+                Diagnostic::error("SW008", format!("expected a whole number, found {v}"))
+                    .at(e.span, "not a whole number"),
+            );
+            return None;
+        }
+        Some(v as i64)
+    }
+
+    pub fn ex(&mut self, e: &Expr) -> Option<Ex> {
+        match &e.node {
+            ExprKind::Number(v, _) => Some(Ex::Const(*v)),
+            ExprKind::Bool(b) => Some(Ex::Const(if *b { 1.0 } else { 0.0 })),
+            ExprKind::Time => Some(Ex::Time),
+            ExprKind::Name(n) => self.name(n, e.span),
+            ExprKind::Index(name, ix) => self.indexed(&name.node, ix, e.span),
+            ExprKind::Call(name, args) => self.call(&name.node, args, e.span),
+            ExprKind::Unary(op, a) => {
+                let a = self.ex(a)?;
+                Some(match (op, a) {
+                    (UnaryOp::Neg, Ex::Const(v)) => Ex::Const(-v),
+                    (UnaryOp::Not, Ex::Const(v)) => Ex::Const(if v == 0.0 { 1.0 } else { 0.0 }),
+                    (UnaryOp::Neg, a) => Ex::Neg(Box::new(a)),
+                    (UnaryOp::Not, a) => Ex::Not(Box::new(a)),
+                })
+            }
+            ExprKind::Binary(op, a, b) => {
+                let (a, b) = (self.ex(a), self.ex(b));
+                Some(match (a?, b?) {
+                    (Ex::Const(x), Ex::Const(y)) => Ex::Const(ex::apply_binary(*op, x, y)),
+                    (a, b) => Ex::Bin(*op, Box::new(a), Box::new(b)),
+                })
+            }
+            ExprKind::If(c, a, b) => match self.ex(c)? {
+                Ex::Const(v) if v != 0.0 => self.ex(a),
+                Ex::Const(_) => self.ex(b),
+                c => Some(Ex::If(
+                    Box::new(c),
+                    Box::new(self.ex(a)?),
+                    Box::new(self.ex(b)?),
+                )),
+            },
+        }
+    }
+
+    fn nested<T>(&mut self, span: Span, f: impl FnOnce(&mut Self) -> Option<T>) -> Option<T> {
+        if self.depth >= MAX_DEPTH {
+            self.error(
+                Diagnostic::error("SW014", "definitions nest too deeply")
+                    .at(span, "expanding this goes 64 levels deep"),
+            );
+            return None;
+        }
+        self.depth += 1;
+        let out = f(self);
+        self.depth -= 1;
+        out
+    }
+
+    fn name(&mut self, n: &str, span: Span) -> Option<Ex> {
+        if let Some((_, v)) = self.locals.iter().rev().find(|(l, _)| l == n) {
+            return Some(v.clone());
+        }
+        match self.model.symbols.get(n).copied()? {
+            Symbol::Param(i) => self.param(i).map(Ex::Const),
+            Symbol::Let(i) => {
+                let value = &self.model.lets[i].value;
+                self.nested(span, |lw| {
+                    let saved = std::mem::take(&mut lw.locals);
+                    let out = lw.ex(value);
+                    lw.locals = saved;
+                    out
+                })
+            }
+            Symbol::Species(i) => self.layouts.get(i)?.ids.first().map(|id| Ex::Species(*id)),
+            Symbol::Observable(k) => {
+                let value = &self.model.experiment.observables[k].value;
+                self.nested(span, |lw| lw.ex(value))
+            }
+            Symbol::Fn(_) => None,
+        }
+    }
+
+    fn indices(&mut self, ix: &[Expr]) -> Option<Vec<i64>> {
+        let vals: Vec<Option<i64>> = ix.iter().map(|e| self.index(e)).collect();
+        vals.into_iter().collect()
+    }
+
+    fn indexed(&mut self, n: &str, ix: &[Expr], span: Span) -> Option<Ex> {
+        let tuple = self.indices(ix)?;
+        match self.model.symbols.get(n).copied()? {
+            Symbol::Species(i) => self.species_at(i, &tuple, span).map(Ex::Species),
+            Symbol::Let(i) => {
+                let def = &self.model.lets[i];
+                if !self.enumerate(&def.binders)?.contains(&tuple) {
+                    let d = Diagnostic::error(
+                        "SW007",
+                        format!("index {} is outside the range of `{n}`", show_tuple(&tuple)),
+                    );
+                    self.error(
+                        d.at(span, "out of range")
+                            .at(def.name.span, format!("`{n}` is defined here")),
+                    );
+                    return None;
+                }
+                self.nested(span, |lw| {
+                    let saved = std::mem::take(&mut lw.locals);
+                    let out = lw.with_indices(&def.binders, &tuple, |lw| lw.ex(&def.value));
+                    lw.locals = saved;
+                    out
+                })
+            }
+            _ => None,
+        }
+    }
+
+    pub fn species_at(&mut self, i: usize, tuple: &[i64], span: Span) -> Option<u32> {
+        let found = self.layouts.get(i).and_then(|l| l.flat.get(tuple).copied());
+        if found.is_none() {
+            let def = &self.model.species[i];
+            let (name, def_span) = (def.name.node.clone(), def.name.span);
+            let context = self
+                .locals
+                .iter()
+                .map(|(n, v)| {
+                    format!(
+                        "{n} = {}",
+                        v.constant().map(|c| c.to_string()).unwrap_or_default()
+                    )
+                })
+                .collect::<Vec<_>>();
+            let mut d = Diagnostic::error(
+                "SW007",
+                format!("species {}{} does not exist", name, show_tuple(tuple)),
+            )
+            .at(span, "index out of range")
+            .at(def_span, format!("`{name}` is defined here"));
+            if !context.is_empty() {
+                d = d.help(format!("when {}", context.join(", ")));
+            }
+            self.error(d);
+        }
+        found
+    }
+
+    fn call(&mut self, n: &str, args: &[Expr], span: Span) -> Option<Ex> {
+        if let Some(b) = builtins::lookup(n) {
+            if b.can_aggregate()
+                && args.len() == 1
+                && let ExprKind::Name(family) = &args[0].node
+                && let Some(Symbol::Species(i)) = self.model.symbols.get(family).copied()
+                && !self.model.species[i].binders.vars.is_empty()
+            {
+                let ids = self
+                    .layouts
+                    .get(i)
+                    .map(|l| l.ids.clone())
+                    .unwrap_or_default();
+                return Some(Ex::Agg(b, ids));
+            }
+            let vals: Vec<Option<Ex>> = args.iter().map(|a| self.ex(a)).collect();
+            let vals: Vec<Ex> = vals.into_iter().collect::<Option<_>>()?;
+            return Some(fold_call(b, vals));
+        }
+        let Some(Symbol::Fn(i)) = self.model.symbols.get(n).copied() else {
+            return None;
+        };
+        let f = &self.model.fns[i];
+        let vals: Vec<Option<Ex>> = args.iter().map(|a| self.ex(a)).collect();
+        let vals: Vec<Ex> = vals.into_iter().collect::<Option<_>>()?;
+        self.nested(span, |lw| {
+            let saved = std::mem::replace(
+                &mut lw.locals,
+                f.params.iter().map(|p| p.node.clone()).zip(vals).collect(),
+            );
+            let out = lw.ex(&f.body);
+            lw.locals = saved;
+            out
+        })
+    }
+}
+
+fn fold_call(b: Builtin, args: Vec<Ex>) -> Ex {
+    match args.iter().map(Ex::constant).collect::<Option<Vec<f64>>>() {
+        Some(vals) => Ex::Const(ex::apply_builtin(b, &vals)),
+        None => Ex::Call(b, args),
+    }
+}
+
+fn show_tuple(t: &[i64]) -> String {
+    if t.is_empty() {
+        String::new()
+    } else {
+        format!(
+            "[{}]",
+            t.iter()
+                .map(|i| i.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    }
+}
+
+pub(crate) fn display_name(name: &str, tuple: &[i64]) -> String {
+    format!("{name}{}", show_tuple(tuple))
+}

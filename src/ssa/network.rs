@@ -1,0 +1,213 @@
+//! A reaction set compiled for the SSA kernel: mass-action kernels specialised by shape,
+//! constant rate constants folded into a scale, a dependency graph built from everything a
+//! propensity reads (reactants, species inside the rate expression, and `t`), and the
+//! sorted breakpoints where a time-varying rate may jump.
+
+use crate::lower::{Ex, Law, Plan};
+
+#[derive(Clone, Debug)]
+pub(crate) enum Kernel {
+    Zero,
+    One(u32),
+    Two(u32, u32),
+    /// 2A: A (A - 1)
+    Square(u32),
+    General(Vec<(u32, u32)>),
+}
+
+impl Kernel {
+    fn new(reactants: &[(u32, u32)]) -> Kernel {
+        match reactants {
+            [] => Kernel::Zero,
+            [(a, 1)] => Kernel::One(*a),
+            [(a, 2)] => Kernel::Square(*a),
+            [(a, 1), (b, 1)] => Kernel::Two(*a, *b),
+            other => Kernel::General(other.to_vec()),
+        }
+    }
+
+    /// The combinatorial factor without the 1/m! terms (those live in the scale).
+    #[inline]
+    pub(crate) fn combinations(&self, x: &[i64]) -> f64 {
+        match self {
+            Kernel::Zero => 1.0,
+            Kernel::One(a) => x[*a as usize] as f64,
+            Kernel::Two(a, b) => (x[*a as usize] * x[*b as usize]) as f64,
+            Kernel::Square(a) => {
+                let n = x[*a as usize];
+                (n * (n - 1)) as f64
+            }
+            Kernel::General(list) => list
+                .iter()
+                .map(|&(s, m)| {
+                    let n = x[s as usize];
+                    (0..m as i64).map(|k| (n - k) as f64).product::<f64>()
+                })
+                .product(),
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub(crate) enum Rate {
+    /// Mass action, constant rate constant folded into `scale`.
+    Constant,
+    /// Mass action with a rate constant that varies in time (never with the state).
+    TimeCoefficient(Ex),
+    /// Explicit propensity; `reads_time` tells whether it needs window bounds.
+    Propensity { expr: Ex, reads_time: bool },
+}
+
+#[derive(Clone, Debug)]
+pub(crate) struct CompiledReaction {
+    pub kernel: Kernel,
+    /// S^(1 - order) / prod(m!) (times the rate constant when it is constant).
+    pub scale: f64,
+    pub rate: Rate,
+    pub delta: Vec<(u32, i64)>,
+}
+
+impl CompiledReaction {
+    pub fn varies_in_time(&self) -> bool {
+        matches!(
+            self.rate,
+            Rate::TimeCoefficient(_)
+                | Rate::Propensity {
+                    reads_time: true,
+                    ..
+                }
+        )
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Network {
+    pub(crate) reactions: Vec<CompiledReaction>,
+    /// For reaction j: the reactions whose propensity must be recomputed after j fires.
+    pub(crate) dependents: Vec<Vec<u32>>,
+    pub(crate) time_varying: Vec<u32>,
+    /// Sorted, unique times in (0, horizon] where the run pauses: rate breakpoints, timed
+    /// changes, stop thresholds and the horizon itself.
+    pub(crate) breakpoints: Vec<f64>,
+}
+
+fn factorial(m: u32) -> f64 {
+    (1..=m).map(f64::from).product()
+}
+
+fn compile(r: &crate::lower::LoweredReaction, size: f64) -> CompiledReaction {
+    let order: u32 = r.reactants.iter().map(|(_, m)| m).sum();
+    let combinatorial: f64 = r.reactants.iter().map(|(_, m)| factorial(*m)).product();
+    let mass_scale = size.powi(1 - order as i32) / combinatorial;
+    let (kernel, scale, rate) = match &r.law {
+        Law::MassAction(Ex::Const(c)) => {
+            (Kernel::new(&r.reactants), mass_scale * c, Rate::Constant)
+        }
+        Law::MassAction(e) if e.species().is_empty() => (
+            Kernel::new(&r.reactants),
+            mass_scale,
+            Rate::TimeCoefficient(e.clone()),
+        ),
+        // A mass-action constant that reads the state is an explicit propensity in disguise.
+        Law::MassAction(e) => {
+            let expr = Ex::Bin(
+                crate::ast::BinaryOp::Mul,
+                Box::new(e.clone()),
+                Box::new(mass_action_ex(&r.reactants, mass_scale)),
+            );
+            (
+                Kernel::Zero,
+                1.0,
+                Rate::Propensity {
+                    reads_time: expr.reads_time(),
+                    expr,
+                },
+            )
+        }
+        Law::Propensity(e) => (
+            Kernel::Zero,
+            1.0,
+            Rate::Propensity {
+                expr: e.clone(),
+                reads_time: e.reads_time(),
+            },
+        ),
+    };
+    CompiledReaction {
+        kernel,
+        scale,
+        rate,
+        delta: r.delta.clone(),
+    }
+}
+
+/// scale * prod falling factorials, as an expression.
+fn mass_action_ex(reactants: &[(u32, u32)], scale: f64) -> Ex {
+    use crate::ast::BinaryOp::{Mul, Sub};
+    let mut e = Ex::Const(scale);
+    for &(s, m) in reactants {
+        for k in 0..m {
+            let term = Ex::Bin(Sub, Box::new(Ex::Species(s)), Box::new(Ex::Const(k as f64)));
+            e = Ex::Bin(Mul, Box::new(e), Box::new(term));
+        }
+    }
+    e
+}
+
+impl Network {
+    pub fn new(plan: &Plan) -> Network {
+        let net = &plan.net;
+        let reactions: Vec<CompiledReaction> =
+            net.reactions.iter().map(|r| compile(r, net.size)).collect();
+        let reads: Vec<Vec<u32>> = net
+            .reactions
+            .iter()
+            .zip(&reactions)
+            .map(|(lr, cr)| reads_of(lr, cr))
+            .collect();
+        let dependents = reactions
+            .iter()
+            .map(|r| {
+                let changed: Vec<u32> = r.delta.iter().map(|(s, _)| *s).collect();
+                (0..reactions.len() as u32)
+                    .filter(|k| reads[*k as usize].iter().any(|s| changed.contains(s)))
+                    .collect()
+            })
+            .collect();
+        let time_varying = (0..reactions.len() as u32)
+            .filter(|j| reactions[*j as usize].varies_in_time())
+            .collect();
+        let breakpoints = breakpoints(plan, &reactions);
+        Network {
+            reactions,
+            dependents,
+            time_varying,
+            breakpoints,
+        }
+    }
+}
+
+fn reads_of(lr: &crate::lower::LoweredReaction, cr: &CompiledReaction) -> Vec<u32> {
+    let mut s: Vec<u32> = lr.reactants.iter().map(|(s, _)| *s).collect();
+    if let Rate::Propensity { expr, .. } | Rate::TimeCoefficient(expr) = &cr.rate {
+        s.extend(expr.species());
+    }
+    s.sort_unstable();
+    s.dedup();
+    s
+}
+
+fn breakpoints(plan: &Plan, reactions: &[CompiledReaction]) -> Vec<f64> {
+    let mut b = vec![plan.horizon];
+    for r in reactions {
+        if let Rate::Propensity { expr: e, .. } | Rate::TimeCoefficient(e) = &r.rate {
+            e.breakpoints(&mut b);
+        }
+    }
+    plan.stop.breakpoints(&mut b);
+    b.extend(plan.net.changes.iter().map(|c| c.time));
+    b.retain(|t| *t > 0.0 && *t <= plan.horizon && t.is_finite());
+    b.sort_by(f64::total_cmp);
+    b.dedup();
+    b
+}

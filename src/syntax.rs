@@ -1,0 +1,599 @@
+//! The only module that touches pest: parses a file's text into the spanned [`crate::ast`].
+//! Pest's own errors are converted to our [`Diagnostic`] with a span and readable rule names.
+
+use crate::ast::*;
+use crate::diagnostic::Diagnostic;
+use crate::span::{FileId, Span, Spanned};
+use crate::units::{self, Dim};
+use pest::Parser;
+use pest::iterators::Pair;
+
+#[derive(pest_derive::Parser)]
+#[grammar = "../grammar/swarm.pest"]
+struct SwarmParser;
+
+type P<'a> = Pair<'a, Rule>;
+
+/// Parse one file. Syntax errors stop at the first one (pest does not recover), but
+/// conversion problems (a malformed number) are all collected.
+pub fn parse_file(file: FileId, text: &str) -> Result<File, Vec<Diagnostic>> {
+    parse_rule(file, text, Rule::file).and_then(|pair| {
+        let mut cx = Cx {
+            file,
+            errors: vec![],
+        };
+        let items = pair
+            .into_inner()
+            .filter(|p| p.as_rule() != Rule::EOI)
+            .map(|p| cx.item(p))
+            .collect();
+        if cx.errors.is_empty() {
+            Ok(File { items })
+        } else {
+            Err(cx.errors)
+        }
+    })
+}
+
+/// Parse a standalone expression (a `--set` value on the command line).
+pub fn parse_expr(file: FileId, text: &str) -> Result<Expr, Vec<Diagnostic>> {
+    let whole = format!("{text}");
+    let pair = parse_rule(file, &whole, Rule::expr)?;
+    let end = pair.as_span().end();
+    if end != whole.trim_end().len() {
+        let span = Span::new(file, end, whole.len());
+        return Err(vec![
+            Diagnostic::error("SW000", "unexpected text after the value")
+                .at(span, "not part of the value"),
+        ]);
+    }
+    let mut cx = Cx {
+        file,
+        errors: vec![],
+    };
+    let e = cx.expr(pair);
+    if cx.errors.is_empty() {
+        Ok(e)
+    } else {
+        Err(cx.errors)
+    }
+}
+
+fn parse_rule(file: FileId, text: &str, rule: Rule) -> Result<P<'_>, Vec<Diagnostic>> {
+    match SwarmParser::parse(rule, text) {
+        Ok(mut pairs) => Ok(pairs.next().expect("pest returns the requested rule")),
+        Err(e) => Err(vec![syntax_error(file, text, e)]),
+    }
+}
+
+fn syntax_error(file: FileId, text: &str, e: pest::error::Error<Rule>) -> Diagnostic {
+    let (start, end) = match e.location {
+        pest::error::InputLocation::Pos(p) => (p, next_char_end(text, p)),
+        pest::error::InputLocation::Span((a, b)) => (a, b),
+    };
+    let (message, label) = match &e.variant {
+        pest::error::ErrorVariant::ParsingError { positives, .. } => {
+            let mut names: Vec<&str> = positives.iter().filter_map(|r| rule_name(*r)).collect();
+            names.sort();
+            names.dedup();
+            let found = found_text(text, start);
+            let expected = if names.is_empty() {
+                "something else".to_string()
+            } else {
+                names.join(", ")
+            };
+            (
+                format!("syntax error: expected {expected}, found {found}"),
+                format!("expected {expected}"),
+            )
+        }
+        pest::error::ErrorVariant::CustomError { message } => (message.clone(), message.clone()),
+    };
+    Diagnostic::error("SW000", message).at(Span::new(file, start, end), label)
+}
+
+fn next_char_end(text: &str, p: usize) -> usize {
+    text[p.min(text.len())..]
+        .chars()
+        .next()
+        .map(|c| p + c.len_utf8())
+        .unwrap_or(p)
+}
+
+fn found_text(text: &str, p: usize) -> String {
+    let rest = &text[p.min(text.len())..];
+    match rest.split_whitespace().next() {
+        None => "end of file".to_string(),
+        Some(w) => format!("`{}`", w.chars().take(20).collect::<String>()),
+    }
+}
+
+/// Names users understand for the rules pest says it expected.
+fn rule_name(rule: Rule) -> Option<&'static str> {
+    Some(match rule {
+        Rule::ident | Rule::name => "a name",
+        Rule::expr | Rule::quantity | Rule::number | Rule::if_expr | Rule::unary | Rule::call => {
+            "an expression"
+        }
+        Rule::integer | Rule::coefficient => "a whole number",
+        Rule::import => "`import`",
+        Rule::param => "`param`",
+        Rule::let_def => "`let`",
+        Rule::fn_def => "`fn`",
+        Rule::size_def => "`size`",
+        Rule::species => "`species`",
+        Rule::reaction => "`reaction`",
+        Rule::at_event => "`at`",
+        Rule::experiment => "`experiment`",
+        Rule::EOI => "end of file",
+        Rule::binders => "`[`",
+        Rule::rate_law | Rule::mass_action | Rule::propensity => "`rate` or `propensity`",
+        Rule::side | Rule::term | Rule::species_ref | Rule::empty_side => "a species or `0`",
+        Rule::op_or | Rule::op_and | Rule::op_cmp | Rule::op_add | Rule::op_mul | Rule::op_pow => {
+            "an operator"
+        }
+        Rule::index_list => "`[`",
+        Rule::unit => "a unit",
+        Rule::backend
+        | Rule::replicates
+        | Rule::seed
+        | Rule::sweep
+        | Rule::stop
+        | Rule::outcome
+        | Rule::observe
+        | Rule::sample => {
+            "an experiment entry (backend, replicates, seed, sweep, stop, outcome, observe, sample)"
+        }
+        Rule::sweep_list => "`[`",
+        Rule::sweep_range => "a range `a to b step c`",
+        Rule::outcome_when | Rule::outcome_otherwise => "`when` or `otherwise`",
+        Rule::module_path => "a module path",
+        Rule::overrides => "`with`",
+        Rule::guard => "`where`",
+        _ => return None,
+    })
+}
+
+struct Cx {
+    file: FileId,
+    errors: Vec<Diagnostic>,
+}
+
+impl Cx {
+    fn span(&self, p: &P) -> Span {
+        Span::new(self.file, p.as_span().start(), p.as_span().end())
+    }
+
+    fn ident(&self, p: P) -> Ident {
+        Spanned::new(p.as_str().to_string(), self.span(&p))
+    }
+
+    fn item(&mut self, p: P) -> Item {
+        let span = self.span(&p);
+        let rule = p.as_rule();
+        let mut inner = p.into_inner();
+        match rule {
+            Rule::import => {
+                let path = inner.next().unwrap();
+                let path = Spanned::new(path.as_str().to_string(), self.span(&path));
+                let overrides = inner
+                    .next()
+                    .map(|o| o.into_inner().map(|a| self.assign(a)).collect())
+                    .unwrap_or_default();
+                Item::Import(Import { path, overrides })
+            }
+            Rule::param => {
+                let name = self.ident(inner.next().unwrap());
+                Item::Param(Assign {
+                    name,
+                    value: self.expr(inner.next().unwrap()),
+                })
+            }
+            Rule::let_def | Rule::species => {
+                let name = self.ident(inner.next().unwrap());
+                let next = inner.next().unwrap();
+                let (binders, value) = if next.as_rule() == Rule::binders {
+                    (self.binders(next), self.expr(inner.next().unwrap()))
+                } else {
+                    (Binders::default(), self.expr(next))
+                };
+                if rule == Rule::let_def {
+                    Item::Let {
+                        name,
+                        binders,
+                        value,
+                    }
+                } else {
+                    Item::Species {
+                        name,
+                        binders,
+                        initial: value,
+                    }
+                }
+            }
+            Rule::fn_def => {
+                let mut parts: Vec<P> = inner.collect();
+                let body = self.expr(parts.pop().unwrap());
+                let mut names = parts.into_iter().map(|p| self.ident(p));
+                let name = names.next().unwrap();
+                Item::Fn {
+                    name,
+                    params: names.collect(),
+                    body,
+                }
+            }
+            Rule::size_def => Item::Size(self.expr(inner.next().unwrap())),
+            Rule::reaction => Item::Reaction(self.reaction(inner, span)),
+            Rule::at_event => {
+                let time = self.expr(inner.next().unwrap());
+                let assignments = inner
+                    .map(|a| {
+                        let mut ai = a.into_inner();
+                        let target = self.species_ref(ai.next().unwrap());
+                        (target, self.expr(ai.next().unwrap()))
+                    })
+                    .collect();
+                Item::At(TimedEvent {
+                    time,
+                    assignments,
+                    span,
+                })
+            }
+            Rule::experiment => Item::Experiment(self.experiment(inner, span)),
+            r => unreachable!("grammar produced an unexpected item {r:?}"),
+        }
+    }
+
+    fn assign(&mut self, p: P) -> Assign {
+        let mut inner = p.into_inner();
+        let name = self.ident(inner.next().unwrap());
+        Assign {
+            name,
+            value: self.expr(inner.next().unwrap()),
+        }
+    }
+
+    fn binders(&mut self, p: P) -> Binders {
+        let mut out = Binders::default();
+        for b in p.into_inner() {
+            match b.as_rule() {
+                Rule::binder => {
+                    let mut bi = b.into_inner();
+                    let name = self.ident(bi.next().unwrap());
+                    let lo = self.expr(bi.next().unwrap());
+                    let hi = self.expr(bi.next().unwrap());
+                    out.vars.push(Binder { name, lo, hi });
+                }
+                Rule::guard => out.guard = Some(self.expr(b.into_inner().next().unwrap())),
+                r => unreachable!("unexpected {r:?} in binders"),
+            }
+        }
+        out
+    }
+
+    fn reaction(&mut self, mut inner: pest::iterators::Pairs<Rule>, span: Span) -> Reaction {
+        let name = self.ident(inner.next().unwrap());
+        let mut next = inner.next().unwrap();
+        let binders = if next.as_rule() == Rule::binders {
+            let b = self.binders(next);
+            next = inner.next().unwrap();
+            b
+        } else {
+            Binders::default()
+        };
+        let reactants = self.side(next);
+        let products = self.side(inner.next().unwrap());
+        let law_pair = inner.next().unwrap().into_inner().next().unwrap();
+        let is_mass_action = law_pair.as_rule() == Rule::mass_action;
+        let e = self.expr(law_pair.into_inner().next().unwrap());
+        let law = if is_mass_action {
+            RateLaw::MassAction(e)
+        } else {
+            RateLaw::Propensity(e)
+        };
+        Reaction {
+            name,
+            binders,
+            reactants,
+            products,
+            law,
+            span,
+        }
+    }
+
+    fn side(&mut self, p: P) -> Vec<Term> {
+        p.into_inner()
+            .filter(|t| t.as_rule() == Rule::term)
+            .map(|t| {
+                let mut ti = t.into_inner();
+                let first = ti.next().unwrap();
+                if first.as_rule() == Rule::coefficient {
+                    let c = first.into_inner().next().unwrap();
+                    let coefficient = Some(if c.as_rule() == Rule::integer {
+                        self.integer_expr(c)
+                    } else {
+                        self.expr(c)
+                    });
+                    Term {
+                        coefficient,
+                        species: self.species_ref(ti.next().unwrap()),
+                    }
+                } else {
+                    Term {
+                        coefficient: None,
+                        species: self.species_ref(first),
+                    }
+                }
+            })
+            .collect()
+    }
+
+    fn integer_expr(&mut self, p: P) -> Expr {
+        let span = self.span(&p);
+        let v = p.as_str().parse::<f64>().unwrap_or(f64::NAN);
+        Spanned::new(ExprKind::Number(v, Dim::NONE), span)
+    }
+
+    fn species_ref(&mut self, p: P) -> SpeciesRef {
+        let span = self.span(&p);
+        let mut inner = p.into_inner();
+        let name = self.ident(inner.next().unwrap());
+        let indices = inner
+            .next()
+            .map(|l| l.into_inner().map(|e| self.expr(e)).collect())
+            .unwrap_or_default();
+        SpeciesRef {
+            name,
+            indices,
+            span,
+        }
+    }
+
+    fn experiment(&mut self, inner: pest::iterators::Pairs<Rule>, span: Span) -> Experiment {
+        let mut x = Experiment {
+            span: Some(span),
+            ..Default::default()
+        };
+        for entry in inner {
+            let espan = self.span(&entry);
+            let rule = entry.as_rule();
+            let mut ei = entry.into_inner();
+            match rule {
+                Rule::backend => x.backend = Some(self.ident(ei.next().unwrap())),
+                Rule::replicates => x.replicates = Some(self.expr(ei.next().unwrap())),
+                Rule::seed => x.seed = Some(self.expr(ei.next().unwrap())),
+                Rule::stop => x.stop = Some(self.expr(ei.next().unwrap())),
+                Rule::sample => x.sample_every = Some(self.expr(ei.next().unwrap())),
+                Rule::observe => {
+                    let name = self.ident(ei.next().unwrap());
+                    x.observables.push(Assign {
+                        name,
+                        value: self.expr(ei.next().unwrap()),
+                    });
+                }
+                Rule::outcome => {
+                    let name = self.ident(ei.next().unwrap());
+                    let body = ei.next().unwrap();
+                    let when = if body.as_rule() == Rule::outcome_when {
+                        Some(self.expr(body.into_inner().next().unwrap()))
+                    } else {
+                        None
+                    };
+                    x.outcomes.push(Outcome { name, when });
+                }
+                Rule::sweep => {
+                    let name = self.ident(ei.next().unwrap());
+                    let vals = ei.next().unwrap();
+                    let values = if vals.as_rule() == Rule::sweep_list {
+                        SweepValues::List(vals.into_inner().map(|e| self.expr(e)).collect())
+                    } else {
+                        let mut vi = vals.into_inner();
+                        let from = self.expr(vi.next().unwrap());
+                        let to = self.expr(vi.next().unwrap());
+                        let step = self.expr(vi.next().unwrap());
+                        SweepValues::Range { from, to, step }
+                    };
+                    x.sweeps.push(Sweep {
+                        name,
+                        values,
+                        span: espan,
+                    });
+                }
+                r => unreachable!("unexpected experiment entry {r:?}"),
+            }
+        }
+        x
+    }
+
+    fn expr(&mut self, p: P) -> Expr {
+        let span = self.span(&p);
+        match p.as_rule() {
+            Rule::expr | Rule::postfix => self.expr(p.into_inner().next().unwrap()),
+            Rule::if_expr => {
+                let mut i = p.into_inner();
+                let c = self.expr(i.next().unwrap());
+                let a = self.expr(i.next().unwrap());
+                let b = self.expr(i.next().unwrap());
+                Spanned::new(ExprKind::If(Box::new(c), Box::new(a), Box::new(b)), span)
+            }
+            Rule::or_expr | Rule::and_expr | Rule::add_expr | Rule::mul_expr | Rule::cmp_expr => {
+                self.left_assoc(p)
+            }
+            Rule::not_expr | Rule::unary => self.prefix(p),
+            Rule::power => {
+                let mut i = p.into_inner();
+                let base = self.expr(i.next().unwrap());
+                match (i.next(), i.next()) {
+                    (Some(_), Some(exp)) => {
+                        let exp = self.expr(exp);
+                        Spanned::new(
+                            ExprKind::Binary(BinaryOp::Pow, Box::new(base), Box::new(exp)),
+                            span,
+                        )
+                    }
+                    _ => base,
+                }
+            }
+            Rule::call => {
+                let mut i = p.into_inner();
+                let name = self.ident(i.next().unwrap());
+                let args = i.map(|a| self.expr(a)).collect();
+                Spanned::new(ExprKind::Call(name, args), span)
+            }
+            Rule::indexed => {
+                let mut i = p.into_inner();
+                let name = self.ident(i.next().unwrap());
+                let idx = i
+                    .next()
+                    .unwrap()
+                    .into_inner()
+                    .map(|a| self.expr(a))
+                    .collect();
+                Spanned::new(ExprKind::Index(name, idx), span)
+            }
+            Rule::name => Spanned::new(ExprKind::Name(p.as_str().to_string()), span),
+            Rule::time => Spanned::new(ExprKind::Time, span),
+            Rule::boolean => Spanned::new(ExprKind::Bool(p.as_str() == "true"), span),
+            Rule::quantity => self.quantity(p),
+            r => unreachable!("unexpected expression rule {r:?}"),
+        }
+    }
+
+    fn quantity(&mut self, p: P) -> Expr {
+        let span = self.span(&p);
+        let mut i = p.into_inner();
+        let number = i.next().unwrap();
+        let value = match number.as_str().parse::<f64>() {
+            Ok(v) if v.is_finite() => v,
+            _ => {
+                let d = Diagnostic::error(
+                    "SW000",
+                    format!("`{}` is not a finite number", number.as_str()),
+                );
+                self.errors.push(d.at(self.span(&number), "too large"));
+                0.0
+            }
+        };
+        let (factor, dim) = i
+            .next()
+            .and_then(|u| units::unit(u.as_str()))
+            .unwrap_or((1.0, Dim::NONE));
+        Spanned::new(ExprKind::Number(value * factor, dim), span)
+    }
+
+    fn left_assoc(&mut self, p: P) -> Expr {
+        let mut i = p.into_inner();
+        let mut acc = self.expr(i.next().unwrap());
+        while let Some(op) = i.next() {
+            let rhs = self.expr(i.next().unwrap());
+            let op = binary_op(op.as_str());
+            let span = acc.span.to(rhs.span);
+            acc = Spanned::new(ExprKind::Binary(op, Box::new(acc), Box::new(rhs)), span);
+        }
+        acc
+    }
+
+    fn prefix(&mut self, p: P) -> Expr {
+        let span = self.span(&p);
+        let parts: Vec<P> = p.into_inner().collect();
+        let (ops, operand) = parts.split_at(parts.len() - 1);
+        let mut e = self.expr(operand[0].clone());
+        for op in ops.iter().rev() {
+            let kind = if op.as_rule() == Rule::op_neg {
+                UnaryOp::Neg
+            } else {
+                UnaryOp::Not
+            };
+            let s = Span::new(self.file, op.as_span().start(), span.end);
+            e = Spanned::new(ExprKind::Unary(kind, Box::new(e)), s);
+        }
+        e
+    }
+}
+
+fn binary_op(s: &str) -> BinaryOp {
+    match s {
+        "+" => BinaryOp::Add,
+        "-" => BinaryOp::Sub,
+        "*" => BinaryOp::Mul,
+        "/" => BinaryOp::Div,
+        "==" => BinaryOp::Eq,
+        "!=" => BinaryOp::Ne,
+        "<" => BinaryOp::Lt,
+        "<=" => BinaryOp::Le,
+        ">" => BinaryOp::Gt,
+        ">=" => BinaryOp::Ge,
+        "and" => BinaryOp::And,
+        "or" => BinaryOp::Or,
+        other => unreachable!("grammar produced operator {other}"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn parse(src: &str) -> File {
+        parse_file(0, src).unwrap_or_else(|e| panic!("{e:?}"))
+    }
+
+    #[test]
+    fn parses_an_indexed_reaction_with_a_guard() {
+        let f = parse(
+            "reaction inhibit[i in 1..n, j in 1..n where j != i]: C[i] + C[j] -> C[i] + U rate h(i) * v[i]",
+        );
+        let Item::Reaction(r) = &f.items[0] else {
+            panic!("not a reaction")
+        };
+        assert_eq!(r.binders.vars.len(), 2);
+        assert!(r.binders.guard.is_some());
+        assert_eq!(r.reactants.len(), 2);
+        assert_eq!(r.products[1].species.name.node, "U");
+    }
+
+    #[test]
+    fn units_convert_to_base_units() {
+        let f = parse("param tau0 = 5 min\nparam k = 2 /min");
+        let Item::Param(a) = &f.items[0] else {
+            panic!()
+        };
+        assert_eq!(a.value.node, ExprKind::Number(300.0, Dim::TIME));
+        let Item::Param(b) = &f.items[1] else {
+            panic!()
+        };
+        assert_eq!(b.value.node, ExprKind::Number(2.0 / 60.0, Dim::RATE));
+    }
+
+    #[test]
+    fn precedence_and_power_are_conventional() {
+        let e = parse_expr(0, "-2 ^ 2 + 3 * 4").unwrap();
+        let ExprKind::Binary(BinaryOp::Add, l, _) = e.node else {
+            panic!("{:?}", e.node)
+        };
+        assert!(matches!(l.node, ExprKind::Unary(UnaryOp::Neg, _)));
+    }
+
+    #[test]
+    fn a_syntax_error_points_at_the_offending_token() {
+        let err = parse_file(0, "param n = \nspecies X = 1").unwrap_err();
+        assert_eq!(err.len(), 1);
+        assert!(
+            err[0].message.contains("expected an expression"),
+            "{}",
+            err[0].message
+        );
+    }
+
+    #[test]
+    fn batch_coefficients_and_empty_sides() {
+        let f = parse("reaction batch: 0 -> 5 X rate alpha");
+        let Item::Reaction(r) = &f.items[0] else {
+            panic!()
+        };
+        assert!(r.reactants.is_empty());
+        assert_eq!(
+            r.products[0].coefficient.as_ref().unwrap().node,
+            ExprKind::Number(5.0, Dim::NONE)
+        );
+    }
+}

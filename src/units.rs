@@ -1,0 +1,104 @@
+//! Physical dimensions and the unit words of the language. Values are stored in base units
+//! (seconds, metres); a [`Dim`] records the exponents so the checker can reject `5 s + 2 m`.
+
+use std::fmt;
+
+/// Exponents of time and length. `Dim::NONE` is a plain number (a count, a probability, ...).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default)]
+pub struct Dim {
+    pub time: i8,
+    pub length: i8,
+}
+
+impl Dim {
+    pub const NONE: Dim = Dim { time: 0, length: 0 };
+    pub const TIME: Dim = Dim { time: 1, length: 0 };
+    pub const RATE: Dim = Dim {
+        time: -1,
+        length: 0,
+    };
+    pub const LENGTH: Dim = Dim { time: 0, length: 1 };
+
+    pub fn mul(self, other: Dim) -> Dim {
+        Dim {
+            time: self.time + other.time,
+            length: self.length + other.length,
+        }
+    }
+    pub fn div(self, other: Dim) -> Dim {
+        Dim {
+            time: self.time - other.time,
+            length: self.length - other.length,
+        }
+    }
+    pub fn powi(self, k: i8) -> Dim {
+        Dim {
+            time: self.time * k,
+            length: self.length * k,
+        }
+    }
+    pub fn is_none(self) -> bool {
+        self == Dim::NONE
+    }
+}
+
+impl fmt::Display for Dim {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.is_none() {
+            return write!(f, "a plain number");
+        }
+        let mut parts = Vec::new();
+        for (name, exp) in [("time", self.time), ("length", self.length)] {
+            match exp {
+                0 => {}
+                1 => parts.push(name.to_string()),
+                e => parts.push(format!("{name}^{e}")),
+            }
+        }
+        write!(f, "{}", parts.join(" * "))
+    }
+}
+
+/// The factor to base units and the dimension of a unit word, e.g. `min` -> (60, time).
+/// A leading `/` makes it a reciprocal unit (`/s` is a rate).
+pub fn unit(text: &str) -> Option<(f64, Dim)> {
+    let (per, word) = match text.strip_prefix('/') {
+        Some(rest) => (true, rest),
+        None => (false, text),
+    };
+    let (factor, dim) = match word {
+        "ms" => (1e-3, Dim::TIME),
+        "s" => (1.0, Dim::TIME),
+        "min" => (60.0, Dim::TIME),
+        "h" => (3600.0, Dim::TIME),
+        "mm" => (1e-3, Dim::LENGTH),
+        "cm" => (1e-2, Dim::LENGTH),
+        "m" => (1.0, Dim::LENGTH),
+        _ => return None,
+    };
+    Some(if per {
+        (1.0 / factor, Dim::NONE.div(dim))
+    } else {
+        (factor, dim)
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn minutes_are_sixty_seconds_and_per_second_is_a_rate() {
+        assert_eq!(unit("min"), Some((60.0, Dim::TIME)));
+        assert_eq!(unit("/s"), Some((1.0, Dim::RATE)));
+        assert_eq!(unit("/min").unwrap().0, 1.0 / 60.0);
+        assert_eq!(unit("furlong"), None);
+    }
+
+    #[test]
+    fn dimensions_compose() {
+        assert_eq!(Dim::TIME.mul(Dim::RATE), Dim::NONE);
+        assert_eq!(Dim::LENGTH.div(Dim::TIME).to_string(), "time^-1 * length");
+        assert_eq!(Dim::TIME.powi(2).to_string(), "time^2");
+    }
+}
