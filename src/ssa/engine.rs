@@ -37,8 +37,11 @@ pub struct RunError {
 
 /// Recompute the running total from scratch this often, so rounding cannot accumulate.
 const RESUM_EVERY: u64 = 512;
-/// Target number of bounding events per thinning window.
-const EVENTS_PER_WINDOW: f64 = 16.0;
+/// Target number of bounding events per thinning window: longer windows bound less often,
+/// shorter ones reject fewer candidates.
+const EVENTS_PER_WINDOW: f64 = 64.0;
+/// Reactions per group of the two-level selection search.
+const GROUP: usize = 16;
 
 pub struct Engine<'a> {
     plan: &'a Plan,
@@ -47,8 +50,12 @@ pub struct Engine<'a> {
     t: f64,
     /// Bound of each propensity over the current window.
     a: Vec<f64>,
-    /// Window bound of the time-varying rate constant (or propensity), per reaction.
+    /// Sums of `a` over groups of [`GROUP`] reactions, for a two-level search.
+    groups: Vec<f64>,
+    /// Window bound of each distinct time-varying rate constant.
     coef: Vec<f64>,
+    coef_exact: Vec<bool>,
+    /// Whether reaction j's bound equals its propensity throughout the window.
     exact: Vec<bool>,
     total: f64,
     window_end: f64,
@@ -67,7 +74,9 @@ impl<'a> Engine<'a> {
             x: plan.net.initial.clone(),
             t: 0.0,
             a: vec![0.0; n],
-            coef: vec![1.0; n],
+            groups: vec![0.0; n.div_ceil(GROUP)],
+            coef: vec![1.0; net.coefficients.len()],
+            coef_exact: vec![true; net.coefficients.len()],
             exact: vec![true; n],
             total: 0.0,
             window_end: 0.0,
@@ -127,18 +136,44 @@ impl<'a> Engine<'a> {
         }
     }
 
+    /// The reaction whose cumulative bound first exceeds `target` (in [0, total)): first
+    /// the group, then the reaction within it. Rounding can leave `target` just past the
+    /// end; the last reaction with a positive bound is then chosen.
     fn select(&self, mut target: f64) -> usize {
-        let mut last = 0;
-        for (j, &a) in self.a.iter().enumerate() {
+        let mut g = 0;
+        while g + 1 < self.groups.len() && target >= self.groups[g] {
+            target -= self.groups[g];
+            g += 1;
+        }
+        let start = g * GROUP;
+        let end = (start + GROUP).min(self.a.len());
+        let mut last = start;
+        for j in start..end {
+            let a = self.a[j];
             if a > 0.0 {
                 last = j;
-                target -= a;
-                if target < 0.0 {
+                if target < a {
                     return j;
                 }
+                target -= a;
             }
         }
-        last
+        if self.a[last] > 0.0 { last } else { self.a.iter().rposition(|a| *a > 0.0).unwrap_or(0) }
+    }
+
+    fn resum(&mut self) {
+        for (g, chunk) in self.a.chunks(GROUP).enumerate() {
+            self.groups[g] = chunk.iter().sum();
+        }
+        self.total = self.groups.iter().sum();
+    }
+
+    #[inline]
+    fn set_bound(&mut self, k: usize, new: f64) {
+        let d = new - self.a[k];
+        self.groups[k / GROUP] += d;
+        self.total += d;
+        self.a[k] = new;
     }
 
     fn accept(&mut self, j: usize, rng: &mut Stream) -> Result<bool, RunError> {
@@ -150,31 +185,38 @@ impl<'a> Engine<'a> {
         let r = &self.net.reactions[j];
         let v = match &r.rate {
             Rate::Constant => r.scale * r.kernel.combinations(&self.x),
-            Rate::TimeCoefficient(e) => {
-                e.eval(&self.x, t) * r.scale * r.kernel.combinations(&self.x)
+            Rate::TimeCoefficient(c) => {
+                self.net.coefficients[*c].eval(&self.x, t) * r.scale * r.kernel.combinations(&self.x)
             }
             Rate::Propensity { expr, .. } => expr.eval(&self.x, t),
         };
         self.check_value(j, v)
     }
 
+    #[inline]
     fn check_value(&self, j: usize, v: f64) -> Result<f64, RunError> {
         if v >= 0.0 && v.is_finite() {
             return Ok(v);
         }
+        Err(self.bad_value(j, v))
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn bad_value(&self, j: usize, v: f64) -> RunError {
         let name = &self.plan.net.reactions[j].name;
         let what = if v.is_nan() {
             "not a number".to_string()
         } else {
             format!("{v}")
         };
-        Err(RunError {
+        RunError {
             message: format!(
                 "the propensity of reaction `{name}` is {what} at t = {}",
                 self.t
             ),
             reaction: Some(j),
-        })
+        }
     }
 
     fn fire(&mut self, j: usize) -> Result<(), RunError> {
@@ -202,17 +244,20 @@ impl<'a> Engine<'a> {
             self.refresh(k as usize)?;
         }
         if self.events % RESUM_EVERY == 0 {
-            self.total = self.a.iter().sum();
+            self.resum();
         }
         Ok(())
     }
 
     /// Recompute reaction k's bound after a state change, within the current window.
+    #[inline]
     fn refresh(&mut self, k: usize) -> Result<(), RunError> {
         let r = &self.net.reactions[k];
         let new = match &r.rate {
-            Rate::Constant => self.check_value(k, r.scale * r.kernel.combinations(&self.x))?,
-            Rate::TimeCoefficient(_) => self.coef[k] * r.scale * r.kernel.combinations(&self.x),
+            // scale >= 0 was checked when lowering and counts are never negative, so a
+            // constant mass-action propensity needs no check here.
+            Rate::Constant => r.scale * r.kernel.combinations(&self.x),
+            Rate::TimeCoefficient(c) => self.coef[*c] * r.scale * r.kernel.combinations(&self.x),
             Rate::Propensity {
                 expr,
                 reads_time: false,
@@ -228,27 +273,30 @@ impl<'a> Engine<'a> {
                     self.window_end.next_down().max(self.t),
                 );
                 self.exact[k] = b.is_point();
-                self.bound_value(k, b.hi)?
+                if b.is_point() {
+                    self.check_value(k, b.hi)?
+                } else {
+                    self.bound_value(Some(k), b.hi)?
+                }
             }
         };
-        self.total += new - self.a[k];
-        self.a[k] = new;
+        self.set_bound(k, new);
         Ok(())
     }
 
-    fn bound_value(&self, k: usize, hi: f64) -> Result<f64, RunError> {
+    /// A thinning bound from an interval's upper end. `k` names the reaction for errors
+    /// (None for a shared rate constant, checked later per reaction).
+    fn bound_value(&self, k: Option<usize>, hi: f64) -> Result<f64, RunError> {
         if hi.is_nan() || hi == f64::INFINITY {
-            let name = &self.plan.net.reactions[k].name;
-            return Err(RunError {
-                message: format!(
-                    "cannot bound the propensity of reaction `{name}` near t = {}",
-                    self.t
-                ),
-                reaction: Some(k),
-            });
+            let name = k
+                .map(|k| format!("reaction `{}`", self.plan.net.reactions[k].name))
+                .unwrap_or_else(|| "a time-varying rate".into());
+            let message = format!("cannot bound the propensity of {name} near t = {}", self.t);
+            return Err(RunError { message, reaction: k });
         }
         if hi < 0.0 {
-            return self.check_value(k, hi);
+            // Negative over the whole window: reported when the reaction is checked.
+            return Ok(hi);
         }
         // Bounds are widened by a few ulps so rounding in the point evaluation cannot exceed them.
         Ok(hi * (1.0 + 4.0 * f64::EPSILON))
@@ -278,7 +326,7 @@ impl<'a> Engine<'a> {
                 self.bound_time_varying(self.window_end)?;
             }
         }
-        self.total = self.a.iter().sum();
+        self.resum();
         let len = EVENTS_PER_WINDOW / self.total.max(f64::MIN_POSITIVE);
         self.window_len = len.max(self.plan.horizon * 1e-9);
         Ok(())
@@ -291,26 +339,26 @@ impl<'a> Engine<'a> {
         let net = self.net;
         let end = end.next_down().max(self.t);
         let mut all_exact = true;
+        for (c, e) in net.coefficients.iter().enumerate() {
+            let b = bounds(e, &self.x, self.t, end);
+            self.coef_exact[c] = b.is_point();
+            all_exact &= b.is_point();
+            self.coef[c] = if b.is_point() { b.hi } else { self.bound_value(None, b.hi)? };
+        }
         for &k in &net.time_varying {
             let k = k as usize;
             let r = &net.reactions[k];
-            let (b, factor) = match &r.rate {
-                Rate::TimeCoefficient(e) => (
-                    bounds(e, &self.x, self.t, end),
-                    r.scale * r.kernel.combinations(&self.x),
-                ),
-                Rate::Propensity { expr, .. } => (bounds(expr, &self.x, self.t, end), 1.0),
+            let (hi, exact) = match &r.rate {
+                Rate::TimeCoefficient(c) => (self.coef[*c] * r.scale * r.kernel.combinations(&self.x), self.coef_exact[*c]),
+                Rate::Propensity { expr, .. } => {
+                    let b = bounds(expr, &self.x, self.t, end);
+                    (if b.is_point() { b.hi } else { self.bound_value(Some(k), b.hi)? }, b.is_point())
+                }
                 Rate::Constant => continue,
             };
-            self.exact[k] = b.is_point();
-            all_exact &= self.exact[k];
-            let hi = if self.exact[k] {
-                self.check_value(k, b.hi)?
-            } else {
-                self.bound_value(k, b.hi)?
-            };
-            self.coef[k] = hi;
-            self.a[k] = hi * factor;
+            self.exact[k] = exact;
+            all_exact &= exact;
+            self.a[k] = self.check_value(k, hi)?;
         }
         Ok(all_exact)
     }

@@ -27,7 +27,7 @@ impl Kernel {
     }
 
     /// The combinatorial factor without the 1/m! terms (those live in the scale).
-    #[inline]
+    #[inline(always)]
     pub(crate) fn combinations(&self, x: &[i64]) -> f64 {
         match self {
             Kernel::Zero => 1.0,
@@ -52,8 +52,9 @@ impl Kernel {
 pub(crate) enum Rate {
     /// Mass action, constant rate constant folded into `scale`.
     Constant,
-    /// Mass action with a rate constant that varies in time (never with the state).
-    TimeCoefficient(Ex),
+    /// Mass action with a rate constant that varies in time (never with the state): an
+    /// index into [`Network::coefficients`], shared by reactions with the same constant.
+    TimeCoefficient(usize),
     /// Explicit propensity; `reads_time` tells whether it needs window bounds.
     Propensity { expr: Ex, reads_time: bool },
 }
@@ -83,6 +84,8 @@ impl CompiledReaction {
 #[derive(Clone, Debug)]
 pub struct Network {
     pub(crate) reactions: Vec<CompiledReaction>,
+    /// Distinct time-varying rate constants (bounded once per window, not once per reaction).
+    pub(crate) coefficients: Vec<Ex>,
     /// For reaction j: the reactions whose propensity must be recomputed after j fires.
     pub(crate) dependents: Vec<Vec<u32>>,
     pub(crate) time_varying: Vec<u32>,
@@ -95,7 +98,7 @@ fn factorial(m: u32) -> f64 {
     (1..=m).map(f64::from).product()
 }
 
-fn compile(r: &crate::lower::LoweredReaction, size: f64) -> CompiledReaction {
+fn compile(r: &crate::lower::LoweredReaction, size: f64, coefficients: &mut Vec<Ex>) -> CompiledReaction {
     let order: u32 = r.reactants.iter().map(|(_, m)| m).sum();
     let combinatorial: f64 = r.reactants.iter().map(|(_, m)| factorial(*m)).product();
     let mass_scale = size.powi(1 - order as i32) / combinatorial;
@@ -103,11 +106,13 @@ fn compile(r: &crate::lower::LoweredReaction, size: f64) -> CompiledReaction {
         Law::MassAction(Ex::Const(c)) => {
             (Kernel::new(&r.reactants), mass_scale * c, Rate::Constant)
         }
-        Law::MassAction(e) if e.species().is_empty() => (
-            Kernel::new(&r.reactants),
-            mass_scale,
-            Rate::TimeCoefficient(e.clone()),
-        ),
+        Law::MassAction(e) if e.species().is_empty() => {
+            let index = coefficients.iter().position(|c| c == e).unwrap_or_else(|| {
+                coefficients.push(e.clone());
+                coefficients.len() - 1
+            });
+            (Kernel::new(&r.reactants), mass_scale, Rate::TimeCoefficient(index))
+        }
         // A mass-action constant that reads the state is an explicit propensity in disguise.
         Law::MassAction(e) => {
             let expr = Ex::Bin(
@@ -157,8 +162,12 @@ fn mass_action_ex(reactants: &[(u32, u32)], scale: f64) -> Ex {
 impl Network {
     pub fn new(plan: &Plan) -> Network {
         let net = &plan.net;
-        let reactions: Vec<CompiledReaction> =
-            net.reactions.iter().map(|r| compile(r, net.size)).collect();
+        let mut coefficients = Vec::new();
+        let reactions: Vec<CompiledReaction> = net
+            .reactions
+            .iter()
+            .map(|r| compile(r, net.size, &mut coefficients))
+            .collect();
         let reads: Vec<Vec<u32>> = net
             .reactions
             .iter()
@@ -177,9 +186,10 @@ impl Network {
         let time_varying = (0..reactions.len() as u32)
             .filter(|j| reactions[*j as usize].varies_in_time())
             .collect();
-        let breakpoints = breakpoints(plan, &reactions);
+        let breakpoints = breakpoints(plan, &reactions, &coefficients);
         Network {
             reactions,
+            coefficients,
             dependents,
             time_varying,
             breakpoints,
@@ -189,7 +199,7 @@ impl Network {
 
 fn reads_of(lr: &crate::lower::LoweredReaction, cr: &CompiledReaction) -> Vec<u32> {
     let mut s: Vec<u32> = lr.reactants.iter().map(|(s, _)| *s).collect();
-    if let Rate::Propensity { expr, .. } | Rate::TimeCoefficient(expr) = &cr.rate {
+    if let Rate::Propensity { expr, .. } = &cr.rate {
         s.extend(expr.species());
     }
     s.sort_unstable();
@@ -197,12 +207,15 @@ fn reads_of(lr: &crate::lower::LoweredReaction, cr: &CompiledReaction) -> Vec<u3
     s
 }
 
-fn breakpoints(plan: &Plan, reactions: &[CompiledReaction]) -> Vec<f64> {
+fn breakpoints(plan: &Plan, reactions: &[CompiledReaction], coefficients: &[Ex]) -> Vec<f64> {
     let mut b = vec![plan.horizon];
     for r in reactions {
-        if let Rate::Propensity { expr: e, .. } | Rate::TimeCoefficient(e) = &r.rate {
+        if let Rate::Propensity { expr: e, .. } = &r.rate {
             e.breakpoints(&mut b);
         }
+    }
+    for c in coefficients {
+        c.breakpoints(&mut b);
     }
     plan.stop.breakpoints(&mut b);
     b.extend(plan.net.changes.iter().map(|c| c.time));
