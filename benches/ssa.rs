@@ -329,11 +329,23 @@ fn main() {
     let swarm_cases: [(&str, u32, &str); 8] = [
         ("swarmlang const  t>=2", 0, "t >= 2 s"),
         ("swarmlang const  t>=10", 0, "t >= 10 s"),
-        ("swarmlang const  quorum|t>=10", 0, "max(C) >= 0.8 * S or t >= 10 s"),
+        (
+            "swarmlang const  quorum|t>=10",
+            0,
+            "max(C) >= 0.8 * S or t >= 10 s",
+        ),
         ("swarmlang ramp   t>=10", 1, "t >= 10 s"),
-        ("swarmlang ramp   quorum|t>=10", 1, "max(C) >= 0.8 * S or t >= 10 s"),
+        (
+            "swarmlang ramp   quorum|t>=10",
+            1,
+            "max(C) >= 0.8 * S or t >= 10 s",
+        ),
         ("swarmlang step   t>=10", 2, "t >= 10 s"),
-        ("swarmlang step   quorum|t>=10", 2, "max(C) >= 0.8 * S or t >= 10 s"),
+        (
+            "swarmlang step   quorum|t>=10",
+            2,
+            "max(C) >= 0.8 * S or t >= 10 s",
+        ),
         ("swarmlang step   t>=2 (h=0)", 2, "t >= 2 s"),
     ];
     for (label, schedule, stop) in swarm_cases {

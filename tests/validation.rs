@@ -11,7 +11,12 @@ use swarmlang::experiment::Results;
 type Truth = dyn Fn(f64) -> (f64, f64);
 
 fn dsmts(file: &str, truth: &Truth) {
-    let (_, results) = common::run(&common::root().join("tests/validation").join(file), &[], None, 0);
+    let (_, results) = common::run(
+        &common::root().join("tests/validation").join(file),
+        &[],
+        None,
+        0,
+    );
     let Results { runs } = results;
     let runs = &runs[0];
     let n = runs.len() as f64;
@@ -23,15 +28,24 @@ fn dsmts(file: &str, truth: &Truth) {
         let xs: Vec<f64> = runs.iter().map(|r| r.samples[g].1[0]).collect();
         let (mu, var) = truth(t);
         if var == 0.0 {
-            assert!(xs.iter().all(|x| *x == mu), "{file}: t = {t}: every sample must be {mu}");
+            assert!(
+                xs.iter().all(|x| *x == mu),
+                "{file}: t = {t}: every sample must be {mu}"
+            );
             continue;
         }
         let mean = xs.iter().sum::<f64>() / n;
         let s2 = xs.iter().map(|x| (x - mu).powi(2)).sum::<f64>() / n;
         let z = n.sqrt() * (mean - mu) / var.sqrt();
         let y = (n / 2.0).sqrt() * (s2 / var - 1.0);
-        assert!(z.abs() < 3.0, "{file}: t = {t}: Z = {z:.2} (mean {mean:.4}, expected {mu:.4})");
-        assert!(y.abs() < 5.0, "{file}: t = {t}: Y = {y:.2} (S2 {s2:.4}, expected {var:.4})");
+        assert!(
+            z.abs() < 3.0,
+            "{file}: t = {t}: Z = {z:.2} (mean {mean:.4}, expected {mu:.4})"
+        );
+        assert!(
+            y.abs() < 5.0,
+            "{file}: t = {t}: Y = {y:.2} (S2 {s2:.4}, expected {var:.4})"
+        );
     }
 }
 
@@ -67,7 +81,13 @@ fn immigration_death_matches_dsmts_002_01() {
 #[test]
 fn timed_reset_matches_dsmts_002_09() {
     // X := 50 at t = 25; the grid value at 25 is the state after the reset.
-    let truth = |t: f64| if t < 25.0 { immigration_death(1.0, 0.1, 0.0, t) } else { immigration_death(1.0, 0.1, 50.0, t - 25.0) };
+    let truth = |t: f64| {
+        if t < 25.0 {
+            immigration_death(1.0, 0.1, 0.0, t)
+        } else {
+            immigration_death(1.0, 0.1, 50.0, t - 25.0)
+        }
+    };
     let (m, v) = truth(50.0);
     assert!((m - 13.2834).abs() < 1e-3 && (v.sqrt() - 3.59812).abs() < 1e-3);
     dsmts("timed_reset.swarm", &truth);
@@ -78,7 +98,10 @@ fn batch_immigration_matches_its_closed_form() {
     let (alpha, b, mu) = (1.0, 5.0, 0.1);
     let truth = move |t: f64| {
         let mean = alpha * b / mu * (1.0 - (-mu * t).exp());
-        (mean, mean + alpha * b * (b - 1.0) / (2.0 * mu) * (1.0 - (-2.0 * mu * t).exp()))
+        (
+            mean,
+            mean + alpha * b * (b - 1.0) / (2.0 * mu) * (1.0 - (-2.0 * mu * t).exp()),
+        )
     };
     dsmts("batch_immigration.swarm", &truth);
 }
@@ -99,7 +122,11 @@ fn step_immigration_is_poisson_with_the_piecewise_mean() {
     let (a1, a2, t0, mu) = (1.0, 5.0, 20.5, 0.1);
     let truth = move |t: f64| {
         let before = |s: f64| a1 / mu * (1.0 - (-mu * s).exp());
-        let m = if t < t0 { before(t) } else { before(t0) * (-mu * (t - t0)).exp() + a2 / mu * (1.0 - (-mu * (t - t0)).exp()) };
+        let m = if t < t0 {
+            before(t)
+        } else {
+            before(t0) * (-mu * (t - t0)).exp() + a2 / mu * (1.0 - (-mu * (t - t0)).exp())
+        };
         (m, m)
     };
     dsmts("step_immigration.swarm", &truth);

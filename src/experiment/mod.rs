@@ -41,7 +41,19 @@ pub struct Overrides {
 
 /// Resolve settings and every condition's plan. All lowering errors are returned together.
 pub fn prepare(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<Diagnostic>> {
-    let mut settings = lower::settings(model)?;
+    let mut settings = match lower::settings(model) {
+        Ok(s) => s,
+        Err(mut errors) => {
+            // Report the default condition's problems too: users see every error at once.
+            if let Err(more) = lower::resolve_params(model, &overrides.params)
+                .and_then(|p| lower::lower(model, &p))
+            {
+                errors.extend(more);
+            }
+            crate::diagnostic::normalise(&mut errors);
+            return Err(errors);
+        }
+    };
     settings
         .sweeps
         .retain(|axis| !overrides.params.contains_key(&axis.param));

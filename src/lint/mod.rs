@@ -106,7 +106,9 @@ pub const CHECKER_CODES: &[(&str, &str)] = &[
 /// Checker errors plus every lint rule's findings, sorted.
 pub fn lint(checked: &Checked) -> Vec<Diagnostic> {
     let mut out = checked.diagnostics.clone();
-    let prepared = if checked.has_errors() {
+    // A module (no experiment block) is linted on its own definitions only.
+    let is_module = checked.model.experiment.span.is_none();
+    let prepared = if checked.has_errors() || is_module {
         None
     } else {
         experiment::prepare(&checked.model, &Default::default())

@@ -158,7 +158,11 @@ impl<'a> Engine<'a> {
                 target -= a;
             }
         }
-        if self.a[last] > 0.0 { last } else { self.a.iter().rposition(|a| *a > 0.0).unwrap_or(0) }
+        if self.a[last] > 0.0 {
+            last
+        } else {
+            self.a.iter().rposition(|a| *a > 0.0).unwrap_or(0)
+        }
     }
 
     fn resum(&mut self) {
@@ -186,7 +190,9 @@ impl<'a> Engine<'a> {
         let v = match &r.rate {
             Rate::Constant => r.scale * r.kernel.combinations(&self.x),
             Rate::TimeCoefficient(c) => {
-                self.net.coefficients[*c].eval(&self.x, t) * r.scale * r.kernel.combinations(&self.x)
+                self.net.coefficients[*c].eval(&self.x, t)
+                    * r.scale
+                    * r.kernel.combinations(&self.x)
             }
             Rate::Propensity { expr, .. } => expr.eval(&self.x, t),
         };
@@ -292,7 +298,10 @@ impl<'a> Engine<'a> {
                 .map(|k| format!("reaction `{}`", self.plan.net.reactions[k].name))
                 .unwrap_or_else(|| "a time-varying rate".into());
             let message = format!("cannot bound the propensity of {name} near t = {}", self.t);
-            return Err(RunError { message, reaction: k });
+            return Err(RunError {
+                message,
+                reaction: k,
+            });
         }
         if hi < 0.0 {
             // Negative over the whole window: reported when the reaction is checked.
@@ -343,16 +352,30 @@ impl<'a> Engine<'a> {
             let b = bounds(e, &self.x, self.t, end);
             self.coef_exact[c] = b.is_point();
             all_exact &= b.is_point();
-            self.coef[c] = if b.is_point() { b.hi } else { self.bound_value(None, b.hi)? };
+            self.coef[c] = if b.is_point() {
+                b.hi
+            } else {
+                self.bound_value(None, b.hi)?
+            };
         }
         for &k in &net.time_varying {
             let k = k as usize;
             let r = &net.reactions[k];
             let (hi, exact) = match &r.rate {
-                Rate::TimeCoefficient(c) => (self.coef[*c] * r.scale * r.kernel.combinations(&self.x), self.coef_exact[*c]),
+                Rate::TimeCoefficient(c) => (
+                    self.coef[*c] * r.scale * r.kernel.combinations(&self.x),
+                    self.coef_exact[*c],
+                ),
                 Rate::Propensity { expr, .. } => {
                     let b = bounds(expr, &self.x, self.t, end);
-                    (if b.is_point() { b.hi } else { self.bound_value(Some(k), b.hi)? }, b.is_point())
+                    (
+                        if b.is_point() {
+                            b.hi
+                        } else {
+                            self.bound_value(Some(k), b.hi)?
+                        },
+                        b.is_point(),
+                    )
                 }
                 Rate::Constant => continue,
             };

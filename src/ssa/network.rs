@@ -98,7 +98,11 @@ fn factorial(m: u32) -> f64 {
     (1..=m).map(f64::from).product()
 }
 
-fn compile(r: &crate::lower::LoweredReaction, size: f64, coefficients: &mut Vec<Ex>) -> CompiledReaction {
+fn compile(
+    r: &crate::lower::LoweredReaction,
+    size: f64,
+    coefficients: &mut Vec<Ex>,
+) -> CompiledReaction {
     let order: u32 = r.reactants.iter().map(|(_, m)| m).sum();
     let combinatorial: f64 = r.reactants.iter().map(|(_, m)| factorial(*m)).product();
     let mass_scale = size.powi(1 - order as i32) / combinatorial;
@@ -111,7 +115,11 @@ fn compile(r: &crate::lower::LoweredReaction, size: f64, coefficients: &mut Vec<
                 coefficients.push(e.clone());
                 coefficients.len() - 1
             });
-            (Kernel::new(&r.reactants), mass_scale, Rate::TimeCoefficient(index))
+            (
+                Kernel::new(&r.reactants),
+                mass_scale,
+                Rate::TimeCoefficient(index),
+            )
         }
         // A mass-action constant that reads the state is an explicit propensity in disguise.
         Law::MassAction(e) => {

@@ -11,20 +11,49 @@ pub fn root() -> PathBuf {
 /// Load and check a scenario; panics with rendered diagnostics if it has errors.
 pub fn model(path: &Path) -> swarmlang::check::Model {
     let (sources, checked) = swarmlang::load_and_check(path);
-    let checked = checked.unwrap_or_else(|e| panic!("{}", swarmlang::diagnostic::render(&sources, &e, false)));
-    assert!(!checked.has_errors(), "{}", swarmlang::diagnostic::render(&sources, &checked.diagnostics, false));
+    let checked = checked
+        .unwrap_or_else(|e| panic!("{}", swarmlang::diagnostic::render(&sources, &e, false)));
+    assert!(
+        !checked.has_errors(),
+        "{}",
+        swarmlang::diagnostic::render(&sources, &checked.diagnostics, false)
+    );
     checked.model
 }
 
 /// `--set`-style overrides by name.
-pub fn overrides(model: &swarmlang::check::Model, sets: &[(&str, f64)], replicates: Option<u64>) -> Overrides {
-    let params = sets.iter().map(|(n, v)| (model.param_index(n).unwrap_or_else(|| panic!("no parameter {n}")), *v)).collect();
-    Overrides { params, replicates, seed: None }
+pub fn overrides(
+    model: &swarmlang::check::Model,
+    sets: &[(&str, f64)],
+    replicates: Option<u64>,
+) -> Overrides {
+    let params = sets
+        .iter()
+        .map(|(n, v)| {
+            (
+                model
+                    .param_index(n)
+                    .unwrap_or_else(|| panic!("no parameter {n}")),
+                *v,
+            )
+        })
+        .collect();
+    Overrides {
+        params,
+        replicates,
+        seed: None,
+    }
 }
 
-pub fn run(path: &Path, sets: &[(&str, f64)], replicates: Option<u64>, threads: usize) -> (Experiment, Results) {
+pub fn run(
+    path: &Path,
+    sets: &[(&str, f64)],
+    replicates: Option<u64>,
+    threads: usize,
+) -> (Experiment, Results) {
     let m = model(path);
-    let x = experiment::prepare(&m, &overrides(&m, sets, replicates)).unwrap_or_else(|e| panic!("{e:?}"));
+    let x = experiment::prepare(&m, &overrides(&m, sets, replicates))
+        .unwrap_or_else(|e| panic!("{e:?}"));
     let r = experiment::run(&x, threads, false).unwrap_or_else(|e| panic!("{e:?}"));
     (x, r)
 }
