@@ -135,7 +135,11 @@ pub struct Import {
 #[derive(Clone, Debug, PartialEq)]
 pub enum SweepValues {
     List(Vec<Expr>),
-    Range { from: Expr, to: Expr, step: Expr },
+    Range {
+        from: Box<Expr>,
+        to: Box<Expr>,
+        step: Box<Expr>,
+    },
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -195,7 +199,7 @@ pub enum Item {
     },
     Reaction(Reaction),
     At(TimedEvent),
-    Experiment(Experiment),
+    Experiment(Box<Experiment>),
 }
 
 /// One parsed file.

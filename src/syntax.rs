@@ -37,7 +37,7 @@ pub fn parse_file(file: FileId, text: &str) -> Result<File, Vec<Diagnostic>> {
 
 /// Parse a standalone expression (a `--set` value on the command line).
 pub fn parse_expr(file: FileId, text: &str) -> Result<Expr, Vec<Diagnostic>> {
-    let whole = format!("{text}");
+    let whole = text.to_string();
     let pair = parse_rule(file, &whole, Rule::expr)?;
     let end = pair.as_span().end();
     if end != whole.trim_end().len() {
@@ -239,7 +239,7 @@ impl Cx {
                     span,
                 })
             }
-            Rule::experiment => Item::Experiment(self.experiment(inner, span)),
+            Rule::experiment => Item::Experiment(Box::new(self.experiment(inner, span))),
             r => unreachable!("grammar produced an unexpected item {r:?}"),
         }
     }
@@ -391,7 +391,7 @@ impl Cx {
                         let from = self.expr(vi.next().unwrap());
                         let to = self.expr(vi.next().unwrap());
                         let step = self.expr(vi.next().unwrap());
-                        SweepValues::Range { from, to, step }
+                        SweepValues::Range { from: Box::new(from), to: Box::new(to), step: Box::new(step) }
                     };
                     x.sweeps.push(Sweep {
                         name,

@@ -19,13 +19,13 @@ impl Dim {
     };
     pub const LENGTH: Dim = Dim { time: 0, length: 1 };
 
-    pub fn mul(self, other: Dim) -> Dim {
+    pub fn times(self, other: Dim) -> Dim {
         Dim {
             time: self.time + other.time,
             length: self.length + other.length,
         }
     }
-    pub fn div(self, other: Dim) -> Dim {
+    pub fn per(self, other: Dim) -> Dim {
         Dim {
             time: self.time - other.time,
             length: self.length - other.length,
@@ -77,7 +77,7 @@ pub fn unit(text: &str) -> Option<(f64, Dim)> {
         _ => return None,
     };
     Some(if per {
-        (1.0 / factor, Dim::NONE.div(dim))
+        (1.0 / factor, Dim::NONE.per(dim))
     } else {
         (factor, dim)
     })
@@ -97,8 +97,8 @@ mod tests {
 
     #[test]
     fn dimensions_compose() {
-        assert_eq!(Dim::TIME.mul(Dim::RATE), Dim::NONE);
-        assert_eq!(Dim::LENGTH.div(Dim::TIME).to_string(), "time^-1 * length");
+        assert_eq!(Dim::TIME.times(Dim::RATE), Dim::NONE);
+        assert_eq!(Dim::LENGTH.per(Dim::TIME).to_string(), "time^-1 * length");
         assert_eq!(Dim::TIME.powi(2).to_string(), "time^2");
     }
 }

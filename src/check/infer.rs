@@ -719,8 +719,8 @@ impl<'a> Inferer<'a> {
             return None;
         };
         let dim = match op {
-            BinaryOp::Mul => da.mul(db),
-            BinaryOp::Div => da.div(db),
+            BinaryOp::Mul => da.times(db),
+            BinaryOp::Div => da.per(db),
             BinaryOp::Pow => self.pow_dim(b, da, db)?,
             _ => {
                 if da != db && !ia.zero && !ib.zero {

@@ -249,7 +249,7 @@ impl<'a> Engine<'a> {
         for &k in &net.dependents[j] {
             self.refresh(k as usize)?;
         }
-        if self.events % RESUM_EVERY == 0 {
+        if self.events.is_multiple_of(RESUM_EVERY) {
             self.resum();
         }
         Ok(())
