@@ -403,8 +403,8 @@ fn main() {
         budget.as_secs_f64()
     );
     println!(
-        "{:<32} {:>9} {:>9} {:>12} {:>8} {:>6} {:>7}  {}",
-        "case", "ns/event", "best", "events/rep", "mean t", "reps", "quorum", "events"
+        "{:<32} {:>9} {:>9} {:>12} {:>8} {:>6} {:>7}  events",
+        "case", "ns/event", "best", "events/rep", "mean t", "reps", "quorum"
     );
     for r in &rows {
         println!(

@@ -391,7 +391,11 @@ impl Cx {
                         let from = self.expr(vi.next().unwrap());
                         let to = self.expr(vi.next().unwrap());
                         let step = self.expr(vi.next().unwrap());
-                        SweepValues::Range { from: Box::new(from), to: Box::new(to), step: Box::new(step) }
+                        SweepValues::Range {
+                            from: Box::new(from),
+                            to: Box::new(to),
+                            step: Box::new(step),
+                        }
                     };
                     x.sweeps.push(Sweep {
                         name,

@@ -5,8 +5,16 @@ mod common;
 use std::process::Command;
 
 fn swarm(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_swarm")).args(args).current_dir(common::root()).output().unwrap();
-    (out.status.code().unwrap_or(-1), String::from_utf8_lossy(&out.stdout).into(), String::from_utf8_lossy(&out.stderr).into())
+    let out = Command::new(env!("CARGO_BIN_EXE_swarm"))
+        .args(args)
+        .current_dir(common::root())
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
 }
 
 #[test]
@@ -41,7 +49,18 @@ fn run_writes_csv_and_a_manifest_and_refuses_to_overwrite() {
     let dir = std::env::temp_dir().join(format!("swarm-cli-test-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     let d = dir.to_str().unwrap();
-    let args = ["run", "scenarios/ch4/fig4_7.swarm", "--set", "strategy=3", "--set", "n=3", "--replicates", "5", "--out", d];
+    let args = [
+        "run",
+        "scenarios/ch4/fig4_7.swarm",
+        "--set",
+        "strategy=3",
+        "--set",
+        "n=3",
+        "--replicates",
+        "5",
+        "--out",
+        d,
+    ];
     let (code, out, err) = swarm(&args);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("correct"), "{out}");
@@ -49,8 +68,13 @@ fn run_writes_csv_and_a_manifest_and_refuses_to_overwrite() {
         assert!(dir.join(f).is_file(), "{f} missing");
     }
     let replicates = std::fs::read_to_string(dir.join("replicates.csv")).unwrap();
-    assert_eq!(replicates.lines().count(), 6, "a header and one row per replicate");
-    let manifest: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(
+        replicates.lines().count(),
+        6,
+        "a header and one row per replicate"
+    );
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
     assert_eq!(manifest["seed"], 2019);
     assert_eq!(manifest["scenario_sha256"].as_str().unwrap().len(), 64);
     assert_eq!(manifest["conditions"][0]["parameters"]["strategy"], 3.0);
@@ -65,7 +89,12 @@ fn a_failed_run_leaves_no_output_directory() {
     let dir = std::env::temp_dir().join(format!("swarm-cli-fail-{}", std::process::id()));
     let scenario = std::env::temp_dir().join(format!("swarm-neg-{}.swarm", std::process::id()));
     std::fs::write(&scenario, "species X = 5\nreaction r: X -> 0 propensity 1 - t / (1 s)\nexperiment {\n stop when t >= 5 s\n}\n").unwrap();
-    let (code, _, err) = swarm(&["run", scenario.to_str().unwrap(), "--out", dir.to_str().unwrap()]);
+    let (code, _, err) = swarm(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
     assert_eq!(code, 1);
     assert!(err.contains("reaction `r`"), "{err}");
     assert!(!dir.exists());
