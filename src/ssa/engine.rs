@@ -40,8 +40,6 @@ const RESUM_EVERY: u64 = 512;
 /// Target number of bounding events per thinning window: longer windows bound less often,
 /// shorter ones reject fewer candidates.
 const EVENTS_PER_WINDOW: f64 = 64.0;
-/// Reactions per group of the two-level selection search.
-const GROUP: usize = 16;
 
 pub struct Engine<'a> {
     plan: &'a Plan,
@@ -50,16 +48,16 @@ pub struct Engine<'a> {
     t: f64,
     /// Bound of each propensity over the current window.
     a: Vec<f64>,
-    /// Sums of `a` over groups of [`GROUP`] reactions, for a two-level search.
-    groups: Vec<f64>,
-    /// Window bound of each distinct time-varying rate constant.
-    coef: Vec<f64>,
     coef_exact: Vec<bool>,
+    /// `[1.0, window bound of each distinct time-varying rate constant...]`: the
+    /// rate-constant slots of the network's hot entries.
+    slots: Vec<f64>,
+    /// The counts as floats, plus a trailing 1.0 (see the network's hot entries).
+    xf: Vec<f64>,
     /// Whether reaction j's bound equals its propensity throughout the window.
     exact: Vec<bool>,
     total: f64,
     window_end: f64,
-    window_len: f64,
     events: u64,
     next_sample: u64,
     samples: Vec<(f64, Vec<f64>)>,
@@ -74,13 +72,18 @@ impl<'a> Engine<'a> {
             x: plan.net.initial.clone(),
             t: 0.0,
             a: vec![0.0; n],
-            groups: vec![0.0; n.div_ceil(GROUP)],
-            coef: vec![1.0; net.coefficients.len()],
             coef_exact: vec![true; net.coefficients.len()],
+            slots: vec![1.0; net.coefficients.len() + 1],
+            xf: plan
+                .net
+                .initial
+                .iter()
+                .map(|v| *v as f64)
+                .chain([1.0])
+                .collect(),
             exact: vec![true; n],
             total: 0.0,
             window_end: 0.0,
-            window_len: plan.horizon.max(f64::MIN_POSITIVE),
             events: 0,
             next_sample: 0,
             samples: vec![],
@@ -130,53 +133,33 @@ impl<'a> Engine<'a> {
                 continue;
             }
             self.fire(j)?;
-            if self.plan.stop.eval(&self.x, self.t) != 0.0 {
+            if self.net.stop.holds(&self.x, self.t) {
                 return Ok(true);
             }
         }
     }
 
-    /// The reaction whose cumulative bound first exceeds `target` (in [0, total)): first
-    /// the group, then the reaction within it. Rounding can leave `target` just past the
-    /// end; the last reaction with a positive bound is then chosen.
+    /// The reaction whose cumulative bound first exceeds `target` (in [0, total)).
+    /// Rounding can leave `target` just past the end; the last reaction with a positive
+    /// bound is then chosen.
+    #[inline]
     fn select(&self, mut target: f64) -> usize {
-        let mut g = 0;
-        while g + 1 < self.groups.len() && target >= self.groups[g] {
-            target -= self.groups[g];
-            g += 1;
-        }
-        let start = g * GROUP;
-        let end = (start + GROUP).min(self.a.len());
-        let mut last = start;
-        for j in start..end {
-            let a = self.a[j];
-            if a > 0.0 {
-                last = j;
-                if target < a {
-                    return j;
-                }
-                target -= a;
+        for (j, &a) in self.a.iter().enumerate() {
+            if target < a {
+                return j;
             }
+            target -= a;
         }
-        if self.a[last] > 0.0 {
-            last
-        } else {
-            self.a.iter().rposition(|a| *a > 0.0).unwrap_or(0)
-        }
+        self.a.iter().rposition(|a| *a > 0.0).unwrap_or(0)
     }
 
     fn resum(&mut self) {
-        for (g, chunk) in self.a.chunks(GROUP).enumerate() {
-            self.groups[g] = chunk.iter().sum();
-        }
-        self.total = self.groups.iter().sum();
+        self.total = self.a.iter().sum();
     }
 
     #[inline]
     fn set_bound(&mut self, k: usize, new: f64) {
-        let d = new - self.a[k];
-        self.groups[k / GROUP] += d;
-        self.total += d;
+        self.total += new - self.a[k];
         self.a[k] = new;
     }
 
@@ -230,6 +213,7 @@ impl<'a> Engine<'a> {
         for &(s, d) in &net.reactions[j].delta {
             let v = &mut self.x[s as usize];
             *v += d;
+            self.xf[s as usize] = *v as f64;
             if *v < 0 {
                 let (name, sp) = (
                     &self.plan.net.reactions[j].name,
@@ -246,9 +230,19 @@ impl<'a> Engine<'a> {
             }
         }
         self.events += 1;
-        for &k in &net.dependents[j] {
+        let mut change = 0.0;
+        for h in &net.refresh_after[j] {
+            let k = h.k as usize;
+            let new = h.scale
+                * self.slots[h.coef as usize]
+                * (self.xf[h.a as usize] * self.xf[h.b as usize]);
+            change += new - self.a[k];
+            self.a[k] = new;
+        }
+        for &k in &net.refresh_after_general[j] {
             self.refresh(k as usize)?;
         }
+        self.total += change;
         if self.events.is_multiple_of(RESUM_EVERY) {
             self.resum();
         }
@@ -263,7 +257,9 @@ impl<'a> Engine<'a> {
             // scale >= 0 was checked when lowering and counts are never negative, so a
             // constant mass-action propensity needs no check here.
             Rate::Constant => r.scale * r.kernel.combinations(&self.x),
-            Rate::TimeCoefficient(c) => self.coef[*c] * r.scale * r.kernel.combinations(&self.x),
+            Rate::TimeCoefficient(c) => {
+                self.slots[*c + 1] * r.scale * r.kernel.combinations(&self.x)
+            }
             Rate::Propensity {
                 expr,
                 reads_time: false,
@@ -326,18 +322,20 @@ impl<'a> Engine<'a> {
         }
     }
 
+    /// Open the window that starts now. If every time-varying rate is constant up to the
+    /// next boundary, the window reaches it; otherwise its length aims at
+    /// [`EVENTS_PER_WINDOW`] events at the current rates, so the bounds stay tight.
     fn open_window(&mut self) -> Result<(), RunError> {
         let boundary = self.next_boundary();
         self.window_end = boundary;
         if !self.bound_time_varying(boundary)? {
-            self.window_end = boundary.min(self.t + self.window_len);
-            if self.window_end < boundary {
-                self.bound_time_varying(self.window_end)?;
-            }
+            self.bound_time_varying(self.t)?;
+            self.resum();
+            let len = EVENTS_PER_WINDOW / self.total.max(f64::MIN_POSITIVE);
+            self.window_end = boundary.min(self.t + len.max(self.plan.horizon * 1e-9));
+            self.bound_time_varying(self.window_end)?;
         }
         self.resum();
-        let len = EVENTS_PER_WINDOW / self.total.max(f64::MIN_POSITIVE);
-        self.window_len = len.max(self.plan.horizon * 1e-9);
         Ok(())
     }
 
@@ -352,7 +350,7 @@ impl<'a> Engine<'a> {
             let b = bounds(e, &self.x, self.t, end);
             self.coef_exact[c] = b.is_point();
             all_exact &= b.is_point();
-            self.coef[c] = if b.is_point() {
+            self.slots[c + 1] = if b.is_point() {
                 b.hi
             } else {
                 self.bound_value(None, b.hi)?
@@ -363,7 +361,7 @@ impl<'a> Engine<'a> {
             let r = &net.reactions[k];
             let (hi, exact) = match &r.rate {
                 Rate::TimeCoefficient(c) => (
-                    self.coef[*c] * r.scale * r.kernel.combinations(&self.x),
+                    self.slots[*c + 1] * r.scale * r.kernel.combinations(&self.x),
                     self.coef_exact[*c],
                 ),
                 Rate::Propensity { expr, .. } => {
@@ -407,6 +405,7 @@ impl<'a> Engine<'a> {
                     });
                 }
                 self.x[*s as usize] = v as i64;
+                self.xf[*s as usize] = v;
             }
         }
         for k in 0..self.net.reactions.len() {

@@ -3,6 +3,7 @@
 
 mod engine;
 mod network;
+pub mod program;
 pub mod rng;
 
 pub use engine::{Engine, RunError, RunResult, classify};

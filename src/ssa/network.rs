@@ -59,6 +59,44 @@ pub(crate) enum Rate {
     Propensity { expr: Ex, reads_time: bool },
 }
 
+/// The hot-loop view of a mass-action reaction of order <= 2 (other than 2A): its
+/// propensity is `scale * slot[coef] * xf[a] * xf[b]`, where `xf` holds the counts as
+/// floats plus a trailing 1.0 (so `a` or `b` may point at "one") and `slot[0]` is 1.0 for
+/// a constant rate. No branch, a handful of loads and multiplies.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Hot {
+    /// The reaction this entry refreshes.
+    pub k: u32,
+    pub a: u32,
+    pub b: u32,
+    pub coef: u32,
+    pub scale: f64,
+}
+
+impl Hot {
+    /// `None` for shapes that need the general path (2A, higher order, explicit propensities).
+    fn of(k: usize, r: &CompiledReaction, one: u32) -> Option<Hot> {
+        let coef = match r.rate {
+            Rate::Constant => 0,
+            Rate::TimeCoefficient(c) => c as u32 + 1,
+            Rate::Propensity { .. } => return None,
+        };
+        let (a, b) = match r.kernel {
+            Kernel::Zero => (one, one),
+            Kernel::One(a) => (a, one),
+            Kernel::Two(a, b) => (a, b),
+            Kernel::Square(_) | Kernel::General(_) => return None,
+        };
+        Some(Hot {
+            k: k as u32,
+            a,
+            b,
+            coef,
+            scale: r.scale,
+        })
+    }
+}
+
 #[derive(Clone, Debug)]
 pub(crate) struct CompiledReaction {
     pub kernel: Kernel,
@@ -84,14 +122,18 @@ impl CompiledReaction {
 #[derive(Clone, Debug)]
 pub struct Network {
     pub(crate) reactions: Vec<CompiledReaction>,
+    /// For reaction j: the reactions to refresh after j fires, packed for the hot loop...
+    pub(crate) refresh_after: Vec<Vec<Hot>>,
+    /// ... and those that take the general path.
+    pub(crate) refresh_after_general: Vec<Vec<u32>>,
     /// Distinct time-varying rate constants (bounded once per window, not once per reaction).
     pub(crate) coefficients: Vec<Ex>,
-    /// For reaction j: the reactions whose propensity must be recomputed after j fires.
-    pub(crate) dependents: Vec<Vec<u32>>,
     pub(crate) time_varying: Vec<u32>,
     /// Sorted, unique times in (0, horizon] where the run pauses: rate breakpoints, timed
     /// changes, stop thresholds and the horizon itself.
     pub(crate) breakpoints: Vec<f64>,
+    /// The stop condition, compiled for evaluation after every event.
+    pub(crate) stop: super::program::EventStop,
 }
 
 fn factorial(m: u32) -> f64 {
@@ -182,7 +224,7 @@ impl Network {
             .zip(&reactions)
             .map(|(lr, cr)| reads_of(lr, cr))
             .collect();
-        let dependents = reactions
+        let dependents: Vec<Vec<u32>> = reactions
             .iter()
             .map(|r| {
                 let changed: Vec<u32> = r.delta.iter().map(|(s, _)| *s).collect();
@@ -195,10 +237,31 @@ impl Network {
             .filter(|j| reactions[*j as usize].varies_in_time())
             .collect();
         let breakpoints = breakpoints(plan, &reactions, &coefficients);
+        let one = net.species.len() as u32;
+        let hot: Vec<Option<Hot>> = reactions
+            .iter()
+            .enumerate()
+            .map(|(k, r)| Hot::of(k, r, one))
+            .collect();
+        let refresh_after = dependents
+            .iter()
+            .map(|ks| ks.iter().filter_map(|k| hot[*k as usize]).collect())
+            .collect();
+        let refresh_after_general = dependents
+            .iter()
+            .map(|ks| {
+                ks.iter()
+                    .copied()
+                    .filter(|k| hot[*k as usize].is_none())
+                    .collect()
+            })
+            .collect();
         Network {
+            stop: super::program::EventStop::new(&plan.stop, plan.horizon),
             reactions,
+            refresh_after,
+            refresh_after_general,
             coefficients,
-            dependents,
             time_varying,
             breakpoints,
         }
