@@ -39,7 +39,7 @@ pub struct RunError {
 const RESUM_EVERY: u64 = 512;
 /// Target number of bounding events per thinning window: longer windows bound less often,
 /// shorter ones reject fewer candidates.
-const EVENTS_PER_WINDOW: f64 = 64.0;
+const EVENTS_PER_WINDOW: f64 = 256.0;
 
 pub struct Engine<'a> {
     plan: &'a Plan,
@@ -173,7 +173,7 @@ impl<'a> Engine<'a> {
         let v = match &r.rate {
             Rate::Constant => r.scale * r.kernel.combinations(&self.x),
             Rate::TimeCoefficient(c) => {
-                self.net.coefficients[*c].eval(&self.x, t)
+                self.net.coefficient_code[*c].eval(&self.x, t)
                     * r.scale
                     * r.kernel.combinations(&self.x)
             }
@@ -231,13 +231,24 @@ impl<'a> Engine<'a> {
         }
         self.events += 1;
         let mut change = 0.0;
+        assert!(
+            self.a.len() == net.reactions.len()
+                && self.xf.len() == self.x.len() + 1
+                && self.slots.len() == net.coefficients.len() + 1
+        );
         for h in &net.refresh_after[j] {
-            let k = h.k as usize;
-            let new = h.scale
-                * self.slots[h.coef as usize]
-                * (self.xf[h.a as usize] * self.xf[h.b as usize]);
-            change += new - self.a[k];
-            self.a[k] = new;
+            // SAFETY: `Network::new` checked every hot entry against exactly these lengths
+            // (k < reactions, a and b <= species, coef <= coefficients), asserted above; the
+            // engine never resizes these vectors. This loop runs ~25 times per event and the
+            // bounds checks were a fifth of the kernel's instructions.
+            unsafe {
+                let new = h.scale
+                    * *self.slots.get_unchecked(h.coef as usize)
+                    * (*self.xf.get_unchecked(h.a as usize) * *self.xf.get_unchecked(h.b as usize));
+                let slot = self.a.get_unchecked_mut(h.k as usize);
+                change += new - *slot;
+                *slot = new;
+            }
         }
         for &k in &net.refresh_after_general[j] {
             self.refresh(k as usize)?;

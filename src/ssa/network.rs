@@ -128,6 +128,8 @@ pub struct Network {
     pub(crate) refresh_after_general: Vec<Vec<u32>>,
     /// Distinct time-varying rate constants (bounded once per window, not once per reaction).
     pub(crate) coefficients: Vec<Ex>,
+    /// The same, compiled for point evaluation at each thinning candidate.
+    pub(crate) coefficient_code: Vec<super::program::Coefficient>,
     pub(crate) time_varying: Vec<u32>,
     /// Sorted, unique times in (0, horizon] where the run pauses: rate breakpoints, timed
     /// changes, stop thresholds and the horizon itself.
@@ -247,6 +249,16 @@ impl Network {
             .iter()
             .map(|ks| ks.iter().filter_map(|k| hot[*k as usize]).collect())
             .collect();
+        for h in hot.iter().flatten() {
+            // The engine's hot loop indexes without bounds checks on the strength of this.
+            assert!(
+                (h.k as usize) < reactions.len()
+                    && h.a <= one
+                    && h.b <= one
+                    && (h.coef as usize) <= coefficients.len(),
+                "hot entry out of range"
+            );
+        }
         let refresh_after_general = dependents
             .iter()
             .map(|ks| {
@@ -258,6 +270,10 @@ impl Network {
             .collect();
         Network {
             stop: super::program::EventStop::new(&plan.stop, plan.horizon),
+            coefficient_code: coefficients
+                .iter()
+                .map(super::program::Coefficient::new)
+                .collect(),
             reactions,
             refresh_after,
             refresh_after_general,

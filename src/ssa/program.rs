@@ -23,7 +23,7 @@ enum Op {
 }
 
 /// The deepest stack [`Program::eval`] supports; deeper expressions use the tree.
-const STACK: usize = 32;
+const STACK: usize = 12;
 
 #[derive(Clone, Debug)]
 pub struct Program {
@@ -295,5 +295,193 @@ mod stop_tests {
             ),
             EventStop::Never
         ));
+    }
+}
+
+/// A time-varying rate constant, evaluated at each thinning candidate. The schedules the
+/// thesis uses (`k * ramp(a t + b)`, `k * step(a t + b)`, `a t + b`) get closed forms; the
+/// rest runs as postfix code.
+#[derive(Clone, Debug)]
+pub enum Coefficient {
+    Affine {
+        slope: f64,
+        intercept: f64,
+    },
+    Ramp {
+        scale: f64,
+        slope: f64,
+        intercept: f64,
+    },
+    Step {
+        scale: f64,
+        slope: f64,
+        intercept: f64,
+    },
+    Code(Program),
+}
+
+impl Coefficient {
+    pub fn new(e: &Ex) -> Coefficient {
+        let (scale, inner) = strip_scale(e);
+        let affine = |x: &Ex| affine(x);
+        match inner {
+            Ex::Call(Builtin::Ramp, args) if affine(&args[0]).is_some() => {
+                let (slope, intercept) = affine(&args[0]).expect("checked");
+                Coefficient::Ramp {
+                    scale,
+                    slope,
+                    intercept,
+                }
+            }
+            Ex::Call(Builtin::Step, args) if affine(&args[0]).is_some() => {
+                let (slope, intercept) = affine(&args[0]).expect("checked");
+                Coefficient::Step {
+                    scale,
+                    slope,
+                    intercept,
+                }
+            }
+            _ => match affine(e) {
+                Some((slope, intercept)) => Coefficient::Affine { slope, intercept },
+                None => Coefficient::Code(Program::new(e)),
+            },
+        }
+    }
+
+    #[inline]
+    pub fn eval(&self, x: &[i64], t: f64) -> f64 {
+        match self {
+            Coefficient::Affine { slope, intercept } => slope * t + intercept,
+            Coefficient::Ramp {
+                scale,
+                slope,
+                intercept,
+            } => scale * (slope * t + intercept).clamp(0.0, 1.0),
+            Coefficient::Step {
+                scale,
+                slope,
+                intercept,
+            } => {
+                scale
+                    * if slope * t + intercept >= 0.0 {
+                        1.0
+                    } else {
+                        0.0
+                    }
+            }
+            Coefficient::Code(p) => p.eval(x, t),
+        }
+    }
+}
+
+/// `k * inner` with the constant factors and divisors of a product pulled out.
+fn strip_scale(e: &Ex) -> (f64, &Ex) {
+    match e {
+        Ex::Bin(BinaryOp::Mul, a, b) => match (a.constant(), b.constant()) {
+            (Some(k), _) => {
+                let (s, inner) = strip_scale(b);
+                (k * s, inner)
+            }
+            (_, Some(k)) => {
+                let (s, inner) = strip_scale(a);
+                (s * k, inner)
+            }
+            _ => (1.0, e),
+        },
+        Ex::Bin(BinaryOp::Div, a, b) if b.constant().is_some_and(|k| k != 0.0) => {
+            let (s, inner) = strip_scale(a);
+            (s / b.constant().expect("checked"), inner)
+        }
+        _ => (1.0, e),
+    }
+}
+
+/// `(slope, intercept)` when `e` is affine in `t`.
+fn affine(e: &Ex) -> Option<(f64, f64)> {
+    match e {
+        Ex::Const(v) => Some((0.0, *v)),
+        Ex::Time => Some((1.0, 0.0)),
+        Ex::Neg(a) => affine(a).map(|(s, c)| (-s, -c)),
+        Ex::Bin(BinaryOp::Add, a, b) => affine(a)
+            .zip(affine(b))
+            .map(|((s1, c1), (s2, c2))| (s1 + s2, c1 + c2)),
+        Ex::Bin(BinaryOp::Sub, a, b) => affine(a)
+            .zip(affine(b))
+            .map(|((s1, c1), (s2, c2))| (s1 - s2, c1 - c2)),
+        Ex::Bin(BinaryOp::Mul, a, b) => match (affine(a)?, affine(b)?) {
+            ((0.0, k), (s, c)) | ((s, c), (0.0, k)) => Some((k * s, k * c)),
+            _ => None,
+        },
+        Ex::Bin(BinaryOp::Div, a, b) => match (affine(a)?, affine(b)?) {
+            ((s, c), (0.0, k)) if k != 0.0 => Some((s / k, c / k)),
+            _ => None,
+        },
+        _ => None,
+    }
+}
+
+#[cfg(test)]
+mod coefficient_tests {
+    use super::*;
+
+    fn ramp_coefficient() -> Ex {
+        // 100 * ramp(t / 5.5) * 9
+        let ramp = Ex::Call(
+            Builtin::Ramp,
+            vec![Ex::Bin(
+                BinaryOp::Div,
+                Box::new(Ex::Time),
+                Box::new(Ex::Const(5.5)),
+            )],
+        );
+        Ex::Bin(
+            BinaryOp::Mul,
+            Box::new(Ex::Bin(
+                BinaryOp::Mul,
+                Box::new(Ex::Const(100.0)),
+                Box::new(ramp),
+            )),
+            Box::new(Ex::Const(9.0)),
+        )
+    }
+
+    #[test]
+    fn closed_forms_agree_with_the_tree_to_rounding() {
+        let step = Ex::Bin(
+            BinaryOp::Mul,
+            Box::new(Ex::Const(3.0)),
+            Box::new(Ex::Call(
+                Builtin::Step,
+                vec![Ex::Bin(
+                    BinaryOp::Sub,
+                    Box::new(Ex::Time),
+                    Box::new(Ex::Const(2.0)),
+                )],
+            )),
+        );
+        let affine = Ex::Bin(
+            BinaryOp::Add,
+            Box::new(Ex::Const(0.5)),
+            Box::new(Ex::Bin(
+                BinaryOp::Mul,
+                Box::new(Ex::Const(0.1)),
+                Box::new(Ex::Time),
+            )),
+        );
+        for e in [ramp_coefficient(), step, affine] {
+            let c = Coefficient::new(&e);
+            assert!(
+                !matches!(c, Coefficient::Code(_)),
+                "{e:?} should have a closed form"
+            );
+            for k in 0..100 {
+                let t = k as f64 * 0.1;
+                let (a, b) = (c.eval(&[], t), e.eval(&[], t));
+                assert!(
+                    (a - b).abs() <= 1e-12 * b.abs().max(1.0),
+                    "t = {t}: {a} vs {b}"
+                );
+            }
+        }
     }
 }

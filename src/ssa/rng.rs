@@ -1,6 +1,7 @@
 //! Seeded random streams. One stream per replicate, derived from (seed, condition, replicate)
 //! by SplitMix64 mixing, feeding a Xoshiro256++ generator: portable and stable across
-//! platforms and crate versions, and independent of how replicates are spread over threads.
+//! platforms, and independent of how replicates are spread over threads. Exponential
+//! variates come from rand_distr's `Exp1`; the crate versions are pinned by Cargo.lock.
 
 use rand_xoshiro::Xoshiro256PlusPlus;
 use rand_xoshiro::rand_core::{Rng, SeedableRng};
@@ -26,11 +27,12 @@ impl Stream {
         (self.0.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
     }
 
-    /// Exponential with mean 1 (inversion of a uniform in (0, 1]).
+    /// Exponential with mean 1 (rand_distr's ziggurat sampler, several times faster than
+    /// inverting a uniform with `ln`, and exact).
     #[inline]
     pub fn exponential(&mut self) -> f64 {
-        let u = ((self.0.next_u64() >> 11) + 1) as f64 * (1.0 / (1u64 << 53) as f64);
-        -u.ln()
+        use rand_distr::Distribution;
+        rand_distr::Exp1.sample(&mut self.0)
     }
 }
 
