@@ -193,7 +193,7 @@ impl<'a> Engine<'a> {
     #[cold]
     #[inline(never)]
     fn bad_value(&self, j: usize, v: f64) -> RunError {
-        let name = &self.plan.net.reactions[j].name;
+        let name = &self.plan.net.reactions[self.net.source[j]].name;
         let what = if v.is_nan() {
             "not a number".to_string()
         } else {
@@ -204,7 +204,7 @@ impl<'a> Engine<'a> {
                 "the propensity of reaction `{name}` is {what} at t = {}",
                 self.t
             ),
-            reaction: Some(j),
+            reaction: Some(self.net.source[j]),
         }
     }
 
@@ -216,7 +216,7 @@ impl<'a> Engine<'a> {
             self.xf[s as usize] = *v as f64;
             if *v < 0 {
                 let (name, sp) = (
-                    &self.plan.net.reactions[j].name,
+                    &self.plan.net.reactions[self.net.source[j]].name,
                     &self.plan.net.species[s as usize],
                 );
                 let message = format!(
@@ -225,7 +225,7 @@ impl<'a> Engine<'a> {
                 );
                 return Err(RunError {
                     message,
-                    reaction: Some(j),
+                    reaction: Some(self.net.source[j]),
                 });
             }
         }
@@ -302,7 +302,12 @@ impl<'a> Engine<'a> {
     fn bound_value(&self, k: Option<usize>, hi: f64) -> Result<f64, RunError> {
         if hi.is_nan() || hi == f64::INFINITY {
             let name = k
-                .map(|k| format!("reaction `{}`", self.plan.net.reactions[k].name))
+                .map(|k| {
+                    format!(
+                        "reaction `{}`",
+                        self.plan.net.reactions[self.net.source[k]].name
+                    )
+                })
                 .unwrap_or_else(|| "a time-varying rate".into());
             let message = format!("cannot bound the propensity of {name} near t = {}", self.t);
             return Err(RunError {

@@ -121,6 +121,9 @@ impl CompiledReaction {
 
 #[derive(Clone, Debug)]
 pub struct Network {
+    /// The engine's reactions are kept in selection-search order (see [`search_order`]);
+    /// `source[j]` is reaction j's index in the lowered plan.
+    pub(crate) source: Vec<usize>,
     pub(crate) reactions: Vec<CompiledReaction>,
     /// For reaction j: the reactions to refresh after j fires, packed for the hot loop...
     pub(crate) refresh_after: Vec<Vec<Hot>>,
@@ -214,14 +217,15 @@ fn mass_action_ex(reactants: &[(u32, u32)], scale: f64) -> Ex {
 impl Network {
     pub fn new(plan: &Plan) -> Network {
         let net = &plan.net;
+        let source = search_order(&net.reactions);
+        let lowered: Vec<&crate::lower::LoweredReaction> =
+            source.iter().map(|&i| &net.reactions[i]).collect();
         let mut coefficients = Vec::new();
-        let reactions: Vec<CompiledReaction> = net
-            .reactions
+        let reactions: Vec<CompiledReaction> = lowered
             .iter()
             .map(|r| compile(r, net.size, &mut coefficients))
             .collect();
-        let reads: Vec<Vec<u32>> = net
-            .reactions
+        let reads: Vec<Vec<u32>> = lowered
             .iter()
             .zip(&reactions)
             .map(|(lr, cr)| reads_of(lr, cr))
@@ -269,6 +273,7 @@ impl Network {
             })
             .collect();
         Network {
+            source,
             stop: super::program::EventStop::new(&plan.stop, plan.horizon),
             coefficient_code: coefficients
                 .iter()
@@ -282,6 +287,17 @@ impl Network {
             breakpoints,
         }
     }
+}
+
+/// The order in which selection scans reactions: higher-order (bimolecular) reactions
+/// first, then source order. In swarm models interactions carry most of the propensity, so
+/// the linear search stops earlier. The order is fixed per network, so results stay
+/// deterministic; it only decides which uniform draw maps to which reaction.
+fn search_order(reactions: &[crate::lower::LoweredReaction]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..reactions.len()).collect();
+    let degree = |i: &usize| reactions[*i].reactants.iter().map(|(_, m)| *m).sum::<u32>();
+    order.sort_by_key(|i| std::cmp::Reverse(degree(i)));
+    order
 }
 
 fn reads_of(lr: &crate::lower::LoweredReaction, cr: &CompiledReaction) -> Vec<u32> {
