@@ -141,6 +141,12 @@ impl<'a> Inferer<'a> {
         if let Some(e) = &x.sample_every {
             self.constant(e, Want::Num(Dim::TIME), "the sampling interval");
         }
+        if let Some(b) = &x.backend
+            && let Some(d) = crate::lower::backend_problem(b)
+        {
+            self.errors.push(d);
+        }
+        self.stop_has_time_limit();
         if let Some(e) = &x.stop {
             self.expect(e, Want::Bool, "a stop condition");
         }
@@ -154,6 +160,27 @@ impl<'a> Inferer<'a> {
         }
         for s in &x.sweeps {
             self.sweep(s);
+        }
+    }
+
+    /// Every run needs a time limit: a top-level `or t >= T` term of the stop condition.
+    fn stop_has_time_limit(&mut self) {
+        let x = &self.m.experiment;
+        let Some(span) = x.span else { return };
+        let Some(stop) = &x.stop else {
+            self.errors.push(
+                Diagnostic::error("SW009", "the experiment has no stop condition")
+                    .at(span, "add `stop when ... or t >= T` here")
+                    .help("every run needs a time limit, e.g. `stop when t >= 50 s`"),
+            );
+            return;
+        };
+        if !has_time_limit(stop) {
+            self.errors.push(
+                Diagnostic::error("SW009", "the stop condition sets no time limit")
+                    .at(stop.span, "runs might never end")
+                    .help("add a limit to the condition, e.g. `... or t >= 10 s`"),
+            );
         }
     }
 
@@ -802,6 +829,16 @@ impl<'a> Inferer<'a> {
             return None;
         }
         Some(ic.join(ia, ty).join(ib, ty))
+    }
+}
+
+/// Whether a top-level `or` term of `e` is `t >= T`, `t > T`, `T <= t` or `T < t`.
+fn has_time_limit(e: &Expr) -> bool {
+    match &e.node {
+        ExprKind::Binary(BinaryOp::Or, a, b) => has_time_limit(a) || has_time_limit(b),
+        ExprKind::Binary(BinaryOp::Ge | BinaryOp::Gt, a, _) => a.node == ExprKind::Time,
+        ExprKind::Binary(BinaryOp::Le | BinaryOp::Lt, _, b) => b.node == ExprKind::Time,
+        _ => false,
     }
 }
 

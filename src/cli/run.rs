@@ -47,6 +47,10 @@ pub fn execute(a: RunArgs) -> i32 {
         eprintln!("error: unknown or unavailable back-end `{b}` (available: ssa)");
         return EXIT_USAGE;
     }
+    if a.threads > 1024 {
+        eprintln!("error: --threads {} is more than 1024", a.threads);
+        return EXIT_USAGE;
+    }
     if a.replicates == Some(0) {
         eprintln!("error: --replicates must be at least 1");
         return EXIT_USAGE;

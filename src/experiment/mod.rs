@@ -59,6 +59,7 @@ pub fn prepare(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<D
         .retain(|axis| !overrides.params.contains_key(&axis.param));
     settings.replicates = overrides.replicates.unwrap_or(settings.replicates);
     settings.seed = overrides.seed.unwrap_or(settings.seed);
+    check_size(model, &settings)?;
     let mut conditions = Vec::new();
     let mut errors = Vec::new();
     for (index, swept) in grid(&settings).into_iter().enumerate() {
@@ -99,6 +100,33 @@ pub fn prepare(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<D
         param_names,
         conditions,
     })
+}
+
+/// Runs are kept in memory until they are summarised: refuse sizes that cannot fit.
+pub const MAX_RUNS: u64 = 50_000_000;
+
+fn check_size(model: &Model, settings: &Settings) -> Result<(), Vec<Diagnostic>> {
+    let conditions = settings
+        .sweeps
+        .iter()
+        .fold(1u64, |n, a| n.saturating_mul(a.values.len() as u64));
+    let runs = conditions.saturating_mul(settings.replicates);
+    if runs <= MAX_RUNS {
+        return Ok(());
+    }
+    let mut d = Diagnostic::error(
+        "SW008",
+        format!(
+            "the experiment asks for {runs} runs ({conditions} conditions x {} replicates); the limit is {MAX_RUNS}",
+            settings.replicates
+        ),
+    );
+    if let Some(span) = model.experiment.span {
+        d = d.at(span, "too many runs");
+    }
+    Err(vec![d.help(
+        "reduce the replicates or the sweep, or split the sweep over several files",
+    )])
 }
 
 /// The cartesian product of the sweep axes, first axis slowest.

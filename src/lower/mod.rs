@@ -10,7 +10,7 @@ mod settings;
 
 pub use ex::Ex;
 pub use plan::{Law, LoweredReaction, Plan, ReactionSet, TimedChange};
-pub use settings::{Settings, SweepAxis, settings};
+pub use settings::{Settings, SweepAxis, backend_problem, settings};
 
 use crate::ast::{Binders, Expr, ExprKind, UnaryOp};
 use crate::check::builtins::{self, Builtin};

@@ -27,27 +27,49 @@ pub const DEFAULT_REPLICATES: u64 = 100;
 pub const DEFAULT_SEED: u64 = 1;
 const MAX_SWEEP_POINTS: usize = 100_000;
 
+/// The diagnostic for a back-end name this version cannot run, if any.
+pub fn backend_problem(b: &crate::ast::Ident) -> Option<Diagnostic> {
+    if BACKENDS.contains(&b.node.as_str()) {
+        return None;
+    }
+    let d = Diagnostic::error("SW009", format!("unknown back-end `{}`", b.node))
+        .at(b.span, "not a back-end");
+    Some(if PLANNED_BACKENDS.contains(&b.node.as_str()) {
+        d.help(format!(
+            "the `{}` back-end is not available in this version; available: {}",
+            b.node,
+            BACKENDS.join(", ")
+        ))
+    } else {
+        let hint = match crate::check::suggest(
+            &b.node,
+            BACKENDS.iter().chain(PLANNED_BACKENDS).copied(),
+        ) {
+            Some(s) if PLANNED_BACKENDS.contains(&s.as_str()) => {
+                format!("did you mean `{s}`? It is not available in this version; ")
+            }
+            Some(s) => format!("did you mean `{s}`? "),
+            None => String::new(),
+        };
+        d.help(format!(
+            "{hint}available back-ends: {}",
+            BACKENDS.join(", ")
+        ))
+    })
+}
+
 pub fn settings(model: &Model) -> Result<Settings, Vec<Diagnostic>> {
     let mut lw = Lowerer::new(model, vec![None; model.params.len()]);
     let x = &model.experiment;
     let backend = match &x.backend {
         None => "ssa".to_string(),
-        Some(b) if BACKENDS.contains(&b.node.as_str()) => b.node.clone(),
-        Some(b) => {
-            let mut d = Diagnostic::error("SW009", format!("unknown back-end `{}`", b.node))
-                .at(b.span, "not a back-end");
-            d = if PLANNED_BACKENDS.contains(&b.node.as_str()) {
-                d.help(format!(
-                    "the `{}` back-end is not available in this version; available: {}",
-                    b.node,
-                    BACKENDS.join(", ")
-                ))
-            } else {
-                d.help(format!("available back-ends: {}", BACKENDS.join(", ")))
-            };
-            lw.error(d);
-            String::new()
-        }
+        Some(b) => match backend_problem(b) {
+            None => b.node.clone(),
+            Some(d) => {
+                lw.error(d);
+                String::new()
+            }
+        },
     };
     let replicates = x
         .replicates

@@ -35,6 +35,10 @@ pub struct RunError {
     pub reaction: Option<usize>,
 }
 
+/// Counts stay exact as floats up to 2^53; a run that goes past it is stopped with an error.
+const MAX_COUNT: i64 = 1 << 53;
+/// A run that needs more events than this is almost surely a runaway model.
+const MAX_EVENTS: u64 = 2_000_000_000;
 /// Recompute the running total from scratch this often, so rounding cannot accumulate.
 const RESUM_EVERY: u64 = 512;
 /// Target number of bounding events per thinning window: longer windows bound less often,
@@ -192,6 +196,28 @@ impl<'a> Engine<'a> {
 
     #[cold]
     #[inline(never)]
+    fn bad_count(&self, j: usize, s: u32) -> RunError {
+        let name = &self.plan.net.reactions[self.net.source[j]].name;
+        let species = &self.plan.net.species[s as usize];
+        let message = if self.x[s as usize] < 0 {
+            format!(
+                "reaction `{name}` fired with too few {species} and made its count negative at t = {}; its propensity must be 0 when a reactant is missing",
+                self.t
+            )
+        } else {
+            format!(
+                "the count of {species} passed {MAX_COUNT} at t = {} (reaction `{name}`); is it growing without bound?",
+                self.t
+            )
+        };
+        RunError {
+            message,
+            reaction: Some(self.net.source[j]),
+        }
+    }
+
+    #[cold]
+    #[inline(never)]
     fn bad_value(&self, j: usize, v: f64) -> RunError {
         let name = &self.plan.net.reactions[self.net.source[j]].name;
         let what = if v.is_nan() {
@@ -214,20 +240,19 @@ impl<'a> Engine<'a> {
             let v = &mut self.x[s as usize];
             *v += d;
             self.xf[s as usize] = *v as f64;
-            if *v < 0 {
-                let (name, sp) = (
-                    &self.plan.net.reactions[self.net.source[j]].name,
-                    &self.plan.net.species[s as usize],
-                );
-                let message = format!(
-                    "reaction `{name}` fired with too few {sp} and made its count negative at t = {}; its propensity must be 0 when a reactant is missing",
-                    self.t
-                );
-                return Err(RunError {
-                    message,
-                    reaction: Some(self.net.source[j]),
-                });
+            if !(0..=MAX_COUNT).contains(v) {
+                return Err(self.bad_count(j, s));
             }
+        }
+        if self.events >= MAX_EVENTS {
+            let message = format!(
+                "the run exceeded {MAX_EVENTS} events by t = {}; is a species growing without bound?",
+                self.t
+            );
+            return Err(RunError {
+                message,
+                reaction: None,
+            });
         }
         self.events += 1;
         let mut change = 0.0;
