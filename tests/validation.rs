@@ -131,3 +131,13 @@ fn step_immigration_is_poisson_with_the_piecewise_mean() {
     };
     dsmts("step_immigration.swarm", &truth);
 }
+
+#[test]
+fn competing_decays_split_a_shared_channel_by_rate() {
+    let (a, b, x0) = (0.1, 0.3, 1000.0);
+    let truth = move |t: f64| {
+        let p = a / (a + b) * (1.0 - f64::exp(-(a + b) * t));
+        (x0 * p, x0 * p * (1.0 - p))
+    };
+    dsmts("competing_decay.swarm", &truth);
+}

@@ -132,29 +132,45 @@ impl<'a> Engine<'a> {
                 return Ok(false);
             }
             self.t = t_next;
-            let j = self.select(rng.uniform() * self.total);
+            let (j, rest) = self.select(rng.uniform() * self.total);
             if !self.exact[j] && !self.accept(j, rng)? {
                 continue;
             }
-            self.fire(j)?;
+            let m = self.member(j, rest);
+            self.fire(m)?;
             if self.net.stop.holds(&self.x, self.t) {
                 return Ok(true);
             }
         }
     }
 
-    /// The reaction whose cumulative bound first exceeds `target` (in [0, total)).
-    /// Rounding can leave `target` just past the end; the last reaction with a positive
-    /// bound is then chosen.
+    /// The channel whose cumulative bound first exceeds `target` (in [0, total)), and what
+    /// is left of `target` within it. Rounding can leave `target` just past the end; the
+    /// last channel with a positive bound is then chosen.
     #[inline]
-    fn select(&self, mut target: f64) -> usize {
+    fn select(&self, mut target: f64) -> (usize, f64) {
         for (j, &a) in self.a.iter().enumerate() {
             if target < a {
-                return j;
+                return (j, target);
             }
             target -= a;
         }
-        self.a.iter().rposition(|a| *a > 0.0).unwrap_or(0)
+        let j = self.a.iter().rposition(|a| *a > 0.0).unwrap_or(0);
+        (j, 0.0)
+    }
+
+    /// Which member of channel j fires: `rest / a[j]` is uniform in [0, 1) given j, and
+    /// members split the channel in proportion to their scales.
+    #[inline]
+    fn member(&self, j: usize, rest: f64) -> usize {
+        let (start, end) = self.net.member_range[j];
+        if end - start == 1 {
+            return start;
+        }
+        let u = rest / self.a[j];
+        (start..end)
+            .find(|&m| u < self.net.members[m].cumulative)
+            .unwrap_or(end - 1)
     }
 
     fn resum(&mut self) {
@@ -196,8 +212,9 @@ impl<'a> Engine<'a> {
 
     #[cold]
     #[inline(never)]
-    fn bad_count(&self, j: usize, s: u32) -> RunError {
-        let name = &self.plan.net.reactions[self.net.source[j]].name;
+    fn bad_count(&self, m: usize, s: u32) -> RunError {
+        let source = self.net.members[m].source;
+        let name = &self.plan.net.reactions[source].name;
         let species = &self.plan.net.species[s as usize];
         let message = if self.x[s as usize] < 0 {
             format!(
@@ -212,14 +229,14 @@ impl<'a> Engine<'a> {
         };
         RunError {
             message,
-            reaction: Some(self.net.source[j]),
+            reaction: Some(source),
         }
     }
 
     #[cold]
     #[inline(never)]
     fn bad_value(&self, j: usize, v: f64) -> RunError {
-        let name = &self.plan.net.reactions[self.net.source[j]].name;
+        let name = &self.plan.net.reactions[self.net.channel_source(j)].name;
         let what = if v.is_nan() {
             "not a number".to_string()
         } else {
@@ -230,13 +247,14 @@ impl<'a> Engine<'a> {
                 "the propensity of reaction `{name}` is {what} at t = {}",
                 self.t
             ),
-            reaction: Some(self.net.source[j]),
+            reaction: Some(self.net.channel_source(j)),
         }
     }
 
+    /// Apply member m's change of state and refresh the channels that read it.
     fn fire(&mut self, j: usize) -> Result<(), RunError> {
         let net = self.net;
-        for &(s, d) in &net.reactions[j].delta {
+        for &(s, d) in &net.members[j].delta {
             let v = &mut self.x[s as usize];
             *v += d;
             self.xf[s as usize] = *v as f64;
@@ -330,7 +348,7 @@ impl<'a> Engine<'a> {
                 .map(|k| {
                     format!(
                         "reaction `{}`",
-                        self.plan.net.reactions[self.net.source[k]].name
+                        self.plan.net.reactions[self.net.channel_source(k)].name
                     )
                 })
                 .unwrap_or_else(|| "a time-varying rate".into());

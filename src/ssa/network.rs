@@ -121,11 +121,13 @@ impl CompiledReaction {
 
 #[derive(Clone, Debug)]
 pub struct Network {
-    /// The engine's reactions are kept in selection-search order (see [`search_order`]);
-    /// `source[j]` is reaction j's index in the lowered plan.
-    pub(crate) source: Vec<usize>,
+    /// The engine's unit is the channel (see [`channel_key`]), kept in selection-search
+    /// order (see [`search_order`]); each channel's members are
+    /// `members[member_range[j].0..member_range[j].1]`.
     pub(crate) reactions: Vec<CompiledReaction>,
-    /// For reaction j: the reactions to refresh after j fires, packed for the hot loop...
+    pub(crate) members: Vec<Member>,
+    pub(crate) member_range: Vec<(usize, usize)>,
+    /// For member m: the channels to refresh after m fires, packed for the hot loop...
     pub(crate) refresh_after: Vec<Vec<Hot>>,
     /// ... and those that take the general path.
     pub(crate) refresh_after_general: Vec<Vec<u32>>,
@@ -214,26 +216,100 @@ fn mass_action_ex(reactants: &[(u32, u32)], scale: f64) -> Ex {
     e
 }
 
+/// One way a channel can fire: a source reaction with its own change of state.
+#[derive(Clone, Debug)]
+pub(crate) struct Member {
+    /// Index of the reaction in the lowered plan (for names in errors).
+    pub source: usize,
+    pub delta: Vec<(u32, i64)>,
+    /// Cumulative share of the channel's scale up to and including this member.
+    pub cumulative: f64,
+}
+
+/// Reactions whose propensities are the same function of the state up to a constant
+/// factor (same reactants, same time-varying rate constant or none) share one channel:
+/// one propensity to refresh and to scan, split among members only when it fires. In
+/// CDCI the six discoveries (all `U -> C[i]`) become one channel and `C[i] + C[j]` and
+/// `C[j] + C[i]` inhibitions another, so an event refreshes about half as many values.
+fn channel_key(r: &CompiledReaction) -> Option<(u8, u32, u32, u32)> {
+    let coef = match r.rate {
+        Rate::Constant => 0,
+        Rate::TimeCoefficient(c) => c as u32 + 1,
+        Rate::Propensity { .. } => return None,
+    };
+    match r.kernel {
+        Kernel::Zero => Some((0, 0, 0, coef)),
+        Kernel::One(a) => Some((1, a, 0, coef)),
+        Kernel::Two(a, b) => Some((2, a.min(b), a.max(b), coef)),
+        Kernel::Square(a) => Some((3, a, 0, coef)),
+        Kernel::General(_) => None,
+    }
+}
+
+/// Merge compiled reactions (in source order) into channels; returns the channels and
+/// each channel's members.
+fn channels(
+    compiled: Vec<CompiledReaction>,
+) -> (Vec<CompiledReaction>, Vec<Vec<(usize, CompiledReaction)>>) {
+    let mut keys: Vec<Option<(u8, u32, u32, u32)>> = Vec::new();
+    let mut groups: Vec<Vec<(usize, CompiledReaction)>> = Vec::new();
+    for (i, r) in compiled.into_iter().enumerate() {
+        let key = channel_key(&r);
+        match key.and_then(|k| keys.iter().position(|q| *q == Some(k))) {
+            Some(g) => groups[g].push((i, r)),
+            None => {
+                keys.push(key);
+                groups.push(vec![(i, r)]);
+            }
+        }
+    }
+    let heads = groups
+        .iter()
+        .map(|g| {
+            let mut head = g[0].1.clone();
+            head.scale = g.iter().map(|(_, r)| r.scale).sum();
+            head
+        })
+        .collect();
+    (heads, groups)
+}
+
 impl Network {
     pub fn new(plan: &Plan) -> Network {
         let net = &plan.net;
-        let source = search_order(&net.reactions);
-        let lowered: Vec<&crate::lower::LoweredReaction> =
-            source.iter().map(|&i| &net.reactions[i]).collect();
         let mut coefficients = Vec::new();
-        let reactions: Vec<CompiledReaction> = lowered
+        let compiled: Vec<CompiledReaction> = net
+            .reactions
             .iter()
             .map(|r| compile(r, net.size, &mut coefficients))
             .collect();
-        let reads: Vec<Vec<u32>> = lowered
+        let (heads, groups) = channels(compiled);
+        let order = search_order(&heads, &groups, &net.reactions);
+        let reactions: Vec<CompiledReaction> = order.iter().map(|&g| heads[g].clone()).collect();
+        let mut members = Vec::new();
+        let mut member_range = Vec::new();
+        for &g in &order {
+            let start = members.len();
+            let total = heads[g].scale;
+            let mut running = 0.0;
+            for (source, r) in &groups[g] {
+                running += r.scale;
+                members.push(Member {
+                    source: *source,
+                    delta: r.delta.clone(),
+                    cumulative: running / total,
+                });
+            }
+            member_range.push((start, members.len()));
+        }
+        let reads: Vec<Vec<u32>> = order
             .iter()
-            .zip(&reactions)
-            .map(|(lr, cr)| reads_of(lr, cr))
+            .map(|&g| reads_of(&net.reactions[groups[g][0].0], &heads[g]))
             .collect();
-        let dependents: Vec<Vec<u32>> = reactions
+        let dependents: Vec<Vec<u32>> = members
             .iter()
-            .map(|r| {
-                let changed: Vec<u32> = r.delta.iter().map(|(s, _)| *s).collect();
+            .map(|m| {
+                let changed: Vec<u32> = m.delta.iter().map(|(s, _)| *s).collect();
                 (0..reactions.len() as u32)
                     .filter(|k| reads[*k as usize].iter().any(|s| changed.contains(s)))
                     .collect()
@@ -249,10 +325,6 @@ impl Network {
             .enumerate()
             .map(|(k, r)| Hot::of(k, r, one))
             .collect();
-        let refresh_after = dependents
-            .iter()
-            .map(|ks| ks.iter().filter_map(|k| hot[*k as usize]).collect())
-            .collect();
         for h in hot.iter().flatten() {
             // The engine's hot loop indexes without bounds checks on the strength of this.
             assert!(
@@ -263,6 +335,10 @@ impl Network {
                 "hot entry out of range"
             );
         }
+        let refresh_after = dependents
+            .iter()
+            .map(|ks| ks.iter().filter_map(|k| hot[*k as usize]).collect())
+            .collect();
         let refresh_after_general = dependents
             .iter()
             .map(|ks| {
@@ -273,7 +349,8 @@ impl Network {
             })
             .collect();
         Network {
-            source,
+            members,
+            member_range,
             stop: super::program::EventStop::new(&plan.stop, plan.horizon),
             coefficient_code: coefficients
                 .iter()
@@ -287,16 +364,31 @@ impl Network {
             breakpoints,
         }
     }
+
+    /// The source reaction named in errors about channel j (its first member).
+    pub(crate) fn channel_source(&self, j: usize) -> usize {
+        self.members[self.member_range[j].0].source
+    }
 }
 
-/// The order in which selection scans reactions: higher-order (bimolecular) reactions
-/// first, then source order. In swarm models interactions carry most of the propensity, so
-/// the linear search stops earlier. The order is fixed per network, so results stay
-/// deterministic; it only decides which uniform draw maps to which reaction.
-fn search_order(reactions: &[crate::lower::LoweredReaction]) -> Vec<usize> {
-    let mut order: Vec<usize> = (0..reactions.len()).collect();
-    let degree = |i: &usize| reactions[*i].reactants.iter().map(|(_, m)| *m).sum::<u32>();
-    order.sort_by_key(|i| std::cmp::Reverse(degree(i)));
+/// The order in which selection scans channels: higher-order (bimolecular) ones first, then
+/// source order. In swarm models interactions carry most of the propensity, so the linear
+/// search stops earlier. The order is fixed per network, so results stay deterministic; it
+/// only decides which uniform draw maps to which reaction.
+fn search_order(
+    heads: &[CompiledReaction],
+    groups: &[Vec<(usize, CompiledReaction)>],
+    lowered: &[crate::lower::LoweredReaction],
+) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..heads.len()).collect();
+    let degree = |g: &usize| {
+        lowered[groups[*g][0].0]
+            .reactants
+            .iter()
+            .map(|(_, m)| *m)
+            .sum::<u32>()
+    };
+    order.sort_by_key(|g| std::cmp::Reverse(degree(g)));
     order
 }
 
@@ -326,4 +418,37 @@ fn breakpoints(plan: &Plan, reactions: &[CompiledReaction], coefficients: &[Ex])
     b.sort_by(f64::total_cmp);
     b.dedup();
     b
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Network;
+
+    #[test]
+    fn same_shaped_reactions_share_a_channel() {
+        let text = "species X = 5\nspecies Y = 0\nspecies Z = 0\n\
+            reaction a: X -> Y rate 1\nreaction b: X -> Z rate 2\n\
+            reaction c: Y + Z -> 0 rate 1\nreaction d: Z + Y -> X rate 1\n\
+            reaction e: X -> 0 propensity 0.5 * X\n\
+            experiment {\n stop when t >= 1 s\n}\n";
+        let loaded =
+            crate::loader::load_source(std::path::Path::new("t.swarm"), text.into()).unwrap();
+        let checked = crate::check::check(&loaded);
+        let x = crate::experiment::prepare(&checked.model, &Default::default()).unwrap();
+        let net = Network::new(&x.conditions[0].plan);
+        // {a, b} share X; {c, d} share Y Z; the explicit propensity stands alone.
+        assert_eq!(net.reactions.len(), 3);
+        assert_eq!(net.members.len(), 5);
+        let (start, end) = net.member_range[net
+            .member_range
+            .iter()
+            .position(|(s, e)| e - s == 2 && net.members[*s].source == 0)
+            .unwrap()];
+        assert_eq!(end - start, 2);
+        assert!(
+            (net.members[start].cumulative - 1.0 / 3.0).abs() < 1e-12,
+            "a has a third of the channel"
+        );
+        assert_eq!(net.members[start + 1].cumulative, 1.0);
+    }
 }
