@@ -133,10 +133,17 @@ impl<'a> Engine<'a> {
             }
             self.t = t_next;
             let (j, rest) = self.select(rng.uniform() * self.total);
-            if !self.exact[j] && !self.accept(j, rng)? {
-                continue;
+            // `rest / a[j]` is uniform in [0, 1) given j. It decides acceptance (thinning)
+            // and, rescaled, which member fires: given acceptance, u / p is again uniform.
+            let mut u = rest / self.a[j];
+            if !self.exact[j] {
+                let p = self.acceptance(j)?;
+                if u >= p {
+                    continue;
+                }
+                u /= p;
             }
-            let m = self.member(j, rest);
+            let m = self.member(j, u);
             self.fire(m)?;
             if self.net.stop.holds(&self.x, self.t) {
                 return Ok(true);
@@ -159,15 +166,14 @@ impl<'a> Engine<'a> {
         (j, 0.0)
     }
 
-    /// Which member of channel j fires: `rest / a[j]` is uniform in [0, 1) given j, and
-    /// members split the channel in proportion to their scales.
+    /// Which member of channel j fires, given `u` uniform in [0, 1): members split the
+    /// channel in proportion to their scales.
     #[inline]
-    fn member(&self, j: usize, rest: f64) -> usize {
+    fn member(&self, j: usize, u: f64) -> usize {
         let (start, end) = self.net.member_range[j];
         if end - start == 1 {
             return start;
         }
-        let u = rest / self.a[j];
         (start..end)
             .find(|&m| u < self.net.members[m].cumulative)
             .unwrap_or(end - 1)
@@ -183,23 +189,21 @@ impl<'a> Engine<'a> {
         self.a[k] = new;
     }
 
-    fn accept(&mut self, j: usize, rng: &mut Stream) -> Result<bool, RunError> {
-        let actual = self.exact_propensity(j, self.t)?;
-        Ok(rng.uniform() * self.a[j] < actual)
-    }
-
-    fn exact_propensity(&self, j: usize, t: f64) -> Result<f64, RunError> {
+    /// Thinning: the ratio of channel j's propensity now to its window bound. For a
+    /// time-varying rate constant the state factor cancels, leaving the constant's ratio.
+    fn acceptance(&self, j: usize) -> Result<f64, RunError> {
         let r = &self.net.reactions[j];
-        let v = match &r.rate {
-            Rate::Constant => r.scale * r.kernel.combinations(&self.x),
+        match &r.rate {
+            Rate::Constant => Ok(1.0),
             Rate::TimeCoefficient(c) => {
-                self.net.coefficient_code[*c].eval(&self.x, t)
-                    * r.scale
-                    * r.kernel.combinations(&self.x)
+                let now =
+                    self.check_value(j, self.net.coefficient_code[*c].eval(&self.x, self.t))?;
+                Ok(now / self.slots[*c + 1])
             }
-            Rate::Propensity { expr, .. } => expr.eval(&self.x, t),
-        };
-        self.check_value(j, v)
+            Rate::Propensity { expr, .. } => {
+                Ok(self.check_value(j, expr.eval(&self.x, self.t))? / self.a[j])
+            }
+        }
     }
 
     #[inline]
@@ -406,7 +410,9 @@ impl<'a> Engine<'a> {
         let end = end.next_down().max(self.t);
         let mut all_exact = true;
         for (c, e) in net.coefficients.iter().enumerate() {
-            let b = bounds(e, &self.x, self.t, end);
+            let b = net.coefficient_code[c]
+                .bounds(self.t, end)
+                .unwrap_or_else(|| bounds(e, &self.x, self.t, end));
             self.coef_exact[c] = b.is_point();
             all_exact &= b.is_point();
             self.slots[c + 1] = if b.is_point() {

@@ -348,6 +348,19 @@ impl Coefficient {
         }
     }
 
+    /// Bounds over [t0, t1] for the closed forms (all monotone in t, so the end values are
+    /// the bounds); `None` for general code, which the caller bounds by interval arithmetic.
+    pub fn bounds(&self, t0: f64, t1: f64) -> Option<crate::lower::interval::Interval> {
+        if matches!(self, Coefficient::Code(_)) {
+            return None;
+        }
+        let (a, b) = (self.eval(&[], t0), self.eval(&[], t1));
+        Some(crate::lower::interval::Interval {
+            lo: a.min(b),
+            hi: a.max(b),
+        })
+    }
+
     #[inline]
     pub fn eval(&self, x: &[i64], t: f64) -> f64 {
         match self {
