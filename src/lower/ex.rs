@@ -158,9 +158,8 @@ impl Ex {
         }
     }
 
-    /// `Some((slope, intercept))` when the expression is `slope * t + intercept` with the
-    /// state held fixed (species count as constants here only if `x` is given).
-    fn affine(&self) -> Option<(f64, f64)> {
+    /// `Some((slope, intercept))` when the expression is `slope * t + intercept`.
+    pub fn affine(&self) -> Option<(f64, f64)> {
         match self {
             Ex::Const(v) => Some((0.0, *v)),
             Ex::Time => Some((1.0, 0.0)),

@@ -323,25 +323,24 @@ pub enum Coefficient {
 impl Coefficient {
     pub fn new(e: &Ex) -> Coefficient {
         let (scale, inner) = strip_scale(e);
-        let affine = |x: &Ex| affine(x);
         match inner {
-            Ex::Call(Builtin::Ramp, args) if affine(&args[0]).is_some() => {
-                let (slope, intercept) = affine(&args[0]).expect("checked");
+            Ex::Call(Builtin::Ramp, args) if args[0].affine().is_some() => {
+                let (slope, intercept) = args[0].affine().expect("checked");
                 Coefficient::Ramp {
                     scale,
                     slope,
                     intercept,
                 }
             }
-            Ex::Call(Builtin::Step, args) if affine(&args[0]).is_some() => {
-                let (slope, intercept) = affine(&args[0]).expect("checked");
+            Ex::Call(Builtin::Step, args) if args[0].affine().is_some() => {
+                let (slope, intercept) = args[0].affine().expect("checked");
                 Coefficient::Step {
                     scale,
                     slope,
                     intercept,
                 }
             }
-            _ => match affine(e) {
+            _ => match e.affine() {
                 Some((slope, intercept)) => Coefficient::Affine { slope, intercept },
                 None => Coefficient::Code(Program::new(e)),
             },
@@ -406,30 +405,6 @@ fn strip_scale(e: &Ex) -> (f64, &Ex) {
             (s / b.constant().expect("checked"), inner)
         }
         _ => (1.0, e),
-    }
-}
-
-/// `(slope, intercept)` when `e` is affine in `t`.
-fn affine(e: &Ex) -> Option<(f64, f64)> {
-    match e {
-        Ex::Const(v) => Some((0.0, *v)),
-        Ex::Time => Some((1.0, 0.0)),
-        Ex::Neg(a) => affine(a).map(|(s, c)| (-s, -c)),
-        Ex::Bin(BinaryOp::Add, a, b) => affine(a)
-            .zip(affine(b))
-            .map(|((s1, c1), (s2, c2))| (s1 + s2, c1 + c2)),
-        Ex::Bin(BinaryOp::Sub, a, b) => affine(a)
-            .zip(affine(b))
-            .map(|((s1, c1), (s2, c2))| (s1 - s2, c1 - c2)),
-        Ex::Bin(BinaryOp::Mul, a, b) => match (affine(a)?, affine(b)?) {
-            ((0.0, k), (s, c)) | ((s, c), (0.0, k)) => Some((k * s, k * c)),
-            _ => None,
-        },
-        Ex::Bin(BinaryOp::Div, a, b) => match (affine(a)?, affine(b)?) {
-            ((s, c), (0.0, k)) if k != 0.0 => Some((s / k, c / k)),
-            _ => None,
-        },
-        _ => None,
     }
 }
 
