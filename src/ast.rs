@@ -177,6 +177,42 @@ pub struct TimedEvent {
     pub span: Span,
 }
 
+/// `states U = S, C[i in 1..n]`: a state and how many robots start in it (default 0).
+#[derive(Clone, Debug, PartialEq)]
+pub struct StateDecl {
+    pub name: Ident,
+    pub binders: Binders,
+    pub initial: Option<Expr>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Trigger {
+    /// `on message from C[i]`: a robot in this state hears one in `C[i]`.
+    Message(SpeciesRef),
+    /// `on discovery(i)`: the robot finds option i.
+    Discovery(Expr),
+}
+
+/// `transition name[binders]: A -> B on ... rate r`
+#[derive(Clone, Debug, PartialEq)]
+pub struct Transition {
+    pub name: Ident,
+    pub binders: Binders,
+    pub from: SpeciesRef,
+    pub to: SpeciesRef,
+    pub trigger: Option<Trigger>,
+    pub law: RateLaw,
+    pub span: Span,
+}
+
+/// A probabilistic finite state machine.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Behaviour {
+    pub name: Ident,
+    pub states: Vec<StateDecl>,
+    pub transitions: Vec<Transition>,
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub enum Item {
     Import(Import),
@@ -199,6 +235,7 @@ pub enum Item {
     },
     Reaction(Reaction),
     At(TimedEvent),
+    Behaviour(Box<Behaviour>),
     Experiment(Box<Experiment>),
 }
 

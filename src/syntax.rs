@@ -125,6 +125,11 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         Rule::reaction => "`reaction`",
         Rule::at_event => "`at`",
         Rule::experiment => "`experiment`",
+        Rule::behaviour => "`behaviour`",
+        Rule::states => "`states`",
+        Rule::transition => "`transition`",
+        Rule::trigger => "`on`",
+        Rule::on_message | Rule::on_discovery => "`message from ...` or `discovery(...)`",
         Rule::EOI => "end of file",
         Rule::binders => "`[`",
         Rule::rate_law | Rule::mass_action | Rule::propensity => "`rate` or `propensity`",
@@ -240,6 +245,7 @@ impl Cx {
                 })
             }
             Rule::experiment => Item::Experiment(Box::new(self.experiment(inner, span))),
+            Rule::behaviour => Item::Behaviour(Box::new(self.behaviour(inner))),
             r => unreachable!("grammar produced an unexpected item {r:?}"),
         }
     }
@@ -345,6 +351,88 @@ impl Cx {
         SpeciesRef {
             name,
             indices,
+            span,
+        }
+    }
+
+    fn behaviour(&mut self, mut inner: pest::iterators::Pairs<Rule>) -> Behaviour {
+        let name = self.ident(inner.next().unwrap());
+        let mut b = Behaviour {
+            name,
+            states: vec![],
+            transitions: vec![],
+        };
+        for entry in inner {
+            let span = self.span(&entry);
+            if entry.as_rule() == Rule::states {
+                for decl in entry.into_inner() {
+                    b.states.push(self.state_decl(decl));
+                }
+            } else {
+                b.transitions
+                    .push(self.transition(entry.into_inner(), span));
+            }
+        }
+        b
+    }
+
+    fn state_decl(&mut self, p: P) -> StateDecl {
+        let mut d = StateDecl {
+            name: Spanned::new(String::new(), self.span(&p)),
+            binders: Binders::default(),
+            initial: None,
+        };
+        for (k, part) in p.into_inner().enumerate() {
+            match part.as_rule() {
+                Rule::ident if k == 0 => d.name = self.ident(part),
+                Rule::binders => d.binders = self.binders(part),
+                _ => d.initial = Some(self.expr(part)),
+            }
+        }
+        d
+    }
+
+    fn transition(&mut self, mut inner: pest::iterators::Pairs<Rule>, span: Span) -> Transition {
+        let name = self.ident(inner.next().unwrap());
+        let mut next = inner.next().unwrap();
+        let binders = if next.as_rule() == Rule::binders {
+            let b = self.binders(next);
+            next = inner.next().unwrap();
+            b
+        } else {
+            Binders::default()
+        };
+        let from = self.species_ref(next);
+        let to = self.species_ref(inner.next().unwrap());
+        let mut next = inner.next().unwrap();
+        let trigger = if next.as_rule() == Rule::trigger {
+            let t = next.into_inner().next().unwrap();
+            next = inner.next().unwrap();
+            let is_message = t.as_rule() == Rule::on_message;
+            let arg = t.into_inner().next().unwrap();
+            Some(if is_message {
+                Trigger::Message(self.species_ref(arg))
+            } else {
+                Trigger::Discovery(self.expr(arg))
+            })
+        } else {
+            None
+        };
+        let law_pair = next.into_inner().next().unwrap();
+        let is_mass_action = law_pair.as_rule() == Rule::mass_action;
+        let e = self.expr(law_pair.into_inner().next().unwrap());
+        let law = if is_mass_action {
+            RateLaw::MassAction(e)
+        } else {
+            RateLaw::Propensity(e)
+        };
+        Transition {
+            name,
+            binders,
+            from,
+            to,
+            trigger,
+            law,
             span,
         }
     }

@@ -125,7 +125,29 @@ fn add_item(
         }
         Item::Reaction(r) => add_reaction(m, r, errors),
         Item::At(ev) => m.events.push(ev.clone()),
+        Item::Behaviour(b) => add_behaviour(m, b, at, errors),
         Item::Experiment(x) => add_experiment(m, x, is_root, at, errors),
+    }
+}
+
+fn add_behaviour(
+    m: &mut Model,
+    b: &ast::Behaviour,
+    at: &mut std::collections::BTreeMap<String, Span>,
+    errors: &mut Vec<Diagnostic>,
+) {
+    for s in &b.states {
+        if define(m, &s.name, Symbol::Species(m.species.len()), at, errors) {
+            let zero = ast::Expr::new(ast::ExprKind::Number(0.0, Dim::NONE), s.name.span);
+            m.species.push(SpeciesDef {
+                name: s.name.clone(),
+                binders: s.binders.clone(),
+                initial: s.initial.clone().unwrap_or(zero),
+            });
+        }
+    }
+    for r in super::behaviour::reactions(b, errors) {
+        add_reaction(m, &r, errors);
     }
 }
 

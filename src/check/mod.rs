@@ -1,6 +1,7 @@
 //! The checker: merges the loaded units into one namespace ([`collect`]), then infers the type
 //! and unit of every expression in its context ([`infer`]). All problems are reported at once.
 
+mod behaviour;
 pub mod builtins;
 mod collect;
 mod infer;

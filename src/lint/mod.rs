@@ -100,6 +100,10 @@ pub const CHECKER_CODES: &[(&str, &str)] = &[
     ("SW012", "import cycle"),
     ("SW013", "module imported twice"),
     ("SW014", "definition in terms of itself"),
+    (
+        "SW015",
+        "a transition names a state its behaviour does not have",
+    ),
     ("SW020", "a constant rate is negative or not finite"),
 ];
 

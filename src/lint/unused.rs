@@ -7,15 +7,24 @@
 //! `kappa`), and sweeping it silently changes nothing. An unused species is dead state.
 //!
 //! **Example.** `param tau0 = 5 s` in a file whose rates never mention `tau0`.
+//!
+//! Only the scenario's own definitions are checked, and only in a scenario (a file with an
+//! experiment): a module's definitions are its interface, used by the files importing it.
 
 use super::Context;
 use crate::diagnostic::Diagnostic;
+
+/// Whether a definition at `span` is the scenario's own and unused.
+fn unused_here(cx: &Context, name: &crate::ast::Ident) -> bool {
+    let is_scenario = cx.checked.model.experiment.span.is_some();
+    is_scenario && name.span.file == 0 && !cx.checked.used.contains(&name.node)
+}
 
 pub fn parameters(cx: &Context) -> Vec<Diagnostic> {
     let m = &cx.checked.model;
     m.params
         .iter()
-        .filter(|p| !cx.checked.used.contains(&p.name.node))
+        .filter(|p| unused_here(cx, &p.name))
         .map(|p| {
             Diagnostic::warning(
                 "SW101",
@@ -50,7 +59,7 @@ pub fn definitions(cx: &Context) -> Vec<Diagnostic> {
     let lets = m.lets.iter().map(|l| (&l.name, "value"));
     let fns = m.fns.iter().map(|f| (&f.name, "function"));
     lets.chain(fns)
-        .filter(|(n, _)| !cx.checked.used.contains(&n.node))
+        .filter(|(n, _)| unused_here(cx, n))
         .map(|(n, kind)| {
             Diagnostic::warning("SW107", format!("{kind} `{}` is never used", n.node))
                 .at(n.span, format!("unused {kind}"))

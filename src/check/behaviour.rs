@@ -1,0 +1,73 @@
+//! Behaviours (probabilistic finite state machines) as seen by the ssa back-end: each state
+//! is a species counting the robots in it, each transition a reaction (the micro-macro
+//! link of the thesis, eq 4.3):
+//!
+//! - a spontaneous transition `A -> B rate r` is the unimolecular `A -> B` at rate r;
+//! - a discovery `A -> B on discovery(i) rate r` fires at the discovery rate: `A -> B`;
+//! - a transition on a message `A -> B on message from X rate r` is the bimolecular
+//!   `A + X -> B + X` with mass-action constant r (propensity r A X / S).
+//!
+//! Desugaring happens while collecting definitions, so names, units, indices and lints are
+//! checked once, on the generated reactions, with spans pointing at the transitions.
+
+use super::suggest;
+use crate::ast::{Behaviour, Reaction, SpeciesRef, Term, Transition, Trigger};
+use crate::diagnostic::Diagnostic;
+
+/// The reactions of a behaviour's transitions; references to names that are not states of
+/// this behaviour are reported (a transition may only move robots between its own states).
+pub fn reactions(b: &Behaviour, errors: &mut Vec<Diagnostic>) -> Vec<Reaction> {
+    b.transitions
+        .iter()
+        .filter_map(|t| reaction(b, t, errors))
+        .collect()
+}
+
+fn reaction(b: &Behaviour, t: &Transition, errors: &mut Vec<Diagnostic>) -> Option<Reaction> {
+    let mut ok = is_state(b, &t.from, errors) & is_state(b, &t.to, errors);
+    let term = |r: &SpeciesRef| Term {
+        coefficient: None,
+        species: r.clone(),
+    };
+    let (reactants, products) = match &t.trigger {
+        None | Some(Trigger::Discovery(_)) => (vec![term(&t.from)], vec![term(&t.to)]),
+        Some(Trigger::Message(sender)) => {
+            ok &= is_state(b, sender, errors);
+            (
+                vec![term(&t.from), term(sender)],
+                vec![term(&t.to), term(sender)],
+            )
+        }
+    };
+    ok.then(|| Reaction {
+        name: t.name.clone(),
+        binders: t.binders.clone(),
+        reactants,
+        products,
+        law: t.law.clone(),
+        span: t.span,
+    })
+}
+
+fn is_state(b: &Behaviour, r: &SpeciesRef, errors: &mut Vec<Diagnostic>) -> bool {
+    if b.states.iter().any(|s| s.name.node == r.name.node) {
+        return true;
+    }
+    let mut d = Diagnostic::error(
+        "SW015",
+        format!(
+            "`{}` is not a state of behaviour `{}`",
+            r.name.node, b.name.node
+        ),
+    )
+    .at(r.name.span, "unknown state")
+    .at(b.name.span, "behaviour declared here");
+    if let Some(s) = suggest(&r.name.node, b.states.iter().map(|s| s.name.node.as_str())) {
+        d = d.help(format!("did you mean `{s}`?"));
+    } else {
+        let names: Vec<&str> = b.states.iter().map(|s| s.name.node.as_str()).collect();
+        d = d.help(format!("its states are: {}", names.join(", ")));
+    }
+    errors.push(d);
+    false
+}
