@@ -109,3 +109,10 @@ fn lint_lists_its_rules_with_codes() {
         assert!(out.contains(c), "{c} missing from\n{out}");
     }
 }
+
+#[test]
+fn running_a_module_says_there_is_no_experiment() {
+    let (code, _, err) = swarm(&["run", "stdlib/decision/cdci.swarm"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("declares no experiment"), "{err}");
+}

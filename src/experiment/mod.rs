@@ -41,6 +41,11 @@ pub struct Overrides {
 
 /// Resolve settings and every condition's plan. All lowering errors are returned together.
 pub fn prepare(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<Diagnostic>> {
+    if model.experiment.span.is_none() {
+        let d = Diagnostic::error("SW009", "the scenario declares no experiment, so there is nothing to run")
+            .help("add an `experiment { ... stop when t >= T }` block, or import this file as a module from a scenario");
+        return Err(vec![d]);
+    }
     let mut settings = match lower::settings(model) {
         Ok(s) => s,
         Err(mut errors) => {
