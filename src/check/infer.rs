@@ -433,7 +433,7 @@ impl<'a> Inferer<'a> {
             ExprKind::Index(name, ix) => self.indexed(name, ix, e.span),
             ExprKind::Call(name, args) => self.call(name, args, e.span),
             ExprKind::Unary(op, a) => self.unary(*op, a),
-            ExprKind::Binary(op, a, b) => self.binary(*op, a, b, e.span),
+            ExprKind::Binary(op, a, b) => self.binary(*op, a, b),
             ExprKind::If(c, a, b) => self.if_expr(c, a, b),
         }
     }
@@ -455,18 +455,12 @@ impl<'a> Inferer<'a> {
                 species: true,
                 ..Info::num(Dim::NONE)
             }),
-            Symbol::Let(i) | Symbol::Species(i) => {
+            Symbol::Let(_) | Symbol::Species(_) => {
                 let kind = if matches!(sym, Symbol::Let(_)) {
                     "values"
                 } else {
                     "species"
                 };
-                let arity = if matches!(sym, Symbol::Let(_)) {
-                    self.m.lets[i].binders.vars.len()
-                } else {
-                    self.m.species[i].binders.vars.len()
-                };
-                let _ = arity;
                 self.errors.push(
                     Diagnostic::error("SW004", format!("`{n}` is a family of {kind}; pick one with an index, e.g. `{n}[i]`"))
                         .at(span, "needs an index")
@@ -722,7 +716,7 @@ impl<'a> Inferer<'a> {
         }
     }
 
-    fn binary(&mut self, op: BinaryOp, a: &Expr, b: &Expr, span: Span) -> Option<Info> {
+    fn binary(&mut self, op: BinaryOp, a: &Expr, b: &Expr) -> Option<Info> {
         let (ia, ib) = (self.infer(a), self.infer(b));
         let (ia, ib) = (ia?, ib?);
         if op.is_logical() {
@@ -775,7 +769,6 @@ impl<'a> Inferer<'a> {
                 if ia.zero { db } else { da }
             }
         };
-        let _ = span;
         let ty = if op.is_comparison() {
             Ty::Bool
         } else {

@@ -38,8 +38,8 @@ pub fn execute(a: RunArgs) -> i32 {
     let (sources, checked) = crate::load_and_check(&a.file);
     let checked = match checked {
         Ok(c) if !c.has_errors() => c,
-        Ok(c) => return fail(report(&sources, &c.diagnostics)),
-        Err(e) => return fail(report(&sources, &e)),
+        Ok(c) => return fail(&sources, &c.diagnostics),
+        Err(e) => return fail(&sources, &e),
     };
     if let Some(b) = &a.backend
         && b != "ssa"
@@ -69,7 +69,7 @@ pub fn execute(a: RunArgs) -> i32 {
     };
     let x = match experiment::prepare(&checked.model, &overrides) {
         Ok(x) => x,
-        Err(e) => return fail(report(&sources, &e)),
+        Err(e) => return fail(&sources, &e),
     };
     let show_progress = {
         use std::io::IsTerminal;
@@ -112,7 +112,9 @@ pub fn execute(a: RunArgs) -> i32 {
     EXIT_OK
 }
 
-fn fail(_had_errors: bool) -> i32 {
+/// Report diagnostics that stopped the run.
+fn fail(sources: &crate::source::SourceMap, diagnostics: &[crate::diagnostic::Diagnostic]) -> i32 {
+    report(sources, diagnostics);
     EXIT_FAILURE
 }
 
