@@ -15,5 +15,14 @@ fn main() {
             std::process::exit(code);
         }
     };
-    std::process::exit(swarmlang::cli::execute(args));
+    // Parsing and checking recurse over the input; a large stack keeps pathological files
+    // (thousands of nested operators) a diagnostic instead of a stack overflow.
+    let worker = std::thread::Builder::new()
+        .stack_size(256 << 20)
+        .spawn(move || swarmlang::cli::execute(args));
+    let code = match worker.map(|w| w.join()) {
+        Ok(Ok(code)) => code,
+        _ => swarmlang::cli::EXIT_FAILURE,
+    };
+    std::process::exit(code);
 }

@@ -21,6 +21,7 @@ pub fn parse_file(file: FileId, text: &str) -> Result<File, Vec<Diagnostic>> {
         let mut cx = Cx {
             file,
             errors: vec![],
+            depth: 0,
         };
         let items = pair
             .into_inner()
@@ -50,6 +51,7 @@ pub fn parse_expr(file: FileId, text: &str) -> Result<Expr, Vec<Diagnostic>> {
     let mut cx = Cx {
         file,
         errors: vec![],
+        depth: 0,
     };
     let e = cx.expr(pair);
     if cx.errors.is_empty() {
@@ -162,7 +164,14 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
 struct Cx {
     file: FileId,
     errors: Vec<Diagnostic>,
+    /// Current nesting of the expression being converted (see [`MAX_NESTING`]).
+    depth: usize,
 }
+
+/// Expressions nesting deeper than this, or chaining more operators, are rejected: every
+/// later pass walks expressions recursively, and no model needs more.
+const MAX_NESTING: usize = 200;
+const MAX_CHAIN: usize = 2000;
 
 impl Cx {
     fn span(&self, p: &P) -> Span {
@@ -499,6 +508,28 @@ impl Cx {
 
     fn expr(&mut self, p: P) -> Expr {
         let span = self.span(&p);
+        if self.depth >= MAX_NESTING {
+            return self.too_deep(span, format!("more than {MAX_NESTING} levels"));
+        }
+        self.depth += 1;
+        let e = self.expr_node(p, span);
+        self.depth -= 1;
+        e
+    }
+
+    fn too_deep(&mut self, span: Span, what: String) -> Expr {
+        if !self
+            .errors
+            .iter()
+            .any(|d| d.message.contains("nests too deeply"))
+        {
+            let d = Diagnostic::error("SW000", "this expression nests too deeply").at(span, what);
+            self.errors.push(d.help("split it into `let` definitions"));
+        }
+        Spanned::new(ExprKind::Number(0.0, Dim::NONE), span)
+    }
+
+    fn expr_node(&mut self, p: P, span: Span) -> Expr {
         match p.as_rule() {
             Rule::expr | Rule::postfix => self.expr(p.into_inner().next().unwrap()),
             Rule::if_expr => {
@@ -574,6 +605,10 @@ impl Cx {
     }
 
     fn left_assoc(&mut self, p: P) -> Expr {
+        let span = self.span(&p);
+        if p.clone().into_inner().count() > 2 * MAX_CHAIN {
+            return self.too_deep(span, format!("more than {MAX_CHAIN} operators in a row"));
+        }
         let mut i = p.into_inner();
         let mut acc = self.expr(i.next().unwrap());
         while let Some(op) = i.next() {
@@ -588,6 +623,9 @@ impl Cx {
     fn prefix(&mut self, p: P) -> Expr {
         let span = self.span(&p);
         let parts: Vec<P> = p.into_inner().collect();
+        if parts.len() > MAX_NESTING {
+            return self.too_deep(span, format!("more than {MAX_NESTING} prefix operators"));
+        }
         let (ops, operand) = parts.split_at(parts.len() - 1);
         let mut e = self.expr(operand[0].clone());
         for op in ops.iter().rev() {

@@ -79,7 +79,7 @@ fn run_writes_csv_and_a_manifest_and_refuses_to_overwrite() {
     assert_eq!(manifest["scenario_sha256"].as_str().unwrap().len(), 64);
     assert_eq!(manifest["conditions"][0]["parameters"]["strategy"], 3.0);
     let (code, _, err) = swarm(&args);
-    assert_eq!(code, 1);
+    assert_eq!(code, 2, "refused before running");
     assert!(err.contains("--force"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -115,4 +115,23 @@ fn running_a_module_says_there_is_no_experiment() {
     let (code, _, err) = swarm(&["run", "stdlib/decision/cdci.swarm"]);
     assert_eq!(code, 1);
     assert!(err.contains("declares no experiment"), "{err}");
+}
+
+#[test]
+fn out_refuses_the_current_directory() {
+    let (code, _, err) = swarm(&[
+        "run",
+        "scenarios/ch4/fig4_7.swarm",
+        "--replicates",
+        "1",
+        "--out",
+        ".",
+        "--force",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("current directory"), "{err}");
+    assert!(
+        common::root().join("Cargo.toml").is_file(),
+        "nothing was removed"
+    );
 }

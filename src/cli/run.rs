@@ -62,6 +62,12 @@ pub fn execute(a: RunArgs) -> i32 {
             return EXIT_USAGE;
         }
     };
+    if let Some(dir) = &a.out
+        && let Err(msg) = output::check_destination(dir, a.force)
+    {
+        eprintln!("error: {msg}");
+        return EXIT_USAGE;
+    }
     let overrides = Overrides {
         params,
         replicates: a.replicates,

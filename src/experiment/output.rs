@@ -17,6 +17,52 @@ pub struct Provenance {
     pub threads: usize,
 }
 
+/// Check before running that `dir` can receive the results: it must not be (or contain)
+/// the current directory, must not be a file, and must be empty unless `force`.
+pub fn check_destination(dir: &Path, force: bool) -> Result<PathBuf, String> {
+    let abs =
+        std::path::absolute(dir).map_err(|e| format!("cannot resolve `{}`: {e}", dir.display()))?;
+    let abs = normalise(&abs);
+    let cwd = std::env::current_dir()
+        .map(|c| normalise(&c))
+        .unwrap_or_default();
+    if abs.parent().is_none() || cwd.starts_with(&abs) {
+        return Err(format!(
+            "refusing to write results to `{}`: it is or contains the current directory",
+            dir.display()
+        ));
+    }
+    if abs.is_file() {
+        return Err(format!("`{}` is a file, not a directory", dir.display()));
+    }
+    let non_empty = abs.is_dir()
+        && std::fs::read_dir(&abs)
+            .map(|mut d| d.next().is_some())
+            .unwrap_or(true);
+    if non_empty && !force {
+        return Err(format!(
+            "output directory `{}` exists and is not empty; pass --force to replace it",
+            dir.display()
+        ));
+    }
+    Ok(abs)
+}
+
+/// `a/./b/../c` -> `a/c`, without touching the file system.
+fn normalise(p: &Path) -> PathBuf {
+    let mut out = PathBuf::new();
+    for c in p.components() {
+        match c {
+            std::path::Component::CurDir => {}
+            std::path::Component::ParentDir => {
+                out.pop();
+            }
+            other => out.push(other),
+        }
+    }
+    out
+}
+
 pub fn write_all(
     dir: &Path,
     force: bool,
@@ -25,25 +71,16 @@ pub fn write_all(
     summaries: &[ConditionSummary],
     prov: &Provenance,
 ) -> Result<(), String> {
-    if dir.exists()
-        && !force
-        && std::fs::read_dir(dir)
-            .map(|mut d| d.next().is_some())
-            .unwrap_or(true)
-    {
-        return Err(format!(
-            "output directory `{}` exists and is not empty; pass --force to replace it",
-            dir.display()
-        ));
-    }
-    let tmp = temp_sibling(dir);
-    let result = write_into(&tmp, x, r, summaries, prov).and_then(|_| replace(&tmp, dir));
+    let dir = check_destination(dir, force)?;
+    let tmp = temp_sibling(&dir);
+    let result = write_into(&tmp, x, r, summaries, prov).and_then(|_| replace(&tmp, &dir));
     if result.is_err() {
         let _ = std::fs::remove_dir_all(&tmp);
     }
     result
 }
 
+/// A hidden sibling of the (absolute, normalised) destination.
 fn temp_sibling(dir: &Path) -> PathBuf {
     let name = dir
         .file_name()

@@ -112,6 +112,9 @@ fn binary(op: BinaryOp, a: Interval, b: Interval) -> Interval {
             a.corners(b, f64::powf)
         }
         BinaryOp::Pow if a.is_point() && b.is_point() => Interval::point(a.lo.powf(b.lo)),
+        BinaryOp::Pow if b.is_point() && b.lo.fract() == 0.0 && b.lo.abs() < 1e9 => {
+            integer_power(a, b.lo)
+        }
         BinaryOp::Pow => ANY,
         _ if a.is_point() && b.is_point() => Interval::point(apply_binary(op, a.lo, b.lo)),
         BinaryOp::Lt if a.hi < b.lo => Interval::point(1.0),
@@ -122,6 +125,20 @@ fn binary(op: BinaryOp, a: Interval, b: Interval) -> Interval {
         BinaryOp::Ge if a.lo >= b.hi => Interval::point(1.0),
         _ => BOOL,
     }
+}
+
+/// `[lo, hi]^k` for a whole k when the base may be negative: odd powers are monotone, even
+/// powers dip to 0 when the base straddles it; negative powers blow up across 0.
+fn integer_power(a: Interval, k: f64) -> Interval {
+    if k < 0.0 && a.lo <= 0.0 && a.hi >= 0.0 {
+        return ANY;
+    }
+    let (p, q) = (a.lo.powf(k), a.hi.powf(k));
+    let even = k % 2.0 == 0.0;
+    if even && a.lo < 0.0 && a.hi > 0.0 {
+        return Interval::new(0.0, p.max(q));
+    }
+    Interval::new(p, q)
 }
 
 fn builtin(b: Builtin, args: &[Interval]) -> Interval {
@@ -195,6 +212,31 @@ mod tests {
                 assert!(b.lo <= v && v <= b.hi, "{v} outside {b:?}");
             }
         }
+    }
+
+    #[test]
+    fn integer_powers_of_a_sign_changing_base_are_bounded() {
+        // (t - 5)^2 over [4, 7]: from 0 (at t = 5) to 4 (at t = 7).
+        let e = Ex::Bin(
+            BinaryOp::Pow,
+            Box::new(Ex::Bin(
+                BinaryOp::Sub,
+                Box::new(Ex::Time),
+                Box::new(Ex::Const(5.0)),
+            )),
+            Box::new(Ex::Const(2.0)),
+        );
+        assert_eq!(bounds(&e, &[], 4.0, 7.0), Interval { lo: 0.0, hi: 4.0 });
+        let cube = Ex::Bin(
+            BinaryOp::Pow,
+            Box::new(Ex::Bin(
+                BinaryOp::Sub,
+                Box::new(Ex::Time),
+                Box::new(Ex::Const(5.0)),
+            )),
+            Box::new(Ex::Const(3.0)),
+        );
+        assert_eq!(bounds(&cube, &[], 4.0, 7.0), Interval { lo: -1.0, hi: 8.0 });
     }
 
     #[test]

@@ -415,6 +415,11 @@ impl<'a> Engine<'a> {
                 .unwrap_or_else(|| bounds(e, &self.x, self.t, end));
             self.coef_exact[c] = b.is_point();
             all_exact &= b.is_point();
+            // A rate constant negative throughout the window is an error whatever the
+            // counts are (a zero count would otherwise hide it).
+            if b.hi < 0.0 || (b.is_point() && !(b.hi >= 0.0 && b.hi.is_finite())) {
+                return Err(self.bad_value(net.coefficient_owner[c], b.hi));
+            }
             self.slots[c + 1] = if b.is_point() {
                 b.hi
             } else {

@@ -32,10 +32,11 @@ impl Kernel {
         match self {
             Kernel::Zero => 1.0,
             Kernel::One(a) => x[*a as usize] as f64,
-            Kernel::Two(a, b) => (x[*a as usize] * x[*b as usize]) as f64,
+            // In floats: counts up to 2^53 must not overflow a product.
+            Kernel::Two(a, b) => x[*a as usize] as f64 * x[*b as usize] as f64,
             Kernel::Square(a) => {
-                let n = x[*a as usize];
-                (n * (n - 1)) as f64
+                let n = x[*a as usize] as f64;
+                n * (n - 1.0)
             }
             Kernel::General(list) => list
                 .iter()
@@ -133,6 +134,8 @@ pub struct Network {
     pub(crate) refresh_after_general: Vec<Vec<u32>>,
     /// Distinct time-varying rate constants (bounded once per window, not once per reaction).
     pub(crate) coefficients: Vec<Ex>,
+    /// A channel using each rate constant (named in errors about it).
+    pub(crate) coefficient_owner: Vec<usize>,
     /// The same, compiled for point evaluation at each thinning candidate.
     pub(crate) coefficient_code: Vec<super::program::Coefficient>,
     pub(crate) time_varying: Vec<u32>,
@@ -348,7 +351,16 @@ impl Network {
                     .collect()
             })
             .collect();
+        let coefficient_owner = (0..coefficients.len())
+            .map(|c| {
+                reactions
+                    .iter()
+                    .position(|r| matches!(r.rate, Rate::TimeCoefficient(q) if q == c))
+                    .unwrap_or(0)
+            })
+            .collect();
         Network {
+            coefficient_owner,
             members,
             member_range,
             stop: super::program::EventStop::new(&plan.stop, plan.horizon),
