@@ -16,8 +16,10 @@
 //! # Determinism contract
 //! For a given scenario text, parameter overrides and seed, every result (outcomes, times,
 //! counts, trajectories) is bit-for-bit identical whatever the number of threads: replicate
-//! k of condition c draws only from its own stream `Stream::new(seed, c, k)`, conditions and
-//! reactions are iterated in source order, and results are gathered in (c, k) order.
+//! k of a condition draws only from its own stream `Stream::new(seed, key, k)`, where the
+//! key hashes the condition's resolved parameter values (so pinning one condition of a
+//! sweep with `--set` reproduces it exactly); conditions and reactions are iterated in
+//! source order, and results are gathered in (condition, replicate) order.
 
 pub mod ast;
 pub mod check;

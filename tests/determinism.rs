@@ -36,3 +36,16 @@ fn a_time_varying_sampled_run_is_thread_independent() {
     let (_, two) = common::run(&path, &[], Some(200), 2);
     assert_eq!(one.runs, two.runs);
 }
+
+#[test]
+fn pinning_a_condition_reproduces_it_from_the_sweep() {
+    let path = common::root().join("scenarios/ch4/fig4_7.swarm");
+    let (x, sweep) = common::run(&path, &[], Some(10), 0);
+    let k = x
+        .conditions
+        .iter()
+        .position(|c| c.swept == vec![("strategy".to_string(), 1.0), ("n".to_string(), 6.0)])
+        .unwrap();
+    let (_, pinned) = common::run(&path, &[("strategy", 1.0), ("n", 6.0)], Some(10), 0);
+    assert_eq!(sweep.runs[k], pinned.runs[0]);
+}

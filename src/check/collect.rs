@@ -13,7 +13,9 @@ pub fn collect(loaded: &Loaded) -> (Model, Vec<Diagnostic>) {
     let mut m = Model::default();
     let mut errors = Vec::new();
     let mut defined_at: std::collections::BTreeMap<String, Span> = Default::default();
-    for (unit_index, unit) in loaded.units.iter().enumerate() {
+    // Modules before the files importing them (reverse load order), so that a scenario
+    // redefining a module's name is the one told "second definition".
+    for (unit_index, unit) in loaded.units.iter().enumerate().rev() {
         for item in &unit.ast.items {
             add_item(&mut m, item, unit_index == 0, &mut defined_at, &mut errors);
         }

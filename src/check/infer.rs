@@ -158,7 +158,15 @@ impl<'a> Inferer<'a> {
                 self.expect(w, Want::Bool, "an outcome condition");
             }
         }
-        for s in &x.sweeps {
+        for (k, s) in x.sweeps.iter().enumerate() {
+            if let Some(first) = x.sweeps[..k].iter().find(|f| f.name.node == s.name.node) {
+                self.errors.push(
+                    Diagnostic::error("SW002", format!("`{}` is swept twice", s.name.node))
+                        .at(s.name.span, "second sweep")
+                        .at(first.name.span, "first sweep here")
+                        .help("give all its values in one sweep"),
+                );
+            }
             self.sweep(s);
         }
     }

@@ -158,7 +158,7 @@ pub fn parse_sets(
         };
         let (v, dim) = parse_value(value).ok_or_else(|| format!("--set {name}: `{value}` is not a number with an optional unit (e.g. 0.9, 5 s, 2min)"))?;
         let want = model.params[i].dim;
-        if dim != want {
+        if dim != want && v != 0.0 {
             return Err(format!(
                 "--set {name}: `{value}` is {}, but `{name}` is {}",
                 crate::check::Ty::Num(dim),

@@ -21,6 +21,16 @@ pub struct Condition {
     pub swept: Vec<(String, f64)>,
     pub params: ParamValues,
     pub plan: Plan,
+    /// Identifies the condition's random streams: a hash of every resolved parameter
+    /// value, so a condition pinned with `--set` draws exactly what it drew in the sweep.
+    pub key: u64,
+}
+
+/// SplitMix64-fold of the parameter values' bit patterns.
+fn condition_key(params: &[f64]) -> u64 {
+    params.iter().fold(0x5157_4152_4D4C_414E, |h, v| {
+        crate::ssa::rng::mix(h ^ v.to_bits())
+    })
 }
 
 #[derive(Clone, Debug)]
@@ -28,6 +38,8 @@ pub struct Experiment {
     pub settings: Settings,
     pub param_names: Vec<String>,
     pub conditions: Vec<Condition>,
+    /// Parameters pinned with `--set` (name, value), shown in summaries.
+    pub pinned: Vec<(String, f64)>,
 }
 
 /// What the command line may change.
@@ -82,11 +94,13 @@ pub fn prepare(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<D
                     .map(|a| a.name.clone())
                     .zip(swept)
                     .collect();
+                let key = condition_key(&params);
                 conditions.push(Condition {
                     index,
                     swept,
                     params,
                     plan,
+                    key,
                 });
             }
             Err(mut e) => errors.append(&mut e),
@@ -100,10 +114,16 @@ pub fn prepare(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<D
         return Err(errors);
     }
     let param_names = model.params.iter().map(|p| p.name.node.clone()).collect();
+    let pinned = overrides
+        .params
+        .iter()
+        .map(|(i, v)| (model.params[*i].name.node.clone(), *v))
+        .collect();
     Ok(Experiment {
         settings,
         param_names,
         conditions,
+        pinned,
     })
 }
 
@@ -178,7 +198,7 @@ pub fn run(x: &Experiment, threads: usize, progress: bool) -> Result<Results, Ru
     let flat: Result<Vec<RunResult>, RunFailure> = pool.install(|| {
         jobs.par_iter()
             .map(|&(c, k)| {
-                let mut rng = Stream::new(x.settings.seed, c as u64, k);
+                let mut rng = Stream::new(x.settings.seed, x.conditions[c].key, k);
                 let r = ssa::run_replicate(&x.conditions[c].plan, &networks[c], &mut rng);
                 bar.inc(1);
                 r.map_err(|error| RunFailure {

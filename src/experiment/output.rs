@@ -116,6 +116,15 @@ fn write_into(
     write("manifest.json", manifest(x, prov))
 }
 
+/// A CSV header field, quoted when it holds a comma (`C[1, 2]`) or a quote.
+fn field(name: &str) -> String {
+    if name.contains([',', '"']) {
+        format!("\"{}\"", name.replace('"', "\"\""))
+    } else {
+        name.to_string()
+    }
+}
+
 fn swept_header(x: &Experiment) -> String {
     x.settings
         .sweeps
@@ -140,7 +149,9 @@ fn replicates_csv(x: &Experiment, r: &Results) -> String {
     let mut out = format!(
         "condition{},replicate,outcome,stop_time,events{}\n",
         swept_header(x),
-        obs.iter().map(|o| format!(",{o}")).collect::<String>()
+        obs.iter()
+            .map(|o| format!(",{}", field(o)))
+            .collect::<String>()
     );
     for (c, runs) in x.conditions.iter().zip(&r.runs) {
         let names = outcome_names(c);
@@ -197,7 +208,9 @@ fn trajectories_csv(x: &Experiment, r: &Results) -> String {
     let mut out = format!(
         "condition{},replicate,time{}\n",
         swept_header(x),
-        obs.iter().map(|o| format!(",{o}")).collect::<String>()
+        obs.iter()
+            .map(|o| format!(",{}", field(o)))
+            .collect::<String>()
     );
     for (c, runs) in x.conditions.iter().zip(&r.runs) {
         for (k, run) in runs.iter().enumerate() {
@@ -230,7 +243,7 @@ fn manifest(x: &Experiment, prov: &Provenance) -> String {
         "seed": x.settings.seed,
         "replicates": x.settings.replicates,
         "threads": prov.threads,
-        "rng": "Xoshiro256++ per replicate, seeded by SplitMix64(seed, condition, replicate)",
+        "rng": "Xoshiro256++ per replicate, seeded by SplitMix64(seed, hash of the condition's parameter values, replicate)",
         "units": "time in seconds, length in metres",
         "conditions": conditions,
     });

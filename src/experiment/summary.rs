@@ -98,6 +98,14 @@ pub fn render(title: &str, x: &Experiment, summaries: &[ConditionSummary]) -> St
         s.backend,
         s.seed
     );
+    if !x.pinned.is_empty() {
+        let pins: Vec<String> = x
+            .pinned
+            .iter()
+            .map(|(n, v)| format!("{n} = {}", num(*v)))
+            .collect();
+        let _ = writeln!(out, "pinned: {}", pins.join(", "));
+    }
     for c in summaries {
         let label = if c.swept.is_empty() {
             "all runs".to_string()

@@ -93,11 +93,20 @@ pub(super) fn build(lw: &mut Lowerer) -> Plan {
         .iter()
         .map(|o| (o.name.node.clone(), o.when.as_ref().and_then(|w| lw.ex(w))))
         .collect();
-    let observables = x
+    let mut observables: Vec<(String, Ex)> = x
         .observables
         .iter()
         .filter_map(|o| Some((o.name.node.clone(), lw.ex(&o.value)?)))
         .collect();
+    if x.observables.is_empty() {
+        // Without `observe`, every species is recorded.
+        observables = lw
+            .species_names
+            .iter()
+            .enumerate()
+            .map(|(k, n)| (n.clone(), Ex::Species(k as u32)))
+            .collect();
+    }
     let sample_every = x
         .sample_every
         .as_ref()
@@ -270,6 +279,16 @@ pub(super) fn species_ref(lw: &mut Lowerer, r: &ast::SpeciesRef) -> Option<u32> 
 
 fn change(lw: &mut Lowerer, ev: &ast::TimedEvent) -> Option<TimedChange> {
     let time = lw.constant(&ev.time, "the time of a timed change")?;
+    if time < 0.0 {
+        lw.error(
+            Diagnostic::error(
+                "SW008",
+                format!("a timed change at t = {time} s is before the start"),
+            )
+            .at(ev.time.span, "negative time"),
+        );
+        return None;
+    }
     let sets = ev
         .assignments
         .iter()

@@ -159,7 +159,13 @@ fn round12(v: f64) -> f64 {
     }
     let digits = 12 - v.abs().log10().ceil() as i32;
     let scale = 10f64.powi(digits);
-    (v * scale).round() / scale
+    let rounded = (v * scale).round() / scale;
+    // Far from 1 the scale over- or underflows; keep the value as computed then.
+    if rounded.is_finite() && rounded != 0.0 {
+        rounded
+    } else {
+        v
+    }
 }
 
 #[cfg(test)]
@@ -171,5 +177,11 @@ mod tests {
             vec![0.5, 0.6, 0.7, 0.8, 0.9, 1.0]
         );
         assert_eq!(super::range(1.0, 1.0, 5.0), vec![1.0]);
+        assert_eq!(super::range(1e-300, 3e-300, 1e-300).len(), 3);
+        assert!(
+            super::range(1e-300, 3e-300, 1e-300)
+                .iter()
+                .all(|v| v.is_finite() && *v > 0.0)
+        );
     }
 }

@@ -380,7 +380,7 @@ impl<'a> Engine<'a> {
             .copied()
             .unwrap_or(self.plan.horizon);
         match self.plan.sample_every {
-            Some(dt) => bp.min(self.next_sample as f64 * dt),
+            Some(dt) => bp.min(self.sample_time(self.next_sample, dt)),
             None => bp,
         }
     }
@@ -487,14 +487,24 @@ impl<'a> Engine<'a> {
         Ok(())
     }
 
+    /// The k-th grid time. A grid time that rounding puts a hair past the horizon
+    /// (3 * 0.1 > 0.3) is the horizon, so the last sample is not lost.
+    fn sample_time(&self, k: u64, dt: f64) -> f64 {
+        let time = k as f64 * dt;
+        let h = self.plan.horizon;
+        if time > h && time - h <= 1e-9 * dt {
+            h
+        } else {
+            time
+        }
+    }
+
     fn record_samples(&mut self) {
         let Some(dt) = self.plan.sample_every else {
             return;
         };
-        while self.next_sample as f64 * dt <= self.t
-            && self.next_sample as f64 * dt <= self.plan.horizon
-        {
-            let time = self.next_sample as f64 * dt;
+        while self.sample_time(self.next_sample, dt) <= self.t.min(self.plan.horizon) {
+            let time = self.sample_time(self.next_sample, dt);
             let values = self.observe();
             self.samples.push((time, values));
             self.next_sample += 1;

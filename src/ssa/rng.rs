@@ -1,4 +1,4 @@
-//! Seeded random streams. One stream per replicate, derived from (seed, condition, replicate)
+//! Seeded random streams. One stream per replicate, derived from (seed, condition key, replicate)
 //! by SplitMix64 mixing, feeding a Xoshiro256++ generator: portable and stable across
 //! platforms, and independent of how replicates are spread over threads. Exponential
 //! variates come from rand_distr's `Exp1`; the crate versions are pinned by Cargo.lock.
@@ -7,6 +7,11 @@ use rand_xoshiro::Xoshiro256PlusPlus;
 use rand_xoshiro::rand_core::{Rng, SeedableRng};
 
 pub struct Stream(Xoshiro256PlusPlus);
+
+/// SplitMix64's output function: a bijective, well-mixing map of 64-bit words.
+pub fn mix(z: u64) -> u64 {
+    splitmix(z)
+}
 
 fn splitmix(mut z: u64) -> u64 {
     z = z.wrapping_add(0x9E37_79B9_7F4A_7C15);
