@@ -32,6 +32,7 @@ pub mod lower;
 pub mod source;
 pub mod span;
 pub mod ssa;
+pub mod stdlib;
 pub mod syntax;
 pub mod units;
 

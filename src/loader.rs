@@ -25,8 +25,9 @@ pub struct Loaded {
     pub units: Vec<Unit>,
 }
 
-/// Where `stdlib/...` imports are looked up: `$SWARMLANG_STDLIB`, a `stdlib/` folder in an
-/// ancestor of the importing file, then the one shipped with this crate.
+/// Where `stdlib/...` imports are looked up on disk: `$SWARMLANG_STDLIB`, then a `stdlib/`
+/// folder in an ancestor of the importing file. Failing both, the copy embedded in the
+/// binary ([`crate::stdlib`]) is used.
 fn stdlib_roots(importer: &Path) -> Vec<PathBuf> {
     let mut roots = Vec::new();
     if let Ok(dir) = std::env::var("SWARMLANG_STDLIB") {
@@ -37,7 +38,6 @@ fn stdlib_roots(importer: &Path) -> Vec<PathBuf> {
         roots.push(d.join("stdlib"));
         dir = d.parent().map(Path::to_path_buf);
     }
-    roots.push(Path::new(env!("CARGO_MANIFEST_DIR")).join("stdlib"));
     roots
 }
 
@@ -152,6 +152,24 @@ fn load_text(
     stack.pop();
 }
 
+/// Embedded stdlib modules get this virtual location (it names no real file).
+const EMBEDDED: &str = "<swarmlang>/stdlib";
+
+fn embedded_path(module: &str) -> Option<PathBuf> {
+    let rest = module.strip_prefix("stdlib/")?;
+    let rest = if rest.ends_with(".swarm") {
+        rest.to_string()
+    } else {
+        format!("{rest}.swarm")
+    };
+    crate::stdlib::embedded(&rest).map(|_| Path::new(EMBEDDED).join(rest))
+}
+
+fn embedded_text(path: &Path) -> Option<&'static str> {
+    let rest = path.strip_prefix(EMBEDDED).ok()?;
+    crate::stdlib::embedded(&rest.to_string_lossy())
+}
+
 fn canonical(p: &Path) -> PathBuf {
     p.canonicalize().unwrap_or_else(|_| p.to_path_buf())
 }
@@ -164,7 +182,12 @@ fn load_import(
     stack: &mut Vec<PathBuf>,
 ) {
     let candidates = resolve(importer, &imp.path.node);
-    let Some(found) = candidates.iter().find(|p| p.is_file()) else {
+    let Some(found) = candidates
+        .iter()
+        .find(|p| p.is_file())
+        .cloned()
+        .or_else(|| embedded_path(&imp.path.node))
+    else {
         let tried: Vec<String> = candidates.iter().map(|p| p.display().to_string()).collect();
         errors.push(
             Diagnostic::error("SW011", format!("cannot find module `{}`", imp.path.node))
@@ -173,6 +196,7 @@ fn load_import(
         );
         return;
     };
+    let found = &found;
     let key = canonical(found);
     if stack.contains(&key) {
         errors.push(
@@ -199,7 +223,11 @@ fn load_import(
         );
         return;
     }
-    match std::fs::read_to_string(found) {
+    let text = match embedded_text(found) {
+        Some(text) => Ok(text.to_string()),
+        None => std::fs::read_to_string(found),
+    };
+    match text {
         Ok(text) => load_text(
             loaded,
             found.clone(),

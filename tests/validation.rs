@@ -141,3 +141,34 @@ fn competing_decays_split_a_shared_channel_by_rate() {
     };
     dsmts("competing_decay.swarm", &truth);
 }
+
+/// m(t) for m' = alpha(t) - mu m, m(0) = 0, by superposition of the three immigration
+/// terms (each linear ODE solved in closed form).
+fn schedules_mean(t: f64) -> f64 {
+    let mu: f64 = 0.1;
+    let decay = |s: f64| 1.0 - (-mu * s).exp();
+    // ramp 2 t / 30 up to t = 30, then 2
+    let b = 2.0 / 30.0;
+    let ramp_part = |s: f64| b / mu * (s - decay(s) / mu);
+    let ramp = if t <= 30.0 {
+        ramp_part(t)
+    } else {
+        ramp_part(30.0) * (-mu * (t - 30.0)).exp() + 2.0 / mu * decay(t - 30.0)
+    };
+    let base = 1.0 / mu * decay(t);
+    let step = if t < 20.5 {
+        0.0
+    } else {
+        4.0 / mu * decay(t - 20.5)
+    };
+    ramp + base + step
+}
+
+#[test]
+fn closed_form_ramp_and_step_rate_constants_are_exact() {
+    let truth = |t: f64| {
+        let m = schedules_mean(t);
+        (m, m)
+    };
+    dsmts("closed_form_schedules.swarm", &truth);
+}

@@ -1,0 +1,28 @@
+//! The standard library shipped inside the binary, so `import stdlib/...` works for an
+//! installed `swarm` with no source tree. Files on disk (`$SWARMLANG_STDLIB`, a `stdlib/`
+//! folder above the scenario, the crate's own) take precedence; `tests/stdlib.rs` checks
+//! this table lists every file of `stdlib/` with its current text.
+
+/// (path under `stdlib/`, text)
+pub const FILES: &[(&str, &str)] = &[
+    (
+        "decision/cdci.swarm",
+        include_str!("../stdlib/decision/cdci.swarm"),
+    ),
+    (
+        "decision/cdci_behaviour.swarm",
+        include_str!("../stdlib/decision/cdci_behaviour.swarm"),
+    ),
+    (
+        "decision/cdci_model.swarm",
+        include_str!("../stdlib/decision/cdci_model.swarm"),
+    ),
+];
+
+/// The embedded text of `stdlib/<path>`.
+pub fn embedded(path: &str) -> Option<&'static str> {
+    FILES
+        .iter()
+        .find(|(p, _)| *p == path)
+        .map(|(_, text)| *text)
+}
