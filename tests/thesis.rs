@@ -85,3 +85,56 @@ fn decisions_with_the_step_come_just_after_tau0() {
         m.mean
     );
 }
+
+/// The smallest swept r whose deadlock share is below 5 % (95 % interval upper end).
+fn deadlock_breaking_r(file: &str, pin: (&str, f64), replicates: u64) -> f64 {
+    let path = common::root().join("scenarios/ch4").join(file);
+    let (x, r) = common::run(&path, &[pin], Some(replicates), 0);
+    let summaries = summarise_all(&x, &r);
+    summaries
+        .iter()
+        .filter(|s| share(s, "deadlock").1 < 0.05)
+        .map(|s| s.swept.iter().find(|(n, _)| n == "r").unwrap().1)
+        .fold(f64::INFINITY, f64::min)
+}
+
+#[test]
+fn fig4_5a_the_rate_needed_to_break_deadlock_grows_with_kappa() {
+    // n = 6, 100 replicates per condition.
+    let r: Vec<f64> = [0.6, 0.8, 1.0]
+        .iter()
+        .map(|k| deadlock_breaking_r("fig4_5a.swarm", ("kappa", *k), 100))
+        .collect();
+    assert!(
+        r[0] < r[1] && r[1] < r[2],
+        "threshold r for kappa 0.6, 0.8, 1.0: {r:?}"
+    );
+}
+
+#[test]
+fn fig4_5b_the_rate_needed_to_break_deadlock_grows_with_n() {
+    // kappa = 0.9, 100 replicates per condition.
+    let r: Vec<f64> = [2.0, 6.0, 12.0]
+        .iter()
+        .map(|n| deadlock_breaking_r("fig4_5b.swarm", ("n", *n), 100))
+        .collect();
+    assert!(
+        r[0] < r[1] && r[1] < r[2],
+        "threshold r for n = 2, 6, 12: {r:?}"
+    );
+}
+
+#[test]
+fn fig4_5a_high_rates_lose_accuracy_as_options_become_similar() {
+    // r = 100, n = 6, 300 replicates: accuracy at kappa = 0.5 clearly above kappa = 0.9.
+    let path = common::root().join("scenarios/ch4/fig4_5a.swarm");
+    let run = |kappa: f64| {
+        let (x, r) = common::run(&path, &[("kappa", kappa), ("r", 100.0)], Some(300), 0);
+        share(&summarise_all(&x, &r)[0], "correct")
+    };
+    let (easy, hard) = (run(0.5), run(0.9));
+    assert!(
+        easy.0 > hard.1,
+        "correct share at kappa 0.5 {easy:?} vs 0.9 {hard:?}"
+    );
+}
