@@ -52,3 +52,22 @@ pub fn load_and_check(
         Err((loaded, errors)) => (loaded.sources, Err(errors)),
     }
 }
+
+/// What `swarm check` reports: the checker's errors and, when there are none, those found
+/// by lowering every condition of the sweep (indices out of range, invalid counts,
+/// negative constant rates).
+pub fn check_errors(c: &check::Checked) -> Vec<diagnostic::Diagnostic> {
+    let mut errors: Vec<_> = c
+        .diagnostics
+        .iter()
+        .filter(|d| d.is_error())
+        .cloned()
+        .collect();
+    if errors.is_empty()
+        && c.model.experiment.span.is_some()
+        && let Err(mut e) = experiment::prepare(&c.model, &Default::default())
+    {
+        errors.append(&mut e);
+    }
+    errors
+}

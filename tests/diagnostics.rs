@@ -19,13 +19,16 @@ fn expected(text: &str) -> BTreeSet<(usize, String)> {
     out
 }
 
+/// (line, code) of every diagnostic `swarm lint` reports, and the rendered report. Every
+/// diagnostic must point into the fixture itself.
 fn diagnose(path: &Path) -> (BTreeSet<(usize, String)>, String) {
     let (sources, checked) = swarmlang::load_and_check(path);
     let diagnostics = match checked {
         Ok(c) => swarmlang::lint::lint(&c),
         Err(e) => e,
     };
-    let found = diagnostics
+    let rendered = swarmlang::diagnostic::render(&sources, &diagnostics, false);
+    let placed: Vec<_> = diagnostics
         .iter()
         .filter_map(|d| {
             d.primary_span()
@@ -33,10 +36,35 @@ fn diagnose(path: &Path) -> (BTreeSet<(usize, String)>, String) {
                 .map(|s| (sources.line_of(s), d.code.to_string()))
         })
         .collect();
-    (
-        found,
-        swarmlang::diagnostic::render(&sources, &diagnostics, false),
-    )
+    assert_eq!(
+        placed.len(),
+        diagnostics.len(),
+        "{}: diagnostics outside the fixture\n{rendered}",
+        path.display()
+    );
+    (placed.into_iter().collect(), rendered)
+}
+
+/// (line, code) of what `swarm check` reports: checker and lowering errors, no lints.
+fn check_command(path: &Path) -> BTreeSet<(usize, String)> {
+    let (sources, checked) = swarmlang::load_and_check(path);
+    let errors = match checked {
+        Ok(c) => swarmlang::check_errors(&c),
+        Err(e) => e,
+    };
+    errors
+        .iter()
+        .filter_map(|d| {
+            d.primary_span()
+                .map(|s| (sources.line_of(s), d.code.to_string()))
+        })
+        .collect()
+}
+
+fn is_checker_code(code: &str) -> bool {
+    swarmlang::lint::CHECKER_CODES
+        .iter()
+        .any(|(c, _)| *c == code)
 }
 
 fn check_fixtures(dir: &str) {
@@ -56,6 +84,17 @@ fn check_fixtures(dir: &str) {
             found,
             want,
             "{}: reported (line, code) vs markers\n{rendered}",
+            path.display()
+        );
+        let errors: BTreeSet<_> = want
+            .iter()
+            .filter(|(_, code)| is_checker_code(code))
+            .cloned()
+            .collect();
+        assert_eq!(
+            check_command(&path),
+            errors,
+            "{}: `swarm check` vs the checker's markers",
             path.display()
         );
         let name = path.file_stem().unwrap().to_string_lossy().to_string();

@@ -38,7 +38,7 @@ pub fn execute(a: CheckArgs) -> i32 {
     let file = a.file.expect("clap requires a file unless --explain");
     let (sources, checked) = crate::load_and_check(&file);
     let diagnostics = match checked {
-        Ok(c) => errors_of(&c),
+        Ok(c) => crate::check_errors(&c),
         Err(e) => e,
     };
     if report(&sources, &diagnostics) {
@@ -47,22 +47,4 @@ pub fn execute(a: CheckArgs) -> i32 {
         println!("{}: ok", file.display());
         EXIT_OK
     }
-}
-
-/// The checker's errors and, when there are none, those found by lowering every condition
-/// of the sweep (indices out of range, invalid counts, negative constant rates).
-fn errors_of(c: &crate::check::Checked) -> Vec<crate::diagnostic::Diagnostic> {
-    let mut errors: Vec<_> = c
-        .diagnostics
-        .iter()
-        .filter(|d| d.is_error())
-        .cloned()
-        .collect();
-    if errors.is_empty()
-        && c.model.experiment.span.is_some()
-        && let Err(mut e) = crate::experiment::prepare(&c.model, &Default::default())
-    {
-        errors.append(&mut e);
-    }
-    errors
 }

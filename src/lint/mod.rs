@@ -5,6 +5,7 @@
 mod negative_rate;
 mod never_fires;
 mod production;
+mod stop_time;
 mod unused;
 
 use crate::check::Checked;
@@ -77,6 +78,13 @@ pub const REGISTRY: &[Rule] = &[
         severity: Severity::Warning,
         summary: "a `let` value or function is never used",
         check: unused::definitions,
+    },
+    Rule {
+        code: "SW108",
+        name: "stop-reads-time",
+        severity: Severity::Warning,
+        summary: "the stop condition reads t other than through affine comparisons",
+        check: stop_time::check,
     },
 ];
 
