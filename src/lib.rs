@@ -63,11 +63,42 @@ pub fn check_errors(c: &check::Checked) -> Vec<diagnostic::Diagnostic> {
         .filter(|d| d.is_error())
         .cloned()
         .collect();
-    if errors.is_empty()
-        && c.model.experiment.span.is_some()
+    if !errors.is_empty() {
+        errors.extend(lowering_errors_despite(c));
+    } else if c.model.experiment.span.is_some()
         && let Err(mut e) = experiment::prepare(&c.model, &Default::default())
     {
         errors.append(&mut e);
     }
+    diagnostic::normalise(&mut errors);
     errors
+}
+
+/// When the checker found errors, lowering still runs so that value errors (an index out
+/// of range, a count of 2.5, a negative rate) are reported with them; only those kinds are
+/// kept, and none where the checker already flagged something, so one mistake is told once.
+pub fn lowering_errors_despite(c: &check::Checked) -> Vec<diagnostic::Diagnostic> {
+    const VALUE_ERRORS: &[&str] = &["SW007", "SW008", "SW020"];
+    if c.model.experiment.span.is_none() {
+        return vec![];
+    }
+    let flagged: Vec<span::Span> = c
+        .diagnostics
+        .iter()
+        .filter_map(|d| d.primary_span())
+        .collect();
+    let same_place = |a: span::Span| {
+        flagged
+            .iter()
+            .any(|b| a.file == b.file && a.start < b.end && b.start < a.end)
+    };
+    match experiment::prepare(&c.model, &Default::default()) {
+        Ok(_) => vec![],
+        Err(errors) => errors
+            .into_iter()
+            .filter(|d| {
+                VALUE_ERRORS.contains(&d.code) && d.primary_span().is_some_and(|s| !same_place(s))
+            })
+            .collect(),
+    }
 }

@@ -114,11 +114,9 @@ fn exercise(path: &Path, text: String) {
         Err(_) => return,
     };
     let checked = swarmlang::check::check(&loaded);
-    let _ = swarmlang::lint::lint(&checked);
-    if !checked.has_errors() && checked.model.experiment.span.is_some() {
-        let _ = swarmlang::diagnostic::render(&loaded.sources, &checked.diagnostics, false);
-        let _ = swarmlang::experiment::prepare(&checked.model, &Default::default());
-    }
+    let linted = swarmlang::lint::lint(&checked);
+    let _ = swarmlang::check_errors(&checked);
+    let _ = swarmlang::diagnostic::render(&loaded.sources, &linted, false);
 }
 
 fn corpus() -> Vec<PathBuf> {

@@ -120,7 +120,10 @@ pub fn lint(checked: &Checked) -> Vec<Diagnostic> {
     let mut out = checked.diagnostics.clone();
     // A module (no experiment block) is linted on its own definitions only.
     let is_module = checked.model.experiment.span.is_none();
-    let prepared = if checked.has_errors() || is_module {
+    let prepared = if checked.has_errors() {
+        out.extend(crate::lowering_errors_despite(checked));
+        None
+    } else if is_module {
         None
     } else {
         experiment::prepare(&checked.model, &Default::default())

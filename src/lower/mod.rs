@@ -96,8 +96,11 @@ impl<'a> Lowerer<'a> {
         }
         let p = &self.model.params[i];
         let e = p.import_override.as_ref().unwrap_or(&p.default);
+        let span = p.name.span;
+        // The checker rejects circular parameters, but lowering also runs beside checker
+        // errors; nesting depth keeps a cycle from recursing forever.
         let saved = std::mem::take(&mut self.locals);
-        let v = self.constant(e, "a parameter value");
+        let v = self.nested(span, |lw| lw.constant(e, "a parameter value"));
         self.locals = saved;
         self.params[i] = v;
         v
