@@ -11,6 +11,8 @@
 //! 6. [`ssa`]: the exact stochastic simulator runs a plan, one seeded stream per replicate.
 //! 7. [`experiment`]: sweeps, replicates in parallel, summaries and output files.
 //!
+//! 8. [`kilobot`]: the Kilobot back-end, so far only its motion model (issue 3).
+//!
 //! Diagnostics from every stage are [`diagnostic::Diagnostic`]s, rendered by miette at the edge.
 //!
 //! # Determinism contract
@@ -26,6 +28,7 @@ pub mod check;
 pub mod cli;
 pub mod diagnostic;
 pub mod experiment;
+pub mod kilobot;
 pub mod lint;
 pub mod loader;
 pub mod lower;

@@ -41,6 +41,15 @@ impl Stream {
     }
 }
 
+impl Stream {
+    /// Standard normal variate (rand_distr's ziggurat).
+    #[inline]
+    pub fn normal(&mut self) -> f64 {
+        use rand_distr::Distribution;
+        rand_distr::StandardNormal.sample(&mut self.0)
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::Stream;
