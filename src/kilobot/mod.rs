@@ -2,7 +2,8 @@
 //! - [`motion`]: the thesis's motor-to-wheel mapping and the per-robot wheel-bias noise of
 //!   eq 3.1, integrated exactly over a control step;
 //! - [`ir`]: one step of infrared messaging (1/(k+1) collisions, range, drops, 4-packet
-//!   receive limit) over a uniform [`grid`].
+//!   receive limit) over a uniform [`grid`];
+//! - [`placement`]: the Fig 3.8 concentric-polygon layout.
 //!
 //! The rigid-body world (rapier2d), the ARK and compiled controllers are not written yet,
 //! and no scenario can select `backend kilobot`.
@@ -10,3 +11,4 @@
 pub mod grid;
 pub mod ir;
 pub mod motion;
+pub mod placement;

@@ -1,0 +1,67 @@
+//! Initial placements of robots. [`concentric_polygons`] is the Fig 3.8 dense-swarm layout
+//! as MODELS.md §8 fixes it: 4 + 8 + 16 + 22 robots on radii 0.033, 0.066, 0.132 and
+//! 0.264 m, one vertex of every ring on the +x axis, robots evenly spaced and facing the
+//! centre. Poses are tracked origins (axle midpoints); the disc centre is 9.2 mm ahead.
+
+use super::motion::Pose;
+
+/// (robots, radius in m) per ring, inner to outer.
+pub const FIG_3_8_RINGS: [(usize, f64); 4] = [(4, 0.033), (8, 0.066), (16, 0.132), (22, 0.264)];
+
+/// Robots on concentric regular polygons around `centre`, each facing the centre.
+pub fn concentric_polygons(centre: (f64, f64), rings: &[(usize, f64)]) -> Vec<Pose> {
+    rings
+        .iter()
+        .flat_map(|&(count, radius)| {
+            (0..count).map(move |k| {
+                let angle = k as f64 * std::f64::consts::TAU / count as f64;
+                let (x, y) = (
+                    centre.0 + radius * angle.cos(),
+                    centre.1 + radius * angle.sin(),
+                );
+                Pose {
+                    x,
+                    y,
+                    theta: angle + std::f64::consts::PI,
+                }
+            })
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Disc centre of a robot: 9.2 mm ahead of its tracked origin.
+    fn disc(p: &Pose) -> (f64, f64) {
+        (p.x + 0.0092 * p.theta.cos(), p.y + 0.0092 * p.theta.sin())
+    }
+
+    #[test]
+    fn the_fig_3_8_layout_has_fifty_robots_none_overlapping() {
+        let poses = concentric_polygons((1.5, 1.5), &FIG_3_8_RINGS);
+        assert_eq!(poses.len(), 50);
+        let mut closest = f64::INFINITY;
+        for i in 0..poses.len() {
+            for j in 0..i {
+                let (a, b) = (disc(&poses[i]), disc(&poses[j]));
+                closest = closest.min(((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt());
+            }
+        }
+        // Bodies have radius 16.5 mm: inner and second-ring robots at the same angle touch.
+        assert!(
+            (closest - 0.033).abs() < 1e-9,
+            "closest disc centres {closest}"
+        );
+    }
+
+    #[test]
+    fn robots_face_the_centre() {
+        for p in concentric_polygons((0.0, 0.0), &FIG_3_8_RINGS) {
+            let towards = (-p.y).atan2(-p.x);
+            let diff = (p.theta - towards).rem_euclid(std::f64::consts::TAU);
+            assert!(diff < 1e-9 || (std::f64::consts::TAU - diff) < 1e-9);
+        }
+    }
+}
