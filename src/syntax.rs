@@ -286,26 +286,37 @@ impl Cx {
         out
     }
 
-    fn reaction(&mut self, mut inner: pest::iterators::Pairs<Rule>, span: Span) -> Reaction {
-        let name = self.ident(inner.next().unwrap());
-        let mut next = inner.next().unwrap();
-        let binders = if next.as_rule() == Rule::binders {
-            let b = self.binders(next);
-            next = inner.next().unwrap();
-            b
+    /// `[i in 1..n]` if present, and the pair after it.
+    fn optional_binders<'a>(
+        &mut self,
+        inner: &mut pest::iterators::Pairs<'a, Rule>,
+    ) -> (Binders, P<'a>) {
+        let next = inner.next().unwrap();
+        if next.as_rule() == Rule::binders {
+            (self.binders(next), inner.next().unwrap())
         } else {
-            Binders::default()
-        };
-        let reactants = self.side(next);
-        let products = self.side(inner.next().unwrap());
-        let law_pair = inner.next().unwrap().into_inner().next().unwrap();
-        let is_mass_action = law_pair.as_rule() == Rule::mass_action;
-        let e = self.expr(law_pair.into_inner().next().unwrap());
-        let law = if is_mass_action {
+            (Binders::default(), next)
+        }
+    }
+
+    /// `rate c` or `propensity a`.
+    fn rate_law(&mut self, p: P) -> RateLaw {
+        let law = p.into_inner().next().unwrap();
+        let is_mass_action = law.as_rule() == Rule::mass_action;
+        let e = self.expr(law.into_inner().next().unwrap());
+        if is_mass_action {
             RateLaw::MassAction(e)
         } else {
             RateLaw::Propensity(e)
-        };
+        }
+    }
+
+    fn reaction(&mut self, mut inner: pest::iterators::Pairs<Rule>, span: Span) -> Reaction {
+        let name = self.ident(inner.next().unwrap());
+        let (binders, next) = self.optional_binders(&mut inner);
+        let reactants = self.side(next);
+        let products = self.side(inner.next().unwrap());
+        let law = self.rate_law(inner.next().unwrap());
         Reaction {
             name,
             binders,
@@ -403,14 +414,7 @@ impl Cx {
 
     fn transition(&mut self, mut inner: pest::iterators::Pairs<Rule>, span: Span) -> Transition {
         let name = self.ident(inner.next().unwrap());
-        let mut next = inner.next().unwrap();
-        let binders = if next.as_rule() == Rule::binders {
-            let b = self.binders(next);
-            next = inner.next().unwrap();
-            b
-        } else {
-            Binders::default()
-        };
+        let (binders, next) = self.optional_binders(&mut inner);
         let from = self.species_ref(next);
         let to = self.species_ref(inner.next().unwrap());
         let mut next = inner.next().unwrap();
@@ -427,14 +431,7 @@ impl Cx {
         } else {
             None
         };
-        let law_pair = next.into_inner().next().unwrap();
-        let is_mass_action = law_pair.as_rule() == Rule::mass_action;
-        let e = self.expr(law_pair.into_inner().next().unwrap());
-        let law = if is_mass_action {
-            RateLaw::MassAction(e)
-        } else {
-            RateLaw::Propensity(e)
-        };
+        let law = self.rate_law(next);
         Transition {
             name,
             binders,
