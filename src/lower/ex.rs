@@ -57,7 +57,8 @@ pub fn apply_builtin(b: Builtin, args: &[f64]) -> f64 {
     }
 }
 
-fn aggregate(b: Builtin, x: &[i64], ids: &[u32]) -> f64 {
+/// sum / max / min / argmax / argmin of the listed species (argmax is 1-based).
+pub fn aggregate(b: Builtin, x: &[i64], ids: &[u32]) -> f64 {
     let vals = ids.iter().map(|&i| x[i as usize]);
     match b {
         Builtin::Sum => vals.sum::<i64>() as f64,

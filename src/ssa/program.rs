@@ -5,7 +5,7 @@
 use crate::ast::BinaryOp;
 use crate::check::builtins::Builtin;
 use crate::lower::Ex;
-use crate::lower::ex::{apply_binary, apply_builtin};
+use crate::lower::ex::{aggregate, apply_binary, apply_builtin};
 
 #[derive(Clone, Copy, Debug)]
 enum Op {
@@ -147,16 +147,6 @@ fn e_has_wide_call(e: &Ex) -> bool {
     let mut wide = false;
     e.visit(&mut |n| wide |= matches!(n, Ex::Call(_, args) if args.len() > 8));
     wide
-}
-
-#[inline]
-fn aggregate(b: Builtin, x: &[i64], ids: &[u32]) -> f64 {
-    match b {
-        Builtin::Sum => ids.iter().map(|&i| x[i as usize]).sum::<i64>() as f64,
-        Builtin::Max => ids.iter().map(|&i| x[i as usize]).max().unwrap_or(0) as f64,
-        Builtin::Min => ids.iter().map(|&i| x[i as usize]).min().unwrap_or(0) as f64,
-        _ => Ex::Agg(b, ids.to_vec()).eval(x, 0.0),
-    }
 }
 
 #[cfg(test)]
