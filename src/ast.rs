@@ -118,6 +118,8 @@ pub struct Reaction {
     pub products: Vec<Term>,
     pub law: RateLaw,
     pub span: Span,
+    /// The behaviour transition this reaction was desugared from (robots run it as one).
+    pub transition: Option<Box<Transition>>,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -166,7 +168,66 @@ pub struct Experiment {
     pub outcomes: Vec<Outcome>,
     pub observables: Vec<Assign>,
     pub sample_every: Option<Expr>,
+    pub world: World,
     pub span: Option<Span>,
+}
+
+/// The robot world of an experiment (kilobot back-end): arena, swarm, placement, motion,
+/// option sites and physical settings.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct World {
+    /// `arena W by H`
+    pub arena: Option<(Expr, Expr, Span)>,
+    /// `robots N`
+    pub robots: Option<Expr>,
+    pub place: Option<Placement>,
+    pub motion: Option<MotionSpec>,
+    pub sites: Vec<Site>,
+    /// `kilobot { name = value, ... }`
+    pub settings: Vec<Assign>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Placement {
+    /// `place uniform [margin d]`: uniform in the arena (keeping `d` from the walls), random
+    /// headings.
+    Uniform { margin: Option<Expr>, span: Span },
+    /// `place rings [4, 8, ...] radius r`: concentric polygons around the arena centre,
+    /// radii doubling from `r`, facing the centre.
+    Rings {
+        counts: Vec<Expr>,
+        radius: Expr,
+        span: Span,
+    },
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum MotionSpec {
+    /// Both motors on for the whole run.
+    Straight(Span),
+    /// `random_walk(straight, turn_min to turn_max)`: go straight for `straight`, then turn
+    /// on the spot (cw or ccw, 50/50) for a duration uniform in [turn_min, turn_max].
+    RandomWalk(Box<RandomWalkSpec>),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct RandomWalkSpec {
+    pub straight: Expr,
+    pub turn_min: Expr,
+    pub turn_max: Expr,
+    pub span: Span,
+}
+
+/// `site option[i in 1..n] at (x, y) radius r quality q`
+#[derive(Clone, Debug, PartialEq)]
+pub struct Site {
+    pub name: Ident,
+    pub binders: Binders,
+    pub x: Expr,
+    pub y: Expr,
+    pub radius: Expr,
+    pub quality: Expr,
+    pub span: Span,
 }
 
 /// `at 25 s: X = 50`
@@ -211,6 +272,46 @@ pub struct Behaviour {
     pub name: Ident,
     pub states: Vec<StateDecl>,
     pub transitions: Vec<Transition>,
+    pub robot: Option<RobotBlock>,
+}
+
+/// `robot { ... }` inside a behaviour: how it runs on a robot.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct RobotBlock {
+    /// `update every 50 ticks`: the period of the decision update.
+    pub update: Option<Expr>,
+    /// `broadcast every 32 ticks`
+    pub broadcast: Option<Expr>,
+    /// `probability scale D`: a transition with rate r fires with probability D * r.
+    pub scale: Option<Expr>,
+    pub estimate: Option<Estimate>,
+    pub after: Vec<After>,
+    pub span: Span,
+}
+
+/// `estimate v noise sigma within lo to hi`: on robots, `v[i]` in rates reads the robot's
+/// own estimate of option i's quality, drawn from N(quality, sigma^2) and clipped.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Estimate {
+    pub name: Ident,
+    pub noise: Expr,
+    pub low: Expr,
+    pub high: Expr,
+}
+
+/// `after recruit resample` / `after discover go away 50 cm`
+#[derive(Clone, Debug, PartialEq)]
+pub struct After {
+    pub transition: Ident,
+    pub action: AfterAction,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum AfterAction {
+    /// Navigate (by ARK GPS) to a random point at least this far away.
+    GoAway(Expr),
+    /// Go to the option of the new state to estimate its quality.
+    Resample,
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -148,9 +148,22 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         | Rule::stop
         | Rule::outcome
         | Rule::observe
-        | Rule::sample => {
-            "an experiment entry (backend, replicates, seed, sweep, stop, outcome, observe, sample)"
+        | Rule::sample
+        | Rule::arena
+        | Rule::robots
+        | Rule::place
+        | Rule::motion
+        | Rule::site
+        | Rule::kilobot => {
+            "an experiment entry (backend, replicates, seed, sweep, stop, outcome, observe, sample, arena, robots, place, motion, site, kilobot)"
         }
+        Rule::robot_block => "`robot`",
+        Rule::r_update | Rule::r_broadcast | Rule::r_scale | Rule::r_estimate | Rule::r_after => {
+            "a robot entry (update, broadcast, probability, estimate, after)"
+        }
+        Rule::place_rings | Rule::place_uniform => "`rings` or `uniform`",
+        Rule::motion_straight | Rule::motion_walk => "`straight` or `random_walk(...)`",
+        Rule::go_away | Rule::resample => "`go away` or `resample`",
         Rule::sweep_list => "`[`",
         Rule::sweep_range => "a range `a to b step c`",
         Rule::outcome_when | Rule::outcome_otherwise => "`when` or `otherwise`",
@@ -324,6 +337,7 @@ impl Cx {
             products,
             law,
             span,
+            transition: None,
         }
     }
 
@@ -381,6 +395,7 @@ impl Cx {
             name,
             states: vec![],
             transitions: vec![],
+            robot: None,
         };
         for entry in inner {
             let span = self.span(&entry);
@@ -388,6 +403,12 @@ impl Cx {
                 for decl in entry.into_inner() {
                     b.states.push(self.state_decl(decl));
                 }
+            } else if entry.as_rule() == Rule::robot_block {
+                let block = self.robot_block(entry.into_inner(), span);
+                if b.robot.is_some() {
+                    self.duplicate(span, "a `robot` block");
+                }
+                b.robot = Some(block);
             } else {
                 b.transitions
                     .push(self.transition(entry.into_inner(), span));
@@ -497,10 +518,145 @@ impl Cx {
                         span: espan,
                     });
                 }
+                Rule::arena => {
+                    let w = self.expr(ei.next().unwrap());
+                    let h = self.expr(ei.next().unwrap());
+                    x.world.arena = Some((w, h, espan));
+                }
+                Rule::robots => x.world.robots = Some(self.expr(ei.next().unwrap())),
+                Rule::place => x.world.place = Some(self.placement(ei.next().unwrap(), espan)),
+                Rule::motion => x.world.motion = Some(self.motion(ei.next().unwrap(), espan)),
+                Rule::site => {
+                    let name = self.ident(ei.next().unwrap());
+                    let (binders, next) = self.optional_binders(&mut ei);
+                    let x0 = self.expr(next);
+                    let mut rest = ei.map(|e| self.expr(e)).collect::<Vec<_>>().into_iter();
+                    let (y, radius, quality) = (
+                        rest.next().unwrap(),
+                        rest.next().unwrap(),
+                        rest.next().unwrap(),
+                    );
+                    x.world.sites.push(Site {
+                        name,
+                        binders,
+                        x: x0,
+                        y,
+                        radius,
+                        quality,
+                        span: espan,
+                    });
+                }
+                Rule::kilobot => x.world.settings.extend(ei.map(|a| self.assign(a))),
                 r => unreachable!("unexpected experiment entry {r:?}"),
             }
         }
         x
+    }
+
+    fn placement(&mut self, p: P, span: Span) -> Placement {
+        let rule = p.as_rule();
+        let mut inner = p.into_inner();
+        if rule == Rule::place_rings {
+            let counts = inner
+                .next()
+                .unwrap()
+                .into_inner()
+                .map(|e| self.expr(e))
+                .collect();
+            let radius = self.expr(inner.next().unwrap());
+            Placement::Rings {
+                counts,
+                radius,
+                span,
+            }
+        } else {
+            let margin = inner.next().map(|e| self.expr(e));
+            Placement::Uniform { margin, span }
+        }
+    }
+
+    fn motion(&mut self, p: P, span: Span) -> MotionSpec {
+        if p.as_rule() == Rule::motion_straight {
+            return MotionSpec::Straight(span);
+        }
+        let mut inner = p.into_inner();
+        let straight = self.expr(inner.next().unwrap());
+        let turn_min = self.expr(inner.next().unwrap());
+        let turn_max = self.expr(inner.next().unwrap());
+        MotionSpec::RandomWalk(Box::new(RandomWalkSpec {
+            straight,
+            turn_min,
+            turn_max,
+            span,
+        }))
+    }
+
+    fn robot_block(&mut self, inner: pest::iterators::Pairs<Rule>, span: Span) -> RobotBlock {
+        let mut r = RobotBlock {
+            span,
+            ..RobotBlock::default()
+        };
+        for entry in inner {
+            let espan = self.span(&entry);
+            let rule = entry.as_rule();
+            let mut ei = entry.into_inner();
+            let set = |slot: &mut Option<Expr>, e: Expr, this: &mut Self, what: &str| {
+                if slot.is_some() {
+                    this.duplicate(espan, what);
+                }
+                *slot = Some(e);
+            };
+            match rule {
+                Rule::r_update => {
+                    let e = self.expr(ei.next().unwrap());
+                    set(&mut r.update, e, self, "the update period");
+                }
+                Rule::r_broadcast => {
+                    let e = self.expr(ei.next().unwrap());
+                    set(&mut r.broadcast, e, self, "the broadcast period");
+                }
+                Rule::r_scale => {
+                    let e = self.expr(ei.next().unwrap());
+                    set(&mut r.scale, e, self, "the probability scale");
+                }
+                Rule::r_estimate => {
+                    let name = self.ident(ei.next().unwrap());
+                    let noise = self.expr(ei.next().unwrap());
+                    let low = self.expr(ei.next().unwrap());
+                    let high = self.expr(ei.next().unwrap());
+                    if r.estimate.is_some() {
+                        self.duplicate(espan, "an estimate");
+                    }
+                    r.estimate = Some(Estimate {
+                        name,
+                        noise,
+                        low,
+                        high,
+                    });
+                }
+                Rule::r_after => {
+                    let transition = self.ident(ei.next().unwrap());
+                    let act = ei.next().unwrap();
+                    let action = if act.as_rule() == Rule::go_away {
+                        AfterAction::GoAway(self.expr(act.into_inner().next().unwrap()))
+                    } else {
+                        AfterAction::Resample
+                    };
+                    r.after.push(After { transition, action });
+                }
+                other => unreachable!("unexpected robot entry {other:?}"),
+            }
+        }
+        r
+    }
+
+    /// A setting given twice in one block.
+    fn duplicate(&mut self, span: Span, what: &str) {
+        self.errors.push(
+            Diagnostic::error("SW002", format!("{what} is given twice"))
+                .at(span, "second one here")
+                .help("give it once"),
+        );
     }
 
     fn expr(&mut self, p: P) -> Expr {

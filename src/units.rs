@@ -62,6 +62,14 @@ impl fmt::Display for Dim {
 /// The factor to base units and the dimension of a unit word, e.g. `min` -> (60, time).
 /// A leading `/` makes it a reciprocal unit (`/s` is a rate).
 pub fn unit(text: &str) -> Option<(f64, Dim)> {
+    // A compound unit `mm/s`: the first word over the second.
+    if let Some((num, den)) = text.split_once('/')
+        && !num.is_empty()
+    {
+        let (a, da) = unit(num)?;
+        let (b, db) = unit(den)?;
+        return Some((a / b, da.per(db)));
+    }
     let (per, word) = match text.strip_prefix('/') {
         Some(rest) => (true, rest),
         None => (false, text),
@@ -71,6 +79,8 @@ pub fn unit(text: &str) -> Option<(f64, Dim)> {
         "s" => (1.0, Dim::TIME),
         "min" => (60.0, Dim::TIME),
         "h" => (3600.0, Dim::TIME),
+        // The Kilobot clock: 31 ticks per second (kilolib's TICKS_PER_SEC).
+        "ticks" => (1.0 / 31.0, Dim::TIME),
         "mm" => (1e-3, Dim::LENGTH),
         "cm" => (1e-2, Dim::LENGTH),
         "m" => (1.0, Dim::LENGTH),
@@ -93,6 +103,15 @@ mod tests {
         assert_eq!(unit("/s"), Some((1.0, Dim::RATE)));
         assert_eq!(unit("/min").unwrap().0, 1.0 / 60.0);
         assert_eq!(unit("furlong"), None);
+    }
+
+    #[test]
+    fn compound_units_divide() {
+        let (f, d) = unit("mm/s").unwrap();
+        assert!((f - 1e-3).abs() < 1e-15);
+        assert_eq!(d, Dim::LENGTH.per(Dim::TIME));
+        assert_eq!(unit("cm/min").unwrap().0, 0.01 / 60.0);
+        assert_eq!(unit("mm/x"), None);
     }
 
     #[test]

@@ -11,7 +11,7 @@
 //! checked once, on the generated reactions, with spans pointing at the transitions.
 
 use super::suggest;
-use crate::ast::{Behaviour, Reaction, SpeciesRef, Term, Transition, Trigger};
+use crate::ast::{Behaviour, Reaction, RobotBlock, SpeciesRef, Term, Transition, Trigger};
 use crate::diagnostic::Diagnostic;
 
 /// The reactions of a behaviour's transitions; references to names that are not states of
@@ -46,6 +46,7 @@ fn reaction(b: &Behaviour, t: &Transition, errors: &mut Vec<Diagnostic>) -> Opti
         products,
         law: t.law.clone(),
         span: t.span,
+        transition: Some(Box::new(t.clone())),
     })
 }
 
@@ -70,4 +71,41 @@ fn is_state(b: &Behaviour, r: &SpeciesRef, errors: &mut Vec<Diagnostic>) -> bool
     }
     errors.push(d);
     false
+}
+
+/// Names in a behaviour's `robot` block that must refer to its own transitions.
+pub fn check_robot_block(b: &Behaviour, robot: &RobotBlock, errors: &mut Vec<Diagnostic>) {
+    for a in &robot.after {
+        let name = &a.transition.node;
+        if b.transitions.iter().any(|t| &t.name.node == name) {
+            continue;
+        }
+        let mut d = Diagnostic::error(
+            "SW016",
+            format!(
+                "`{name}` is not a transition of behaviour `{}`",
+                b.name.node
+            ),
+        )
+        .at(a.transition.span, "unknown transition");
+        if let Some(s) = suggest(name, b.transitions.iter().map(|t| t.name.node.as_str())) {
+            d = d.help(format!("did you mean `{s}`?"));
+        }
+        errors.push(d);
+    }
+    if let Some(first) = robot.after.iter().enumerate().find_map(|(k, a)| {
+        robot.after[..k]
+            .iter()
+            .find(|f| f.transition.node == a.transition.node)
+            .map(|f| (f, a))
+    }) {
+        errors.push(
+            Diagnostic::error(
+                "SW002",
+                format!("`after {}` is given twice", first.0.transition.node),
+            )
+            .at(first.1.transition.span, "second one")
+            .at(first.0.transition.span, "first one here"),
+        );
+    }
 }

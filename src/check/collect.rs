@@ -151,6 +151,10 @@ fn add_behaviour(
     for r in super::behaviour::reactions(b, errors) {
         add_reaction(m, &r, errors);
     }
+    if let Some(robot) = &b.robot {
+        super::behaviour::check_robot_block(b, robot, errors);
+    }
+    m.behaviours.push(b.clone());
 }
 
 fn add_reaction(m: &mut Model, r: &ast::Reaction, errors: &mut Vec<Diagnostic>) {

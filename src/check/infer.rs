@@ -146,6 +146,12 @@ impl<'a> Inferer<'a> {
         {
             self.errors.push(d);
         }
+        self.world(&x.world);
+        for b in &self.m.behaviours {
+            if let Some(r) = &b.robot {
+                self.robot_block(r);
+            }
+        }
         self.stop_has_time_limit();
         if let Some(e) = &x.stop {
             self.expect(e, Want::Bool, "a stop condition");
@@ -168,6 +174,114 @@ impl<'a> Inferer<'a> {
                 );
             }
             self.sweep(s);
+        }
+    }
+
+    /// The robot world's entries: all constants, with the units their meaning needs.
+    fn world(&mut self, w: &crate::ast::World) {
+        use crate::ast::{MotionSpec, Placement};
+        let length = Want::Num(Dim::LENGTH);
+        let time = Want::Num(Dim::TIME);
+        if let Some((width, height, _)) = &w.arena {
+            self.constant(width, length, "the arena width");
+            self.constant(height, length, "the arena height");
+        }
+        if let Some(n) = &w.robots {
+            self.constant(n, Want::Num(Dim::NONE), "the number of robots");
+        }
+        match &w.place {
+            Some(Placement::Uniform {
+                margin: Some(m), ..
+            }) => {
+                self.constant(m, length, "the placement margin");
+            }
+            Some(Placement::Rings { counts, radius, .. }) => {
+                for c in counts {
+                    self.constant(c, Want::Num(Dim::NONE), "the robots on a ring");
+                }
+                self.constant(radius, length, "the inner ring radius");
+            }
+            _ => {}
+        }
+        if let Some(MotionSpec::RandomWalk(walk)) = &w.motion {
+            let crate::ast::RandomWalkSpec {
+                straight,
+                turn_min,
+                turn_max,
+                ..
+            } = walk.as_ref();
+            self.constant(straight, time, "the straight-walk duration");
+            self.constant(turn_min, time, "the shortest turn");
+            self.constant(turn_max, time, "the longest turn");
+        }
+        for site in &w.sites {
+            self.with_binders(&site.binders, |cx| {
+                cx.constant(&site.x, length, "a site's x position");
+                cx.constant(&site.y, length, "a site's y position");
+                cx.constant(&site.radius, length, "a site's radius");
+                cx.constant(&site.quality, Want::AnyNum, "a site's quality");
+            });
+        }
+        for a in &w.settings {
+            match crate::kilobot::settings::find(&a.name.node) {
+                Some(s) => {
+                    self.constant(&a.value, Want::Num(s.dim), s.what);
+                }
+                None => {
+                    let names = crate::kilobot::settings::SETTINGS.iter().map(|s| s.name);
+                    let mut d = Diagnostic::error(
+                        "SW017",
+                        format!("`{}` is not a kilobot setting", a.name.node),
+                    )
+                    .at(a.name.span, "unknown setting");
+                    d = match suggest(&a.name.node, names.clone()) {
+                        Some(s) => d.help(format!("did you mean `{s}`?")),
+                        None => d.help(format!(
+                            "the settings are: {}",
+                            names.collect::<Vec<_>>().join(", ")
+                        )),
+                    };
+                    self.errors.push(d);
+                }
+            }
+        }
+    }
+
+    fn robot_block(&mut self, r: &crate::ast::RobotBlock) {
+        let time = Want::Num(Dim::TIME);
+        if let Some(e) = &r.update {
+            self.constant(e, time, "the update period");
+        }
+        if let Some(e) = &r.broadcast {
+            self.constant(e, time, "the broadcast period");
+        }
+        if let Some(e) = &r.scale {
+            self.constant(e, Want::AnyNum, "the probability scale");
+        }
+        if let Some(est) = &r.estimate {
+            self.used.insert(est.name.node.clone());
+            match self.m.symbols.get(&est.name.node) {
+                Some(Symbol::Let(_)) => {}
+                _ => self.errors.push(
+                    Diagnostic::error(
+                        "SW016",
+                        format!(
+                            "`{}` is not a `let` family, so robots cannot estimate it",
+                            est.name.node
+                        ),
+                    )
+                    .at(est.name.span, "not a let")
+                    .help("name the quality family the rates read, e.g. `let v[i in 1..n] = ...`"),
+                ),
+            }
+            self.constant(&est.noise, Want::AnyNum, "the estimate's noise");
+            self.constant(&est.low, Want::AnyNum, "the estimate's lower bound");
+            self.constant(&est.high, Want::AnyNum, "the estimate's upper bound");
+        }
+        for a in &r.after {
+            if let crate::ast::AfterAction::GoAway(d) = &a.action {
+                self.constant(d, Want::Num(Dim::LENGTH), "the go-away distance");
+            }
         }
     }
 

@@ -70,6 +70,8 @@ pub struct Model {
     pub size: Option<Expr>,
     pub species: Vec<SpeciesDef>,
     pub reactions: Vec<ast::Reaction>,
+    /// Every behaviour as written (its transitions are also in `reactions`).
+    pub behaviours: Vec<ast::Behaviour>,
     pub events: Vec<ast::TimedEvent>,
     pub experiment: ast::Experiment,
     pub symbols: BTreeMap<String, Symbol>,

@@ -23,7 +23,7 @@ pub struct RunArgs {
     /// Worker threads (0 = one per core); results do not depend on it
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
-    /// Back-end (overrides the file); this version has `ssa`
+    /// Back-end (overrides the file): `ssa` or `kilobot`
     #[arg(long)]
     pub backend: Option<String>,
     /// Write replicates.csv, conditions.csv, trajectories.csv and manifest.json here
@@ -42,9 +42,12 @@ pub fn execute(a: RunArgs) -> i32 {
         Err(e) => return fail(&sources, &e),
     };
     if let Some(b) = &a.backend
-        && b != "ssa"
+        && !crate::lower::BACKENDS.contains(&b.as_str())
     {
-        eprintln!("error: unknown or unavailable back-end `{b}` (available: ssa)");
+        eprintln!(
+            "error: unknown or unavailable back-end `{b}` (available: {})",
+            crate::lower::BACKENDS.join(", ")
+        );
         return EXIT_USAGE;
     }
     if a.threads > 1024 {
@@ -72,6 +75,7 @@ pub fn execute(a: RunArgs) -> i32 {
         params,
         replicates: a.replicates,
         seed: a.seed,
+        backend: a.backend.clone(),
     };
     let x = match experiment::prepare(&checked.model, &overrides) {
         Ok(x) => x,

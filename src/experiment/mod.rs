@@ -49,6 +49,8 @@ pub struct Overrides {
     pub params: BTreeMap<usize, f64>,
     pub replicates: Option<u64>,
     pub seed: Option<u64>,
+    /// `--backend`: run on this back-end instead of the experiment's.
+    pub backend: Option<String>,
 }
 
 /// Resolve settings and every condition's plan. All lowering errors are returned together.
@@ -63,7 +65,7 @@ pub fn prepare(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<D
         Err(mut errors) => {
             // Report the default condition's problems too: users see every error at once.
             if let Err(more) = lower::resolve_params(model, &overrides.params)
-                .and_then(|p| lower::lower(model, &p))
+                .and_then(|p| lower::lower(model, &p, "ssa"))
             {
                 errors.extend(more);
             }
@@ -74,6 +76,9 @@ pub fn prepare(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<D
     settings
         .sweeps
         .retain(|axis| !overrides.params.contains_key(&axis.param));
+    if let Some(b) = &overrides.backend {
+        settings.backend = b.clone();
+    }
     settings.replicates = overrides.replicates.unwrap_or(settings.replicates);
     settings.seed = overrides.seed.unwrap_or(settings.seed);
     check_size(model, &settings)?;
@@ -85,7 +90,7 @@ pub fn prepare(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<D
             fixed.insert(axis.param, *v);
         }
         let result = lower::resolve_params(model, &fixed)
-            .and_then(|params| Ok((lower::lower(model, &params)?, params)));
+            .and_then(|params| Ok((lower::lower(model, &params, &settings.backend)?, params)));
         match result {
             Ok((plan, params)) => {
                 let swept = settings
@@ -189,7 +194,12 @@ pub fn run(x: &Experiment, threads: usize, progress: bool) -> Result<Results, Ru
         .num_threads(threads)
         .build()
         .expect("a thread pool can be built");
-    let networks: Vec<Network> = x.conditions.iter().map(|c| Network::new(&c.plan)).collect();
+    let kilobot = x.settings.backend == "kilobot";
+    let networks: Vec<Option<Network>> = x
+        .conditions
+        .iter()
+        .map(|c| (!kilobot).then(|| Network::new(&c.plan)))
+        .collect();
     let reps = x.settings.replicates;
     let jobs: Vec<(usize, u64)> = (0..x.conditions.len())
         .flat_map(|c| (0..reps).map(move |k| (c, k)))
@@ -199,7 +209,11 @@ pub fn run(x: &Experiment, threads: usize, progress: bool) -> Result<Results, Ru
         jobs.par_iter()
             .map(|&(c, k)| {
                 let mut rng = Stream::new(x.settings.seed, x.conditions[c].key, k);
-                let r = ssa::run_replicate(&x.conditions[c].plan, &networks[c], &mut rng);
+                let plan = &x.conditions[c].plan;
+                let r = match &networks[c] {
+                    Some(net) => ssa::run_replicate(plan, net, &mut rng),
+                    None => crate::kilobot::sim::run_replicate(plan, &mut rng),
+                };
                 bar.inc(1);
                 r.map_err(|error| RunFailure {
                     condition: c,

@@ -22,6 +22,26 @@ pub struct ConditionSummary {
     pub replicates: usize,
     pub rows: Vec<OutcomeRow>,
     pub mean_events: f64,
+    /// Mean over runs of each observable at each sampling time, when the experiment
+    /// samples (runs that stopped earlier drop out of later rows).
+    pub series: Vec<(f64, Vec<f64>)>,
+    pub observable_names: Vec<String>,
+}
+
+/// The mean of each observable over the runs still going at each sampling time.
+fn mean_series(runs: &[RunResult], width: usize) -> Vec<(f64, Vec<f64>)> {
+    let longest = runs.iter().map(|r| r.samples.len()).max().unwrap_or(0);
+    (0..longest)
+        .filter_map(|k| {
+            let rows: Vec<&(f64, Vec<f64>)> =
+                runs.iter().filter_map(|r| r.samples.get(k)).collect();
+            let time = rows.first()?.0;
+            let means = (0..width)
+                .map(|j| rows.iter().map(|(_, v)| v[j]).sum::<f64>() / rows.len() as f64)
+                .collect();
+            Some((time, means))
+        })
+        .collect()
 }
 
 /// Outcome names of a plan; a plan without outcomes has the single class `done`.
@@ -59,12 +79,15 @@ pub fn summarise(c: &Condition, runs: &[RunResult]) -> ConditionSummary {
         })
         .collect();
     let mean_events = runs.iter().map(|r| r.events as f64).sum::<f64>() / n.max(1) as f64;
+    let observable_names: Vec<String> = c.plan.observables.iter().map(|(n, _)| n.clone()).collect();
     ConditionSummary {
         index: c.index,
         swept: c.swept.clone(),
         replicates: n,
         rows,
         mean_events,
+        series: mean_series(runs, observable_names.len()),
+        observable_names,
     }
 }
 
@@ -145,6 +168,63 @@ pub fn render(title: &str, x: &Experiment, summaries: &[ConditionSummary]) -> St
                 median
             );
         }
+        render_series(&mut out, c);
     }
     out
+}
+
+/// At most this many rows of a sampled series are shown (evenly spaced, last included).
+const SERIES_ROWS: usize = 13;
+const SERIES_COLUMNS: usize = 8;
+
+fn render_series(out: &mut String, c: &ConditionSummary) {
+    if c.series.is_empty() {
+        return;
+    }
+    let columns = c.observable_names.len().min(SERIES_COLUMNS);
+    let _ = write!(out, "  {:>10}", "time");
+    for name in &c.observable_names[..columns] {
+        let _ = write!(out, " {:>12}", name);
+    }
+    let more = c.observable_names.len() - columns;
+    let _ = writeln!(
+        out,
+        "{}   (mean over runs{})",
+        if more > 0 {
+            format!(" +{more} more")
+        } else {
+            String::new()
+        },
+        if more > 0 {
+            "; all in trajectories.csv with --out"
+        } else {
+            ""
+        }
+    );
+    let n = c.series.len();
+    let stride = n.div_ceil(SERIES_ROWS).max(1);
+    for (k, (time, values)) in c.series.iter().enumerate() {
+        if k % stride != 0 && k != n - 1 {
+            continue;
+        }
+        let _ = write!(out, "  {:>10}", num(*time));
+        for v in &values[..columns] {
+            let _ = write!(out, " {:>12}", sig(*v));
+        }
+        let _ = writeln!(out);
+    }
+}
+
+/// Four significant digits, in plain or scientific notation.
+fn sig(v: f64) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return num(v);
+    }
+    let mag = v.abs().log10().floor() as i32;
+    if (-3..6).contains(&mag) {
+        let decimals = (3 - mag).max(0) as usize;
+        format!("{v:.decimals$}")
+    } else {
+        format!("{v:.3e}")
+    }
 }

@@ -8,7 +8,13 @@
 //! The rigid-body world (rapier2d), the ARK and compiled controllers are not written yet,
 //! and no scenario can select `backend kilobot`.
 
+pub mod ark;
 pub mod grid;
 pub mod ir;
 pub mod motion;
 pub mod placement;
+pub mod robot;
+pub mod settings;
+pub mod setup;
+pub mod sim;
+pub mod world;

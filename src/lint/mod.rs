@@ -112,6 +112,14 @@ pub const CHECKER_CODES: &[(&str, &str)] = &[
         "SW015",
         "a transition names a state its behaviour does not have",
     ),
+    (
+        "SW016",
+        "robot behaviour problem (unknown transition, a rate a robot cannot evaluate)",
+    ),
+    (
+        "SW017",
+        "robot world problem (no arena, bad placement, unknown kilobot setting)",
+    ),
     ("SW020", "a constant rate is negative or not finite"),
 ];
 

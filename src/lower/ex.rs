@@ -70,6 +70,31 @@ pub fn aggregate(b: Builtin, x: &[i64], ids: &[u32]) -> f64 {
     }
 }
 
+/// What `Ex::Species` and `Ex::Agg` read: species counts, or a robot's real-valued slots.
+pub trait Counts {
+    fn count(&self, i: u32) -> f64;
+    fn aggregate(&self, b: Builtin, ids: &[u32]) -> f64;
+}
+
+impl Counts for [i64] {
+    fn count(&self, i: u32) -> f64 {
+        self[i as usize] as f64
+    }
+    fn aggregate(&self, b: Builtin, ids: &[u32]) -> f64 {
+        aggregate(b, self, ids)
+    }
+}
+
+impl Counts for [f64] {
+    fn count(&self, i: u32) -> f64 {
+        self[i as usize]
+    }
+    /// Robot rates never aggregate (lowering rejects it); NaN makes a mistake visible.
+    fn aggregate(&self, _: Builtin, _: &[u32]) -> f64 {
+        f64::NAN
+    }
+}
+
 /// 1-based position of the first extreme value.
 fn pick(vals: impl Iterator<Item = i64>, better: impl Fn(i64, i64) -> bool) -> f64 {
     let mut best: Option<(usize, i64)> = None;
@@ -91,32 +116,44 @@ impl Ex {
     }
 
     pub fn eval(&self, x: &[i64], t: f64) -> f64 {
+        self.eval_in(x, t)
+    }
+
+    /// Evaluate over real-valued slots (a robot's context: slot 0 is its estimate).
+    pub fn eval_f(&self, x: &[f64], t: f64) -> f64 {
+        self.eval_in(x, t)
+    }
+
+    fn eval_in<C: Counts + ?Sized>(&self, x: &C, t: f64) -> f64 {
         match self {
             Ex::Const(v) => *v,
-            Ex::Species(i) => x[*i as usize] as f64,
+            Ex::Species(i) => x.count(*i),
             Ex::Time => t,
-            Ex::Neg(a) => -a.eval(x, t),
-            Ex::Not(a) => truth(a.eval(x, t) == 0.0),
-            Ex::Bin(BinaryOp::And, a, b) => truth(a.eval(x, t) != 0.0 && b.eval(x, t) != 0.0),
-            Ex::Bin(BinaryOp::Or, a, b) => truth(a.eval(x, t) != 0.0 || b.eval(x, t) != 0.0),
-            Ex::Bin(op, a, b) => apply_binary(*op, a.eval(x, t), b.eval(x, t)),
+            Ex::Neg(a) => -a.eval_in(x, t),
+            Ex::Not(a) => truth(a.eval_in(x, t) == 0.0),
+            Ex::Bin(BinaryOp::And, a, b) => truth(a.eval_in(x, t) != 0.0 && b.eval_in(x, t) != 0.0),
+            Ex::Bin(BinaryOp::Or, a, b) => truth(a.eval_in(x, t) != 0.0 || b.eval_in(x, t) != 0.0),
+            Ex::Bin(op, a, b) => apply_binary(*op, a.eval_in(x, t), b.eval_in(x, t)),
             Ex::Call(b, args) => {
                 let mut vals = [0.0; 4];
                 if args.len() <= 4 {
                     for (v, a) in vals.iter_mut().zip(args) {
-                        *v = a.eval(x, t);
+                        *v = a.eval_in(x, t);
                     }
                     apply_builtin(*b, &vals[..args.len()])
                 } else {
-                    apply_builtin(*b, &args.iter().map(|a| a.eval(x, t)).collect::<Vec<_>>())
+                    apply_builtin(
+                        *b,
+                        &args.iter().map(|a| a.eval_in(x, t)).collect::<Vec<_>>(),
+                    )
                 }
             }
-            Ex::Agg(b, ids) => aggregate(*b, x, ids),
+            Ex::Agg(b, ids) => x.aggregate(*b, ids),
             Ex::If(c, a, b) => {
-                if c.eval(x, t) != 0.0 {
-                    a.eval(x, t)
+                if c.eval_in(x, t) != 0.0 {
+                    a.eval_in(x, t)
                 } else {
-                    b.eval(x, t)
+                    b.eval_in(x, t)
                 }
             }
         }

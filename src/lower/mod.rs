@@ -6,11 +6,12 @@
 pub mod ex;
 pub mod interval;
 mod plan;
+mod robots;
 mod settings;
 
 pub use ex::Ex;
 pub use plan::{Law, LoweredReaction, Plan, ReactionSet, TimedChange};
-pub use settings::{Settings, SweepAxis, backend_problem, settings};
+pub use settings::{BACKENDS, Settings, SweepAxis, backend_problem, settings};
 
 use crate::ast::{Binders, Expr, ExprKind, UnaryOp};
 use crate::check::builtins::{self, Builtin};
@@ -42,10 +43,20 @@ pub fn resolve_params(
     }
 }
 
-pub fn lower(model: &Model, params: &ParamValues) -> Result<Plan, Vec<Diagnostic>> {
+/// Lower one condition for `backend` (the kilobot back-end also gets its world).
+pub fn lower(model: &Model, params: &ParamValues, backend: &str) -> Result<Plan, Vec<Diagnostic>> {
     let mut lw = Lowerer::new(model, params.iter().map(|v| Some(*v)).collect());
     lw.layout_species();
-    let plan = plan::build(&mut lw);
+    let mut plan = plan::build(&mut lw);
+    if backend == "kilobot" {
+        plan.world = robots::build(&mut lw, &plan).map(Box::new);
+        // The back-end fills this column with the swarm's mean squared displacement.
+        let msd = crate::kilobot::sim::MSD;
+        if !plan.observables.iter().any(|(n, _)| n == msd) {
+            plan.observables
+                .push((msd.to_string(), Ex::Const(f64::NAN)));
+        }
+    }
     if lw.errors.is_empty() {
         Ok(plan)
     } else {
@@ -68,6 +79,8 @@ pub(crate) struct Lowerer<'a> {
     pub locals: Vec<(String, Ex)>,
     pub errors: Vec<Diagnostic>,
     depth: usize,
+    /// While lowering a robot's rate: the `let` family that reads the robot's estimate.
+    pub estimate: Option<usize>,
 }
 
 /// Function and `let` substitution deeper than this is reported rather than overflowing.
@@ -83,6 +96,7 @@ impl<'a> Lowerer<'a> {
             locals: vec![],
             errors: vec![],
             depth: 0,
+            estimate: None,
         }
     }
 
@@ -311,6 +325,9 @@ impl<'a> Lowerer<'a> {
                             .at(def.name.span, format!("`{n}` is defined here")),
                     );
                     return None;
+                }
+                if self.estimate == Some(i) {
+                    return Some(Ex::Species(robots::ESTIMATE_SLOT));
                 }
                 self.nested(span, |lw| {
                     let saved = std::mem::take(&mut lw.locals);

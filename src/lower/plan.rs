@@ -60,6 +60,8 @@ pub struct Plan {
     pub outcomes: Vec<(String, Option<Ex>)>,
     pub observables: Vec<(String, Ex)>,
     pub sample_every: Option<f64>,
+    /// The robot world and program (kilobot back-end only).
+    pub world: Option<Box<crate::kilobot::setup::Setup>>,
 }
 
 pub(super) fn build(lw: &mut Lowerer) -> Plan {
@@ -118,6 +120,7 @@ pub(super) fn build(lw: &mut Lowerer) -> Plan {
         outcomes,
         observables,
         sample_every,
+        world: None,
     }
 }
 

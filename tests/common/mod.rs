@@ -42,6 +42,7 @@ pub fn overrides(
         params,
         replicates,
         seed: None,
+        backend: None,
     }
 }
 

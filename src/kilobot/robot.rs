@@ -1,0 +1,402 @@
+//! One robot's controller: the compiled behaviour [`Program`] run as the thesis's Kilobot
+//! code runs CDCI (MODELS.md §3), plus the exploration and navigation motion of Fig 4.4.
+//!
+//! Each control step a robot (1) reads its ARK message, then its infrared messages (the
+//! last one wins; none while it goes to resample), (2) steers if it navigates and a GPS
+//! message arrived, (3) runs a decision update when its update timer has passed (not while
+//! it goes to resample), (4) broadcasts when its broadcast timer has passed, and (5) sets
+//! its motors and LED, which take effect at the next step. Timers compare Kilobot ticks
+//! with `>`, as the thesis's code does, so a 50-tick period lasts 51-53 ticks.
+
+use super::ark::ArkMessage;
+use super::motion::{Motors, WheelBias};
+use super::setup::{AfterSpec, Motion, Program, RuleTrigger, SiteSpec};
+use crate::ssa::Stream;
+
+/// A robot-to-robot message: the sender's state and whether it shares it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Message {
+    pub sender_state: u32,
+    pub sharing: bool,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Walk {
+    Straight { until: f64 },
+    Turn { left: bool, until: f64 },
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Goal {
+    /// Go to this GPS cell, then resume exploring.
+    Away { cx: i32, cy: i32 },
+    /// Go to this site's cell and wait there for its discovery message.
+    Resample { site: usize, cx: i32, cy: i32 },
+}
+
+#[derive(Clone, Debug)]
+pub struct Robot {
+    pub state: u32,
+    /// The quality estimate of the robot's option (0 when it has none).
+    pub estimate: f64,
+    pub bias: WheelBias,
+    pub motors: Motors,
+    /// Red LED: the robot asks the ARK for GPS.
+    pub led_red: bool,
+    pub tx: Option<Message>,
+    walk: Walk,
+    goal: Option<Goal>,
+    /// Navigation: turning toward the goal until this tick, then forward.
+    steer: Option<(bool, f64)>,
+    last_update: f64,
+    last_broadcast: f64,
+    discovered: Option<(usize, f64)>,
+    last_message: Option<Message>,
+}
+
+/// What a robot's step needs to know of the world.
+pub struct Context<'a> {
+    pub program: Option<&'a Program>,
+    pub motion: &'a Motion,
+    pub sites: &'a [SiteSpec],
+    /// Kilobot ticks since the start.
+    pub ticks: f64,
+    /// Seconds since the start.
+    pub t: f64,
+    pub gps_cells: i32,
+    /// The cell size of the ARK's GPS grid, m.
+    pub cell: f64,
+}
+
+impl Robot {
+    pub fn new(state: u32, bias: WheelBias, program: Option<&Program>, rng: &mut Stream) -> Robot {
+        // Timers start at random phases, as in the thesis's controllers.
+        let (update, broadcast) = match program {
+            Some(p) => (
+                -rng.uniform() * p.update_ticks,
+                -rng.uniform() * p.broadcast_ticks,
+            ),
+            None => (0.0, 0.0),
+        };
+        Robot {
+            state,
+            estimate: 0.0,
+            bias,
+            motors: Motors::Stop,
+            led_red: false,
+            tx: None,
+            walk: Walk::Straight { until: 0.0 },
+            goal: None,
+            steer: None,
+            last_update: update,
+            last_broadcast: broadcast,
+            discovered: None,
+            last_message: None,
+        }
+    }
+
+    /// Start the exploration walk (all robots together at t = 0).
+    pub fn start(&mut self, motion: &Motion) {
+        if let Motion::RandomWalk { straight, .. } = motion {
+            self.walk = Walk::Straight { until: *straight };
+        }
+    }
+
+    /// One control step of the controller.
+    pub fn step(
+        &mut self,
+        cx: &Context,
+        ark: Option<ArkMessage>,
+        inbox: impl Iterator<Item = Message>,
+        rng: &mut Stream,
+    ) {
+        let gps = self.receive(cx, ark, inbox, rng);
+        if let Some(p) = cx.program {
+            if !matches!(self.goal, Some(Goal::Resample { .. }))
+                && cx.ticks > self.last_update + p.update_ticks
+            {
+                self.last_update = cx.ticks;
+                self.update(p, cx, rng);
+            }
+            if cx.ticks > self.last_broadcast + p.broadcast_ticks {
+                self.last_broadcast = cx.ticks;
+                self.tx = Some(self.broadcast(p, cx, rng));
+            }
+        }
+        self.move_on(cx, gps, rng);
+    }
+
+    /// Messages in: the ARK's first, then the neighbours' (the last one wins). Returns a GPS
+    /// fix if one arrived.
+    fn receive(
+        &mut self,
+        cx: &Context,
+        ark: Option<ArkMessage>,
+        inbox: impl Iterator<Item = Message>,
+        rng: &mut Stream,
+    ) -> Option<(i32, i32, i32)> {
+        let mut gps = None;
+        match ark {
+            Some(ArkMessage::Discovery(site)) => {
+                let q = self.sense(cx, site, rng);
+                match self.goal {
+                    Some(Goal::Resample { site: s, .. }) if s == site => {
+                        self.estimate = q;
+                        self.goal = None;
+                        self.steer = None;
+                        self.go_away_after_resample(cx, site, rng);
+                    }
+                    _ => self.discovered = Some((site, q)),
+                }
+            }
+            Some(ArkMessage::Gps {
+                cx: x,
+                cy: y,
+                heading,
+            }) => gps = Some((x, y, heading)),
+            None => {}
+        }
+        if matches!(self.goal, Some(Goal::Resample { .. })) {
+            return gps;
+        }
+        for m in inbox {
+            self.last_message = Some(m);
+        }
+        gps
+    }
+
+    /// A noisy estimate of a site's quality, clipped to the estimate's range.
+    fn sense(&self, cx: &Context, site: usize, rng: &mut Stream) -> f64 {
+        let q = cx.sites[site].quality;
+        match cx.program.and_then(|p| p.estimate) {
+            Some(e) => (q + e.noise * rng.normal()).clamp(e.low, e.high),
+            None => q,
+        }
+    }
+
+    /// The decision update: the probabilistic rules of the current state share one draw;
+    /// then a rule triggered by the last message, if any.
+    fn update(&mut self, p: &Program, cx: &Context, rng: &mut Stream) {
+        let u = rng.uniform();
+        let mut cumulative = 0.0;
+        let mut fired = None;
+        for (k, r) in p.rules.iter().enumerate() {
+            if r.from != self.state {
+                continue;
+            }
+            let estimate = match r.trigger {
+                RuleTrigger::Spontaneous => self.estimate,
+                RuleTrigger::Discovery(site) => match self.discovered {
+                    Some((s, q)) if s == site => q,
+                    _ => continue,
+                },
+                RuleTrigger::Message(_) => continue,
+            };
+            cumulative += probability(p.scale, r.rate.eval_f(&[estimate], cx.t));
+            if u < cumulative {
+                fired = Some((k, estimate));
+                break;
+            }
+        }
+        if fired.is_none()
+            && let Some(m) = self.last_message.filter(|m| m.sharing)
+        {
+            fired = p
+                .rules
+                .iter()
+                .position(|r| {
+                    r.from == self.state && r.trigger == RuleTrigger::Message(m.sender_state)
+                })
+                .map(|k| (k, 0.0));
+        }
+        if let Some((k, estimate)) = fired {
+            self.take(p, k, estimate, cx, rng);
+        }
+        self.discovered = None;
+        self.last_message = None;
+    }
+
+    fn take(&mut self, p: &Program, k: usize, estimate: f64, cx: &Context, rng: &mut Stream) {
+        let r = &p.rules[k];
+        self.state = r.to;
+        let site = p.state_site[r.to as usize];
+        self.estimate = if site.is_some() { estimate } else { 0.0 };
+        self.goal = None;
+        self.steer = None;
+        match r.after {
+            Some(AfterSpec::GoAway(d)) => {
+                let from = site.map(|s| site_cell(cx, s));
+                self.goal = Some(away_goal(cx, d, from, rng));
+            }
+            Some(AfterSpec::Resample) => {
+                if let Some(s) = site {
+                    let (x, y) = site_cell(cx, s);
+                    self.estimate = 0.0;
+                    self.goal = Some(Goal::Resample {
+                        site: s,
+                        cx: x,
+                        cy: y,
+                    });
+                }
+            }
+            None => {}
+        }
+    }
+
+    /// After resampling, a robot leaves the site as it does after a discovery, if the
+    /// behaviour says how far.
+    fn go_away_after_resample(&mut self, cx: &Context, site: usize, rng: &mut Stream) {
+        let Some(p) = cx.program else {
+            return;
+        };
+        let d = p.rules.iter().find_map(|r| match r.after {
+            Some(AfterSpec::GoAway(d)) => Some(d),
+            _ => None,
+        });
+        if let Some(d) = d {
+            self.goal = Some(away_goal(cx, d, Some(site_cell(cx, site)), rng));
+        }
+    }
+
+    fn broadcast(&self, p: &Program, cx: &Context, rng: &mut Stream) -> Message {
+        let sharing = match &p.share_rate[self.state as usize] {
+            Some(rate) => {
+                let prob = probability(p.scale, rate.eval_f(&[self.estimate], cx.t));
+                rng.uniform() < prob
+            }
+            None => false,
+        };
+        Message {
+            sender_state: self.state,
+            sharing,
+        }
+    }
+
+    /// Motors and LED for the next step: navigation when the robot has a goal, the
+    /// exploration walk otherwise.
+    fn move_on(&mut self, cx: &Context, gps: Option<(i32, i32, i32)>, rng: &mut Stream) {
+        if let Some(goal) = self.goal {
+            self.led_red = true;
+            if let Some((x, y, heading)) = gps {
+                self.navigate(goal, (x, y, heading), cx);
+            }
+            if self.goal.is_some() {
+                self.motors = match self.steer {
+                    Some((left, until)) if cx.ticks < until => turn(left),
+                    Some((_, _)) => Motors::Forward,
+                    None => self.motors,
+                };
+                return;
+            }
+        }
+        self.led_red = false;
+        self.motors = self.explore(cx, rng);
+    }
+
+    /// On a GPS fix: arrived, or head straight on, or turn toward the goal (MODELS.md §3).
+    fn navigate(&mut self, goal: Goal, (x, y, heading): (i32, i32, i32), cx: &Context) {
+        let (gx, gy) = match goal {
+            Goal::Away { cx, cy } | Goal::Resample { cx, cy, .. } => (cx, cy),
+        };
+        if (x, y) == (gx, gy) {
+            match goal {
+                Goal::Away { .. } => {
+                    self.goal = None;
+                    self.steer = None;
+                    self.walk = Walk::Straight { until: cx.ticks };
+                }
+                Goal::Resample { .. } => {
+                    self.steer = None;
+                    self.motors = Motors::Stop;
+                }
+            }
+            return;
+        }
+        let bearing = ((gy - y) as f64).atan2((gx - x) as f64).to_degrees();
+        let facing = heading as f64 * 12.0;
+        let off = (bearing - facing + 180.0).rem_euclid(360.0) - 180.0;
+        if off.abs() <= 20.0 {
+            self.steer = Some((true, cx.ticks));
+        } else {
+            // |angle| / 45 degrees per second, in the code's 30 ticks per second.
+            self.steer = Some((off > 0.0, cx.ticks + off.abs() / 45.0 * 30.0));
+        }
+    }
+
+    fn explore(&mut self, cx: &Context, rng: &mut Stream) -> Motors {
+        match cx.motion {
+            Motion::Stop => Motors::Stop,
+            Motion::Straight => Motors::Forward,
+            Motion::RandomWalk {
+                straight,
+                turn_min,
+                turn_max,
+            } => {
+                match self.walk {
+                    Walk::Straight { until } if cx.ticks >= until => {
+                        let left = rng.uniform() < 0.5;
+                        let d = turn_min + rng.uniform() * (turn_max - turn_min);
+                        self.walk = Walk::Turn {
+                            left,
+                            until: cx.ticks + d,
+                        };
+                    }
+                    Walk::Turn { until, .. } if cx.ticks >= until => {
+                        self.walk = Walk::Straight {
+                            until: cx.ticks + straight,
+                        };
+                    }
+                    _ => {}
+                }
+                match self.walk {
+                    Walk::Straight { .. } => Motors::Forward,
+                    Walk::Turn { left, .. } => turn(left),
+                }
+            }
+        }
+    }
+}
+
+fn turn(left: bool) -> Motors {
+    if left {
+        Motors::TurnLeft
+    } else {
+        Motors::TurnRight
+    }
+}
+
+/// A rule's per-update probability: scale times its rate, capped at 1.
+fn probability(scale: f64, rate: f64) -> f64 {
+    (scale * rate).clamp(0.0, 1.0)
+}
+
+fn cell_of(v: f64, cell: f64) -> i32 {
+    (v / cell).ceil() as i32 - 1
+}
+
+fn site_cell(cx: &Context, site: usize) -> (i32, i32) {
+    let s = &cx.sites[site];
+    (cell_of(s.x, cx.cell), cell_of(s.y, cx.cell))
+}
+
+/// A random GPS cell more than `d` away from the cell `from` (the site the robot is at:
+/// it knows the site's position, not its own), drawn by rejection on the grid.
+fn away_goal(cx: &Context, d: f64, from: Option<(i32, i32)>, rng: &mut Stream) -> Goal {
+    let n = cx.gps_cells.max(1);
+    let min_cells = d / cx.cell;
+    for _ in 0..1000 {
+        let gx = (rng.uniform() * n as f64) as i32;
+        let gy = (rng.uniform() * n as f64) as i32;
+        let far = match from {
+            Some((x, y)) => (((gx - x).pow(2) + (gy - y).pow(2)) as f64).sqrt() > min_cells,
+            None => true,
+        };
+        if far {
+            return Goal::Away {
+                cx: gx.min(n - 1),
+                cy: gy.min(n - 1),
+            };
+        }
+    }
+    Goal::Away { cx: 0, cy: 0 }
+}

@@ -1,0 +1,118 @@
+//! The `kilobot { name = value, ... }` settings of an experiment: every physical and ARK
+//! parameter a scenario may change, with its unit, default and valid range. The checker
+//! uses the table for unknown names and units, lowering for defaults and ranges.
+
+use crate::units::Dim;
+
+pub struct Setting {
+    pub name: &'static str,
+    pub dim: Dim,
+    /// Default, in base units.
+    pub default: f64,
+    pub min: f64,
+    pub max: f64,
+    pub integer: bool,
+    pub what: &'static str,
+}
+
+const SPEED: Dim = Dim {
+    time: -1,
+    length: 1,
+};
+
+pub const SETTINGS: &[Setting] = &[
+    Setting {
+        name: "friction",
+        dim: Dim::NONE,
+        default: 0.7,
+        min: 0.0,
+        max: 10.0,
+        integer: false,
+        what: "friction coefficient of a robot (contacts multiply the two coefficients)",
+    },
+    Setting {
+        name: "wall_friction",
+        dim: Dim::NONE,
+        default: 0.1,
+        min: 0.0,
+        max: 10.0,
+        integer: false,
+        what: "friction coefficient of a wall",
+    },
+    Setting {
+        name: "substeps",
+        dim: Dim::NONE,
+        default: 2.0,
+        min: 1.0,
+        max: 100.0,
+        integer: true,
+        what: "physics sub-steps per 0.1 s control step",
+    },
+    Setting {
+        name: "bias_mean",
+        dim: SPEED,
+        default: 0.000_015,
+        min: -0.01,
+        max: 0.01,
+        integer: false,
+        what: "mean of the per-wheel speed bias b (eq 3.1)",
+    },
+    Setting {
+        name: "bias_sd",
+        dim: SPEED,
+        default: 0.001_86,
+        min: 0.0,
+        max: 0.01,
+        integer: false,
+        what: "standard deviation of the per-wheel speed bias b (eq 3.1)",
+    },
+    Setting {
+        name: "factor_sd",
+        dim: Dim::NONE,
+        default: 0.0,
+        min: 0.0,
+        max: 1.0,
+        integer: false,
+        what: "standard deviation of the per-step speed factor f ~ N(1, sd) (eq 3.1)",
+    },
+    Setting {
+        name: "ir_range",
+        dim: Dim::LENGTH,
+        default: 0.1,
+        min: 0.0,
+        max: 1.0,
+        integer: false,
+        what: "infrared communication range (origin to origin, strict)",
+    },
+    Setting {
+        name: "ir_drop",
+        dim: Dim::NONE,
+        default: 0.0,
+        min: 0.0,
+        max: 1.0,
+        integer: false,
+        what: "probability that a receiver in range misses a sent message",
+    },
+    Setting {
+        name: "ark_message_time",
+        dim: Dim::TIME,
+        default: 0.05,
+        min: 0.0,
+        max: 10.0,
+        integer: false,
+        what: "ARK time per message (0.05 s = 60 messages/s shared by the swarm; 0 = unlimited)",
+    },
+    Setting {
+        name: "gps_cells",
+        dim: Dim::NONE,
+        default: 32.0,
+        min: 1.0,
+        max: 1024.0,
+        integer: true,
+        what: "ARK GPS grid cells along each side of the arena",
+    },
+];
+
+pub fn find(name: &str) -> Option<&'static Setting> {
+    SETTINGS.iter().find(|s| s.name == name)
+}

@@ -1,0 +1,333 @@
+//! One replicate on the kilobot back-end: place the swarm, then repeat the ARGoS control
+//! step (MODELS.md §1) until the stop condition holds or the horizon is reached:
+//!
+//! 1. the clock advances 0.1 s and 3.1 Kilobot ticks (3, 3, 3, ..., 4: accumulated
+//!    fractionally);
+//! 2. the motors set at the previous step drive the wheels (with each robot's bias noise);
+//! 3. physics ([`World::step`]);
+//! 4. infrared messages go out and arrive ([`super::ir`]);
+//! 5. the ARK reads poses and LEDs and sends its messages ([`Ark`]);
+//! 6. every controller runs ([`Robot::step`]), in robot order;
+//! 7. state counts are observed, samples recorded, the stop condition checked.
+//!
+//! All randomness of a replicate comes from its one stream, drawn in a fixed order, so a
+//! replicate is the same on any number of threads.
+
+use super::ark::Ark;
+use super::ir;
+use super::motion::{Motors, Pose, WheelBias, actual_speeds};
+use super::placement::concentric_polygons;
+use super::robot::{Context, Message, Robot};
+use super::setup::{Placement, Setup};
+use super::world::{BODY_RADIUS, CONTROL_STEP, ECCENTRICITY, World};
+use crate::lower::Plan;
+use crate::ssa::{RunError, RunResult, Stream, classify};
+
+/// The observable column the back-end fills with the mean squared displacement (m^2).
+pub const MSD: &str = "msd";
+
+pub fn run_replicate(plan: &Plan, rng: &mut Stream) -> Result<RunResult, RunError> {
+    let setup = plan
+        .world
+        .as_deref()
+        .ok_or_else(|| error("the plan has no kilobot world"))?;
+    let poses = place(setup, rng)?;
+    let mut sim = Sim::new(plan, setup, poses, rng);
+    sim.run(rng);
+    Ok(sim.finish())
+}
+
+fn error(message: &str) -> RunError {
+    RunError {
+        message: message.to_string(),
+        reaction: None,
+    }
+}
+
+/// Initial poses of the swarm.
+pub fn place(setup: &Setup, rng: &mut Stream) -> Result<Vec<Pose>, RunError> {
+    match &setup.placement {
+        Placement::Rings(rings) => {
+            let total: usize = rings.iter().map(|r| r.0).sum();
+            if total != setup.robots {
+                return Err(error(&format!(
+                    "the rings hold {total} robots but the swarm has {}",
+                    setup.robots
+                )));
+            }
+            Ok(concentric_polygons(
+                (setup.width / 2.0, setup.height / 2.0),
+                rings,
+            ))
+        }
+        Placement::Uniform { margin } => uniform(setup, *margin, rng),
+    }
+}
+
+/// Uniform positions and headings, by rejection: no disc overlaps another or a wall.
+fn uniform(setup: &Setup, margin: f64, rng: &mut Stream) -> Result<Vec<Pose>, RunError> {
+    let lo = margin + BODY_RADIUS;
+    let (hx, hy) = (setup.width - lo, setup.height - lo);
+    let mut poses: Vec<Pose> = Vec::with_capacity(setup.robots);
+    let mut discs: Vec<(f64, f64)> = Vec::with_capacity(setup.robots);
+    let mut attempts = 0u64;
+    while poses.len() < setup.robots {
+        attempts += 1;
+        if attempts > 1_000_000 + 1000 * setup.robots as u64 {
+            return Err(error("could not place the swarm without overlaps"));
+        }
+        let (cx, cy) = (
+            lo + rng.uniform() * (hx - lo),
+            lo + rng.uniform() * (hy - lo),
+        );
+        let theta = rng.uniform() * std::f64::consts::TAU;
+        let gap = 2.0 * BODY_RADIUS;
+        if discs
+            .iter()
+            .any(|(x, y)| (x - cx).powi(2) + (y - cy).powi(2) < gap * gap)
+        {
+            continue;
+        }
+        discs.push((cx, cy));
+        poses.push(Pose {
+            x: cx - ECCENTRICITY * theta.cos(),
+            y: cy - ECCENTRICITY * theta.sin(),
+            theta,
+        });
+    }
+    Ok(poses)
+}
+
+struct Sim<'a> {
+    plan: &'a Plan,
+    setup: &'a Setup,
+    world: World,
+    ark: Ark,
+    robots: Vec<Robot>,
+    start: Vec<Pose>,
+    poses: Vec<Pose>,
+    counts: Vec<i64>,
+    step: u64,
+    t: f64,
+    samples: Vec<(f64, Vec<f64>)>,
+    next_sample: u64,
+    msd_column: Option<usize>,
+}
+
+impl<'a> Sim<'a> {
+    fn new(plan: &'a Plan, setup: &'a Setup, poses: Vec<Pose>, rng: &mut Stream) -> Sim<'a> {
+        let program = setup.program.as_ref();
+        let states = initial_states(setup, rng);
+        let robots = states
+            .iter()
+            .map(|&s| {
+                let bias = WheelBias {
+                    left: setup.noise.bias_mean + setup.noise.bias_sd * rng.normal(),
+                    right: setup.noise.bias_mean + setup.noise.bias_sd * rng.normal(),
+                };
+                let mut r = Robot::new(s, bias, program, rng);
+                r.start(&setup.motion);
+                r
+            })
+            .collect();
+        let mut counts = vec![0; plan.net.species.len()];
+        if program.is_some() {
+            for &s in &states {
+                counts[s as usize] += 1;
+            }
+        }
+        let world = World::new(setup.width, setup.height, &poses, &setup.physics);
+        Sim {
+            plan,
+            setup,
+            world,
+            ark: Ark::new(
+                setup.robots,
+                setup.ark_message_time,
+                setup.width,
+                setup.gps_cells,
+            ),
+            robots,
+            start: poses.clone(),
+            poses,
+            counts,
+            step: 0,
+            t: 0.0,
+            samples: vec![],
+            next_sample: 0,
+            msd_column: plan.observables.iter().position(|(n, _)| n == MSD),
+        }
+    }
+
+    fn run(&mut self, rng: &mut Stream) {
+        let steps = (self.plan.horizon / CONTROL_STEP - 1e-9).ceil().max(0.0) as u64;
+        // As in ARGoS, controllers first run at the end of step 1, so their first motor
+        // command moves the robot from step 2 on: with the drive's acceleration limit a
+        // robot moves as if it started about 0.15 s late.
+        self.record_samples();
+        if self.stopped() {
+            return;
+        }
+        let mut wheels = vec![(0.0, 0.0); self.robots.len()];
+        while self.step < steps {
+            self.step += 1;
+            self.t = self.step as f64 * CONTROL_STEP;
+            self.drive(&mut wheels, rng);
+            self.world.step(&wheels);
+            self.world.poses(&mut self.poses);
+            let inbox = self.infrared(rng);
+            self.control(&inbox, rng);
+            self.record_samples();
+            if self.stopped() {
+                break;
+            }
+        }
+    }
+
+    /// Kilobot ticks at the current step: 3.1 per step, accumulated fractionally.
+    fn ticks(&self) -> f64 {
+        ((self.step * 31) / 10) as f64
+    }
+
+    fn drive(&self, wheels: &mut [(f64, f64)], rng: &mut Stream) {
+        let factor_sd = self.setup.noise.factor_sd;
+        for (w, r) in wheels.iter_mut().zip(&self.robots) {
+            let (l, rt) = actual_speeds(r.motors, r.bias);
+            *w = if factor_sd > 0.0 && r.motors != Motors::Stop {
+                let f = 1.0 + factor_sd * rng.normal();
+                (f * l, f * rt)
+            } else {
+                (l, rt)
+            };
+        }
+    }
+
+    /// Messages that went out this step, per receiver.
+    fn infrared(&mut self, rng: &mut Stream) -> Vec<Vec<Message>> {
+        let origins: Vec<(f64, f64)> = self.poses.iter().map(|p| (p.x, p.y)).collect();
+        let attempting: Vec<bool> = self.robots.iter().map(|r| r.tx.is_some()).collect();
+        if !attempting.iter().any(|a| *a) {
+            return vec![Vec::new(); self.robots.len()];
+        }
+        let ex = ir::exchange(
+            &origins,
+            &attempting,
+            self.setup.ir_range,
+            self.setup.ir_drop,
+            ir::MAX_RX,
+            rng,
+        );
+        let messages: Vec<Option<Message>> = self.robots.iter().map(|r| r.tx).collect();
+        for (r, sent) in self.robots.iter_mut().zip(&ex.sent) {
+            if *sent {
+                r.tx = None;
+            }
+        }
+        ex.inbox
+            .iter()
+            .map(|senders| {
+                senders
+                    .iter()
+                    .filter_map(|&s| messages[s as usize])
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// The ARK and every controller.
+    fn control(&mut self, inbox: &[Vec<Message>], rng: &mut Stream) {
+        let setup = self.setup;
+        let cx = Context {
+            program: setup.program.as_ref(),
+            motion: &setup.motion,
+            sites: &setup.sites,
+            ticks: self.ticks(),
+            t: self.t,
+            gps_cells: setup.gps_cells as i32,
+            cell: self.ark.cell_size(),
+        };
+        for (i, robot) in self.robots.iter_mut().enumerate() {
+            let message =
+                self.ark
+                    .message(i, self.poses[i], robot.led_red, self.t, &setup.sites, rng);
+            let before = robot.state;
+            // At most 4 packets per step, the ARK's first.
+            let room = ir::MAX_RX - usize::from(message.is_some());
+            robot.step(&cx, message, inbox[i].iter().take(room).copied(), rng);
+            if robot.state != before {
+                self.counts[before as usize] -= 1;
+                self.counts[robot.state as usize] += 1;
+            }
+        }
+    }
+
+    fn stopped(&self) -> bool {
+        self.t >= self.plan.horizon - 1e-9 || self.plan.stop.eval(&self.counts, self.t) != 0.0
+    }
+
+    fn record_samples(&mut self) {
+        let Some(dt) = self.plan.sample_every else {
+            return;
+        };
+        while (self.next_sample as f64) * dt <= self.t + 1e-9 * dt {
+            let time = (self.next_sample as f64 * dt).min(self.plan.horizon);
+            let values = self.observe();
+            self.samples.push((time, values));
+            self.next_sample += 1;
+        }
+    }
+
+    fn msd(&self) -> f64 {
+        let n = self.poses.len().max(1) as f64;
+        self.poses
+            .iter()
+            .zip(&self.start)
+            .map(|(p, s)| (p.x - s.x).powi(2) + (p.y - s.y).powi(2))
+            .sum::<f64>()
+            / n
+    }
+
+    fn observe(&self) -> Vec<f64> {
+        self.plan
+            .observables
+            .iter()
+            .enumerate()
+            .map(|(k, (_, e))| {
+                if Some(k) == self.msd_column {
+                    self.msd()
+                } else {
+                    e.eval(&self.counts, self.t)
+                }
+            })
+            .collect()
+    }
+
+    fn finish(self) -> RunResult {
+        RunResult {
+            outcome: classify(&self.plan.outcomes, &self.counts, self.t),
+            stop_time: self.t,
+            events: self.step * self.robots.len() as u64,
+            final_values: self.observe(),
+            samples: self.samples,
+            final_state: self.counts,
+        }
+    }
+}
+
+/// Each robot's starting state: the program's initial counts, in random robot order.
+fn initial_states(setup: &Setup, rng: &mut Stream) -> Vec<u32> {
+    let Some(p) = &setup.program else {
+        return vec![0; setup.robots];
+    };
+    let mut states: Vec<u32> = p
+        .initial
+        .iter()
+        .enumerate()
+        .flat_map(|(s, &n)| std::iter::repeat_n(s as u32, n.max(0) as usize))
+        .collect();
+    for i in (1..states.len()).rev() {
+        let j = ((rng.uniform() * (i + 1) as f64) as usize).min(i);
+        states.swap(i, j);
+    }
+    states
+}

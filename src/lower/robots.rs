@@ -1,0 +1,551 @@
+//! Lowering for the kilobot back-end: the experiment's world entries become a
+//! [`Setup`], and the scenario's behaviour becomes a robot [`Program`], rule by rule from
+//! the same transitions the ssa back-end runs as reactions (the micro-macro link).
+//!
+//! Robot semantics of a transition with rate r (docs/language.md, "Behaviours on robots"):
+//! - spontaneous or on `discovery(i)`: at each decision update a robot in the source state
+//!   takes it with probability min(1, scale * r); a discovery rule needs the robot to have
+//!   found site i since its last update; the probabilistic rules of a state share one draw;
+//! - on `message from X`: a robot in X shares with probability min(1, scale * r) each time
+//!   it broadcasts; a robot whose last message is a sharing message from X takes it at its
+//!   next update (after the probabilistic rules).
+//!
+//! Rates are evaluated by each robot with its own view: `t` is the time since the start and
+//! the family named by `estimate` reads the robot's quality estimate.
+
+use super::{Ex, Lowerer, Plan, display_name, plan::species_ref};
+use crate::ast::{self, AfterAction, MotionSpec, Placement as AstPlacement, RateLaw, Trigger};
+use crate::diagnostic::Diagnostic;
+use crate::kilobot::settings::SETTINGS;
+use crate::kilobot::setup::*;
+use crate::kilobot::world::Physics;
+use crate::span::Span;
+
+/// Where the estimate is read while lowering a robot rate; remapped to slot 0 afterwards.
+pub(super) const ESTIMATE_SLOT: u32 = u32::MAX;
+/// Kilobot clock, ticks per second.
+const TICKS: f64 = 31.0;
+
+pub(super) fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
+    let x = &lw.model.experiment;
+    let w = &x.world;
+    let exp_span = x.span.unwrap_or_default();
+    let Some((width, height, _)) = &w.arena else {
+        lw.error(
+            Diagnostic::error("SW017", "the kilobot back-end needs an arena")
+                .at(exp_span, "no `arena` entry")
+                .help("add e.g. `arena 2 m by 2 m` to the experiment"),
+        );
+        return None;
+    };
+    let width = positive(lw, width, "the arena width");
+    let height = positive(lw, height, "the arena height");
+    let settings = settings(lw);
+    let sites = sites(lw);
+    let program = program(lw, plan, &sites);
+    let robots = robot_count(lw, program.as_ref());
+    let placement = placement(lw);
+    let motion = motion(lw);
+    let (width, height, robots, placement, motion, settings) =
+        (width?, height?, robots?, placement?, motion?, settings?);
+    let get = |name: &str| settings[SETTINGS.iter().position(|s| s.name == name).unwrap()];
+    if let Placement::Uniform { margin } = placement {
+        let usable = (width - 2.0 * margin) * (height - 2.0 * margin);
+        // Random sequential packing of discs jams near 55 % of the area: ask for less.
+        let needed = robots as f64 * std::f64::consts::PI * 0.0175f64.powi(2);
+        if usable <= 0.0 || needed > 0.4 * usable {
+            let d = Diagnostic::error(
+                "SW017",
+                format!("{robots} robots do not fit in a {width} m x {height} m arena with a {margin} m margin"),
+            )
+            .at(exp_span, "too crowded to place")
+            .help("use fewer robots, a larger arena or a smaller margin");
+            lw.error(d);
+            return None;
+        }
+    }
+    Some(Setup {
+        width,
+        height,
+        robots,
+        placement,
+        motion,
+        physics: Physics {
+            robot_friction: get("friction"),
+            wall_friction: get("wall_friction"),
+            substeps: get("substeps") as u32,
+        },
+        noise: Noise {
+            bias_mean: get("bias_mean"),
+            bias_sd: get("bias_sd"),
+            factor_sd: get("factor_sd"),
+        },
+        ir_range: get("ir_range"),
+        ir_drop: get("ir_drop"),
+        ark_message_time: get("ark_message_time"),
+        gps_cells: get("gps_cells") as u32,
+        sites,
+        program,
+    })
+}
+
+fn positive(lw: &mut Lowerer, e: &ast::Expr, what: &str) -> Option<f64> {
+    let v = lw.constant(e, what)?;
+    if v > 0.0 {
+        return Some(v);
+    }
+    lw.error(
+        Diagnostic::error("SW008", format!("{what} must be positive, but it is {v}"))
+            .at(e.span, "not positive"),
+    );
+    None
+}
+
+fn at_least(lw: &mut Lowerer, e: &ast::Expr, what: &str, min: f64) -> Option<f64> {
+    let v = lw.constant(e, what)?;
+    if v >= min {
+        return Some(v);
+    }
+    lw.error(
+        Diagnostic::error(
+            "SW008",
+            format!("{what} must be at least {min}, but it is {v}"),
+        )
+        .at(e.span, "out of range"),
+    );
+    None
+}
+
+/// Every setting's value: the default, or what `kilobot { ... }` gives (range-checked).
+fn settings(lw: &mut Lowerer) -> Option<Vec<f64>> {
+    let mut values: Vec<f64> = SETTINGS.iter().map(|s| s.default).collect();
+    let mut ok = true;
+    let given = lw.model.experiment.world.settings.clone();
+    for (k, a) in given.iter().enumerate() {
+        let Some(i) = SETTINGS.iter().position(|s| s.name == a.name.node) else {
+            continue; // reported by the checker
+        };
+        if let Some(first) = given[..k].iter().find(|f| f.name.node == a.name.node) {
+            lw.error(
+                Diagnostic::error(
+                    "SW002",
+                    format!("kilobot setting `{}` is given twice", a.name.node),
+                )
+                .at(a.name.span, "second value")
+                .at(first.name.span, "first value here"),
+            );
+            ok = false;
+            continue;
+        }
+        let s = &SETTINGS[i];
+        let Some(v) = lw.constant(&a.value, s.what) else {
+            ok = false;
+            continue;
+        };
+        if !(s.min..=s.max).contains(&v) || (s.integer && v.fract() != 0.0) {
+            let kind = if s.integer {
+                "a whole number"
+            } else {
+                "a value"
+            };
+            lw.error(
+                Diagnostic::error(
+                    "SW008",
+                    format!(
+                        "`{}` is {v}; it must be {kind} in [{}, {}] (base units)",
+                        s.name, s.min, s.max
+                    ),
+                )
+                .at(a.value.span, "out of range")
+                .help(s.what),
+            );
+            ok = false;
+            continue;
+        }
+        values[i] = v;
+    }
+    ok.then_some(values)
+}
+
+fn sites(lw: &mut Lowerer) -> Vec<SiteSpec> {
+    let decls = lw.model.experiment.world.sites.clone();
+    let mut out = Vec::new();
+    for s in &decls {
+        let Some(tuples) = lw.enumerate(&s.binders) else {
+            continue;
+        };
+        for tuple in tuples {
+            let site = lw.with_indices(&s.binders, &tuple, |lw| {
+                Some(SiteSpec {
+                    name: display_name(&s.name.node, &tuple),
+                    index: tuple.clone(),
+                    x: lw.constant(&s.x, "a site's x position")?,
+                    y: lw.constant(&s.y, "a site's y position")?,
+                    radius: positive(lw, &s.radius, "a site's radius")?,
+                    quality: lw.constant(&s.quality, "a site's quality")?,
+                })
+            });
+            out.extend(site);
+        }
+    }
+    out
+}
+
+fn robot_count(lw: &mut Lowerer, program: Option<&Program>) -> Option<usize> {
+    let w = &lw.model.experiment.world;
+    let given = match w.robots.clone() {
+        Some(e) => Some((at_least(lw, &e, "the number of robots", 1.0)?, e.span)),
+        None => None,
+    };
+    let from_states = program.map(|p| p.initial.iter().sum::<i64>() as f64);
+    let n = match (given, from_states) {
+        (Some((n, span)), Some(s)) if n != s => {
+            lw.error(
+                Diagnostic::error(
+                    "SW017",
+                    format!("`robots {n}` disagrees with the behaviour's initial states, which hold {s} robots"),
+                )
+                .at(span, "robot count")
+                .help("drop `robots`: the swarm is the robots the states start with"),
+            );
+            return None;
+        }
+        (Some((n, _)), _) => n,
+        (None, Some(s)) => s,
+        (None, None) => {
+            let span = lw.model.experiment.span.unwrap_or_default();
+            lw.error(
+                Diagnostic::error(
+                    "SW017",
+                    "the kilobot back-end needs to know how many robots to run",
+                )
+                .at(span, "no `robots` entry and no behaviour")
+                .help("add e.g. `robots 50` to the experiment"),
+            );
+            return None;
+        }
+    };
+    if n.fract() != 0.0 || !(1.0..=100_000.0).contains(&n) {
+        let span = lw.model.experiment.span.unwrap_or_default();
+        lw.error(
+            Diagnostic::error(
+                "SW008",
+                format!("the swarm has {n} robots; it must be a whole number in 1..100000"),
+            )
+            .at(span, "bad swarm size"),
+        );
+        return None;
+    }
+    Some(n as usize)
+}
+
+fn placement(lw: &mut Lowerer) -> Option<Placement> {
+    match lw.model.experiment.world.place.clone() {
+        None => Some(Placement::Uniform { margin: 0.0 }),
+        Some(AstPlacement::Uniform { margin, .. }) => Some(Placement::Uniform {
+            margin: match margin {
+                Some(m) => at_least(lw, &m, "the placement margin", 0.0)?,
+                None => 0.0,
+            },
+        }),
+        Some(AstPlacement::Rings { counts, radius, .. }) => {
+            let r0 = positive(lw, &radius, "the inner ring radius")?;
+            let mut rings = Vec::new();
+            for (k, c) in counts.iter().enumerate() {
+                let n = at_least(lw, c, "the robots on a ring", 1.0)?;
+                rings.push((n as usize, r0 * 2f64.powi(k as i32)));
+            }
+            Some(Placement::Rings(rings))
+        }
+    }
+}
+
+fn motion(lw: &mut Lowerer) -> Option<Motion> {
+    match lw.model.experiment.world.motion.clone() {
+        None => Some(Motion::Stop),
+        Some(MotionSpec::Straight(_)) => Some(Motion::Straight),
+        Some(MotionSpec::RandomWalk(walk)) => {
+            let ast::RandomWalkSpec {
+                straight,
+                turn_min,
+                turn_max,
+                ..
+            } = *walk;
+            let s = positive(lw, &straight, "the straight-walk duration")?;
+            let lo = at_least(lw, &turn_min, "the shortest turn", 0.0)?;
+            let hi = at_least(lw, &turn_max, "the longest turn", lo)?;
+            Some(Motion::RandomWalk {
+                straight: s * TICKS,
+                turn_min: lo * TICKS,
+                turn_max: hi * TICKS,
+            })
+        }
+    }
+}
+
+/// The scenario's behaviour compiled for robots, if it has one.
+fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Option<Program> {
+    let behaviours = lw.model.behaviours.clone();
+    let b = match behaviours.as_slice() {
+        [] => return None,
+        [b] => b,
+        [first, second, ..] => {
+            lw.error(
+                Diagnostic::error(
+                    "SW016",
+                    "the kilobot back-end runs one behaviour per scenario",
+                )
+                .at(second.name.span, "second behaviour")
+                .at(first.name.span, "first behaviour")
+                .help("merge the machines into one behaviour"),
+            );
+            return None;
+        }
+    };
+    if let Some(r) = lw.model.reactions.iter().find(|r| r.transition.is_none()) {
+        lw.error(
+            Diagnostic::error(
+                "SW016",
+                format!(
+                    "reaction `{}` is not a behaviour transition, so robots cannot run it",
+                    r.name.node
+                ),
+            )
+            .at(r.name.span, "plain reaction")
+            .help("robots run behaviours; write it as a `transition` or use `backend ssa`"),
+        );
+        return None;
+    }
+    let robot = b.robot.clone().unwrap_or_default();
+    let estimate_let =
+        robot
+            .estimate
+            .as_ref()
+            .and_then(|e| match lw.model.symbols.get(&e.name.node) {
+                Some(crate::check::Symbol::Let(i)) => Some(*i),
+                _ => None,
+            });
+    let estimate = match &robot.estimate {
+        Some(e) => Some(EstimateSpec {
+            noise: at_least(lw, &e.noise, "the estimate's noise", 0.0)?,
+            low: lw.constant(&e.low, "the estimate's lower bound")?,
+            high: lw.constant(&e.high, "the estimate's upper bound")?,
+        }),
+        None => None,
+    };
+    let ticks = |lw: &mut Lowerer, e: &Option<ast::Expr>, what: &str, default: f64| match e {
+        Some(e) => positive(lw, e, what).map(|v| v * TICKS),
+        None => Some(default),
+    };
+    let update_ticks = ticks(lw, &robot.update, "the update period", 50.0)?;
+    let broadcast_ticks = ticks(lw, &robot.broadcast, "the broadcast period", 32.0)?;
+    let scale = match &robot.scale {
+        Some(e) => at_least(lw, e, "the probability scale", 0.0)?,
+        None => 1.0,
+    };
+    let mut rules = Vec::new();
+    let reactions = lw.model.reactions.clone();
+    for r in &reactions {
+        let t = r.transition.as_deref().expect("checked above");
+        let after = after_action(lw, &robot, t)?;
+        for tuple in lw.enumerate(&t.binders)? {
+            let rule = lw.with_indices(&t.binders, &tuple, |lw| {
+                rule(lw, t, &tuple, sites, estimate_let, after)
+            });
+            rules.push(rule?);
+        }
+    }
+    let states = plan.net.species.clone();
+    let mut state_site = vec![None; states.len()];
+    for r in &rules {
+        if let RuleTrigger::Discovery(s) = r.trigger {
+            state_site[r.to as usize] = Some(s);
+        }
+    }
+    let share_rate = share_rates(lw, &rules, &states, b)?;
+    Some(Program {
+        initial: plan.net.initial.clone(),
+        states,
+        update_ticks,
+        broadcast_ticks,
+        scale,
+        estimate,
+        rules,
+        state_site,
+        share_rate,
+    })
+}
+
+fn after_action(
+    lw: &mut Lowerer,
+    robot: &ast::RobotBlock,
+    t: &ast::Transition,
+) -> Option<Option<AfterSpec>> {
+    let Some(a) = robot
+        .after
+        .iter()
+        .find(|a| a.transition.node == t.name.node)
+    else {
+        return Some(None);
+    };
+    Some(Some(match &a.action {
+        AfterAction::GoAway(d) => AfterSpec::GoAway(at_least(lw, d, "the go-away distance", 0.0)?),
+        AfterAction::Resample => {
+            if !matches!(t.trigger, Some(Trigger::Message(_))) {
+                lw.error(
+                    Diagnostic::error(
+                        "SW016",
+                        format!("`after {} resample` needs a transition on a message", t.name.node),
+                    )
+                    .at(a.transition.span, "not triggered by a message")
+                    .help("a robot resamples an option it heard about; one it found itself it has already sampled"),
+                );
+                return None;
+            }
+            AfterSpec::Resample
+        }
+    }))
+}
+
+fn rule(
+    lw: &mut Lowerer,
+    t: &ast::Transition,
+    tuple: &[i64],
+    sites: &[SiteSpec],
+    estimate_let: Option<usize>,
+    after: Option<AfterSpec>,
+) -> Option<Rule> {
+    let from = species_ref(lw, &t.from)?;
+    let to = species_ref(lw, &t.to)?;
+    let trigger = match &t.trigger {
+        None => RuleTrigger::Spontaneous,
+        Some(Trigger::Message(sender)) => RuleTrigger::Message(species_ref(lw, sender)?),
+        Some(Trigger::Discovery(e)) => {
+            let i = lw.index(e)?;
+            match sites.iter().position(|s| s.index == [i]) {
+                Some(k) => RuleTrigger::Discovery(k),
+                None => {
+                    lw.error(
+                        Diagnostic::error("SW017", format!("no site has index {i}, so robots cannot discover it"))
+                            .at(e.span, "discovery of a missing site")
+                            .help("declare the sites in the experiment, e.g. `site option[i in 1..n] at (x, y) radius r quality v[i]`"),
+                    );
+                    return None;
+                }
+            }
+        }
+    };
+    let expr = match &t.law {
+        RateLaw::MassAction(e) => e,
+        RateLaw::Propensity(e) => {
+            lw.error(
+                Diagnostic::error(
+                    "SW016",
+                    "robots cannot run a transition with an explicit propensity",
+                )
+                .at(e.span, "propensity")
+                .help("a robot decides with its own rate: write `rate r`"),
+            );
+            return None;
+        }
+    };
+    let rate = robot_rate(lw, expr, estimate_let)?;
+    Some(Rule {
+        name: display_name(&t.name.node, tuple),
+        from,
+        to,
+        trigger,
+        rate,
+        after,
+    })
+}
+
+/// A rate as a robot evaluates it: the estimated family reads the robot's estimate; the
+/// swarm's state counts are not something a robot knows.
+fn robot_rate(lw: &mut Lowerer, e: &ast::Expr, estimate_let: Option<usize>) -> Option<Ex> {
+    lw.estimate = estimate_let;
+    let ex = lw.ex(e);
+    lw.estimate = None;
+    finish_rate(lw, ex?, e.span)
+}
+
+fn finish_rate(lw: &mut Lowerer, ex: Ex, span: Span) -> Option<Ex> {
+    if reads_state(&ex) {
+        lw.error(
+            Diagnostic::error(
+                "SW016",
+                "a robot's rate cannot read the swarm's state counts",
+            )
+            .at(span, "reads a state count")
+            .help("on robots a rate may use parameters, `t` and the robot's estimate"),
+        );
+        return None;
+    }
+    Some(remap_estimate(ex))
+}
+
+fn reads_state(e: &Ex) -> bool {
+    match e {
+        Ex::Species(k) => *k != ESTIMATE_SLOT,
+        Ex::Agg(..) => true,
+        Ex::Const(_) | Ex::Time => false,
+        Ex::Neg(a) | Ex::Not(a) => reads_state(a),
+        Ex::Bin(_, a, b) => reads_state(a) || reads_state(b),
+        Ex::Call(_, args) => args.iter().any(reads_state),
+        Ex::If(a, b, c) => reads_state(a) || reads_state(b) || reads_state(c),
+    }
+}
+
+fn remap_estimate(e: Ex) -> Ex {
+    let b = |x: Box<Ex>| Box::new(remap_estimate(*x));
+    match e {
+        Ex::Species(ESTIMATE_SLOT) => Ex::Species(0),
+        Ex::Neg(a) => Ex::Neg(b(a)),
+        Ex::Not(a) => Ex::Not(b(a)),
+        Ex::Bin(op, x, y) => Ex::Bin(op, b(x), b(y)),
+        Ex::Call(f, args) => Ex::Call(f, args.into_iter().map(remap_estimate).collect()),
+        Ex::If(x, y, z) => Ex::If(b(x), b(y), b(z)),
+        other => other,
+    }
+}
+
+/// The sharing rate of each sender state: all rules triggered by messages from a state
+/// must agree on it, since the sender decides whether to share.
+fn share_rates(
+    lw: &mut Lowerer,
+    rules: &[Rule],
+    states: &[String],
+    b: &ast::Behaviour,
+) -> Option<Vec<Option<Ex>>> {
+    let mut out: Vec<Option<(Ex, String)>> = vec![None; states.len()];
+    for r in rules {
+        let RuleTrigger::Message(sender) = r.trigger else {
+            continue;
+        };
+        match &out[sender as usize] {
+            None => out[sender as usize] = Some((r.rate.clone(), r.name.clone())),
+            Some((rate, first)) if *rate != r.rate => {
+                let span = b
+                    .transitions
+                    .iter()
+                    .find(|t| r.name.starts_with(t.name.node.as_str()))
+                    .map(|t| t.span)
+                    .unwrap_or(b.name.span);
+                lw.error(
+                    Diagnostic::error(
+                        "SW016",
+                        format!(
+                            "on robots, messages from {} must trigger rules with one rate, but {} and {first} differ",
+                            states[sender as usize], r.name
+                        ),
+                    )
+                    .at(span, "a different rate")
+                    .help("a robot shares its state with one probability; give both transitions the same rate"),
+                );
+                return None;
+            }
+            Some(_) => {}
+        }
+    }
+    Some(out.into_iter().map(|o| o.map(|(rate, _)| rate)).collect())
+}
