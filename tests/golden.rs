@@ -1,13 +1,19 @@
 //! One fixed-seed summary per thesis scenario, as an insta snapshot, to catch any unintended
-//! change of behaviour. Replicates are reduced to 20 per condition to keep CI fast.
+//! change of behaviour. Replicates are reduced to keep CI fast: 20 per condition on the
+//! ssa back-end; on the kilobot back-end 1 or 2, and Fig 4.8 only for the step strategy
+//! with n = 3.
 
 mod common;
 
 use swarmlang::experiment::summary::{render, summarise_all};
 
 fn golden(file: &str, sets: &[(&str, f64)]) {
-    let path = common::root().join("scenarios/ch4").join(file);
-    let (x, r) = common::run(&path, sets, Some(20), 0);
+    golden_in("ch4", file, sets, 20);
+}
+
+fn golden_in(chapter: &str, file: &str, sets: &[(&str, f64)], replicates: u64) {
+    let path = common::root().join("scenarios").join(chapter).join(file);
+    let (x, r) = common::run(&path, sets, Some(replicates), 0);
     let text = render(file, &x, &summarise_all(&x, &r));
     let name = file.trim_end_matches(".swarm").to_string();
     insta::with_settings!({ snapshot_path => "../snapshots", prepend_module_to_snapshot => false }, {
@@ -28,4 +34,19 @@ fn fig4_5b_summary() {
 #[test]
 fn fig4_7_summary() {
     golden("fig4_7.swarm", &[]);
+}
+
+#[test]
+fn fig3_7b_summary() {
+    golden_in("ch3", "fig3_7b.swarm", &[], 1);
+}
+
+#[test]
+fn fig3_8_summary() {
+    golden_in("ch3", "fig3_8.swarm", &[], 2);
+}
+
+#[test]
+fn fig4_8_summary() {
+    golden_in("ch4", "fig4_8.swarm", &[("strategy", 3.0), ("n", 3.0)], 1);
 }

@@ -98,3 +98,58 @@ fn biased_msd_at_60_s_matches_the_noise_model() {
     // The noise bends the curve below (v t)^2, as in Fig 3.7b.
     assert!(expected < (LINEAR_SPEED * 60.0).powi(2));
 }
+
+// ---- the same through the whole kilobot back-end (rapier2d world, controllers, runner) ----
+
+mod common;
+
+/// Mean squared displacement at 60 s of scenarios/ch3/fig3_7b.swarm for one noise setting.
+fn scenario_msd_at_60_s(noise: f64) -> f64 {
+    let path = common::root().join("scenarios/ch3/fig3_7b.swarm");
+    let (x, r) = common::run(&path, &[("noise", noise)], None, 0);
+    let column = x.conditions[0]
+        .plan
+        .observables
+        .iter()
+        .position(|(n, _)| n == "msd")
+        .expect("the kilobot back-end records msd");
+    let run = &r.runs[0][0];
+    assert_eq!(run.stop_time, 60.0);
+    run.final_values[column]
+}
+
+/// Robots start moving at the second control step and reach full speed within it, so
+/// they drive as if they started between 0.1 s and 0.2 s late (ARGoS: about 0.15 s).
+#[test]
+fn scenario_noise_free_msd_is_v_t_squared_after_the_start_delay() {
+    let msd = scenario_msd_at_60_s(0.0);
+    let (late, early) = (
+        (LINEAR_SPEED * (60.0 - 0.2)).powi(2),
+        (LINEAR_SPEED * (60.0 - 0.1)).powi(2),
+    );
+    // The odd collision of 600 robots in 80 m x 80 m costs at most 0.3 % of the mean.
+    assert!(
+        msd > late * 0.997 && msd < early,
+        "MSD {msd:.6} not in [{late:.6}, {early:.6}]"
+    );
+}
+
+#[test]
+fn scenario_biased_msd_at_60_s_matches_the_noise_model() {
+    let msd = scenario_msd_at_60_s(1.0);
+    // Spread of one robot's squared displacement, from the direct model above.
+    let d2 = squared_displacements(true);
+    let n = d2.len() as f64;
+    let mean = d2.iter().sum::<f64>() / n;
+    let sd = (d2.iter().map(|d| (d - mean).powi(2)).sum::<f64>() / (n - 1.0)).sqrt();
+    let expected = expected_msd(60.0 - 0.15);
+    let z = (msd - expected) / (sd / (ROBOTS as f64).sqrt());
+    assert!(
+        z.abs() < 3.0,
+        "MSD {msd:.6e} vs expected {expected:.6e} (z = {z:.2})"
+    );
+    assert!(
+        msd < 0.5 * (LINEAR_SPEED * 60.0).powi(2),
+        "the bias bends the curve"
+    );
+}

@@ -6,6 +6,9 @@ pub enum Builtin {
     Log,
     Sqrt,
     Abs,
+    /// Sine and cosine of an angle in radians.
+    Sin,
+    Cos,
     Min,
     Max,
     Clamp,
@@ -23,6 +26,8 @@ pub const NAMES: &[(&str, Builtin)] = &[
     ("log", Builtin::Log),
     ("sqrt", Builtin::Sqrt),
     ("abs", Builtin::Abs),
+    ("sin", Builtin::Sin),
+    ("cos", Builtin::Cos),
     ("min", Builtin::Min),
     ("max", Builtin::Max),
     ("clamp", Builtin::Clamp),

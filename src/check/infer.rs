@@ -761,7 +761,7 @@ impl<'a> Inferer<'a> {
         }
         let dim = |i: &Info| if let Ty::Num(d) = i.ty { d } else { Dim::NONE };
         let out_dim = match b {
-            Builtin::Exp | Builtin::Log | Builtin::Ramp => {
+            Builtin::Exp | Builtin::Log | Builtin::Ramp | Builtin::Sin | Builtin::Cos => {
                 self.fits(
                     &args[0],
                     infos[0],

@@ -27,22 +27,26 @@ pub fn exchange(
     max_rx: usize,
     rng: &mut Stream,
 ) -> Exchange {
-    let grid = Grid::new(origins, range);
     let n = origins.len();
-    let neighbours: Vec<Vec<u32>> = (0..n).map(|i| grid.neighbours(origins, i, range)).collect();
-    let sent: Vec<bool> = (0..n)
-        .map(|i| {
-            if !attempting[i] {
-                return false;
-            }
-            let k = neighbours[i]
-                .iter()
-                .filter(|&&j| attempting[j as usize])
-                .count();
-            rng.uniform() * (k as f64 + 1.0) < 1.0
-        })
-        .collect();
+    let mut sent = vec![false; n];
     let mut inbox = vec![Vec::new(); n];
+    if range <= 0.0 {
+        return Exchange { sent, inbox };
+    }
+    let grid = Grid::new(origins, range);
+    // Only transmitters need their neighbours: to count competing transmitters, and as
+    // the receivers of a successful message.
+    let mut neighbours: Vec<Vec<u32>> = vec![Vec::new(); n];
+    for i in (0..n).filter(|&i| attempting[i]) {
+        grid.neighbours_into(origins, i, range, &mut neighbours[i]);
+    }
+    for i in (0..n).filter(|&i| attempting[i]) {
+        let k = neighbours[i]
+            .iter()
+            .filter(|&&j| attempting[j as usize])
+            .count();
+        sent[i] = rng.uniform() * (k as f64 + 1.0) < 1.0;
+    }
     for sender in (0..n).filter(|&i| sent[i]) {
         for &r in &neighbours[sender] {
             if rng.uniform() >= drop && inbox[r as usize].len() < max_rx {

@@ -116,3 +116,20 @@ pub const SETTINGS: &[Setting] = &[
 pub fn find(name: &str) -> Option<&'static Setting> {
     SETTINGS.iter().find(|s| s.name == name)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::kilobot::world::Physics;
+
+    #[test]
+    fn defaults_agree_with_the_world_and_lie_in_range() {
+        let p = Physics::default();
+        assert_eq!(find("substeps").unwrap().default, p.substeps as f64);
+        assert_eq!(find("friction").unwrap().default, p.robot_friction);
+        assert_eq!(find("wall_friction").unwrap().default, p.wall_friction);
+        for s in SETTINGS {
+            assert!((s.min..=s.max).contains(&s.default), "{}", s.name);
+        }
+    }
+}

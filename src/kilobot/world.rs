@@ -35,7 +35,8 @@ pub struct Physics {
     pub robot_friction: f64,
     /// Friction coefficient of a wall's shape.
     pub wall_friction: f64,
-    /// Physics sub-steps per 0.1 s control step.
+    /// Physics sub-steps per 0.1 s control step (2: chosen by the Fig 3.8 MSD, see
+    /// BENCHMARKS.md; the `substeps` setting's default must agree).
     pub substeps: u32,
 }
 
@@ -44,7 +45,7 @@ impl Default for Physics {
         Physics {
             robot_friction: 0.7,
             wall_friction: 0.1,
-            substeps: 10,
+            substeps: 2,
         }
     }
 }
@@ -129,8 +130,8 @@ impl World {
                 let body = &mut self.bodies[*handle];
                 let v = (left + right) / 2.0;
                 let omega = (right - left) / AXLE;
-                let heading = body.rotation().angle();
-                let want = Vector::new(heading.cos(), heading.sin()) * v;
+                let rot = body.rotation();
+                let want = Vector::new(rot.re, rot.im) * v;
                 let dv = want - body.linvel();
                 let impulse = (dv * MASS).clamp_length_max(max_impulse);
                 let dw = omega - body.angvel();

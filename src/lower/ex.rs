@@ -48,6 +48,8 @@ pub fn apply_builtin(b: Builtin, args: &[f64]) -> f64 {
         Builtin::Log => args[0].ln(),
         Builtin::Sqrt => args[0].sqrt(),
         Builtin::Abs => args[0].abs(),
+        Builtin::Sin => args[0].sin(),
+        Builtin::Cos => args[0].cos(),
         Builtin::Min => args.iter().copied().fold(f64::INFINITY, f64::min),
         Builtin::Max => args.iter().copied().fold(f64::NEG_INFINITY, f64::max),
         Builtin::Clamp => args[0].max(args[1]).min(args[2]),

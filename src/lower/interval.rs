@@ -157,6 +157,7 @@ fn builtin(b: Builtin, args: &[Interval]) -> Interval {
         Builtin::Abs if a.lo >= 0.0 => a,
         Builtin::Abs if a.hi <= 0.0 => Interval::new(-a.hi, -a.lo),
         Builtin::Abs => Interval::new(0.0, a.lo.abs().max(a.hi.abs())),
+        Builtin::Sin | Builtin::Cos => Interval::new(-1.0, 1.0),
         Builtin::Step => a.monotone(|v| if v >= 0.0 { 1.0 } else { 0.0 }),
         Builtin::Ramp => a.monotone(|v| v.clamp(0.0, 1.0)),
         Builtin::Min => Interval {

@@ -43,7 +43,9 @@ pub(super) fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
     let settings = settings(lw);
     let sites = sites(lw);
     let program = program(lw, plan, &sites);
-    let robots = robot_count(lw, program.as_ref());
+    let from_states =
+        (!lw.model.behaviours.is_empty()).then(|| plan.net.initial.iter().sum::<i64>() as f64);
+    let robots = robot_count(lw, from_states);
     let placement = placement(lw);
     let motion = motion(lw);
     let (width, height, robots, placement, motion, settings) =
@@ -191,13 +193,13 @@ fn sites(lw: &mut Lowerer) -> Vec<SiteSpec> {
     out
 }
 
-fn robot_count(lw: &mut Lowerer, program: Option<&Program>) -> Option<usize> {
+/// The swarm size: `robots N`, or the robots the behaviour's states start with.
+fn robot_count(lw: &mut Lowerer, from_states: Option<f64>) -> Option<usize> {
     let w = &lw.model.experiment.world;
     let given = match w.robots.clone() {
         Some(e) => Some((at_least(lw, &e, "the number of robots", 1.0)?, e.span)),
         None => None,
     };
-    let from_states = program.map(|p| p.initial.iter().sum::<i64>() as f64);
     let n = match (given, from_states) {
         (Some((n, span)), Some(s)) if n != s => {
             lw.error(
@@ -344,16 +346,31 @@ fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Option<Program>
         None => 1.0,
     };
     let mut rules = Vec::new();
+    let mut ok = true;
     let reactions = lw.model.reactions.clone();
     for r in &reactions {
         let t = r.transition.as_deref().expect("checked above");
-        let after = after_action(lw, &robot, t)?;
-        for tuple in lw.enumerate(&t.binders)? {
+        // Keep going after a failure: every problem is reported at once.
+        let (Some(after), Some(tuples)) = (after_action(lw, &robot, t), lw.enumerate(&t.binders))
+        else {
+            ok = false;
+            continue;
+        };
+        for tuple in tuples {
             let rule = lw.with_indices(&t.binders, &tuple, |lw| {
                 rule(lw, t, &tuple, sites, estimate_let, after)
             });
-            rules.push(rule?);
+            match rule {
+                Some(rule) => rules.push(rule),
+                None => {
+                    ok = false;
+                    break;
+                }
+            }
         }
+    }
+    if !ok {
+        return None;
     }
     let states = plan.net.species.clone();
     let mut state_site = vec![None; states.len()];
