@@ -1,0 +1,71 @@
+//! Robot-steps per second of the kilobot back-end's full pipeline (physics, infrared, ARK,
+//! controllers, observation): one robot advancing one 0.1 s control step is one
+//! robot-step. The swarm runs the CDCI behaviour of Fig 4.8 (r = 100, n = 3) at the
+//! thesis's density (200 robots in 2 m x 2 m; 1000 robots in 4.47 m x 4.47 m), from
+//! uniform placement, for a fixed simulated time, on one thread.
+//!
+//! Run with `cargo bench --bench kilobot`. Environment: `KILOBOT_BENCH_MINUTES` simulated
+//! minutes per run (default 5), `KILOBOT_BENCH_ROUNDS` rounds per row (default 3; the table
+//! shows the median and the fastest). Parsing, checking and lowering are outside the timed
+//! region; placement and building the rapier world are inside it, as in real use.
+
+use std::path::Path;
+use std::time::Instant;
+
+use swarmlang::experiment::{Overrides, prepare};
+use swarmlang::lower::Plan;
+use swarmlang::ssa::Stream;
+
+fn plan(robots: u32, substeps: u32, minutes: f64) -> Plan {
+    let side = 2.0 * (robots as f64 / 200.0).sqrt();
+    let text = format!(
+        "import stdlib/decision/cdci_behaviour with {{ S = {robots}, n = 3, r = 100, tau0 = 50 min }}\n\
+         let pi = 3.141592653589793\n\
+         experiment {{\n\
+           backend kilobot\n  arena {side} m by {side} m\n  place uniform margin 10 cm\n\
+           motion random_walk(300 ticks, 1 ticks to 150 ticks)\n\
+           site option[i in 1..n] at ({c} m + 50 cm * cos(2 * pi * (i - 1) / n), {c} m + 50 cm * sin(2 * pi * (i - 1) / n)) radius 25 cm quality v[i]\n\
+           kilobot {{ substeps = {substeps} }}\n\
+           replicates 1\n  seed 1\n  stop when t >= {minutes} min\n}}\n",
+        c = side / 2.0
+    );
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/kilobot_bench.swarm");
+    let loaded =
+        swarmlang::loader::load_source(&path, text).unwrap_or_else(|(_, e)| panic!("{e:?}"));
+    let checked = swarmlang::check::check(&loaded);
+    assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+    let x = prepare(&checked.model, &Overrides::default()).unwrap_or_else(|e| panic!("{e:?}"));
+    x.conditions.into_iter().next().unwrap().plan
+}
+
+fn env_or(name: &str, default: f64) -> f64 {
+    std::env::var(name)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
+fn main() {
+    let minutes = env_or("KILOBOT_BENCH_MINUTES", 5.0);
+    let rounds = env_or("KILOBOT_BENCH_ROUNDS", 3.0) as usize;
+    println!("robots  substeps   robot-steps/s (median)   (fastest)   robot-steps per run");
+    for &(robots, substeps) in &[(200, 2), (200, 1), (1000, 2), (1000, 1)] {
+        let p = plan(robots, substeps, minutes);
+        let mut rates = Vec::new();
+        let mut steps = 0;
+        for round in 0..rounds {
+            let mut rng = Stream::new(1, 0, round as u64);
+            let start = Instant::now();
+            let run = swarmlang::kilobot::sim::run_replicate(&p, &mut rng).expect("runs");
+            let secs = start.elapsed().as_secs_f64();
+            steps = run.events;
+            rates.push(run.events as f64 / secs);
+        }
+        rates.sort_by(f64::total_cmp);
+        println!(
+            "{robots:>6} {substeps:>9} {:>23.0} {:>11.0} {steps:>21}",
+            rates[rates.len() / 2],
+            rates[rates.len() - 1]
+        );
+    }
+}
