@@ -8,10 +8,10 @@
 //! 3. [`check`]: names, arity, types and units -> a checked [`check::Model`].
 //! 4. [`lint`]: a registry of rules with stable codes over the checked model and its sweep.
 //! 5. [`lower`]: model + one condition's parameters -> a span-free [`lower::Plan`].
-//! 6. [`ssa`]: the exact stochastic simulator runs a plan, one seeded stream per replicate.
+//! 6. [`ssa`]: the exact stochastic simulator runs a plan, one seeded stream per replicate;
+//!    [`kilobot`] runs a plan's robot world (rapier2d physics, infrared messages, the ARK,
+//!    behaviours compiled to robot controllers), also one stream per replicate.
 //! 7. [`experiment`]: sweeps, replicates in parallel, summaries and output files.
-//!
-//! 8. [`kilobot`]: the Kilobot back-end, so far only its motion model (issue 3).
 //!
 //! Diagnostics from every stage are [`diagnostic::Diagnostic`]s, rendered by miette at the edge.
 //!
