@@ -17,6 +17,10 @@ pub const FILES: &[(&str, &str)] = &[
         "decision/cdci_model.swarm",
         include_str!("../stdlib/decision/cdci_model.swarm"),
     ),
+    (
+        "decision/dc_behaviour.swarm",
+        include_str!("../stdlib/decision/dc_behaviour.swarm"),
+    ),
 ];
 
 /// The embedded text of `stdlib/<path>`.

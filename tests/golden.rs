@@ -50,3 +50,8 @@ fn fig3_8_summary() {
 fn fig4_8_summary() {
     golden_in("ch4", "fig4_8.swarm", &[("strategy", 3.0), ("n", 3.0)], 1);
 }
+
+#[test]
+fn fig4_2_summary() {
+    golden_in("ch4", "fig4_2.swarm", &[("sigma2", 0.0), ("kappa", 0.8)], 2);
+}

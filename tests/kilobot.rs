@@ -213,31 +213,28 @@ fn robot_rules_are_the_ssa_reactions() {
     assert_eq!(program.state_site, vec![None, Some(0), Some(1), Some(2)]);
 }
 
-/// Fig 4.8 at reduced size (50 robots in 1 m x 1 m, tau0 = 10 min, 40 min, 12 runs per
-/// strategy): the step strategy is at least as accurate as constant r = 100 and decides
-/// after tau0.
+/// Fig 4.8 at reduced size (50 robots in 1 m x 1 m, options of radius 12.5 cm on a 25 cm
+/// polygon, tau0 = 10 min, 40 min limit, 30 runs per strategy): the step strategy is more
+/// accurate than constant r = 100 (two-proportion z > 2; about 95 % against 50 % here),
+/// decides correctly in at least 80 % of runs, and never before tau0.
 #[test]
 fn fig4_8_reduced_step_beats_constant_high_interaction() {
+    let runs = 30;
     let outcomes = |strategy| {
-        let x = prepare_text("fig4_8_reduced.swarm", &small_cdci(strategy, 12, 2019));
+        let x = prepare_text("fig4_8_reduced.swarm", &small_cdci(strategy, runs, 2019));
         let r = experiment::run(&x, 0, false).unwrap();
         r.runs[0].clone()
     };
     let high = outcomes(1);
     let step = outcomes(3);
     let correct =
-        |runs: &[swarmlang::ssa::RunResult]| runs.iter().filter(|r| r.outcome == 0).count();
-    assert!(
-        correct(&step) >= correct(&high),
-        "step {} vs r=100 {}",
-        correct(&step),
-        correct(&high)
-    );
-    assert!(
-        correct(&step) >= 9,
-        "step decided correctly in {} of 12",
-        correct(&step)
-    );
+        |runs: &[swarmlang::ssa::RunResult]| runs.iter().filter(|r| r.outcome == 0).count() as f64;
+    let n = runs as f64;
+    let (ps, ph) = (correct(&step) / n, correct(&high) / n);
+    let pooled = (ps + ph) / 2.0;
+    let z = (ps - ph) / (2.0 * pooled * (1.0 - pooled) / n).sqrt();
+    assert!(z > 2.0, "step {ps:.2} vs r = 100 {ph:.2} (z = {z:.2})");
+    assert!(ps >= 0.8, "step decided correctly in {ps:.2} of runs");
     for r in step.iter().filter(|r| r.outcome == 0) {
         assert!(
             r.stop_time > 600.0,
@@ -245,4 +242,34 @@ fn fig4_8_reduced_step_beats_constant_high_interaction() {
             r.stop_time
         );
     }
+}
+
+/// Fig 4.2 at reduced size (50 robots in 1 m x 1 m, n = 6, kappa = 0.9, 20 min limit, 20
+/// runs per noise level): direct comparison is accurate without noise and loses accuracy
+/// quickly with it (sigma^2 = 2), as in the thesis.
+#[test]
+fn fig4_2_reduced_direct_comparison_suffers_from_noise() {
+    let accuracy = |sigma2: f64| {
+        let text = format!(
+            "import stdlib/decision/dc_behaviour with {{ S = 50, n = 6, kappa = 0.9, sigma = {} }}\n\
+             let pi = 3.141592653589793\n\
+             experiment {{\n  backend kilobot\n  arena 1 m by 1 m\n  place uniform margin 5 cm\n\
+               motion random_walk(300 ticks, 1 ticks to 150 ticks)\n\
+               site option[i in 1..n] at (0.5 m + 25 cm * cos(2 * pi * (i - 1) / n), 0.5 m + 25 cm * sin(2 * pi * (i - 1) / n)) radius 12.5 cm quality v[i]\n\
+               replicates 20\n  seed 42\n  stop when max(C) >= 0.8 * S or t >= 20 min\n\
+               outcome correct when max(C) >= 0.8 * S and argmax(C) == 1\n  outcome other otherwise\n}}\n",
+            sigma2.sqrt()
+        );
+        let x = prepare_text("fig4_2_reduced.swarm", &text);
+        let r = experiment::run(&x, 0, false).unwrap();
+        r.runs[0].iter().filter(|r| r.outcome == 0).count() as f64 / 20.0
+    };
+    let (clean, noisy) = (accuracy(0.0), accuracy(2.0));
+    let pooled = (clean + noisy) / 2.0;
+    let z = (clean - noisy) / (2.0 * pooled * (1.0 - pooled) / 20.0).sqrt();
+    assert!(clean >= 0.9, "noise-free DC accuracy {clean}");
+    assert!(
+        z > 2.0,
+        "accuracy {clean} without noise vs {noisy} with sigma^2 = 2 (z = {z:.2})"
+    );
 }

@@ -13,11 +13,11 @@ use super::motion::{Motors, WheelBias};
 use super::setup::{AfterSpec, Motion, Program, RuleTrigger, SiteSpec};
 use crate::ssa::Stream;
 
-/// A robot-to-robot message: the sender's state and whether it shares it.
+/// A robot-to-robot message: the sender's state and its quality estimate.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Message {
     pub sender_state: u32,
-    pub sharing: bool,
+    pub estimate: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -120,7 +120,7 @@ impl Robot {
             }
             if cx.ticks > self.last_broadcast + p.broadcast_ticks {
                 self.last_broadcast = cx.ticks;
-                self.tx = Some(self.broadcast(p, cx, rng));
+                self.tx = Some(self.broadcast());
             }
         }
         self.move_on(cx, gps, rng);
@@ -174,8 +174,10 @@ impl Robot {
         }
     }
 
-    /// The decision update: the probabilistic rules of the current state share one draw;
-    /// then a rule triggered by the last message, if any.
+    /// The decision update: the spontaneous and discovery rules of the current state share
+    /// one draw; if none fires, the rules triggered by the last message heard share
+    /// another. A rule taken on a message adopts the sender's estimate (second-hand), unless
+    /// the robot goes to resample.
     fn update(&mut self, p: &Program, cx: &Context, rng: &mut Stream) {
         let u = rng.uniform();
         let mut cumulative = 0.0;
@@ -199,15 +201,22 @@ impl Robot {
             }
         }
         if fired.is_none()
-            && let Some(m) = self.last_message.filter(|m| m.sharing)
+            && let Some(m) = self.last_message
         {
-            fired = p
-                .rules
-                .iter()
-                .position(|r| {
-                    r.from == self.state && r.trigger == RuleTrigger::Message(m.sender_state)
-                })
-                .map(|k| (k, 0.0));
+            // The last message heard may trigger rules of this state, with their own draw.
+            let u = rng.uniform();
+            let mut cumulative = 0.0;
+            for (k, r) in p.rules.iter().enumerate() {
+                if r.from != self.state || r.trigger != RuleTrigger::Message(m.sender_state) {
+                    continue;
+                }
+                let context = [self.estimate, m.estimate];
+                cumulative += probability(p.scale, r.rate.eval_f(&context, cx.t));
+                if u < cumulative {
+                    fired = Some((k, m.estimate));
+                    break;
+                }
+            }
         }
         if let Some((k, estimate)) = fired {
             self.take(p, k, estimate, cx, rng);
@@ -258,17 +267,10 @@ impl Robot {
         }
     }
 
-    fn broadcast(&self, p: &Program, cx: &Context, rng: &mut Stream) -> Message {
-        let sharing = match &p.share_rate[self.state as usize] {
-            Some(rate) => {
-                let prob = probability(p.scale, rate.eval_f(&[self.estimate], cx.t));
-                rng.uniform() < prob
-            }
-            None => false,
-        };
+    fn broadcast(&self) -> Message {
         Message {
             sender_state: self.state,
-            sharing,
+            estimate: self.estimate,
         }
     }
 

@@ -79,9 +79,6 @@ pub struct Program {
     pub rules: Vec<Rule>,
     /// The site a state stands for (from the discovery rules into it), if any.
     pub state_site: Vec<Option<usize>>,
-    /// Per state: the sharing probability's rate, when messages from that state trigger
-    /// rules (they must all have the same rate: it is the sender's choice to share).
-    pub share_rate: Vec<Option<Ex>>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -97,7 +94,8 @@ pub struct Rule {
     pub from: u32,
     pub to: u32,
     pub trigger: RuleTrigger,
-    /// The rate, over the robot's context: `Ex::Species(0)` is its quality estimate.
+    /// The rate, over the robot's context: `Ex::Species(0)` is its own quality estimate
+    /// (for a discovery, that of the site found), `Ex::Species(1)` the sender's.
     pub rate: Ex,
     pub after: Option<AfterSpec>,
 }
@@ -107,7 +105,7 @@ pub enum RuleTrigger {
     Spontaneous,
     /// The robot has found this site (an ARK discovery message).
     Discovery(usize),
-    /// The robot's last message was a sharing message from a robot in this state.
+    /// The robot's last message came from a robot in this state.
     Message(u32),
 }
 

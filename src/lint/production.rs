@@ -8,6 +8,9 @@
 //! intent can be checked.
 //!
 //! **Example.** `reaction recruit[i in 1..n]: C[i] + U -> C[i] + U rate ...` changes nothing.
+//!
+//! A behaviour's start state (robots start in it and only leave it, like the uncommitted
+//! state of direct comparison) is not reported by SW105: that is what a start state is.
 
 use super::Context;
 use crate::diagnostic::Diagnostic;
@@ -72,11 +75,21 @@ fn family_check(
             let members: Vec<usize> = (0..net.species.len())
                 .filter(|&k| net.species[k] == s.name.node || net.species[k].starts_with(&prefix))
                 .collect();
-            !members.is_empty() && members.iter().all(|&k| !touched[k])
+            let start_state = timed_counts
+                && is_behaviour_state(model, &s.name.node)
+                && members.iter().any(|&k| net.initial[k] > 0);
+            !start_state && !members.is_empty() && members.iter().all(|&k| !touched[k])
         })
         .map(|s| {
             Diagnostic::warning(code, format!("species `{}` {what}", s.name.node))
                 .at(s.name.span, label.to_string())
         })
         .collect()
+}
+
+fn is_behaviour_state(model: &crate::check::Model, name: &str) -> bool {
+    model
+        .behaviours
+        .iter()
+        .any(|b| b.states.iter().any(|st| st.name.node == name))
 }

@@ -79,9 +79,15 @@ pub(crate) struct Lowerer<'a> {
     pub locals: Vec<(String, Ex)>,
     pub errors: Vec<Diagnostic>,
     depth: usize,
-    /// While lowering a robot's rate: the `let` family that reads the robot's estimate.
-    pub estimate: Option<usize>,
+    /// While lowering a robot's rate: the `let` family that reads estimates, and which
+    /// index tuple reads which slot of the robot's context (its own estimate, the
+    /// sender's).
+    pub estimate: Option<EstimateView>,
 }
+
+/// While lowering a robot's rate: the estimated `let` family, and the context slot each of
+/// its index tuples reads.
+pub(crate) type EstimateView = (usize, Vec<(Vec<i64>, u32)>);
 
 /// Function and `let` substitution deeper than this is reported rather than overflowing.
 const MAX_DEPTH: usize = 64;
@@ -326,8 +332,16 @@ impl<'a> Lowerer<'a> {
                     );
                     return None;
                 }
-                if self.estimate == Some(i) {
-                    return Some(Ex::Species(robots::ESTIMATE_SLOT));
+                if let Some((family, slots)) = &self.estimate
+                    && *family == i
+                {
+                    return match slots.iter().find(|(t, _)| *t == tuple) {
+                        Some((_, slot)) => Some(Ex::Species(robots::ESTIMATE_SLOT - slot)),
+                        None => {
+                            self.error(robots::unknown_estimate(n, &tuple, span));
+                            None
+                        }
+                    };
                 }
                 self.nested(span, |lw| {
                     let saved = std::mem::take(&mut lw.locals);

@@ -5,13 +5,16 @@
 //! Robot semantics of a transition with rate r (docs/language.md, "Behaviours on robots"):
 //! - spontaneous or on `discovery(i)`: at each decision update a robot in the source state
 //!   takes it with probability min(1, scale * r); a discovery rule needs the robot to have
-//!   found site i since its last update; the probabilistic rules of a state share one draw;
-//! - on `message from X`: a robot in X shares with probability min(1, scale * r) each time
-//!   it broadcasts; a robot whose last message is a sharing message from X takes it at its
-//!   next update (after the probabilistic rules).
+//!   found site i since its last update; these rules of a state share one draw;
+//! - on `message from X`: every robot broadcasts its state and estimate; if none of the
+//!   above fired, a robot whose last message came from a robot in X takes the rule with
+//!   probability min(1, scale * r), the message rules of a state sharing a second draw.
+//!   (The thesis's sender decides to share with that probability; only the last message
+//!   counts, so the chance that an update acts is the same.)
 //!
-//! Rates are evaluated by each robot with its own view: `t` is the time since the start and
-//! the family named by `estimate` reads the robot's quality estimate.
+//! Rates are evaluated by each robot with its own view: `t` is the time since the start,
+//! the family named by `estimate` reads the robot's own estimate (of its option, or of the
+//! site it has just found) and the sender's estimate of the sender's option.
 
 use super::{Ex, Lowerer, Plan, display_name, plan::species_ref};
 use crate::ast::{self, AfterAction, MotionSpec, Placement as AstPlacement, RateLaw, Trigger};
@@ -21,7 +24,8 @@ use crate::kilobot::setup::*;
 use crate::kilobot::world::Physics;
 use crate::span::Span;
 
-/// Where the estimate is read while lowering a robot rate; remapped to slot 0 afterwards.
+/// Where estimates are read while lowering a robot rate: slot k is `ESTIMATE_SLOT - k`,
+/// remapped to `Ex::Species(k)` of the robot's context afterwards.
 pub(super) const ESTIMATE_SLOT: u32 = u32::MAX;
 /// Kilobot clock, ticks per second.
 const TICKS: f64 = 31.0;
@@ -345,7 +349,7 @@ fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Option<Program>
         Some(e) => at_least(lw, e, "the probability scale", 0.0)?,
         None => 1.0,
     };
-    let mut rules = Vec::new();
+    let mut shapes = Vec::new();
     let mut ok = true;
     let reactions = lw.model.reactions.clone();
     for r in &reactions {
@@ -357,11 +361,8 @@ fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Option<Program>
             continue;
         };
         for tuple in tuples {
-            let rule = lw.with_indices(&t.binders, &tuple, |lw| {
-                rule(lw, t, &tuple, sites, estimate_let, after)
-            });
-            match rule {
-                Some(rule) => rules.push(rule),
+            match lw.with_indices(&t.binders, &tuple, |lw| shape(lw, t, &tuple, sites)) {
+                Some(s) => shapes.push((t, tuple, s, after)),
                 None => {
                     ok = false;
                     break;
@@ -374,12 +375,32 @@ fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Option<Program>
     }
     let states = plan.net.species.clone();
     let mut state_site = vec![None; states.len()];
-    for r in &rules {
-        if let RuleTrigger::Discovery(s) = r.trigger {
-            state_site[r.to as usize] = Some(s);
+    for (_, _, (_, to, trigger), _) in &shapes {
+        if let RuleTrigger::Discovery(s) = trigger {
+            state_site[*to as usize] = Some(*s);
         }
     }
-    let share_rate = share_rates(lw, &rules, &states, b)?;
+    let mut rules = Vec::new();
+    for (t, tuple, (from, to, trigger), after) in shapes {
+        let slots = estimate_slots(from, trigger, &state_site, sites);
+        let rate = lw.with_indices(&t.binders, &tuple, |lw| {
+            robot_rate(lw, t, estimate_let.map(|f| (f, slots)))
+        });
+        match rate {
+            Some(rate) => rules.push(Rule {
+                name: display_name(&t.name.node, &tuple),
+                from,
+                to,
+                trigger,
+                rate,
+                after,
+            }),
+            None => ok = false,
+        }
+    }
+    if !ok {
+        return None;
+    }
     Some(Program {
         initial: plan.net.initial.clone(),
         states,
@@ -389,8 +410,44 @@ fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Option<Program>
         estimate,
         rules,
         state_site,
-        share_rate,
     })
+}
+
+/// Which estimate each option's index reads in a rule's rate: slot 0 is the robot's own
+/// (for a discovery, the fresh estimate of the site found), slot 1 the sender's.
+fn estimate_slots(
+    from: u32,
+    trigger: RuleTrigger,
+    state_site: &[Option<usize>],
+    sites: &[SiteSpec],
+) -> Vec<(Vec<i64>, u32)> {
+    let mut slots = Vec::new();
+    match trigger {
+        RuleTrigger::Discovery(site) => slots.push((sites[site].index.clone(), 0)),
+        RuleTrigger::Message(sender) => {
+            if let Some(site) = state_site[sender as usize] {
+                slots.push((sites[site].index.clone(), 1));
+            }
+        }
+        RuleTrigger::Spontaneous => {}
+    }
+    if !matches!(trigger, RuleTrigger::Discovery(_))
+        && let Some(site) = state_site[from as usize]
+        && !slots.iter().any(|(t, _)| *t == sites[site].index)
+    {
+        slots.push((sites[site].index.clone(), 0));
+    }
+    slots
+}
+
+/// The diagnostic for an estimate a robot does not have.
+pub(super) fn unknown_estimate(name: &str, tuple: &[i64], span: Span) -> Diagnostic {
+    Diagnostic::error(
+        "SW016",
+        format!("a robot cannot know `{}` here", display_name(name, tuple)),
+    )
+    .at(span, "not the robot's own option nor the sender's")
+    .help("on robots an estimated quality is known only for the robot's own option, a site it has just found, or the option of the robot it hears")
 }
 
 fn after_action(
@@ -424,14 +481,14 @@ fn after_action(
     }))
 }
 
-fn rule(
+/// A rule's source and target states and its trigger.
+fn shape(
     lw: &mut Lowerer,
     t: &ast::Transition,
     tuple: &[i64],
     sites: &[SiteSpec],
-    estimate_let: Option<usize>,
-    after: Option<AfterSpec>,
-) -> Option<Rule> {
+) -> Option<(u32, u32, RuleTrigger)> {
+    let _ = tuple;
     let from = species_ref(lw, &t.from)?;
     let to = species_ref(lw, &t.to)?;
     let trigger = match &t.trigger {
@@ -452,7 +509,17 @@ fn rule(
             }
         }
     };
-    let expr = match &t.law {
+    Some((from, to, trigger))
+}
+
+/// A rate as a robot evaluates it: the estimated family reads the robot's estimates; the
+/// swarm's state counts are not something a robot knows.
+fn robot_rate(
+    lw: &mut Lowerer,
+    t: &ast::Transition,
+    estimate: Option<super::EstimateView>,
+) -> Option<Ex> {
+    let e = match &t.law {
         RateLaw::MassAction(e) => e,
         RateLaw::Propensity(e) => {
             lw.error(
@@ -466,21 +533,7 @@ fn rule(
             return None;
         }
     };
-    let rate = robot_rate(lw, expr, estimate_let)?;
-    Some(Rule {
-        name: display_name(&t.name.node, tuple),
-        from,
-        to,
-        trigger,
-        rate,
-        after,
-    })
-}
-
-/// A rate as a robot evaluates it: the estimated family reads the robot's estimate; the
-/// swarm's state counts are not something a robot knows.
-fn robot_rate(lw: &mut Lowerer, e: &ast::Expr, estimate_let: Option<usize>) -> Option<Ex> {
-    lw.estimate = estimate_let;
+    lw.estimate = estimate;
     let ex = lw.ex(e);
     lw.estimate = None;
     finish_rate(lw, ex?, e.span)
@@ -503,7 +556,7 @@ fn finish_rate(lw: &mut Lowerer, ex: Ex, span: Span) -> Option<Ex> {
 
 fn reads_state(e: &Ex) -> bool {
     match e {
-        Ex::Species(k) => *k != ESTIMATE_SLOT,
+        Ex::Species(k) => *k < ESTIMATE_SLOT - 1,
         Ex::Agg(..) => true,
         Ex::Const(_) | Ex::Time => false,
         Ex::Neg(a) | Ex::Not(a) => reads_state(a),
@@ -516,7 +569,7 @@ fn reads_state(e: &Ex) -> bool {
 fn remap_estimate(e: Ex) -> Ex {
     let b = |x: Box<Ex>| Box::new(remap_estimate(*x));
     match e {
-        Ex::Species(ESTIMATE_SLOT) => Ex::Species(0),
+        Ex::Species(k) if k >= ESTIMATE_SLOT - 1 => Ex::Species(ESTIMATE_SLOT - k),
         Ex::Neg(a) => Ex::Neg(b(a)),
         Ex::Not(a) => Ex::Not(b(a)),
         Ex::Bin(op, x, y) => Ex::Bin(op, b(x), b(y)),
@@ -524,45 +577,4 @@ fn remap_estimate(e: Ex) -> Ex {
         Ex::If(x, y, z) => Ex::If(b(x), b(y), b(z)),
         other => other,
     }
-}
-
-/// The sharing rate of each sender state: all rules triggered by messages from a state
-/// must agree on it, since the sender decides whether to share.
-fn share_rates(
-    lw: &mut Lowerer,
-    rules: &[Rule],
-    states: &[String],
-    b: &ast::Behaviour,
-) -> Option<Vec<Option<Ex>>> {
-    let mut out: Vec<Option<(Ex, String)>> = vec![None; states.len()];
-    for r in rules {
-        let RuleTrigger::Message(sender) = r.trigger else {
-            continue;
-        };
-        match &out[sender as usize] {
-            None => out[sender as usize] = Some((r.rate.clone(), r.name.clone())),
-            Some((rate, first)) if *rate != r.rate => {
-                let span = b
-                    .transitions
-                    .iter()
-                    .find(|t| r.name.starts_with(t.name.node.as_str()))
-                    .map(|t| t.span)
-                    .unwrap_or(b.name.span);
-                lw.error(
-                    Diagnostic::error(
-                        "SW016",
-                        format!(
-                            "on robots, messages from {} must trigger rules with one rate, but {} and {first} differ",
-                            states[sender as usize], r.name
-                        ),
-                    )
-                    .at(span, "a different rate")
-                    .help("a robot shares its state with one probability; give both transitions the same rate"),
-                );
-                return None;
-            }
-            Some(_) => {}
-        }
-    }
-    Some(out.into_iter().map(|o| o.map(|(rate, _)| rate)).collect())
 }
