@@ -187,8 +187,11 @@ const MAX_NESTING: usize = 200;
 const MAX_CHAIN: usize = 2000;
 
 impl Cx {
+    /// The pair's source range, without the whitespace and comments pest lets a rule
+    /// swallow after its last token (so a label points at the construct, not past it).
     fn span(&self, p: &P) -> Span {
-        Span::new(self.file, p.as_span().start(), p.as_span().end())
+        let start = p.as_span().start();
+        Span::new(self.file, start, start + trimmed_len(p.as_str()))
     }
 
     fn ident(&self, p: P) -> Ident {
@@ -812,8 +815,33 @@ fn binary_op(s: &str) -> BinaryOp {
     }
 }
 
+/// Length of `text` without trailing whitespace and trailing `#` comments.
+fn trimmed_len(text: &str) -> usize {
+    let mut end = text.trim_end().len();
+    loop {
+        let body = &text[..end];
+        let line_start = body.rfind('\n').map_or(0, |k| k + 1);
+        // A comment starts at a `#` on the last line (the language has no `#` in strings).
+        match body[line_start..].find('#') {
+            Some(k) => end = body[..line_start + k].trim_end().len(),
+            None => return end,
+        }
+        if end == 0 {
+            return 0;
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
+    #[test]
+    fn spans_end_at_the_last_token_not_at_trailing_comments() {
+        assert_eq!(super::trimmed_len("rate k   # comment\n  "), 6);
+        assert_eq!(super::trimmed_len("a\n  # one\n  # two\n"), 1);
+        assert_eq!(super::trimmed_len("x + y"), 5);
+        assert_eq!(super::trimmed_len("# only"), 0);
+    }
+
     use super::*;
 
     fn parse(src: &str) -> File {

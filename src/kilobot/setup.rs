@@ -98,6 +98,8 @@ pub struct Rule {
     /// (for a discovery, that of the site found), `Ex::Species(1)` the sender's.
     pub rate: Ex,
     pub after: Option<AfterSpec>,
+    /// The transition in the source (for diagnostics).
+    pub span: crate::span::Span,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -5,6 +5,7 @@
 mod negative_rate;
 mod never_fires;
 mod production;
+mod robot_probability;
 mod stop_time;
 mod unused;
 
@@ -85,6 +86,13 @@ pub const REGISTRY: &[Rule] = &[
         severity: Severity::Warning,
         summary: "the stop condition reads t other than through affine comparisons",
         check: stop_time::check,
+    },
+    Rule {
+        code: "SW109",
+        name: "robot-probability-out-of-range",
+        severity: Severity::Warning,
+        summary: "on robots, scale x rate can leave [0, 1] for some value in the sweep",
+        check: robot_probability::check,
     },
 ];
 

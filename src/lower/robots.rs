@@ -394,6 +394,7 @@ fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Option<Program>
                 trigger,
                 rate,
                 after,
+                span: t.span,
             }),
             None => ok = false,
         }

@@ -1,0 +1,102 @@
+//! SW109 robot-probability-out-of-range.
+//!
+//! **What it does.** On the kilobot back-end a robot takes a transition of rate r with
+//! probability `scale * r` per decision update. For every condition of the sweep, this
+//! rule evaluates that product at 64 times across the run and just before and after each
+//! breakpoint, with the robot's estimates at 9 values across the estimate's range, and
+//! reports the first value above 1 or below 0.
+//!
+//! **Why is this bad.** The robot clamps the probability to [0, 1], so the transition fires
+//! less often than the rate says: the robot model and the ssa model drift apart silently.
+//!
+//! **Example.** `probability scale 0.01` with a rate `h * v[i]`, `h = 100` and `v[i]` up to
+//! 10: the probability reaches 10.
+
+use super::Context;
+use crate::diagnostic::Diagnostic;
+use crate::experiment::summary::num;
+use crate::kilobot::setup::Program;
+
+const TIMES: usize = 64;
+const LEVELS: usize = 9;
+
+pub fn check(cx: &Context) -> Vec<Diagnostic> {
+    let Some(x) = cx.experiment else {
+        return vec![];
+    };
+    let mut out: Vec<Diagnostic> = Vec::new();
+    let mut reported = std::collections::BTreeSet::new();
+    for c in &x.conditions {
+        let Some(p) = c.plan.world.as_ref().and_then(|w| w.program.as_ref()) else {
+            continue;
+        };
+        let times = sample_times(c.plan.horizon, p);
+        let levels = estimate_levels(p);
+        for r in &p.rules {
+            if reported.contains(&r.span) {
+                continue;
+            }
+            let found = times.iter().find_map(|&t| {
+                levels.iter().find_map(|&own| {
+                    levels.iter().find_map(|&other| {
+                        let prob = p.scale * r.rate.eval_f(&[own, other], t);
+                        (!(0.0..=1.0 + 1e-12).contains(&prob)).then_some((t, prob))
+                    })
+                })
+            });
+            let Some((t, prob)) = found else {
+                continue;
+            };
+            reported.insert(r.span);
+            let when = if c.swept.is_empty() {
+                String::new()
+            } else {
+                let values: Vec<String> = c
+                    .swept
+                    .iter()
+                    .map(|(n, v)| format!("{n} = {}", num(*v)))
+                    .collect();
+                format!(" when {}", values.join(", "))
+            };
+            out.push(
+                Diagnostic::warning(
+                    "SW109",
+                    format!(
+                        "on robots, transition {} fires with probability {} per update at t = {} s{when}",
+                        r.name,
+                        num(prob),
+                        num(t)
+                    ),
+                )
+                .at(r.span, "probability outside [0, 1]")
+                .help("robots clamp it to [0, 1]; lower the `probability scale` or the rate"),
+            );
+        }
+    }
+    out
+}
+
+fn estimate_levels(p: &Program) -> Vec<f64> {
+    match p.estimate {
+        Some(e) => (0..LEVELS)
+            .map(|k| e.low + (e.high - e.low) * k as f64 / (LEVELS - 1) as f64)
+            .collect(),
+        None => vec![0.0],
+    }
+}
+
+fn sample_times(horizon: f64, p: &Program) -> Vec<f64> {
+    let mut ts: Vec<f64> = (0..=TIMES)
+        .map(|k| horizon * k as f64 / TIMES as f64)
+        .collect();
+    let mut bps = Vec::new();
+    for r in &p.rules {
+        r.rate.breakpoints(&mut bps);
+    }
+    let eps = 1e-9 * horizon.max(1.0);
+    for b in bps.into_iter().filter(|b| (0.0..=horizon).contains(b)) {
+        ts.extend([b - eps, b, b + eps]);
+    }
+    ts.retain(|t| *t >= 0.0);
+    ts
+}
