@@ -185,6 +185,8 @@ pub struct World {
     pub sites: Vec<Site>,
     /// `kilobot { name = value, ... }`
     pub settings: Vec<Assign>,
+    /// `track every 1 s`: record every robot's pose on this grid.
+    pub track: Option<Expr>,
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -154,8 +154,9 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         | Rule::place
         | Rule::motion
         | Rule::site
-        | Rule::kilobot => {
-            "an experiment entry (backend, replicates, seed, sweep, stop, outcome, observe, sample, arena, robots, place, motion, site, kilobot)"
+        | Rule::kilobot
+        | Rule::track => {
+            "an experiment entry (backend, replicates, seed, sweep, stop, outcome, observe, sample, arena, robots, place, motion, site, kilobot, track)"
         }
         Rule::robot_block => "`robot`",
         Rule::r_update | Rule::r_broadcast | Rule::r_scale | Rule::r_estimate | Rule::r_after => {
@@ -550,6 +551,7 @@ impl Cx {
                     });
                 }
                 Rule::kilobot => x.world.settings.extend(ei.map(|a| self.assign(a))),
+                Rule::track => x.world.track = Some(self.expr(ei.next().unwrap())),
                 r => unreachable!("unexpected experiment entry {r:?}"),
             }
         }

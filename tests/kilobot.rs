@@ -273,3 +273,32 @@ fn fig4_2_reduced_direct_comparison_suffers_from_noise() {
         "accuracy {clean} without noise vs {noisy} with sigma^2 = 2 (z = {z:.2})"
     );
 }
+
+/// `track every 1 s` records every robot's origin: at t = 0 the Fig 3.8 rings exactly, and
+/// at every time the recorded `msd` column is the mean squared displacement of the tracks.
+#[test]
+fn tracked_positions_agree_with_the_placement_and_the_msd() {
+    let path = common::root().join("scenarios/ch3/fig3_8.swarm");
+    let (x, r) = common::run(&path, &[], Some(1), 0);
+    let run = &r.runs[0][0];
+    assert_eq!(run.tracks.len(), 181);
+    let start = &run.tracks[0].1;
+    assert_eq!(start.len(), 50);
+    assert!((start[0].x - 1.533).abs() < 1e-12 && (start[0].y - 1.5).abs() < 1e-12);
+    let column = x.conditions[0]
+        .plan
+        .observables
+        .iter()
+        .position(|(n, _)| n == "msd")
+        .unwrap();
+    for ((t, robots), (ts, values)) in run.tracks.iter().zip(&run.samples) {
+        assert_eq!(t, ts);
+        let msd = robots
+            .iter()
+            .zip(start)
+            .map(|(p, s)| (p.x - s.x).powi(2) + (p.y - s.y).powi(2))
+            .sum::<f64>()
+            / 50.0;
+        assert!((msd - values[column]).abs() < 1e-12, "t = {t}");
+    }
+}

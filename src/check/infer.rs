@@ -189,6 +189,9 @@ impl<'a> Inferer<'a> {
         if let Some(n) = &w.robots {
             self.constant(n, Want::Num(Dim::NONE), "the number of robots");
         }
+        if let Some(e) = &w.track {
+            self.constant(e, time, "the tracking interval");
+        }
         match &w.place {
             Some(Placement::Uniform {
                 margin: Some(m), ..

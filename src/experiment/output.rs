@@ -1,6 +1,8 @@
 //! Files written by `swarm run --out DIR`: `replicates.csv` (one row per run),
 //! `conditions.csv` (one row per condition and outcome), `trajectories.csv` (when the
-//! experiment samples), and `manifest.json` (everything needed to reproduce the results).
+//! experiment samples), `positions.csv` (every robot's pose and state, when a kilobot
+//! experiment tracks them), and `manifest.json` (everything needed to reproduce the
+//! results).
 //! Files are written into a temporary sibling directory that is renamed into place only
 //! when everything succeeded, so a failure never leaves partial output.
 
@@ -113,6 +115,9 @@ fn write_into(
     if x.conditions.iter().any(|c| c.plan.sample_every.is_some()) {
         write("trajectories.csv", trajectories_csv(x, r))?;
     }
+    if r.runs.iter().flatten().any(|run| !run.tracks.is_empty()) {
+        write("positions.csv", positions_csv(x, r))?;
+    }
     write("manifest.json", manifest(x, prov))
 }
 
@@ -217,6 +222,35 @@ fn trajectories_csv(x: &Experiment, r: &Results) -> String {
             for (t, vals) in &run.samples {
                 let vals: String = vals.iter().map(|v| format!(",{v}")).collect();
                 let _ = writeln!(out, "{}{},{k},{t}{vals}", c.index + 1, swept_values(c));
+            }
+        }
+    }
+    out
+}
+
+/// Every robot's tracked origin (m), heading (rad) and state, on the `track every` grid.
+fn positions_csv(x: &Experiment, r: &Results) -> String {
+    let mut out = format!(
+        "condition{},replicate,time,robot,x,y,heading,state\n",
+        swept_header(x)
+    );
+    for (c, runs) in x.conditions.iter().zip(&r.runs) {
+        let states = &c.plan.net.species;
+        for (k, run) in runs.iter().enumerate() {
+            for (t, robots) in &run.tracks {
+                for (i, p) in robots.iter().enumerate() {
+                    let state = states.get(p.state as usize).map_or("", |s| s.as_str());
+                    let _ = writeln!(
+                        out,
+                        "{}{},{k},{t},{i},{},{},{},{}",
+                        c.index + 1,
+                        swept_values(c),
+                        p.x,
+                        p.y,
+                        p.theta,
+                        field(state)
+                    );
+                }
             }
         }
     }

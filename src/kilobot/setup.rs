@@ -21,6 +21,8 @@ pub struct Setup {
     pub gps_cells: u32,
     pub sites: Vec<SiteSpec>,
     pub program: Option<Program>,
+    /// Record every robot's pose on this time grid (`track every`), s.
+    pub track_every: Option<f64>,
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -21,7 +21,7 @@ use super::robot::{Context, Message, Robot};
 use super::setup::{Placement, Setup};
 use super::world::{BODY_RADIUS, CONTROL_STEP, ECCENTRICITY, World};
 use crate::lower::Plan;
-use crate::ssa::{RunError, RunResult, Stream, classify};
+use crate::ssa::{RunError, RunResult, Stream, TrackedRobot, classify};
 
 /// The observable column the back-end fills with the mean squared displacement (m^2).
 pub const MSD: &str = "msd";
@@ -111,6 +111,8 @@ struct Sim<'a> {
     t: f64,
     samples: Vec<(f64, Vec<f64>)>,
     next_sample: u64,
+    tracks: Vec<(f64, Vec<TrackedRobot>)>,
+    next_track: u64,
     msd_column: Option<usize>,
 }
 
@@ -155,6 +157,8 @@ impl<'a> Sim<'a> {
             t: 0.0,
             samples: vec![],
             next_sample: 0,
+            tracks: vec![],
+            next_track: 0,
             msd_column: plan.observables.iter().position(|(n, _)| n == MSD),
         }
     }
@@ -266,6 +270,7 @@ impl<'a> Sim<'a> {
     }
 
     fn record_samples(&mut self) {
+        self.record_tracks();
         let Some(dt) = self.plan.sample_every else {
             return;
         };
@@ -274,6 +279,28 @@ impl<'a> Sim<'a> {
             let values = self.observe();
             self.samples.push((time, values));
             self.next_sample += 1;
+        }
+    }
+
+    fn record_tracks(&mut self) {
+        let Some(dt) = self.setup.track_every else {
+            return;
+        };
+        while (self.next_track as f64) * dt <= self.t + 1e-9 * dt {
+            let time = (self.next_track as f64 * dt).min(self.plan.horizon);
+            let robots = self
+                .poses
+                .iter()
+                .zip(&self.robots)
+                .map(|(p, r)| TrackedRobot {
+                    x: p.x,
+                    y: p.y,
+                    theta: p.theta,
+                    state: r.state,
+                })
+                .collect();
+            self.tracks.push((time, robots));
+            self.next_track += 1;
         }
     }
 
@@ -310,6 +337,7 @@ impl<'a> Sim<'a> {
             final_values: self.observe(),
             samples: self.samples,
             final_state: self.counts,
+            tracks: self.tracks,
         }
     }
 }

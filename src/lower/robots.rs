@@ -52,8 +52,16 @@ pub(super) fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
     let robots = robot_count(lw, from_states);
     let placement = placement(lw);
     let motion = motion(lw);
+    let track_every = match w.track.clone() {
+        Some(e) => Some(positive(lw, &e, "the tracking interval")),
+        None => None,
+    };
     let (width, height, robots, placement, motion, settings) =
         (width?, height?, robots?, placement?, motion?, settings?);
+    let track_every = match track_every {
+        Some(t) => Some(t?),
+        None => None,
+    };
     let get = |name: &str| settings[SETTINGS.iter().position(|s| s.name == name).unwrap()];
     if let Placement::Uniform { margin } = placement {
         let usable = (width - 2.0 * margin) * (height - 2.0 * margin);
@@ -92,6 +100,7 @@ pub(super) fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
         gps_cells: get("gps_cells") as u32,
         sites,
         program,
+        track_every,
     })
 }
 

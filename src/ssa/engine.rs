@@ -27,6 +27,18 @@ pub struct RunResult {
     /// Observables at each sampling time up to the stop (post-event convention).
     pub samples: Vec<(f64, Vec<f64>)>,
     pub final_state: Vec<i64>,
+    /// Robot poses on the tracking grid (kilobot back-end with `track every`): per time,
+    /// per robot (x, y, heading, state).
+    pub tracks: Vec<(f64, Vec<TrackedRobot>)>,
+}
+
+/// One robot's tracked pose and state.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrackedRobot {
+    pub x: f64,
+    pub y: f64,
+    pub theta: f64,
+    pub state: u32,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -528,6 +540,7 @@ impl<'a> Engine<'a> {
             final_values: self.observe(),
             samples: self.samples,
             final_state: self.x,
+            tracks: Vec::new(),
         }
     }
 }

@@ -6,7 +6,7 @@ mod network;
 pub mod program;
 pub mod rng;
 
-pub use engine::{Engine, RunError, RunResult, classify};
+pub use engine::{Engine, RunError, RunResult, TrackedRobot, classify};
 pub use network::Network;
 pub use rng::Stream;
 
