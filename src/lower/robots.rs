@@ -52,10 +52,10 @@ pub(super) fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
     let robots = robot_count(lw, from_states);
     let placement = placement(lw);
     let motion = motion(lw);
-    let track_every = match w.track.clone() {
-        Some(e) => Some(positive(lw, &e, "the tracking interval")),
-        None => None,
-    };
+    let track_every = w
+        .track
+        .clone()
+        .map(|e| positive(lw, &e, "the tracking interval"));
     let (width, height, robots, placement, motion, settings) =
         (width?, height?, robots?, placement?, motion?, settings?);
     let track_every = match track_every {
