@@ -16,7 +16,7 @@ use swarmlang::experiment::{Overrides, prepare};
 use swarmlang::lower::Plan;
 use swarmlang::ssa::Stream;
 
-fn plan(robots: u32, substeps: u32, minutes: f64) -> Plan {
+fn plan(robots: u32, substeps: u32, iterations: u32, minutes: f64) -> Plan {
     let side = 2.0 * (robots as f64 / 200.0).sqrt();
     let text = format!(
         "import stdlib/decision/cdci_behaviour with {{ S = {robots}, n = 3, r = 100, tau0 = 50 min }}\n\
@@ -25,7 +25,7 @@ fn plan(robots: u32, substeps: u32, minutes: f64) -> Plan {
            backend kilobot\n  arena {side} m by {side} m\n  place uniform margin 10 cm\n\
            motion random_walk(300 ticks, 1 ticks to 150 ticks)\n\
            site option[i in 1..n] at ({c} m + 50 cm * cos(2 * pi * (i - 1) / n), {c} m + 50 cm * sin(2 * pi * (i - 1) / n)) radius 25 cm quality v[i]\n\
-           kilobot {{ substeps = {substeps} }}\n\
+           kilobot {{ substeps = {substeps}, solver_iterations = {iterations} }}\n\
            replicates 1\n  seed 1\n  stop when t >= {minutes} min\n}}\n",
         c = side / 2.0
     );
@@ -48,9 +48,21 @@ fn env_or(name: &str, default: f64) -> f64 {
 fn main() {
     let minutes = env_or("KILOBOT_BENCH_MINUTES", 5.0);
     let rounds = env_or("KILOBOT_BENCH_ROUNDS", 3.0) as usize;
-    println!("robots  substeps   robot-steps/s (median)   (fastest)   robot-steps per run");
-    for &(robots, substeps) in &[(200, 2), (200, 1), (1000, 2), (1000, 1)] {
-        let p = plan(robots, substeps, minutes);
+    println!(
+        "robots  substeps  iterations   robot-steps/s (median)   (fastest)   robot-steps per run"
+    );
+    let rows = [
+        (200, 2, 4),
+        (200, 2, 2),
+        (200, 2, 1),
+        (200, 1, 4),
+        (1000, 2, 4),
+        (1000, 2, 2),
+        (1000, 2, 1),
+        (1000, 1, 4),
+    ];
+    for &(robots, substeps, iterations) in &rows {
+        let p = plan(robots, substeps, iterations, minutes);
         let mut rates = Vec::new();
         let mut steps = 0;
         for round in 0..rounds {
@@ -63,7 +75,7 @@ fn main() {
         }
         rates.sort_by(f64::total_cmp);
         println!(
-            "{robots:>6} {substeps:>9} {:>23.0} {:>11.0} {steps:>21}",
+            "{robots:>6} {substeps:>9} {iterations:>11} {:>23.0} {:>11.0} {steps:>21}",
             rates[rates.len() / 2],
             rates[rates.len() - 1]
         );

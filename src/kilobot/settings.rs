@@ -49,6 +49,15 @@ pub const SETTINGS: &[Setting] = &[
         what: "physics sub-steps per 0.1 s control step",
     },
     Setting {
+        name: "solver_iterations",
+        dim: Dim::NONE,
+        default: 4.0,
+        min: 1.0,
+        max: 64.0,
+        integer: true,
+        what: "rapier solver iterations per physics sub-step",
+    },
+    Setting {
         name: "bias_mean",
         dim: SPEED,
         default: 0.000_015,
@@ -126,6 +135,10 @@ mod tests {
     fn defaults_agree_with_the_world_and_lie_in_range() {
         let p = Physics::default();
         assert_eq!(find("substeps").unwrap().default, p.substeps as f64);
+        assert_eq!(
+            find("solver_iterations").unwrap().default,
+            p.solver_iterations as f64
+        );
         assert_eq!(find("friction").unwrap().default, p.robot_friction);
         assert_eq!(find("wall_friction").unwrap().default, p.wall_friction);
         for s in SETTINGS {

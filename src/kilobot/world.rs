@@ -38,6 +38,8 @@ pub struct Physics {
     /// Physics sub-steps per 0.1 s control step (2: chosen by the Fig 3.8 MSD, see
     /// BENCHMARKS.md; the `substeps` setting's default must agree).
     pub substeps: u32,
+    /// rapier's solver iterations per sub-step.
+    pub solver_iterations: u32,
 }
 
 impl Default for Physics {
@@ -46,6 +48,7 @@ impl Default for Physics {
             robot_friction: 0.7,
             wall_friction: 0.1,
             substeps: 2,
+            solver_iterations: 4,
         }
     }
 }
@@ -91,6 +94,7 @@ impl World {
             // Tolerances scale with the length unit: robots are centimetres across, so
             // allow 0.05 mm of penetration rather than rapier's metre-scale default.
             length_unit: 0.01,
+            num_solver_iterations: physics.solver_iterations.max(1) as usize,
             ..IntegrationParameters::default()
         };
         World {

@@ -88,6 +88,7 @@ pub(super) fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
             robot_friction: get("friction"),
             wall_friction: get("wall_friction"),
             substeps: get("substeps") as u32,
+            solver_iterations: get("solver_iterations") as u32,
         },
         noise: Noise {
             bias_mean: get("bias_mean"),
