@@ -187,6 +187,15 @@ pub struct World {
     pub settings: Vec<Assign>,
     /// `track every 1 s`: record every robot's pose on this grid.
     pub track: Option<Expr>,
+    /// `wall from (x0, y0) to (x1, y1)`: straight walls inside the arena.
+    pub walls: Vec<WallSpec>,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct WallSpec {
+    pub from: (Expr, Expr),
+    pub to: (Expr, Expr),
+    pub span: Span,
 }
 
 #[derive(Clone, Debug, PartialEq)]

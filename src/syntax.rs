@@ -155,8 +155,9 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         | Rule::motion
         | Rule::site
         | Rule::kilobot
-        | Rule::track => {
-            "an experiment entry (backend, replicates, seed, sweep, stop, outcome, observe, sample, arena, robots, place, motion, site, kilobot, track)"
+        | Rule::track
+        | Rule::wall => {
+            "an experiment entry (backend, replicates, seed, sweep, stop, outcome, observe, sample, arena, robots, place, motion, site, kilobot, track, wall)"
         }
         Rule::robot_block => "`robot`",
         Rule::r_update | Rule::r_broadcast | Rule::r_scale | Rule::r_estimate | Rule::r_after => {
@@ -552,6 +553,16 @@ impl Cx {
                 }
                 Rule::kilobot => x.world.settings.extend(ei.map(|a| self.assign(a))),
                 Rule::track => x.world.track = Some(self.expr(ei.next().unwrap())),
+                Rule::wall => {
+                    let mut v: Vec<Expr> = ei.map(|e| self.expr(e)).collect();
+                    let (y1, x1, y0) = (v.pop().unwrap(), v.pop().unwrap(), v.pop().unwrap());
+                    let x0 = v.pop().unwrap();
+                    x.world.walls.push(WallSpec {
+                        from: (x0, y0),
+                        to: (x1, y1),
+                        span: espan,
+                    });
+                }
                 r => unreachable!("unexpected experiment entry {r:?}"),
             }
         }

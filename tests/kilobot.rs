@@ -302,3 +302,49 @@ fn tracked_positions_agree_with_the_placement_and_the_msd() {
         assert!((msd - values[column]).abs() < 1e-12, "t = {t}");
     }
 }
+
+/// A wall inside the arena stops robots: 20 robots placed left of a wall across the arena
+/// at x = 0.5 m all drive toward +x for 80 s (80 cm); none gets past the wall, and the
+/// placement kept clear of it.
+#[test]
+fn an_internal_wall_stops_robots() {
+    let text = "experiment {\n  backend kilobot\n  arena 1 m by 1 m\n  robots 20\n\
+                place uniform margin 5 cm\n  wall from (0.5 m, 0 m) to (0.5 m, 1 m)\n\
+                motion straight\n  track every 10 s\n  stop when t >= 80 s\n  replicates 1\n}\n";
+    let x = prepare_text("wall_test.swarm", text);
+    let r = experiment::run(&x, 1, false).unwrap();
+    let tracks = &r.runs[0][0].tracks;
+    let start = &tracks[0].1;
+    for (k, p) in start.iter().enumerate() {
+        let c = disc_centre(Pose {
+            x: p.x,
+            y: p.y,
+            theta: p.theta,
+        });
+        assert!(
+            (c.0 - 0.5).abs() > BODY_RADIUS,
+            "robot {k} placed on the wall"
+        );
+    }
+    for (t, robots) in tracks {
+        for (k, (p, s)) in robots.iter().zip(start).enumerate() {
+            let (c, c0) = (
+                disc_centre(Pose {
+                    x: p.x,
+                    y: p.y,
+                    theta: p.theta,
+                }),
+                disc_centre(Pose {
+                    x: s.x,
+                    y: s.y,
+                    theta: s.theta,
+                }),
+            );
+            assert_eq!(
+                c.0 < 0.5,
+                c0.0 < 0.5,
+                "robot {k} crossed the wall by t = {t}"
+            );
+        }
+    }
+}

@@ -192,6 +192,12 @@ impl<'a> Inferer<'a> {
         if let Some(e) = &w.track {
             self.constant(e, time, "the tracking interval");
         }
+        for wall in &w.walls {
+            for (x, y) in [&wall.from, &wall.to] {
+                self.constant(x, length, "a wall end's x");
+                self.constant(y, length, "a wall end's y");
+            }
+        }
         match &w.place {
             Some(Placement::Uniform {
                 margin: Some(m), ..

@@ -23,6 +23,8 @@ pub struct Setup {
     pub program: Option<Program>,
     /// Record every robot's pose on this time grid (`track every`), s.
     pub track_every: Option<f64>,
+    /// Straight walls inside the arena: (x0, y0, x1, y1), m.
+    pub walls: Vec<(f64, f64, f64, f64)>,
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -82,9 +82,14 @@ fn uniform(setup: &Setup, margin: f64, rng: &mut Stream) -> Result<Vec<Pose>, Ru
         );
         let theta = rng.uniform() * std::f64::consts::TAU;
         let gap = 2.0 * BODY_RADIUS;
-        if discs
+        let on_wall = setup
+            .walls
             .iter()
-            .any(|(x, y)| (x - cx).powi(2) + (y - cy).powi(2) < gap * gap)
+            .any(|w| segment_distance((cx, cy), w) < BODY_RADIUS + 0.006);
+        if on_wall
+            || discs
+                .iter()
+                .any(|(x, y)| (x - cx).powi(2) + (y - cy).powi(2) < gap * gap)
         {
             continue;
         }
@@ -96,6 +101,18 @@ fn uniform(setup: &Setup, margin: f64, rng: &mut Stream) -> Result<Vec<Pose>, Ru
         });
     }
     Ok(poses)
+}
+
+/// Distance from a point to a wall segment (x0, y0, x1, y1).
+fn segment_distance((px, py): (f64, f64), &(x0, y0, x1, y1): &(f64, f64, f64, f64)) -> f64 {
+    let (dx, dy) = (x1 - x0, y1 - y0);
+    let len2 = dx * dx + dy * dy;
+    let s = if len2 > 0.0 {
+        (((px - x0) * dx + (py - y0) * dy) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (px - x0 - s * dx).hypot(py - y0 - s * dy)
 }
 
 struct Sim<'a> {
@@ -138,7 +155,13 @@ impl<'a> Sim<'a> {
                 counts[s as usize] += 1;
             }
         }
-        let world = World::new(setup.width, setup.height, &poses, &setup.physics);
+        let world = World::with_walls(
+            setup.width,
+            setup.height,
+            &setup.walls,
+            &poses,
+            &setup.physics,
+        );
         Sim {
             plan,
             setup,

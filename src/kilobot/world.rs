@@ -81,9 +81,24 @@ pub const CONTROL_STEP: f64 = 0.1;
 impl World {
     /// A world of `poses.len()` robots (poses of their origins) in a `width` x `height` arena.
     pub fn new(width: f64, height: f64, poses: &[Pose], physics: &Physics) -> World {
+        World::with_walls(width, height, &[], poses, physics)
+    }
+
+    /// As [`World::new`], with straight walls (x0, y0, x1, y1) inside the arena: 1 cm
+    /// thick boxes along the segments.
+    pub fn with_walls(
+        width: f64,
+        height: f64,
+        walls: &[(f64, f64, f64, f64)],
+        poses: &[Pose],
+        physics: &Physics,
+    ) -> World {
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
         add_walls(&mut bodies, &mut colliders, width, height, physics);
+        for &(x0, y0, x1, y1) in walls {
+            add_segment(&mut bodies, &mut colliders, (x0, y0), (x1, y1), physics);
+        }
         let robots = poses
             .iter()
             .map(|p| add_robot(&mut bodies, &mut colliders, *p, physics))
@@ -209,6 +224,28 @@ fn add_robot(
         .build();
     colliders.insert_with_parent(shape, handle, bodies);
     handle
+}
+
+fn add_segment(
+    bodies: &mut RigidBodySet,
+    colliders: &mut ColliderSet,
+    a: (f64, f64),
+    b: (f64, f64),
+    physics: &Physics,
+) {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let body = bodies.insert(
+        RigidBodyBuilder::fixed()
+            .translation(Vector::new((a.0 + b.0) / 2.0, (a.1 + b.1) / 2.0))
+            .rotation(dy.atan2(dx))
+            .build(),
+    );
+    let wall = ColliderBuilder::cuboid(dx.hypot(dy) / 2.0, WALL_THICKNESS / 2.0)
+        .friction(physics.wall_friction)
+        .friction_combine_rule(CoefficientCombineRule::Multiply)
+        .restitution(0.0)
+        .build();
+    colliders.insert_with_parent(wall, body, bodies);
 }
 
 fn add_walls(

@@ -52,12 +52,17 @@ pub(super) fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
     let robots = robot_count(lw, from_states);
     let placement = placement(lw);
     let motion = motion(lw);
+    let walls = walls(lw);
     let track_every = w
         .track
         .clone()
         .map(|e| positive(lw, &e, "the tracking interval"));
-    let (width, height, robots, placement, motion, settings) =
-        (width?, height?, robots?, placement?, motion?, settings?);
+    let (width, height, robots, placement, motion, settings, walls) = (
+        width?, height?, robots?, placement?, motion?, settings?, walls?,
+    );
+    if let Placement::Rings(rings) = &placement {
+        rings_fit(lw, rings, robots, width, height)?;
+    }
     let track_every = match track_every {
         Some(t) => Some(t?),
         None => None,
@@ -102,7 +107,67 @@ pub(super) fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
         sites,
         program,
         track_every,
+        walls,
     })
+}
+
+fn walls(lw: &mut Lowerer) -> Option<Vec<(f64, f64, f64, f64)>> {
+    let specs = lw.model.experiment.world.walls.clone();
+    let mut out = Vec::new();
+    let mut ok = true;
+    for w in &specs {
+        let ends = [&w.from.0, &w.from.1, &w.to.0, &w.to.1].map(|e| lw.constant(e, "a wall end"));
+        match ends {
+            [Some(x0), Some(y0), Some(x1), Some(y1)] if (x1 - x0).hypot(y1 - y0) > 0.0 => {
+                out.push((x0, y0, x1, y1))
+            }
+            [Some(_), Some(_), Some(_), Some(_)] => {
+                lw.error(
+                    Diagnostic::error("SW017", "a wall from a point to itself has no length")
+                        .at(w.span, "zero-length wall"),
+                );
+                ok = false;
+            }
+            _ => ok = false,
+        }
+    }
+    ok.then_some(out)
+}
+
+/// Rings must hold the swarm and lie inside the arena.
+fn rings_fit(
+    lw: &mut Lowerer,
+    rings: &[(usize, f64)],
+    robots: usize,
+    width: f64,
+    height: f64,
+) -> Option<()> {
+    let span = match &lw.model.experiment.world.place {
+        Some(AstPlacement::Rings { span, .. }) => *span,
+        _ => lw.model.experiment.span.unwrap_or_default(),
+    };
+    let total: usize = rings.iter().map(|r| r.0).sum();
+    let outer = rings.iter().map(|r| r.1).fold(0.0, f64::max);
+    let problem = if total != robots {
+        Some(format!(
+            "the rings hold {total} robots but the swarm has {robots}"
+        ))
+    } else if outer + 0.0175 >= width.min(height) / 2.0 {
+        Some(format!(
+            "the outer ring (radius {outer} m) does not fit in the arena"
+        ))
+    } else {
+        None
+    };
+    let Some(message) = problem else {
+        return Some(());
+    };
+    lw.error(
+        Diagnostic::error("SW017", message)
+            .at(span, "ring placement")
+            .help("the rings' counts must add up to the swarm, and their radii (doubling) stay inside the arena"),
+    );
+    None
 }
 
 fn positive(lw: &mut Lowerer, e: &ast::Expr, what: &str) -> Option<f64> {
