@@ -321,6 +321,8 @@ pub struct After {
 pub enum AfterAction {
     /// Navigate (by ARK GPS) to a random point at least this far away.
     GoAway(Expr),
+    /// Navigate (by ARK GPS) to this point.
+    GoTo(Expr, Expr),
     /// Go to the option of the new state to estimate its quality.
     Resample,
 }

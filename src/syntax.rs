@@ -165,7 +165,7 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         }
         Rule::place_rings | Rule::place_uniform => "`rings` or `uniform`",
         Rule::motion_straight | Rule::motion_walk => "`straight` or `random_walk(...)`",
-        Rule::go_away | Rule::resample => "`go away` or `resample`",
+        Rule::go_away | Rule::go_to | Rule::resample => "`go away`, `go to` or `resample`",
         Rule::sweep_list => "`[`",
         Rule::sweep_range => "a range `a to b step c`",
         Rule::outcome_when | Rule::outcome_otherwise => "`when` or `otherwise`",
@@ -653,10 +653,16 @@ impl Cx {
                 Rule::r_after => {
                     let transition = self.ident(ei.next().unwrap());
                     let act = ei.next().unwrap();
-                    let action = if act.as_rule() == Rule::go_away {
-                        AfterAction::GoAway(self.expr(act.into_inner().next().unwrap()))
-                    } else {
-                        AfterAction::Resample
+                    let action = match act.as_rule() {
+                        Rule::go_away => {
+                            AfterAction::GoAway(self.expr(act.into_inner().next().unwrap()))
+                        }
+                        Rule::go_to => {
+                            let mut xy = act.into_inner();
+                            let x0 = self.expr(xy.next().unwrap());
+                            AfterAction::GoTo(x0, self.expr(xy.next().unwrap()))
+                        }
+                        _ => AfterAction::Resample,
                     };
                     r.after.push(After { transition, action });
                 }

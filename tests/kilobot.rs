@@ -348,3 +348,28 @@ fn an_internal_wall_stops_robots() {
         }
     }
 }
+
+/// `after leave go to (x, y)`: robots navigate by the ARK's GPS (cells of 1/32 of the
+/// arena, headings in 12-degree steps) to the point. 8 robots placed uniformly in a 1 m arena
+/// all end within 15 cm of (0.8 m, 0.8 m) after 4 min (they crowd around the goal cell).
+#[test]
+fn robots_go_to_a_point_by_gps() {
+    let text = "behaviour b {\n  states Home = 8, Away\n  transition leave: Home -> Away rate 1\n\
+                transition back: Away -> Home rate 0\n\
+                robot {\n    update every 10 ticks\n    after leave go to (0.8 m, 0.8 m)\n  }\n}\n\
+                experiment {\n  backend kilobot\n  arena 1 m by 1 m\n  place uniform margin 5 cm\n\
+                track every 60 s\n  stop when t >= 4 min\n  replicates 1\n  seed 5\n}\n";
+    let x = prepare_text("go_to_test.swarm", text);
+    let r = experiment::run(&x, 1, false).unwrap();
+    let run = &r.runs[0][0];
+    assert_eq!(
+        run.final_state,
+        vec![0, 8],
+        "every robot took the transition"
+    );
+    let (_, end) = run.tracks.last().unwrap();
+    for (k, p) in end.iter().enumerate() {
+        let d = (p.x - 0.8).hypot(p.y - 0.8);
+        assert!(d < 0.15, "robot {k} ended {d:.3} m from the goal");
+    }
+}

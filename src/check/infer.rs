@@ -288,8 +288,15 @@ impl<'a> Inferer<'a> {
             self.constant(&est.high, Want::AnyNum, "the estimate's upper bound");
         }
         for a in &r.after {
-            if let crate::ast::AfterAction::GoAway(d) = &a.action {
-                self.constant(d, Want::Num(Dim::LENGTH), "the go-away distance");
+            match &a.action {
+                crate::ast::AfterAction::GoAway(d) => {
+                    self.constant(d, Want::Num(Dim::LENGTH), "the go-away distance");
+                }
+                crate::ast::AfterAction::GoTo(x, y) => {
+                    self.constant(x, Want::Num(Dim::LENGTH), "the goal's x");
+                    self.constant(y, Want::Num(Dim::LENGTH), "the goal's y");
+                }
+                crate::ast::AfterAction::Resample => {}
             }
         }
     }

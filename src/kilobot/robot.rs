@@ -237,6 +237,13 @@ impl Robot {
                 let from = site.map(|s| site_cell(cx, s));
                 self.goal = Some(away_goal(cx, d, from, rng));
             }
+            Some(AfterSpec::GoTo(x, y)) => {
+                let n = cx.gps_cells - 1;
+                self.goal = Some(Goal::Away {
+                    cx: cell_of(x, cx.cell).clamp(0, n),
+                    cy: cell_of(y, cx.cell).clamp(0, n),
+                });
+            }
             Some(AfterSpec::Resample) => {
                 if let Some(s) = site {
                     let (x, y) = site_cell(cx, s);

@@ -119,6 +119,8 @@ pub enum RuleTrigger {
 pub enum AfterSpec {
     /// Go (by GPS) to a random point at least this far away, m.
     GoAway(f64),
+    /// Go (by GPS) to this point, m.
+    GoTo(f64, f64),
     /// Go to the new state's site and estimate its quality there.
     Resample,
 }

@@ -11,6 +11,8 @@
 //!
 //! A behaviour's start state (robots start in it and only leave it, like the uncommitted
 //! state of direct comparison) is not reported by SW105: that is what a start state is.
+//! A behaviour state that no transition enters and no robot starts in is reported as
+//! unreachable.
 
 use super::Context;
 use crate::diagnostic::Diagnostic;
@@ -81,6 +83,17 @@ fn family_check(
             !start_state && !members.is_empty() && members.iter().all(|&k| !touched[k])
         })
         .map(|s| {
+            if timed_counts && is_behaviour_state(model, &s.name.node) {
+                // A state no transition enters and no robot starts in.
+                return Diagnostic::warning(
+                    code,
+                    format!("state `{}` is unreachable", s.name.node),
+                )
+                .at(
+                    s.name.span,
+                    "no transition enters it and no robot starts in it",
+                );
+            }
             Diagnostic::warning(code, format!("species `{}` {what}", s.name.node))
                 .at(s.name.span, label.to_string())
         })

@@ -540,6 +540,10 @@ fn after_action(
     };
     Some(Some(match &a.action {
         AfterAction::GoAway(d) => AfterSpec::GoAway(at_least(lw, d, "the go-away distance", 0.0)?),
+        AfterAction::GoTo(x, y) => AfterSpec::GoTo(
+            lw.constant(x, "the goal's x")?,
+            lw.constant(y, "the goal's y")?,
+        ),
         AfterAction::Resample => {
             if !matches!(t.trigger, Some(Trigger::Message(_))) {
                 lw.error(
