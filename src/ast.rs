@@ -189,6 +189,9 @@ pub struct World {
     pub track: Option<Expr>,
     /// `wall from (x0, y0) to (x1, y1)`: straight walls inside the arena.
     pub walls: Vec<WallSpec>,
+    /// `rotate sites about (x, y) in k steps`: each run turns every site about the point by
+    /// a random multiple of 360/k degrees.
+    pub rotate: Option<(Expr, Expr, Expr)>,
 }
 
 #[derive(Clone, Debug, PartialEq)]

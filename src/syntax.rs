@@ -156,8 +156,9 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         | Rule::site
         | Rule::kilobot
         | Rule::track
-        | Rule::wall => {
-            "an experiment entry (backend, replicates, seed, sweep, stop, outcome, observe, sample, arena, robots, place, motion, site, kilobot, track, wall)"
+        | Rule::wall
+        | Rule::rotate => {
+            "an experiment entry (backend, replicates, seed, sweep, stop, outcome, observe, sample, arena, robots, place, motion, site, kilobot, track, wall, rotate)"
         }
         Rule::robot_block => "`robot`",
         Rule::r_update | Rule::r_broadcast | Rule::r_scale | Rule::r_estimate | Rule::r_after => {
@@ -553,6 +554,11 @@ impl Cx {
                 }
                 Rule::kilobot => x.world.settings.extend(ei.map(|a| self.assign(a))),
                 Rule::track => x.world.track = Some(self.expr(ei.next().unwrap())),
+                Rule::rotate => {
+                    let v: Vec<Expr> = ei.map(|e| self.expr(e)).collect();
+                    let [cx, cy, k]: [Expr; 3] = v.try_into().expect("three expressions");
+                    x.world.rotate = Some((cx, cy, k));
+                }
                 Rule::wall => {
                     let mut v: Vec<Expr> = ei.map(|e| self.expr(e)).collect();
                     let (y1, x1, y0) = (v.pop().unwrap(), v.pop().unwrap(), v.pop().unwrap());

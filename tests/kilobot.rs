@@ -373,3 +373,31 @@ fn robots_go_to_a_point_by_gps() {
         assert!(d < 0.15, "robot {k} ended {d:.3} m from the goal");
     }
 }
+
+/// `rotate sites about (x, y) in k steps`: each run turns the sites by a uniformly drawn
+/// multiple of 360/k degrees. 4000 draws for one site and k = 4: each of the four
+/// positions comes up 1000 +- 4 sd (sd = 27.4) times, and the site stays at radius 25 cm.
+#[test]
+fn sites_rotate_by_a_uniform_multiple_of_the_step() {
+    let text = "let q = 1\nexperiment {\n  backend kilobot\n  arena 1 m by 1 m\n  robots 1\n\
+                site option at (0.75 m, 0.5 m) radius 10 cm quality q\n\
+                rotate sites about (0.5 m, 0.5 m) in 4 steps\n  stop when t >= 1 s\n}\n";
+    let x = prepare_text("rotate_test.swarm", text);
+    let setup = x.conditions[0].plan.world.as_ref().unwrap();
+    let mut rng = Stream::new(3, 0, 0);
+    let mut counts = [0usize; 4];
+    for _ in 0..4000 {
+        let s = &swarmlang::kilobot::sim::run_sites(setup, &mut rng)[0];
+        assert!(((s.x - 0.5).hypot(s.y - 0.5) - 0.25).abs() < 1e-12);
+        let k = ((s.y - 0.5)
+            .atan2(s.x - 0.5)
+            .rem_euclid(std::f64::consts::TAU)
+            / std::f64::consts::FRAC_PI_2)
+            .round() as usize
+            % 4;
+        counts[k] += 1;
+    }
+    for c in counts {
+        assert!((c as f64 - 1000.0).abs() < 4.0 * 27.4, "{counts:?}");
+    }
+}

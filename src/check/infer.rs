@@ -192,6 +192,11 @@ impl<'a> Inferer<'a> {
         if let Some(e) = &w.track {
             self.constant(e, time, "the tracking interval");
         }
+        if let Some((cx, cy, k)) = &w.rotate {
+            self.constant(cx, length, "the rotation centre's x");
+            self.constant(cy, length, "the rotation centre's y");
+            self.constant(k, Want::Num(Dim::NONE), "the number of rotation steps");
+        }
         for wall in &w.walls {
             for (x, y) in [&wall.from, &wall.to] {
                 self.constant(x, length, "a wall end's x");

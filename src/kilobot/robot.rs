@@ -66,6 +66,8 @@ pub struct Context<'a> {
     pub gps_cells: i32,
     /// The cell size of the ARK's GPS grid, m.
     pub cell: f64,
+    /// Probabilities are drawn on this grid, as the thesis's C code does (0 = exact).
+    pub quantum: f64,
 }
 
 impl Robot {
@@ -194,7 +196,7 @@ impl Robot {
                 },
                 RuleTrigger::Message(_) => continue,
             };
-            cumulative += probability(p.scale, r.rate.eval_f(&[estimate], cx.t));
+            cumulative += probability(p.scale, r.rate.eval_f(&[estimate], cx.t), cx.quantum);
             if u < cumulative {
                 fired = Some((k, estimate));
                 break;
@@ -211,7 +213,7 @@ impl Robot {
                     continue;
                 }
                 let context = [self.estimate, m.estimate];
-                cumulative += probability(p.scale, r.rate.eval_f(&context, cx.t));
+                cumulative += probability(p.scale, r.rate.eval_f(&context, cx.t), cx.quantum);
                 if u < cumulative {
                     fired = Some((k, m.estimate));
                     break;
@@ -374,9 +376,16 @@ fn turn(left: bool) -> Motors {
     }
 }
 
-/// A rule's per-update probability: scale times its rate, capped at 1.
-fn probability(scale: f64, rate: f64) -> f64 {
-    (scale * rate).clamp(0.0, 1.0)
+/// A rule's per-update probability: scale times its rate, capped at 1. With a quantum q
+/// (the thesis's code draws `rand() % 10000 + 1 <= floor(10^4 P) + 1`), a positive P
+/// becomes min(1, (floor(P / q) + 1) q), slightly above P.
+pub fn probability(scale: f64, rate: f64, quantum: f64) -> f64 {
+    let p = (scale * rate).clamp(0.0, 1.0);
+    if quantum > 0.0 && p > 0.0 {
+        (((p / quantum).floor() + 1.0) * quantum).min(1.0)
+    } else {
+        p
+    }
 }
 
 fn cell_of(v: f64, cell: f64) -> i32 {
@@ -408,4 +417,20 @@ fn away_goal(cx: &Context, d: f64, from: Option<(i32, i32)>, rng: &mut Stream) -
         }
     }
     Goal::Away { cx: 0, cy: 0 }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn quantised_probabilities_follow_the_thesis_code() {
+        use super::probability;
+        assert_eq!(probability(1.0, 0.5, 0.0), 0.5);
+        assert_eq!(probability(1.0, 2.0, 0.0), 1.0);
+        assert_eq!(probability(1.0, -1.0, 0.0), 0.0);
+        // 9.9e-5 (CDCI abandonment at v = 10) draws as 1e-4; 0 stays 0; 1 stays 1.
+        assert!((probability(9.9e-4, 0.1, 1e-4) - 1e-4).abs() < 1e-15);
+        assert!((probability(1.0, 0.00995, 1e-4) - 0.01).abs() < 1e-15);
+        assert_eq!(probability(1.0, 0.0, 1e-4), 0.0);
+        assert_eq!(probability(1.0, 1.0, 1e-4), 1.0);
+    }
 }

@@ -112,6 +112,15 @@ pub const SETTINGS: &[Setting] = &[
         what: "ARK time per message (0.05 s = 60 messages/s shared by the swarm; 0 = unlimited)",
     },
     Setting {
+        name: "probability_quantum",
+        dim: Dim::NONE,
+        default: 0.0,
+        min: 0.0,
+        max: 0.1,
+        integer: false,
+        what: "draw robot probabilities as the thesis's C code does: P -> min(1, (floor(P / q) + 1) q) for P > 0 (q = 1e-4 in ch. 4; 0 = exact)",
+    },
+    Setting {
         name: "gps_cells",
         dim: Dim::NONE,
         default: 32.0,

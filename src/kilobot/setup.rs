@@ -19,12 +19,16 @@ pub struct Setup {
     /// ARK time per message, s (0 = unlimited); see [`super::ark`].
     pub ark_message_time: f64,
     pub gps_cells: u32,
+    /// Quantum of robot probabilities (0 = exact); see [`super::robot`].
+    pub probability_quantum: f64,
     pub sites: Vec<SiteSpec>,
     pub program: Option<Program>,
     /// Record every robot's pose on this time grid (`track every`), s.
     pub track_every: Option<f64>,
     /// Straight walls inside the arena: (x0, y0, x1, y1), m.
     pub walls: Vec<(f64, f64, f64, f64)>,
+    /// Each run turns the sites about (x, y) by a random multiple of 2 pi / k.
+    pub rotate_sites: Option<(f64, f64, u32)>,
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -18,7 +18,7 @@ use super::ir;
 use super::motion::{Motors, Pose, WheelBias, actual_speeds};
 use super::placement::concentric_polygons;
 use super::robot::{Context, Message, Robot};
-use super::setup::{Placement, Setup};
+use super::setup::{Placement, Setup, SiteSpec};
 use super::world::{BODY_RADIUS, CONTROL_STEP, ECCENTRICITY, World};
 use crate::lower::Plan;
 use crate::ssa::{RunError, RunResult, Stream, TrackedRobot, classify};
@@ -118,6 +118,8 @@ fn segment_distance((px, py): (f64, f64), &(x0, y0, x1, y1): &(f64, f64, f64, f6
 struct Sim<'a> {
     plan: &'a Plan,
     setup: &'a Setup,
+    /// The option sites of this run (turned when the experiment rotates them).
+    sites: Vec<SiteSpec>,
     world: World,
     ark: Ark,
     robots: Vec<Robot>,
@@ -155,6 +157,7 @@ impl<'a> Sim<'a> {
                 counts[s as usize] += 1;
             }
         }
+        let sites = run_sites(setup, rng);
         let world = World::with_walls(
             setup.width,
             setup.height,
@@ -165,6 +168,7 @@ impl<'a> Sim<'a> {
         Sim {
             plan,
             setup,
+            sites,
             world,
             ark: Ark::new(
                 setup.robots,
@@ -267,16 +271,17 @@ impl<'a> Sim<'a> {
         let cx = Context {
             program: setup.program.as_ref(),
             motion: &setup.motion,
-            sites: &setup.sites,
+            sites: &self.sites,
             ticks: self.ticks(),
             t: self.t,
             gps_cells: setup.gps_cells as i32,
             cell: self.ark.cell_size(),
+            quantum: setup.probability_quantum,
         };
         for (i, robot) in self.robots.iter_mut().enumerate() {
             let message =
                 self.ark
-                    .message(i, self.poses[i], robot.led_red, self.t, &setup.sites, rng);
+                    .message(i, self.poses[i], robot.led_red, self.t, &self.sites, rng);
             let before = robot.state;
             // At most 4 packets per step, the ARK's first.
             let room = ir::MAX_RX - usize::from(message.is_some());
@@ -363,6 +368,23 @@ impl<'a> Sim<'a> {
             tracks: self.tracks,
         }
     }
+}
+
+/// The sites of one run: as declared, or all turned about the rotation centre by a random
+/// multiple of 2 pi / k (the thesis's loop function randomises where the best option sits).
+pub fn run_sites(setup: &Setup, rng: &mut Stream) -> Vec<SiteSpec> {
+    let mut sites = setup.sites.clone();
+    if let Some((cx, cy, k)) = setup.rotate_sites {
+        let turn = ((rng.uniform() * k as f64) as u32).min(k - 1);
+        let angle = turn as f64 * std::f64::consts::TAU / k as f64;
+        let (s, c) = angle.sin_cos();
+        for site in &mut sites {
+            let (dx, dy) = (site.x - cx, site.y - cy);
+            site.x = cx + c * dx - s * dy;
+            site.y = cy + s * dx + c * dy;
+        }
+    }
+    sites
 }
 
 /// Each robot's starting state: the program's initial counts, in random robot order.

@@ -53,12 +53,30 @@ pub(super) fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
     let placement = placement(lw);
     let motion = motion(lw);
     let walls = walls(lw);
+    let rotate_sites = match w.rotate.clone() {
+        None => Some(None),
+        Some((x, y, k)) => (|| {
+            let (x, y) = (
+                lw.constant(&x, "the rotation centre")?,
+                lw.constant(&y, "the rotation centre")?,
+            );
+            let k = at_least(lw, &k, "the number of rotation steps", 1.0)?;
+            Some(Some((x, y, k as u32)))
+        })(),
+    };
     let track_every = w
         .track
         .clone()
         .map(|e| positive(lw, &e, "the tracking interval"));
-    let (width, height, robots, placement, motion, settings, walls) = (
-        width?, height?, robots?, placement?, motion?, settings?, walls?,
+    let (width, height, robots, placement, motion, settings, walls, rotate_sites) = (
+        width?,
+        height?,
+        robots?,
+        placement?,
+        motion?,
+        settings?,
+        walls?,
+        rotate_sites?,
     );
     if let Placement::Rings(rings) = &placement {
         rings_fit(lw, rings, robots, width, height)?;
@@ -104,10 +122,12 @@ pub(super) fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
         ir_drop: get("ir_drop"),
         ark_message_time: get("ark_message_time"),
         gps_cells: get("gps_cells") as u32,
+        probability_quantum: get("probability_quantum"),
         sites,
         program,
         track_every,
         walls,
+        rotate_sites,
     })
 }
 
