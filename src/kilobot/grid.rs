@@ -5,8 +5,6 @@
 
 pub struct Grid {
     cell: f64,
-    x0: f64,
-    y0: f64,
     nx: i64,
     ny: i64,
     /// Each point's cell, the points in cell order, and each cell's start in that order.
@@ -53,8 +51,6 @@ impl Grid {
         }
         Grid {
             cell,
-            x0,
-            y0,
             nx,
             ny,
             cells,
@@ -80,7 +76,6 @@ impl Grid {
         out: &mut Vec<u32>,
     ) {
         debug_assert!(radius <= self.cell);
-        let _ = (self.x0, self.y0);
         out.clear();
         let c = self.cells[i] as i64;
         let (cx, cy) = (c % self.nx, c / self.nx);

@@ -456,7 +456,7 @@ fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Option<Program>
             continue;
         };
         for tuple in tuples {
-            match lw.with_indices(&t.binders, &tuple, |lw| shape(lw, t, &tuple, sites)) {
+            match lw.with_indices(&t.binders, &tuple, |lw| shape(lw, t, sites)) {
                 Some(s) => shapes.push((t, tuple, s, after)),
                 None => {
                     ok = false;
@@ -585,10 +585,8 @@ fn after_action(
 fn shape(
     lw: &mut Lowerer,
     t: &ast::Transition,
-    tuple: &[i64],
     sites: &[SiteSpec],
 ) -> Option<(u32, u32, RuleTrigger)> {
-    let _ = tuple;
     let from = species_ref(lw, &t.from)?;
     let to = species_ref(lw, &t.to)?;
     let trigger = match &t.trigger {
