@@ -69,7 +69,12 @@ fn uniform(setup: &Setup, margin: f64, rng: &mut Stream) -> Result<Vec<Pose>, Ru
     let lo = margin + BODY_RADIUS;
     let (hx, hy) = (setup.width - lo, setup.height - lo);
     let mut poses: Vec<Pose> = Vec::with_capacity(setup.robots);
-    let mut discs: Vec<(f64, f64)> = Vec::with_capacity(setup.robots);
+    let gap = 2.0 * BODY_RADIUS;
+    // Placed disc centres binned in cells of one diameter: an overlapping disc lies in
+    // the 3 x 3 cells around a candidate.
+    let cell = |x: f64, y: f64| ((x / gap).floor() as i64, (y / gap).floor() as i64);
+    let mut discs: std::collections::HashMap<(i64, i64), Vec<(f64, f64)>> =
+        std::collections::HashMap::new();
     let mut attempts = 0u64;
     while poses.len() < setup.robots {
         attempts += 1;
@@ -81,19 +86,25 @@ fn uniform(setup: &Setup, margin: f64, rng: &mut Stream) -> Result<Vec<Pose>, Ru
             lo + rng.uniform() * (hy - lo),
         );
         let theta = rng.uniform() * std::f64::consts::TAU;
-        let gap = 2.0 * BODY_RADIUS;
         let on_wall = setup
             .walls
             .iter()
             .any(|w| segment_distance((cx, cy), w) < BODY_RADIUS + 0.006);
-        if on_wall
-            || discs
-                .iter()
-                .any(|(x, y)| (x - cx).powi(2) + (y - cy).powi(2) < gap * gap)
-        {
+        let (kx, ky) = cell(cx, cy);
+        let overlaps = || {
+            (kx - 1..=kx + 1).any(|gx| {
+                (ky - 1..=ky + 1).any(|gy| {
+                    discs.get(&(gx, gy)).is_some_and(|v| {
+                        v.iter()
+                            .any(|(x, y)| (x - cx).powi(2) + (y - cy).powi(2) < gap * gap)
+                    })
+                })
+            })
+        };
+        if on_wall || overlaps() {
             continue;
         }
-        discs.push((cx, cy));
+        discs.entry((kx, ky)).or_default().push((cx, cy));
         poses.push(Pose {
             x: cx - ECCENTRICITY * theta.cos(),
             y: cy - ECCENTRICITY * theta.sin(),
