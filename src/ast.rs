@@ -168,6 +168,8 @@ pub struct Experiment {
     pub outcomes: Vec<Outcome>,
     pub observables: Vec<Assign>,
     pub sample_every: Option<Expr>,
+    /// `times from T`: outcome times are reported as t - T.
+    pub times_from: Option<Expr>,
     pub world: World,
     pub span: Option<Span>,
 }
@@ -192,6 +194,29 @@ pub struct World {
     /// `rotate sites about (x, y) in k steps`: each run turns every site about the point by
     /// a random multiple of 360/k degrees.
     pub rotate: Option<(Expr, Expr, Expr)>,
+    /// `points { name = value, ... }`
+    pub points_settings: Vec<Assign>,
+    /// `at T: option[1] appears, ...`: timed changes of the sites.
+    pub changes: Vec<SiteChange>,
+}
+
+/// One timed change of the environment.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SiteChange {
+    pub time: Expr,
+    pub kind: SiteChangeKind,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum SiteChangeKind {
+    /// The site is absent before the change (and present from it on).
+    Appears(SpeciesRef),
+    Disappears(SpeciesRef),
+    /// The site's quality becomes this value.
+    Quality(SpeciesRef, Expr),
+    /// The two sites exchange their qualities.
+    Swap(SpeciesRef, SpeciesRef),
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -232,13 +257,13 @@ pub struct RandomWalkSpec {
     pub span: Span,
 }
 
-/// `site option[i in 1..n] at (x, y) radius r quality q`
+/// `site option[i in 1..n] at (x, y) radius r quality q` (or `at random`)
 #[derive(Clone, Debug, PartialEq)]
 pub struct Site {
     pub name: Ident,
     pub binders: Binders,
-    pub x: Expr,
-    pub y: Expr,
+    /// `None` for `at random`: each run places the site uniformly, not overlapping others.
+    pub at: Option<(Expr, Expr)>,
     pub radius: Expr,
     pub quality: Expr,
     pub span: Span,
@@ -300,6 +325,21 @@ pub struct RobotBlock {
     pub scale: Option<Expr>,
     pub estimate: Option<Estimate>,
     pub after: Vec<After>,
+    /// `share[i in 1..n]: C[i] probability p`: who sends messages, and how often.
+    pub share: Vec<Share>,
+    /// `combine by coin`
+    pub combine_by_coin: bool,
+    /// `reestimate own option`
+    pub reestimate: bool,
+    pub span: Span,
+}
+
+/// `share[i in 1..n]: C[i] probability v[i]`
+#[derive(Clone, Debug, PartialEq)]
+pub struct Share {
+    pub binders: Binders,
+    pub state: SpeciesRef,
+    pub probability: Expr,
     pub span: Span,
 }
 

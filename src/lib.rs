@@ -23,6 +23,7 @@
 //! sweep with `--set` reproduces it exactly); conditions and reactions are iterated in
 //! source order, and results are gathered in (condition, replicate) order.
 
+pub mod agents;
 pub mod ast;
 pub mod check;
 pub mod cli;
@@ -32,6 +33,7 @@ pub mod kilobot;
 pub mod lint;
 pub mod loader;
 pub mod lower;
+pub mod points;
 pub mod source;
 pub mod span;
 pub mod ssa;

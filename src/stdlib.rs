@@ -21,6 +21,10 @@ pub const FILES: &[(&str, &str)] = &[
         "decision/dc_behaviour.swarm",
         include_str!("../stdlib/decision/dc_behaviour.swarm"),
     ),
+    (
+        "adaptation/weighted_voter.swarm",
+        include_str!("../stdlib/adaptation/weighted_voter.swarm"),
+    ),
 ];
 
 /// The embedded text of `stdlib/<path>`.

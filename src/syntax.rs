@@ -155,14 +155,24 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         | Rule::motion
         | Rule::site
         | Rule::kilobot
+        | Rule::points
+        | Rule::change
+        | Rule::times_from
         | Rule::track
         | Rule::wall
         | Rule::rotate => {
-            "an experiment entry (backend, replicates, seed, sweep, stop, outcome, observe, sample, arena, robots, place, motion, site, kilobot, track, wall, rotate)"
+            "an experiment entry (backend, replicates, seed, sweep, stop, outcome, observe, sample, arena, robots, place, motion, site, kilobot, points, track, wall, rotate, at, times from)"
         }
         Rule::robot_block => "`robot`",
-        Rule::r_update | Rule::r_broadcast | Rule::r_scale | Rule::r_estimate | Rule::r_after => {
-            "a robot entry (update, broadcast, probability, estimate, after)"
+        Rule::r_update
+        | Rule::r_broadcast
+        | Rule::r_scale
+        | Rule::r_estimate
+        | Rule::r_after
+        | Rule::r_share
+        | Rule::r_combine
+        | Rule::r_reestimate => {
+            "a robot entry (update, broadcast, probability, estimate, after, share, combine, reestimate)"
         }
         Rule::place_rings | Rule::place_uniform => "`rings` or `uniform`",
         Rule::motion_straight | Rule::motion_walk => "`straight` or `random_walk(...)`",
@@ -485,6 +495,7 @@ impl Cx {
                 Rule::seed => x.seed = Some(self.expr(ei.next().unwrap())),
                 Rule::stop => x.stop = Some(self.expr(ei.next().unwrap())),
                 Rule::sample => x.sample_every = Some(self.expr(ei.next().unwrap())),
+                Rule::times_from => x.times_from = Some(self.expr(ei.next().unwrap())),
                 Rule::observe => {
                     let name = self.ident(ei.next().unwrap());
                     x.observables.push(Assign {
@@ -535,27 +546,58 @@ impl Cx {
                 Rule::site => {
                     let name = self.ident(ei.next().unwrap());
                     let (binders, next) = self.optional_binders(&mut ei);
-                    let x0 = self.expr(next);
-                    let mut rest = ei.map(|e| self.expr(e)).collect::<Vec<_>>().into_iter();
-                    let (y, radius, quality) = (
-                        rest.next().unwrap(),
-                        rest.next().unwrap(),
-                        rest.next().unwrap(),
-                    );
+                    let at = if next.as_rule() == Rule::site_random {
+                        None
+                    } else {
+                        let x0 = self.expr(next);
+                        Some((x0, self.expr(ei.next().unwrap())))
+                    };
+                    let radius = self.expr(ei.next().unwrap());
+                    let quality = self.expr(ei.next().unwrap());
                     x.world.sites.push(Site {
                         name,
                         binders,
-                        x: x0,
-                        y,
+                        at,
                         radius,
                         quality,
                         span: espan,
                     });
                 }
                 Rule::kilobot => x.world.settings.extend(ei.map(|a| self.assign(a))),
+                Rule::points => x.world.points_settings.extend(ei.map(|a| self.assign(a))),
+                Rule::change => {
+                    let time = self.expr(ei.next().unwrap());
+                    for c in ei {
+                        let span = self.span(&c);
+                        let rule = c.as_rule();
+                        let mut ci = c.into_inner();
+                        let site = self.species_ref(ci.next().unwrap());
+                        let kind = match rule {
+                            Rule::ch_appear => SiteChangeKind::Appears(site),
+                            Rule::ch_disappear => SiteChangeKind::Disappears(site),
+                            Rule::ch_quality => {
+                                SiteChangeKind::Quality(site, self.expr(ci.next().unwrap()))
+                            }
+                            _ => SiteChangeKind::Swap(site, self.species_ref(ci.next().unwrap())),
+                        };
+                        x.world.changes.push(SiteChange {
+                            time: time.clone(),
+                            kind,
+                            span,
+                        });
+                    }
+                }
                 Rule::track => x.world.track = Some(self.expr(ei.next().unwrap())),
                 Rule::rotate => {
-                    let v: Vec<Expr> = ei.map(|e| self.expr(e)).collect();
+                    let v: Vec<Expr> = ei
+                        .map(|e| {
+                            if e.as_rule() == Rule::integer {
+                                self.integer_expr(e)
+                            } else {
+                                self.expr(e)
+                            }
+                        })
+                        .collect();
                     let [cx, cy, k]: [Expr; 3] = v.try_into().expect("three expressions");
                     x.world.rotate = Some((cx, cy, k));
                 }
@@ -671,6 +713,29 @@ impl Cx {
                         _ => AfterAction::Resample,
                     };
                     r.after.push(After { transition, action });
+                }
+                Rule::r_share => {
+                    let (binders, next) = self.optional_binders(&mut ei);
+                    let state = self.species_ref(next);
+                    let probability = self.expr(ei.next().unwrap());
+                    r.share.push(Share {
+                        binders,
+                        state,
+                        probability,
+                        span: espan,
+                    });
+                }
+                Rule::r_combine => {
+                    if r.combine_by_coin {
+                        self.duplicate(espan, "`combine by coin`");
+                    }
+                    r.combine_by_coin = true;
+                }
+                Rule::r_reestimate => {
+                    if r.reestimate {
+                        self.duplicate(espan, "`reestimate own option`");
+                    }
+                    r.reestimate = true;
                 }
                 other => unreachable!("unexpected robot entry {other:?}"),
             }

@@ -81,6 +81,8 @@ pub fn unit(text: &str) -> Option<(f64, Dim)> {
         "h" => (3600.0, Dim::TIME),
         // The Kilobot clock: 31 ticks per second (kilolib's TICKS_PER_SEC).
         "ticks" => (1.0 / 31.0, Dim::TIME),
+        // A step of the points back-end, which counts model time in steps of 1 s.
+        "steps" => (1.0, Dim::TIME),
         "mm" => (1e-3, Dim::LENGTH),
         "cm" => (1e-2, Dim::LENGTH),
         "m" => (1.0, Dim::LENGTH),

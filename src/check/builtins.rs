@@ -19,6 +19,9 @@ pub enum Builtin {
     Sum,
     ArgMax,
     ArgMin,
+    /// `average(x, W)`: the mean of x over the last W of the run (agent back-ends; lowered
+    /// to a trailing average the back-end keeps, never evaluated as a call).
+    Average,
 }
 
 pub const NAMES: &[(&str, Builtin)] = &[
@@ -36,6 +39,7 @@ pub const NAMES: &[(&str, Builtin)] = &[
     ("sum", Builtin::Sum),
     ("argmax", Builtin::ArgMax),
     ("argmin", Builtin::ArgMin),
+    ("average", Builtin::Average),
 ];
 
 pub fn lookup(name: &str) -> Option<Builtin> {

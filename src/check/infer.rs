@@ -141,6 +141,9 @@ impl<'a> Inferer<'a> {
         if let Some(e) = &x.sample_every {
             self.constant(e, Want::Num(Dim::TIME), "the sampling interval");
         }
+        if let Some(e) = &x.times_from {
+            self.constant(e, Want::Num(Dim::TIME), "the origin of reported times");
+        }
         if let Some(b) = &x.backend
             && let Some(d) = crate::lower::backend_problem(b)
         {
@@ -230,22 +233,76 @@ impl<'a> Inferer<'a> {
         }
         for site in &w.sites {
             self.with_binders(&site.binders, |cx| {
-                cx.constant(&site.x, length, "a site's x position");
-                cx.constant(&site.y, length, "a site's y position");
+                if let Some((x, y)) = &site.at {
+                    cx.constant(x, length, "a site's x position");
+                    cx.constant(y, length, "a site's y position");
+                }
                 cx.constant(&site.radius, length, "a site's radius");
                 cx.constant(&site.quality, Want::AnyNum, "a site's quality");
             });
         }
-        for a in &w.settings {
-            match crate::kilobot::settings::find(&a.name.node) {
+        for c in &w.changes {
+            self.site_change(w, c);
+        }
+        self.settings_block(&w.settings, crate::kilobot::settings::SETTINGS, "kilobot");
+        self.settings_block(
+            &w.points_settings,
+            crate::points::settings::SETTINGS,
+            "points",
+        );
+    }
+
+    /// `at T: option[1] appears, ...`: a time, sites that exist, constant qualities.
+    fn site_change(&mut self, w: &crate::ast::World, c: &crate::ast::SiteChange) {
+        use crate::ast::SiteChangeKind as K;
+        self.constant(&c.time, Want::Num(Dim::TIME), "the time of a change");
+        let refs: Vec<&crate::ast::SpeciesRef> = match &c.kind {
+            K::Appears(r) | K::Disappears(r) => vec![r],
+            K::Quality(r, q) => {
+                self.constant(q, Want::AnyNum, "a site's new quality");
+                vec![r]
+            }
+            K::Swap(a, b) => vec![a, b],
+        };
+        for r in refs {
+            if !w.sites.iter().any(|s| s.name.node == r.name.node) {
+                let names = w.sites.iter().map(|s| s.name.node.as_str());
+                let mut d = Diagnostic::error(
+                    "SW017",
+                    format!("`{}` is not a site of this experiment", r.name.node),
+                )
+                .at(r.name.span, "unknown site");
+                d = match suggest(&r.name.node, names) {
+                    Some(s) => d.help(format!("did you mean `{s}`?")),
+                    None => d.help(
+                        "declare it with `site name[i in 1..n] at (x, y) radius r quality q`",
+                    ),
+                };
+                self.errors.push(d);
+            }
+            for e in &r.indices {
+                self.constant(e, Want::Num(Dim::NONE), "a site index");
+            }
+        }
+    }
+
+    /// `kilobot { ... }` / `points { ... }`: known names, each with its unit.
+    fn settings_block(
+        &mut self,
+        given: &[crate::ast::Assign],
+        table: &[crate::kilobot::settings::Setting],
+        kind: &str,
+    ) {
+        for a in given {
+            match table.iter().find(|s| s.name == a.name.node) {
                 Some(s) => {
                     self.constant(&a.value, Want::Num(s.dim), s.what);
                 }
                 None => {
-                    let names = crate::kilobot::settings::SETTINGS.iter().map(|s| s.name);
+                    let names = table.iter().map(|s| s.name);
                     let mut d = Diagnostic::error(
                         "SW017",
-                        format!("`{}` is not a kilobot setting", a.name.node),
+                        format!("`{}` is not a {kind} setting", a.name.node),
                     )
                     .at(a.name.span, "unknown setting");
                     d = match suggest(&a.name.node, names.clone()) {
@@ -303,6 +360,12 @@ impl<'a> Inferer<'a> {
                 }
                 crate::ast::AfterAction::Resample => {}
             }
+        }
+        for sh in &r.share {
+            self.with_binders(&sh.binders, |cx| {
+                cx.species_target(&sh.state);
+                cx.expect(&sh.probability, Want::Num(Dim::NONE), "a share probability");
+            });
         }
     }
 
@@ -711,6 +774,23 @@ impl<'a> Inferer<'a> {
         out
     }
 
+    /// `average(x, W)`: x over the last W, a constant time; the result has x's unit.
+    fn average(&mut self, name: &crate::ast::Ident, args: &[Expr], span: Span) -> Option<Info> {
+        if args.len() != 2 {
+            self.errors.push(
+                Diagnostic::error(
+                    "SW003",
+                    format!("`{}` takes two arguments: average(x, W)", name.node),
+                )
+                .at(span, format!("{} given", args.len())),
+            );
+            return None;
+        }
+        self.constant(&args[1], Want::Num(Dim::TIME), "the averaging window");
+        let info = self.infer(&args[0])?;
+        self.numeric(&args[0], info).then_some(info)
+    }
+
     fn family_arg(&mut self, arg: &Expr) -> Option<Info> {
         if let ExprKind::Name(n) = &arg.node
             && self.locals.iter().all(|(l, _)| l != n)
@@ -750,6 +830,9 @@ impl<'a> Inferer<'a> {
                 );
                 return None;
             }
+        }
+        if b == Builtin::Average {
+            return self.average(name, args, span);
         }
         let infos: Vec<Info> = args
             .iter()
@@ -796,7 +879,9 @@ impl<'a> Inferer<'a> {
             Builtin::Abs => dim(&infos[0]),
             Builtin::Sqrt => self.sqrt_dim(&args[0], dim(&infos[0]))?,
             Builtin::Min | Builtin::Max | Builtin::Clamp => self.same_dims(args, &infos)?,
-            Builtin::Sum | Builtin::ArgMax | Builtin::ArgMin => unreachable!("checked above"),
+            Builtin::Sum | Builtin::ArgMax | Builtin::ArgMin | Builtin::Average => {
+                unreachable!("checked above")
+            }
         };
         Some(Info {
             ty: Ty::Num(out_dim),

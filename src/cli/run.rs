@@ -23,7 +23,7 @@ pub struct RunArgs {
     /// Worker threads (0 = one per core); results do not depend on it
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
-    /// Back-end (overrides the file): `ssa` or `kilobot`
+    /// Back-end (overrides the file): `ssa`, `kilobot` or `points`
     #[arg(long)]
     pub backend: Option<String>,
     /// Write replicates.csv, conditions.csv, trajectories.csv and manifest.json here

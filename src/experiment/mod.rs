@@ -194,11 +194,11 @@ pub fn run(x: &Experiment, threads: usize, progress: bool) -> Result<Results, Ru
         .num_threads(threads)
         .build()
         .expect("a thread pool can be built");
-    let kilobot = x.settings.backend == "kilobot";
+    let backend = x.settings.backend.as_str();
     let networks: Vec<Option<Network>> = x
         .conditions
         .iter()
-        .map(|c| (!kilobot).then(|| Network::new(&c.plan)))
+        .map(|c| (backend == "ssa").then(|| Network::new(&c.plan)))
         .collect();
     let reps = x.settings.replicates;
     let jobs: Vec<(usize, u64)> = (0..x.conditions.len())
@@ -210,9 +210,10 @@ pub fn run(x: &Experiment, threads: usize, progress: bool) -> Result<Results, Ru
             .map(|&(c, k)| {
                 let mut rng = Stream::new(x.settings.seed, x.conditions[c].key, k);
                 let plan = &x.conditions[c].plan;
-                let r = match &networks[c] {
-                    Some(net) => ssa::run_replicate(plan, net, &mut rng),
-                    None => crate::kilobot::sim::run_replicate(plan, &mut rng),
+                let r = match (&networks[c], backend) {
+                    (Some(net), _) => ssa::run_replicate(plan, net, &mut rng),
+                    (None, "points") => crate::points::sim::run_replicate(plan, &mut rng),
+                    (None, _) => crate::kilobot::sim::run_replicate(plan, &mut rng),
                 };
                 bar.inc(1);
                 r.map_err(|error| RunFailure {

@@ -26,6 +26,8 @@ pub struct ConditionSummary {
     /// samples (runs that stopped earlier drop out of later rows).
     pub series: Vec<(f64, Vec<f64>)>,
     pub observable_names: Vec<String>,
+    /// Outcome times are measured from here (`times from`).
+    pub times_from: f64,
 }
 
 /// The mean of each observable over the runs still going at each sampling time.
@@ -67,7 +69,7 @@ pub fn summarise(c: &Condition, runs: &[RunResult]) -> ConditionSummary {
             let times: Vec<f64> = runs
                 .iter()
                 .filter(|r| r.outcome == k)
-                .map(|r| r.stop_time)
+                .map(|r| r.stop_time - c.plan.times_from)
                 .collect();
             OutcomeRow {
                 outcome: name.clone(),
@@ -88,6 +90,7 @@ pub fn summarise(c: &Condition, runs: &[RunResult]) -> ConditionSummary {
         mean_events,
         series: mean_series(runs, observable_names.len()),
         observable_names,
+        times_from: c.plan.times_from,
     }
 }
 
@@ -145,6 +148,9 @@ pub fn render(title: &str, x: &Experiment, summaries: &[ConditionSummary]) -> St
             c.index + 1,
             num(c.mean_events.round())
         );
+        if c.times_from != 0.0 {
+            let _ = writeln!(out, "  (times t are measured from {})", num(c.times_from));
+        }
         let _ = writeln!(
             out,
             "  {:<14} {:>6} {:>8}  {:<18} {:>10} {:>10} {:>10}",

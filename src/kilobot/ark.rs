@@ -4,7 +4,8 @@
 //!
 //! - **Encounters.** A robot whose origin is strictly inside one or more option sites has
 //!   an encounter pending with one of them (chosen uniformly). Leaving does not clear it;
-//!   sending the discovery message does.
+//!   sending the discovery message does. Sites that have not appeared yet are skipped; a
+//!   site that has disappeared still gives encounters (the robot learns it has gone).
 //! - **Discovery message.** Sent when an encounter is pending and more than the minimum
 //!   time between two messages to this robot has passed since its last discovery message.
 //! - **GPS message.** Otherwise, when the robot's LED is red (it asks for its position)
@@ -16,7 +17,7 @@
 //!   the swarm). With t_msg = 0 the 1 s floor remains, as in the thesis's loop function.
 
 use super::motion::Pose;
-use super::setup::SiteSpec;
+use crate::agents::sites::Sites;
 use crate::ssa::Stream;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -65,11 +66,14 @@ impl Ark {
         pose: Pose,
         led_red: bool,
         t: f64,
-        sites: &[SiteSpec],
+        sites: &Sites,
         rng: &mut Stream,
     ) -> Option<ArkMessage> {
         self.in_sites.clear();
-        for (k, s) in sites.iter().enumerate() {
+        for (k, s) in sites.specs.iter().enumerate() {
+            if !sites.visible(k) {
+                continue;
+            }
             let (dx, dy) = (pose.x - s.x, pose.y - s.y);
             if dx * dx + dy * dy < s.radius * s.radius {
                 self.in_sites.push(k);

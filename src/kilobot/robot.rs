@@ -10,15 +10,12 @@
 
 use super::ark::ArkMessage;
 use super::motion::{Motors, WheelBias};
-use super::setup::{AfterSpec, Motion, Program, RuleTrigger, SiteSpec};
+use super::setup::{AfterSpec, Motion, Program};
+use crate::agents::decide::{self, Found, View};
+use crate::agents::sites::Sites;
 use crate::ssa::Stream;
 
-/// A robot-to-robot message: the sender's state and its quality estimate.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Message {
-    pub sender_state: u32,
-    pub estimate: f64,
-}
+pub use crate::agents::decide::Message;
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Walk {
@@ -58,7 +55,7 @@ pub struct Robot {
 pub struct Context<'a> {
     pub program: Option<&'a Program>,
     pub motion: &'a Motion,
-    pub sites: &'a [SiteSpec],
+    pub sites: &'a Sites,
     /// Kilobot ticks since the start.
     pub ticks: f64,
     /// Seconds since the start.
@@ -122,7 +119,8 @@ impl Robot {
             }
             if cx.ticks > self.last_broadcast + p.broadcast_ticks {
                 self.last_broadcast = cx.ticks;
-                self.tx = Some(self.broadcast());
+                self.tx = decide::shares(p, self.state, self.estimate, cx.t, rng)
+                    .then(|| self.broadcast());
             }
         }
         self.move_on(cx, gps, rng);
@@ -140,7 +138,15 @@ impl Robot {
         let mut gps = None;
         match ark {
             Some(ArkMessage::Discovery(site)) => {
-                let q = self.sense(cx, site, rng);
+                // A robot at a site that has gone sees that it is not there: estimate 0.
+                let gone = cx.sites.gone(site);
+                let q = if gone {
+                    0.0
+                } else {
+                    decide::sense(cx.program, cx.sites.specs[site].quality, rng)
+                };
+                let own = cx.program.and_then(|p| p.state_site[self.state as usize]) == Some(site);
+                let reestimate = cx.program.is_some_and(|p| p.reestimate);
                 match self.goal {
                     Some(Goal::Resample { site: s, .. }) if s == site => {
                         self.estimate = q;
@@ -148,7 +154,9 @@ impl Robot {
                         self.steer = None;
                         self.go_away_after_resample(cx, site, rng);
                     }
-                    _ => self.discovered = Some((site, q)),
+                    _ if own && reestimate => self.estimate = q,
+                    _ if !gone => self.discovered = Some((site, q)),
+                    _ => {}
                 }
             }
             Some(ArkMessage::Gps {
@@ -167,61 +175,21 @@ impl Robot {
         gps
     }
 
-    /// A noisy estimate of a site's quality, clipped to the estimate's range.
-    fn sense(&self, cx: &Context, site: usize, rng: &mut Stream) -> f64 {
-        let q = cx.sites[site].quality;
-        match cx.program.and_then(|p| p.estimate) {
-            Some(e) => (q + e.noise * rng.normal()).clamp(e.low, e.high),
-            None => q,
-        }
-    }
-
-    /// The decision update: the spontaneous and discovery rules of the current state share
-    /// one draw; if none fires, the rules triggered by the last message heard share
-    /// another. A rule taken on a message adopts the sender's estimate (second-hand), unless
-    /// the robot goes to resample.
+    /// The decision update ([`decide`]); a rule taken on a message adopts the sender's
+    /// estimate (second-hand), unless the robot goes to resample.
     fn update(&mut self, p: &Program, cx: &Context, rng: &mut Stream) {
-        let u = rng.uniform();
-        let mut cumulative = 0.0;
-        let mut fired = None;
-        for (k, r) in p.rules.iter().enumerate() {
-            if r.from != self.state {
-                continue;
-            }
-            let estimate = match r.trigger {
-                RuleTrigger::Spontaneous => self.estimate,
-                RuleTrigger::Discovery(site) => match self.discovered {
-                    Some((s, q)) if s == site => q,
-                    _ => continue,
-                },
-                RuleTrigger::Message(_) => continue,
-            };
-            cumulative += probability(p.scale, r.rate.eval_f(&[estimate], cx.t), cx.quantum);
-            if u < cumulative {
-                fired = Some((k, estimate));
-                break;
-            }
-        }
-        if fired.is_none()
-            && let Some(m) = self.last_message
-        {
-            // The last message heard may trigger rules of this state, with their own draw.
-            let u = rng.uniform();
-            let mut cumulative = 0.0;
-            for (k, r) in p.rules.iter().enumerate() {
-                if r.from != self.state || r.trigger != RuleTrigger::Message(m.sender_state) {
-                    continue;
-                }
-                let context = [self.estimate, m.estimate];
-                cumulative += probability(p.scale, r.rate.eval_f(&context, cx.t), cx.quantum);
-                if u < cumulative {
-                    fired = Some((k, m.estimate));
-                    break;
-                }
-            }
-        }
-        if let Some((k, estimate)) = fired {
-            self.take(p, k, estimate, cx, rng);
+        let view = View {
+            state: self.state,
+            estimate: self.estimate,
+            found: self
+                .discovered
+                .map(|(site, estimate)| Found { site, estimate }),
+            heard: self.last_message,
+            t: cx.t,
+            quantum: cx.quantum,
+        };
+        if let Some(c) = decide::decide(p, &view, rng) {
+            self.take(p, c.rule, c.estimate, cx, rng);
         }
         self.discovered = None;
         self.last_message = None;
@@ -231,7 +199,7 @@ impl Robot {
         let r = &p.rules[k];
         self.state = r.to;
         let site = p.state_site[r.to as usize];
-        self.estimate = if site.is_some() { estimate } else { 0.0 };
+        self.estimate = decide::estimate_after(p, r.to, estimate);
         self.goal = None;
         self.steer = None;
         match r.after {
@@ -376,24 +344,12 @@ fn turn(left: bool) -> Motors {
     }
 }
 
-/// A rule's per-update probability: scale times its rate, capped at 1. With a quantum q
-/// (the thesis's code draws `rand() % 10000 + 1 <= floor(10^4 P) + 1`), a positive P
-/// becomes min(1, (floor(P / q) + 1) q), slightly above P.
-pub fn probability(scale: f64, rate: f64, quantum: f64) -> f64 {
-    let p = (scale * rate).clamp(0.0, 1.0);
-    if quantum > 0.0 && p > 0.0 {
-        (((p / quantum).floor() + 1.0) * quantum).min(1.0)
-    } else {
-        p
-    }
-}
-
 fn cell_of(v: f64, cell: f64) -> i32 {
     (v / cell).ceil() as i32 - 1
 }
 
 fn site_cell(cx: &Context, site: usize) -> (i32, i32) {
-    let s = &cx.sites[site];
+    let s = &cx.sites.specs[site];
     (cell_of(s.x, cx.cell), cell_of(s.y, cx.cell))
 }
 
@@ -417,20 +373,4 @@ fn away_goal(cx: &Context, d: f64, from: Option<(i32, i32)>, rng: &mut Stream) -
         }
     }
     Goal::Away { cx: 0, cy: 0 }
-}
-
-#[cfg(test)]
-mod tests {
-    #[test]
-    fn quantised_probabilities_follow_the_thesis_code() {
-        use super::probability;
-        assert_eq!(probability(1.0, 0.5, 0.0), 0.5);
-        assert_eq!(probability(1.0, 2.0, 0.0), 1.0);
-        assert_eq!(probability(1.0, -1.0, 0.0), 0.0);
-        // 9.9e-5 (CDCI abandonment at v = 10) draws as 1e-4; 0 stays 0; 1 stays 1.
-        assert!((probability(9.9e-4, 0.1, 1e-4) - 1e-4).abs() < 1e-15);
-        assert!((probability(1.0, 0.00995, 1e-4) - 0.01).abs() < 1e-15);
-        assert_eq!(probability(1.0, 0.0, 1e-4), 0.0);
-        assert_eq!(probability(1.0, 1.0, 1e-4), 1.0);
-    }
 }

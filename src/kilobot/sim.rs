@@ -20,8 +20,11 @@ use super::placement::concentric_polygons;
 use super::robot::{Context, Message, Robot};
 use super::setup::{Placement, Setup, SiteSpec};
 use super::world::{BODY_RADIUS, CONTROL_STEP, ECCENTRICITY, World};
+use crate::agents::decide;
+use crate::agents::record::Recorder;
+use crate::agents::sites::{self, Sites};
 use crate::lower::Plan;
-use crate::ssa::{RunError, RunResult, Stream, TrackedRobot, classify};
+use crate::ssa::{RunError, RunResult, Stream, TrackedRobot};
 
 /// The observable column the back-end fills with the mean squared displacement (m^2).
 pub const MSD: &str = "msd";
@@ -129,8 +132,9 @@ fn segment_distance((px, py): (f64, f64), &(x0, y0, x1, y1): &(f64, f64, f64, f6
 struct Sim<'a> {
     plan: &'a Plan,
     setup: &'a Setup,
-    /// The option sites of this run (turned when the experiment rotates them).
-    sites: Vec<SiteSpec>,
+    /// The option sites of this run (turned when the experiment rotates them), as they
+    /// are now.
+    sites: Sites,
     world: World,
     ark: Ark,
     robots: Vec<Robot>,
@@ -139,8 +143,7 @@ struct Sim<'a> {
     counts: Vec<i64>,
     step: u64,
     t: f64,
-    samples: Vec<(f64, Vec<f64>)>,
-    next_sample: u64,
+    recorder: Recorder<'a>,
     tracks: Vec<(f64, Vec<TrackedRobot>)>,
     next_track: u64,
     msd_column: Option<usize>,
@@ -150,7 +153,7 @@ impl<'a> Sim<'a> {
     fn new(plan: &'a Plan, setup: &'a Setup, poses: Vec<Pose>, rng: &mut Stream) -> Sim<'a> {
         let program = setup.program.as_ref();
         let states = initial_states(setup, rng);
-        let robots = states
+        let robots: Vec<Robot> = states
             .iter()
             .map(|&s| {
                 let bias = WheelBias {
@@ -168,7 +171,9 @@ impl<'a> Sim<'a> {
                 counts[s as usize] += 1;
             }
         }
-        let sites = run_sites(setup, rng);
+        let sites = Sites::new(run_sites(setup, rng), &setup.site_events);
+        let mut robots: Vec<Robot> = robots;
+        initial_estimates(&mut robots, program, &sites, rng);
         let world = World::with_walls(
             setup.width,
             setup.height,
@@ -193,8 +198,7 @@ impl<'a> Sim<'a> {
             counts,
             step: 0,
             t: 0.0,
-            samples: vec![],
-            next_sample: 0,
+            recorder: Recorder::new(plan),
             tracks: vec![],
             next_track: 0,
             msd_column: plan.observables.iter().position(|(n, _)| n == MSD),
@@ -214,6 +218,7 @@ impl<'a> Sim<'a> {
         while self.step < steps {
             self.step += 1;
             self.t = self.step as f64 * CONTROL_STEP;
+            self.sites.advance(self.t);
             self.drive(&mut wheels, rng);
             self.world.step(&wheels);
             self.world.poses(&mut self.poses);
@@ -305,20 +310,14 @@ impl<'a> Sim<'a> {
     }
 
     fn stopped(&self) -> bool {
-        self.t >= self.plan.horizon - 1e-9 || self.plan.stop.eval(&self.counts, self.t) != 0.0
+        self.recorder.stopped(&self.counts, self.t)
     }
 
     fn record_samples(&mut self) {
         self.record_tracks();
-        let Some(dt) = self.plan.sample_every else {
-            return;
-        };
-        while (self.next_sample as f64) * dt <= self.t + 1e-9 * dt {
-            let time = (self.next_sample as f64 * dt).min(self.plan.horizon);
-            let values = self.observe();
-            self.samples.push((time, values));
-            self.next_sample += 1;
-        }
+        let msd = self.msd_column.map(|k| (k, self.msd()));
+        let extra = |k: usize| msd.filter(|(c, _)| *c == k).map(|(_, v)| v);
+        self.recorder.step(&self.counts, self.t, extra);
     }
 
     fn record_tracks(&mut self) {
@@ -353,28 +352,15 @@ impl<'a> Sim<'a> {
             / n
     }
 
-    fn observe(&self) -> Vec<f64> {
-        self.plan
-            .observables
-            .iter()
-            .enumerate()
-            .map(|(k, (_, e))| {
-                if Some(k) == self.msd_column {
-                    self.msd()
-                } else {
-                    e.eval(&self.counts, self.t)
-                }
-            })
-            .collect()
-    }
-
     fn finish(self) -> RunResult {
+        let msd = self.msd_column.map(|k| (k, self.msd()));
+        let extra = |k: usize| msd.filter(|(c, _)| *c == k).map(|(_, v)| v);
         RunResult {
-            outcome: classify(&self.plan.outcomes, &self.counts, self.t),
+            outcome: self.recorder.outcome(&self.counts, self.t),
             stop_time: self.t,
             events: self.step * self.robots.len() as u64,
-            final_values: self.observe(),
-            samples: self.samples,
+            final_values: self.recorder.observe(&self.counts, self.t, extra),
+            samples: self.recorder.samples,
             final_state: self.counts,
             tracks: self.tracks,
         }
@@ -385,6 +371,10 @@ impl<'a> Sim<'a> {
 /// multiple of 2 pi / k (the thesis's loop function randomises where the best option sits).
 pub fn run_sites(setup: &Setup, rng: &mut Stream) -> Vec<SiteSpec> {
     let mut sites = setup.sites.clone();
+    if sites.iter().any(|s| s.random) {
+        // Checked at lowering to fit; a failure here would need an unlucky 10,000 draws.
+        let _ = sites::place_random(&mut sites, setup.width, setup.height, false, rng);
+    }
     if let Some((cx, cy, k)) = setup.rotate_sites {
         let turn = ((rng.uniform() * k as f64) as u32).min(k - 1);
         let angle = turn as f64 * std::f64::consts::TAU / k as f64;
@@ -396,6 +386,23 @@ pub fn run_sites(setup: &Setup, rng: &mut Stream) -> Vec<SiteSpec> {
         }
     }
     sites
+}
+
+/// Robots that start committed to a site start with an estimate of its quality.
+fn initial_estimates(
+    robots: &mut [Robot],
+    program: Option<&crate::kilobot::setup::Program>,
+    sites: &Sites,
+    rng: &mut Stream,
+) {
+    let Some(p) = program else {
+        return;
+    };
+    for r in robots {
+        if let Some(site) = p.state_site[r.state as usize] {
+            r.estimate = decide::sense(Some(p), sites.specs[site].quality, rng);
+        }
+    }
 }
 
 /// Each robot's starting state: the program's initial counts, in random robot order.

@@ -56,6 +56,7 @@ pub fn apply_builtin(b: Builtin, args: &[f64]) -> f64 {
         Builtin::Step => truth(args[0] >= 0.0),
         Builtin::Ramp => args[0].clamp(0.0, 1.0),
         Builtin::Sum | Builtin::ArgMax | Builtin::ArgMin => unreachable!("aggregates are Ex::Agg"),
+        Builtin::Average => unreachable!("averages are lowered to trailing-average slots"),
     }
 }
 
@@ -97,6 +98,26 @@ impl Counts for [f64] {
     }
 }
 
+/// Species counts followed by the current trailing averages (`average(x, W)`): species
+/// k < counts.len() reads a count, the next ones read the averages in order.
+pub struct WithAverages<'a> {
+    pub counts: &'a [i64],
+    pub averages: &'a [f64],
+}
+
+impl Counts for WithAverages<'_> {
+    fn count(&self, i: u32) -> f64 {
+        let i = i as usize;
+        match self.counts.get(i) {
+            Some(&c) => c as f64,
+            None => self.averages[i - self.counts.len()],
+        }
+    }
+    fn aggregate(&self, b: Builtin, ids: &[u32]) -> f64 {
+        aggregate(b, self.counts, ids)
+    }
+}
+
 /// 1-based position of the first extreme value.
 fn pick(vals: impl Iterator<Item = i64>, better: impl Fn(i64, i64) -> bool) -> f64 {
     let mut best: Option<(usize, i64)> = None;
@@ -118,6 +139,11 @@ impl Ex {
     }
 
     pub fn eval(&self, x: &[i64], t: f64) -> f64 {
+        self.eval_in(x, t)
+    }
+
+    /// Evaluate with trailing averages (agent back-ends; see [`WithAverages`]).
+    pub fn eval_averaged(&self, x: &WithAverages, t: f64) -> f64 {
         self.eval_in(x, t)
     }
 

@@ -173,6 +173,7 @@ fn builtin(b: Builtin, args: &[Interval]) -> Interval {
             hi: a.hi.max(args[1].hi).min(args[2].hi),
         },
         Builtin::Sum | Builtin::ArgMax | Builtin::ArgMin => unreachable!("aggregates are Ex::Agg"),
+        Builtin::Average => unreachable!("averages are lowered to trailing-average slots"),
     }
 }
 

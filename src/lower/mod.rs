@@ -6,6 +6,7 @@
 pub mod ex;
 pub mod interval;
 mod plan;
+mod points;
 mod robots;
 mod settings;
 
@@ -48,6 +49,17 @@ pub fn lower(model: &Model, params: &ParamValues, backend: &str) -> Result<Plan,
     let mut lw = Lowerer::new(model, params.iter().map(|v| Some(*v)).collect());
     lw.layout_species();
     let mut plan = plan::build(&mut lw);
+    plan.averages = std::mem::take(&mut lw.averages);
+    if let Some(span) = average_on_ssa(model, backend, &plan) {
+        lw.error(
+            Diagnostic::error("SW017", "`average(x, W)` needs an agent back-end")
+                .at(span, "trailing average")
+                .help("use `backend points` or `backend kilobot`, or stop on the state itself"),
+        );
+    }
+    if backend == "points" {
+        plan.points = points::build(&mut lw, &plan).map(Box::new);
+    }
     if backend == "kilobot" {
         plan.world = robots::build(&mut lw, &plan).map(Box::new);
         // The back-end fills this column with the swarm's mean squared displacement.
@@ -61,6 +73,33 @@ pub fn lower(model: &Model, params: &ParamValues, backend: &str) -> Result<Plan,
         Ok(plan)
     } else {
         Err(lw.errors)
+    }
+}
+
+/// The ssa back-end keeps no trailing averages: where the experiment uses one, if it does.
+fn average_on_ssa(model: &Model, backend: &str, plan: &Plan) -> Option<Span> {
+    if backend != "ssa" || plan.averages.is_empty() {
+        return None;
+    }
+    let x = &model.experiment;
+    x.stop
+        .iter()
+        .chain(x.outcomes.iter().filter_map(|o| o.when.as_ref()))
+        .chain(x.observables.iter().map(|o| &o.value))
+        .find_map(average_call)
+}
+
+/// The first `average(...)` call in an expression.
+fn average_call(e: &Expr) -> Option<Span> {
+    match &e.node {
+        ExprKind::Call(f, _) if f.node == "average" => Some(e.span),
+        ExprKind::Call(_, args) | ExprKind::Index(_, args) => args.iter().find_map(average_call),
+        ExprKind::Unary(_, a) => average_call(a),
+        ExprKind::Binary(_, a, b) => average_call(a).or_else(|| average_call(b)),
+        ExprKind::If(c, a, b) => average_call(c)
+            .or_else(|| average_call(a))
+            .or_else(|| average_call(b)),
+        _ => None,
     }
 }
 
@@ -83,6 +122,9 @@ pub(crate) struct Lowerer<'a> {
     /// index tuple reads which slot of the robot's context (its own estimate, the
     /// sender's).
     pub estimate: Option<EstimateView>,
+    /// The trailing averages `average(x, W)` met so far: (x, W in s). The k-th reads as
+    /// `Ex::Species(species + k)` (see [`ex::WithAverages`]).
+    pub averages: Vec<(Ex, f64)>,
 }
 
 /// While lowering a robot's rate: the estimated `let` family, and the context slot each of
@@ -103,6 +145,7 @@ impl<'a> Lowerer<'a> {
             errors: vec![],
             depth: 0,
             estimate: None,
+            averages: vec![],
         }
     }
 
@@ -385,6 +428,9 @@ impl<'a> Lowerer<'a> {
 
     fn call(&mut self, n: &str, args: &[Expr], span: Span) -> Option<Ex> {
         if let Some(b) = builtins::lookup(n) {
+            if b == builtins::Builtin::Average {
+                return self.average(args);
+            }
             if b.can_aggregate()
                 && args.len() == 1
                 && let ExprKind::Name(family) = &args[0].node
@@ -417,6 +463,33 @@ impl<'a> Lowerer<'a> {
             lw.locals = saved;
             out
         })
+    }
+}
+
+impl Lowerer<'_> {
+    /// `average(x, W)` becomes a slot the back-end fills with x's mean over the last W.
+    fn average(&mut self, args: &[Expr]) -> Option<Ex> {
+        let x = self.ex(&args[0]);
+        let w = self.constant(&args[1], "the averaging window");
+        let (x, w) = (x?, w?);
+        if w <= 0.0 {
+            self.error(
+                Diagnostic::error(
+                    "SW008",
+                    format!("the averaging window is {w}; it must be positive"),
+                )
+                .at(args[1].span, "not positive"),
+            );
+            return None;
+        }
+        let k = match self.averages.iter().position(|(e, v)| *e == x && *v == w) {
+            Some(k) => k,
+            None => {
+                self.averages.push((x, w));
+                self.averages.len() - 1
+            }
+        };
+        Some(Ex::Species((self.species_names.len() + k) as u32))
     }
 }
 

@@ -60,8 +60,15 @@ pub struct Plan {
     pub outcomes: Vec<(String, Option<Ex>)>,
     pub observables: Vec<(String, Ex)>,
     pub sample_every: Option<f64>,
+    /// Outcome times are reported from here (`times from T`; 0 by default).
+    pub times_from: f64,
     /// The robot world and program (kilobot back-end only).
     pub world: Option<Box<crate::kilobot::setup::Setup>>,
+    /// The point-agent world and program (points back-end only).
+    pub points: Option<Box<crate::points::setup::PointsSetup>>,
+    /// Trailing averages `average(x, W)` that stop, outcomes and observables read (agent
+    /// back-ends): x over the last W seconds, read as the species after the real ones.
+    pub averages: Vec<(Ex, f64)>,
 }
 
 pub(super) fn build(lw: &mut Lowerer) -> Plan {
@@ -113,13 +120,21 @@ pub(super) fn build(lw: &mut Lowerer) -> Plan {
         .sample_every
         .as_ref()
         .and_then(|e| positive(lw, e, "the sampling interval"));
+    let times_from = x
+        .times_from
+        .as_ref()
+        .and_then(|e| lw.constant(e, "the origin of reported times"))
+        .unwrap_or(0.0);
     Plan {
         net,
         stop: stop.unwrap_or(Ex::Const(1.0)),
         horizon,
         outcomes,
+        points: None,
+        averages: vec![],
         observables,
         sample_every,
+        times_from,
         world: None,
     }
 }

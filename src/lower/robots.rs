@@ -42,10 +42,21 @@ pub(super) fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
         );
         return None;
     };
+    if let Some(a) = w.points_settings.first() {
+        lw.error(
+            Diagnostic::error(
+                "SW017",
+                "`points { ... }` settings only apply to the points back-end",
+            )
+            .at(a.name.span, "a points setting")
+            .help("use `kilobot { ... }` for the robot world, or run `--backend points`"),
+        );
+    }
     let width = positive(lw, width, "the arena width");
     let height = positive(lw, height, "the arena height");
     let settings = settings(lw);
     let sites = sites(lw);
+    let site_events = site_events(lw, &sites);
     let program = program(lw, plan, &sites);
     let from_states =
         (!lw.model.behaviours.is_empty()).then(|| plan.net.initial.iter().sum::<i64>() as f64);
@@ -68,6 +79,15 @@ pub(super) fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
         .track
         .clone()
         .map(|e| positive(lw, &e, "the tracking interval"));
+    let site_events = site_events?;
+    if sites.iter().any(|s| s.random) && rotate_sites.is_some_and(|r| r.is_some()) {
+        lw.error(
+            Diagnostic::error("SW017", "sites placed at random cannot also be rotated")
+                .at(exp_span, "`at random` sites and `rotate sites`")
+                .help("rotate sites declared at fixed positions, or drop `rotate sites`"),
+        );
+        return None;
+    }
     let (width, height, robots, placement, motion, settings, walls, rotate_sites) = (
         width?,
         height?,
@@ -124,6 +144,7 @@ pub(super) fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
         gps_cells: get("gps_cells") as u32,
         probability_quantum: get("probability_quantum"),
         sites,
+        site_events,
         program,
         track_every,
         walls,
@@ -190,7 +211,7 @@ fn rings_fit(
     None
 }
 
-fn positive(lw: &mut Lowerer, e: &ast::Expr, what: &str) -> Option<f64> {
+pub(super) fn positive(lw: &mut Lowerer, e: &ast::Expr, what: &str) -> Option<f64> {
     let v = lw.constant(e, what)?;
     if v > 0.0 {
         return Some(v);
@@ -219,18 +240,28 @@ fn at_least(lw: &mut Lowerer, e: &ast::Expr, what: &str, min: f64) -> Option<f64
 
 /// Every setting's value: the default, or what `kilobot { ... }` gives (range-checked).
 fn settings(lw: &mut Lowerer) -> Option<Vec<f64>> {
-    let mut values: Vec<f64> = SETTINGS.iter().map(|s| s.default).collect();
-    let mut ok = true;
     let given = lw.model.experiment.world.settings.clone();
+    settings_table(lw, SETTINGS, &given, "kilobot")
+}
+
+/// A settings block's values (defaults for those not given), range-checked.
+pub(super) fn settings_table(
+    lw: &mut Lowerer,
+    table: &[crate::kilobot::settings::Setting],
+    given: &[ast::Assign],
+    kind: &str,
+) -> Option<Vec<f64>> {
+    let mut values: Vec<f64> = table.iter().map(|s| s.default).collect();
+    let mut ok = true;
     for (k, a) in given.iter().enumerate() {
-        let Some(i) = SETTINGS.iter().position(|s| s.name == a.name.node) else {
+        let Some(i) = table.iter().position(|s| s.name == a.name.node) else {
             continue; // reported by the checker
         };
         if let Some(first) = given[..k].iter().find(|f| f.name.node == a.name.node) {
             lw.error(
                 Diagnostic::error(
                     "SW002",
-                    format!("kilobot setting `{}` is given twice", a.name.node),
+                    format!("{kind} setting `{}` is given twice", a.name.node),
                 )
                 .at(a.name.span, "second value")
                 .at(first.name.span, "first value here"),
@@ -238,7 +269,7 @@ fn settings(lw: &mut Lowerer) -> Option<Vec<f64>> {
             ok = false;
             continue;
         }
-        let s = &SETTINGS[i];
+        let s = &table[i];
         let Some(v) = lw.constant(&a.value, s.what) else {
             ok = false;
             continue;
@@ -268,7 +299,7 @@ fn settings(lw: &mut Lowerer) -> Option<Vec<f64>> {
     ok.then_some(values)
 }
 
-fn sites(lw: &mut Lowerer) -> Vec<SiteSpec> {
+pub(super) fn sites(lw: &mut Lowerer) -> Vec<SiteSpec> {
     let decls = lw.model.experiment.world.sites.clone();
     let mut out = Vec::new();
     for s in &decls {
@@ -277,11 +308,19 @@ fn sites(lw: &mut Lowerer) -> Vec<SiteSpec> {
         };
         for tuple in tuples {
             let site = lw.with_indices(&s.binders, &tuple, |lw| {
+                let (x, y) = match &s.at {
+                    Some((x, y)) => (
+                        lw.constant(x, "a site's x position")?,
+                        lw.constant(y, "a site's y position")?,
+                    ),
+                    None => (f64::NAN, f64::NAN),
+                };
                 Some(SiteSpec {
                     name: display_name(&s.name.node, &tuple),
                     index: tuple.clone(),
-                    x: lw.constant(&s.x, "a site's x position")?,
-                    y: lw.constant(&s.y, "a site's y position")?,
+                    x,
+                    y,
+                    random: s.at.is_none(),
                     radius: positive(lw, &s.radius, "a site's radius")?,
                     quality: lw.constant(&s.quality, "a site's quality")?,
                 })
@@ -292,8 +331,55 @@ fn sites(lw: &mut Lowerer) -> Vec<SiteSpec> {
     out
 }
 
+/// The experiment's timed site changes, resolved to site numbers, sorted by time.
+pub(super) fn site_events(lw: &mut Lowerer, sites: &[SiteSpec]) -> Option<Vec<SiteEvent>> {
+    use crate::agents::sites::SiteEventKind as E;
+    use ast::SiteChangeKind as K;
+    let changes = lw.model.experiment.world.changes.clone();
+    let mut out = Vec::new();
+    let mut ok = true;
+    for c in &changes {
+        let time = at_least(lw, &c.time, "the time of a change", 0.0);
+        let event = (|| {
+            let (site, kind) = match &c.kind {
+                K::Appears(r) => (site_number(lw, r, sites)?, E::Appear),
+                K::Disappears(r) => (site_number(lw, r, sites)?, E::Disappear),
+                K::Quality(r, q) => (
+                    site_number(lw, r, sites)?,
+                    E::Quality(lw.constant(q, "a site's new quality")?),
+                ),
+                K::Swap(a, b) => {
+                    let a = site_number(lw, a, sites)?;
+                    (a, E::Swap(site_number(lw, b, sites)?))
+                }
+            };
+            Some((site, kind))
+        })();
+        match (time, event) {
+            (Some(time), Some((site, kind))) => out.push(SiteEvent { time, site, kind }),
+            _ => ok = false,
+        }
+    }
+    out.sort_by(|a, b| a.time.total_cmp(&b.time));
+    ok.then_some(out)
+}
+
+fn site_number(lw: &mut Lowerer, r: &ast::SpeciesRef, sites: &[SiteSpec]) -> Option<usize> {
+    let tuple: Option<Vec<i64>> = r.indices.iter().map(|e| lw.index(e)).collect();
+    let name = display_name(&r.name.node, &tuple?);
+    let found = sites.iter().position(|s| s.name == name);
+    if found.is_none() {
+        lw.error(
+            Diagnostic::error("SW017", format!("there is no site `{name}`"))
+                .at(r.span, "no such site")
+                .help("the sites are declared with `site name[i in 1..n] at ...`"),
+        );
+    }
+    found
+}
+
 /// The swarm size: `robots N`, or the robots the behaviour's states start with.
-fn robot_count(lw: &mut Lowerer, from_states: Option<f64>) -> Option<usize> {
+pub(super) fn robot_count(lw: &mut Lowerer, from_states: Option<f64>) -> Option<usize> {
     let w = &lw.model.experiment.world;
     let given = match w.robots.clone() {
         Some(e) => Some((at_least(lw, &e, "the number of robots", 1.0)?, e.span)),
@@ -385,7 +471,7 @@ fn motion(lw: &mut Lowerer) -> Option<Motion> {
 }
 
 /// The scenario's behaviour compiled for robots, if it has one.
-fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Option<Program> {
+pub(super) fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Option<Program> {
     let behaviours = lw.model.behaviours.clone();
     let b = match behaviours.as_slice() {
         [] => return None,
@@ -497,6 +583,7 @@ fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Option<Program>
     if !ok {
         return None;
     }
+    let share = share(lw, &robot, &state_site, sites, estimate_let)?;
     Some(Program {
         initial: plan.net.initial.clone(),
         states,
@@ -506,11 +593,54 @@ fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Option<Program>
         estimate,
         rules,
         state_site,
+        share,
+        combine_by_coin: robot.combine_by_coin,
+        reestimate: robot.reestimate,
     })
 }
 
+/// Per state, the probability that a robot in it sends its message: `share` entries (over
+/// the robot's own estimate), or always when there are none.
+fn share(
+    lw: &mut Lowerer,
+    robot: &ast::RobotBlock,
+    state_site: &[Option<usize>],
+    sites: &[SiteSpec],
+    estimate_let: Option<usize>,
+) -> Option<Vec<Option<Ex>>> {
+    if robot.share.is_empty() {
+        return Some(vec![Some(Ex::Const(1.0)); state_site.len()]);
+    }
+    let mut out = vec![None; state_site.len()];
+    let mut ok = true;
+    for sh in &robot.share {
+        let Some(tuples) = lw.enumerate(&sh.binders) else {
+            ok = false;
+            continue;
+        };
+        for tuple in tuples {
+            let p = lw.with_indices(&sh.binders, &tuple, |lw| {
+                let state = species_ref(lw, &sh.state)?;
+                let own = state_site[state as usize]
+                    .map(|s| vec![(sites[s].index.clone(), 0)])
+                    .unwrap_or_default();
+                lw.estimate = estimate_let.map(|f| (f, own));
+                let ex = lw.ex(&sh.probability);
+                lw.estimate = None;
+                Some((state, finish_rate(lw, ex?, sh.probability.span)?))
+            });
+            match p {
+                Some((state, ex)) => out[state as usize] = Some(ex),
+                None => ok = false,
+            }
+        }
+    }
+    ok.then_some(out)
+}
+
 /// Which estimate each option's index reads in a rule's rate: slot 0 is the robot's own
-/// (for a discovery, the fresh estimate of the site found), slot 1 the sender's.
+/// (for a discovery, the fresh estimate of the site found, and slot 1 its own), slot 1
+/// the sender's.
 fn estimate_slots(
     from: u32,
     trigger: RuleTrigger,
@@ -518,6 +648,11 @@ fn estimate_slots(
     sites: &[SiteSpec],
 ) -> Vec<(Vec<i64>, u32)> {
     let mut slots = Vec::new();
+    let own_slot = if matches!(trigger, RuleTrigger::Discovery(_)) {
+        1
+    } else {
+        0
+    };
     match trigger {
         RuleTrigger::Discovery(site) => slots.push((sites[site].index.clone(), 0)),
         RuleTrigger::Message(sender) => {
@@ -527,11 +662,10 @@ fn estimate_slots(
         }
         RuleTrigger::Spontaneous => {}
     }
-    if !matches!(trigger, RuleTrigger::Discovery(_))
-        && let Some(site) = state_site[from as usize]
+    if let Some(site) = state_site[from as usize]
         && !slots.iter().any(|(t, _)| *t == sites[site].index)
     {
-        slots.push((sites[site].index.clone(), 0));
+        slots.push((sites[site].index.clone(), own_slot));
     }
     slots
 }

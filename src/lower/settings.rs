@@ -21,8 +21,8 @@ pub struct Settings {
     pub sweeps: Vec<SweepAxis>,
 }
 
-pub const BACKENDS: &[&str] = &["ssa", "kilobot"];
-pub const PLANNED_BACKENDS: &[&str] = &["points"];
+pub const BACKENDS: &[&str] = &["ssa", "kilobot", "points"];
+pub const PLANNED_BACKENDS: &[&str] = &[];
 pub const DEFAULT_REPLICATES: u64 = 100;
 pub const DEFAULT_SEED: u64 = 1;
 const MAX_SWEEP_POINTS: usize = 100_000;

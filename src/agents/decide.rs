@@ -1,0 +1,182 @@
+//! The decision update of a compiled behaviour, shared by every agent back-end: given what
+//! an agent found and heard since its last update, which rule (if any) it takes.
+//!
+//! Rules of the agent's state are grouped by trigger: *individual* (on discovery of the
+//! site found), *social* (on a message from the state of the message heard) and
+//! *spontaneous*. Each group draws once: rule k of the group fires when the uniform draw
+//! falls in its slice of the cumulative probabilities min(1, scale * rate).
+//!
+//! - Default order (the thesis's CDCI code): the spontaneous and individual rules share
+//!   the first draw; if none fires, the social rules draw.
+//! - `combine by coin` (the weighted voter model, MODELS.md section 5.1): the individual
+//!   rules draw; a message heard is a social candidate; when there are both, a fair coin
+//!   picks which one the agent considers (the social one may leave it unchanged, when the
+//!   sender shares its opinion). Only if nothing changed do the spontaneous rules draw
+//!   (Forget applies to an agent that did not just change its mind).
+
+use super::program::{Program, RuleTrigger};
+use crate::ssa::Stream;
+
+/// A message between agents: the sender's state and its quality estimate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Message {
+    pub sender_state: u32,
+    pub estimate: f64,
+}
+
+/// A site an agent found: which, and its (noisy) quality estimate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Found {
+    pub site: usize,
+    pub estimate: f64,
+}
+
+/// What an agent knows at an update.
+#[derive(Clone, Copy, Debug)]
+pub struct View {
+    pub state: u32,
+    pub estimate: f64,
+    pub found: Option<Found>,
+    pub heard: Option<Message>,
+    pub t: f64,
+    /// Probability grid of the thesis's C code (0 = exact); see [`probability`].
+    pub quantum: f64,
+}
+
+/// The rule an agent takes and the estimate it takes with it (of the site found, or the
+/// sender's).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Choice {
+    pub rule: usize,
+    pub estimate: f64,
+}
+
+pub fn decide(p: &Program, v: &View, rng: &mut Stream) -> Option<Choice> {
+    if p.combine_by_coin {
+        decide_by_coin(p, v, rng)
+    } else {
+        decide_in_order(p, v, rng)
+    }
+}
+
+fn decide_in_order(p: &Program, v: &View, rng: &mut Stream) -> Option<Choice> {
+    let u = rng.uniform();
+    let first = draw(p, v, u, |t| {
+        matches!(t, RuleTrigger::Spontaneous)
+            || matches!((t, v.found), (RuleTrigger::Discovery(s), Some(f)) if s == f.site)
+    });
+    first.or_else(|| {
+        v.heard?;
+        let u = rng.uniform();
+        draw(p, v, u, |t| matches!(t, RuleTrigger::Message(_)))
+    })
+}
+
+fn decide_by_coin(p: &Program, v: &View, rng: &mut Stream) -> Option<Choice> {
+    let individual = match v.found {
+        Some(f) => {
+            let u = rng.uniform();
+            draw(p, v, u, |t| t == RuleTrigger::Discovery(f.site))
+        }
+        None => None,
+    };
+    let consider_social = match (individual, v.heard) {
+        (_, None) => false,
+        (None, Some(_)) => true,
+        (Some(_), Some(_)) => rng.uniform() >= 0.5,
+    };
+    let changed = if consider_social {
+        let u = rng.uniform();
+        draw(p, v, u, |t| matches!(t, RuleTrigger::Message(_)))
+    } else {
+        individual
+    };
+    changed.or_else(|| {
+        let u = rng.uniform();
+        draw(p, v, u, |t| t == RuleTrigger::Spontaneous)
+    })
+}
+
+/// The first rule of the agent's state accepted by `select` whose cumulative probability
+/// passes `u`. A message rule must match the sender's state.
+fn draw(p: &Program, v: &View, u: f64, select: impl Fn(RuleTrigger) -> bool) -> Option<Choice> {
+    let mut cumulative = 0.0;
+    for (k, r) in p.rules.iter().enumerate() {
+        if r.from != v.state || !select(r.trigger) {
+            continue;
+        }
+        // The context each trigger gives the rate (see `Rule::rate`).
+        let (context, estimate) = match (r.trigger, v.found, v.heard) {
+            (RuleTrigger::Spontaneous, _, _) => ([v.estimate, 0.0], v.estimate),
+            (RuleTrigger::Discovery(_), Some(f), _) => ([f.estimate, v.estimate], f.estimate),
+            (RuleTrigger::Message(s), _, Some(m)) if s == m.sender_state => {
+                ([v.estimate, m.estimate], m.estimate)
+            }
+            _ => continue,
+        };
+        cumulative += probability(p.scale, r.rate.eval_f(&context, v.t), v.quantum);
+        if u < cumulative {
+            return Some(Choice { rule: k, estimate });
+        }
+    }
+    None
+}
+
+/// Does an agent in `state` send its message at this broadcast? (`share` entries; without
+/// them every agent always sends.)
+pub fn shares(p: &Program, state: u32, estimate: f64, t: f64, rng: &mut Stream) -> bool {
+    match &p.share[state as usize] {
+        None => false,
+        Some(e) => {
+            let q = e.eval_f(&[estimate], t).clamp(0.0, 1.0);
+            q >= 1.0 || (q > 0.0 && rng.uniform() < q)
+        }
+    }
+}
+
+/// The estimate an agent holds after taking a rule into `to`: the one it took with it if
+/// the state stands for a site, 0 otherwise.
+pub fn estimate_after(p: &Program, to: u32, estimate: f64) -> f64 {
+    if p.state_site[to as usize].is_some() {
+        estimate
+    } else {
+        0.0
+    }
+}
+
+/// A noisy estimate of a quality, clipped to the estimate's range (exact without an
+/// `estimate` entry).
+pub fn sense(p: Option<&Program>, quality: f64, rng: &mut Stream) -> f64 {
+    match p.and_then(|p| p.estimate) {
+        Some(e) => (quality + e.noise * rng.normal()).clamp(e.low, e.high),
+        None => quality,
+    }
+}
+
+/// A rule's per-update probability: scale times its rate, capped at 1. With a quantum q
+/// (the thesis's code draws `rand() % 10000 + 1 <= floor(10^4 P) + 1`), a positive P
+/// becomes min(1, (floor(P / q) + 1) q), slightly above P.
+pub fn probability(scale: f64, rate: f64, quantum: f64) -> f64 {
+    let p = (scale * rate).clamp(0.0, 1.0);
+    if quantum > 0.0 && p > 0.0 {
+        (((p / quantum).floor() + 1.0) * quantum).min(1.0)
+    } else {
+        p
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn quantised_probabilities_follow_the_thesis_code() {
+        use super::probability;
+        assert_eq!(probability(1.0, 0.5, 0.0), 0.5);
+        assert_eq!(probability(1.0, 2.0, 0.0), 1.0);
+        assert_eq!(probability(1.0, -1.0, 0.0), 0.0);
+        // 9.9e-5 (CDCI abandonment at v = 10) draws as 1e-4; 0 stays 0; 1 stays 1.
+        assert!((probability(9.9e-4, 0.1, 1e-4) - 1e-4).abs() < 1e-15);
+        assert!((probability(1.0, 0.00995, 1e-4) - 0.01).abs() < 1e-15);
+        assert_eq!(probability(1.0, 0.0, 1e-4), 0.0);
+        assert_eq!(probability(1.0, 1.0, 1e-4), 1.0);
+    }
+}

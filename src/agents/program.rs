@@ -1,0 +1,72 @@
+//! A behaviour compiled for agents (robots on the kilobot back-end, point agents on the
+//! points back-end): states, rules with compiled rate expressions, and how the agent
+//! shares, estimates and moves after a rule. Built by [`crate::lower`], run by
+//! [`super::decide`] and the back-ends.
+
+use crate::lower::Ex;
+
+/// A behaviour compiled for robots: its states (the plan's species, in order), the robots
+/// starting in each, and its transitions as rules with compiled rate expressions.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Program {
+    pub states: Vec<String>,
+    pub initial: Vec<i64>,
+    /// Decision-update period, ticks.
+    pub update_ticks: f64,
+    /// Broadcast period, ticks.
+    pub broadcast_ticks: f64,
+    /// A rule with rate r fires with probability min(1, scale * r) at an update.
+    pub scale: f64,
+    pub estimate: Option<EstimateSpec>,
+    pub rules: Vec<Rule>,
+    /// The site a state stands for (from the discovery rules into it), if any.
+    pub state_site: Vec<Option<usize>>,
+    /// Per state: the probability that a robot in it sends its message at a broadcast
+    /// (over the context `[own estimate]`); `None` never sends.
+    pub share: Vec<Option<Ex>>,
+    /// `combine by coin`: see [`crate::agents::decide`].
+    pub combine_by_coin: bool,
+    /// `reestimate own option`: finding its own option again refreshes the estimate.
+    pub reestimate: bool,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct EstimateSpec {
+    pub noise: f64,
+    pub low: f64,
+    pub high: f64,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Rule {
+    pub name: String,
+    pub from: u32,
+    pub to: u32,
+    pub trigger: RuleTrigger,
+    /// The rate, over the robot's context: `Ex::Species(0)` is its own quality estimate
+    /// (for a discovery, that of the site found, and then `Ex::Species(1)` its own),
+    /// `Ex::Species(1)` the sender's.
+    pub rate: Ex,
+    pub after: Option<AfterSpec>,
+    /// The transition in the source (for diagnostics).
+    pub span: crate::span::Span,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum RuleTrigger {
+    Spontaneous,
+    /// The robot has found this site (an ARK discovery message).
+    Discovery(usize),
+    /// The robot's last message came from a robot in this state.
+    Message(u32),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum AfterSpec {
+    /// Go (by GPS) to a random point at least this far away, m.
+    GoAway(f64),
+    /// Go (by GPS) to this point, m.
+    GoTo(f64, f64),
+    /// Go to the new state's site and estimate its quality there.
+    Resample,
+}

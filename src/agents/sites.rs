@@ -1,0 +1,232 @@
+//! Option sites as agents perceive them: where they are (declared, or placed at random per
+//! run), their quality, and their timed changes (`at T: option[1] appears | disappears |
+//! quality q | swap option[2] and option[3]`), applied as time passes.
+
+use crate::ssa::Stream;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct SiteSpec {
+    pub name: String,
+    /// The site's index tuple (`option[2]` has `[2]`); `on discovery(i)` matches `[i]`.
+    pub index: Vec<i64>,
+    pub x: f64,
+    pub y: f64,
+    /// Placed uniformly at random in each run (`site ... at random`); `x`, `y` unused.
+    pub random: bool,
+    pub radius: f64,
+    pub quality: f64,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum SiteEventKind {
+    Appear,
+    Disappear,
+    Quality(f64),
+    /// Exchange qualities with this site.
+    Swap(usize),
+}
+
+/// A timed change of one site.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SiteEvent {
+    /// s (on the points back-end: steps).
+    pub time: f64,
+    pub site: usize,
+    pub kind: SiteEventKind,
+}
+
+/// Whether agents can perceive a site.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Presence {
+    /// Not yet appeared: invisible.
+    Hidden,
+    Present,
+    /// Disappeared: an agent at the site notices it has gone (its estimate becomes 0), but
+    /// nobody can adopt it.
+    Gone,
+}
+
+/// The sites of one run, as they are now.
+#[derive(Clone, Debug)]
+pub struct Sites {
+    pub specs: Vec<SiteSpec>,
+    pub presence: Vec<Presence>,
+    events: Vec<SiteEvent>,
+    next_event: usize,
+}
+
+impl Sites {
+    /// At t = 0: a site that appears later is hidden until then.
+    pub fn new(specs: Vec<SiteSpec>, events: &[SiteEvent]) -> Sites {
+        let presence = (0..specs.len())
+            .map(|k| {
+                let appears = events
+                    .iter()
+                    .any(|e| e.site == k && e.kind == SiteEventKind::Appear);
+                if appears {
+                    Presence::Hidden
+                } else {
+                    Presence::Present
+                }
+            })
+            .collect();
+        let mut events = events.to_vec();
+        events.sort_by(|a, b| a.time.total_cmp(&b.time));
+        let mut sites = Sites {
+            specs,
+            presence,
+            events,
+            next_event: 0,
+        };
+        sites.advance(0.0);
+        sites
+    }
+
+    /// Apply every change due at or before `t`. Returns whether anything changed.
+    pub fn advance(&mut self, t: f64) -> bool {
+        let mut changed = false;
+        while let Some(e) = self.events.get(self.next_event).copied() {
+            if e.time > t + 1e-9 {
+                break;
+            }
+            // An appearance at t = 0 is just a site that is there from the start.
+            match e.kind {
+                SiteEventKind::Appear => self.presence[e.site] = Presence::Present,
+                SiteEventKind::Disappear => self.presence[e.site] = Presence::Gone,
+                SiteEventKind::Quality(q) => self.specs[e.site].quality = q,
+                SiteEventKind::Swap(other) => {
+                    let q = self.specs[e.site].quality;
+                    self.specs[e.site].quality = self.specs[other].quality;
+                    self.specs[other].quality = q;
+                }
+            }
+            self.next_event += 1;
+            changed = true;
+        }
+        changed
+    }
+
+    /// Can agents sense this site at all (present or gone)?
+    pub fn visible(&self, k: usize) -> bool {
+        self.presence[k] != Presence::Hidden
+    }
+
+    pub fn gone(&self, k: usize) -> bool {
+        self.presence[k] == Presence::Gone
+    }
+}
+
+/// Place the `random` sites uniformly in a `width` x `height` region, each at least its
+/// radius from the edges unless the region is periodic (`torus`), no two closer than the
+/// sum of their radii (on the torus: by the wrapped distance), by rejection. `None` when
+/// 10,000 tries do not fit them.
+pub fn place_random(
+    sites: &mut [SiteSpec],
+    width: f64,
+    height: f64,
+    torus: bool,
+    rng: &mut Stream,
+) -> Option<()> {
+    for k in 0..sites.len() {
+        if !sites[k].random {
+            continue;
+        }
+        let r = sites[k].radius;
+        let (lo_x, lo_y, span_x, span_y) = if torus {
+            (0.0, 0.0, width, height)
+        } else {
+            (r, r, width - 2.0 * r, height - 2.0 * r)
+        };
+        let mut placed = false;
+        for _ in 0..10_000 {
+            let x = lo_x + rng.uniform() * span_x.max(0.0);
+            let y = lo_y + rng.uniform() * span_y.max(0.0);
+            // Against the fixed sites and the random ones already placed.
+            let clear = sites.iter().enumerate().all(|(j, o)| {
+                if j == k || (o.random && j > k) {
+                    return true;
+                }
+                let (mut dx, mut dy) = ((x - o.x).abs(), (y - o.y).abs());
+                if torus {
+                    dx = dx.min(width - dx);
+                    dy = dy.min(height - dy);
+                }
+                dx.hypot(dy) >= r + o.radius
+            });
+            if clear {
+                sites[k].x = x;
+                sites[k].y = y;
+                placed = true;
+                break;
+            }
+        }
+        if !placed {
+            return None;
+        }
+    }
+    Some(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn spec(q: f64, random: bool) -> SiteSpec {
+        SiteSpec {
+            name: "s".into(),
+            index: vec![1],
+            x: 0.5,
+            y: 0.5,
+            random,
+            radius: 0.2,
+            quality: q,
+        }
+    }
+
+    #[test]
+    fn changes_apply_in_time_order() {
+        let events = [
+            SiteEvent {
+                time: 20.0,
+                site: 0,
+                kind: SiteEventKind::Swap(1),
+            },
+            SiteEvent {
+                time: 10.0,
+                site: 1,
+                kind: SiteEventKind::Appear,
+            },
+            SiteEvent {
+                time: 30.0,
+                site: 0,
+                kind: SiteEventKind::Disappear,
+            },
+        ];
+        let mut s = Sites::new(vec![spec(0.8, false), spec(0.4, false)], &events);
+        assert!(s.visible(0) && !s.visible(1));
+        assert!(!s.advance(9.0));
+        assert!(s.advance(10.0) && s.visible(1));
+        s.advance(25.0);
+        assert_eq!((s.specs[0].quality, s.specs[1].quality), (0.4, 0.8));
+        assert!(!s.gone(0));
+        s.advance(30.0);
+        assert!(s.gone(0) && s.visible(0));
+    }
+
+    #[test]
+    fn random_sites_do_not_overlap_on_the_torus() {
+        let mut rng = Stream::new(7, 0, 0);
+        for _ in 0..50 {
+            let mut sites = vec![spec(0.1, true), spec(0.2, true), spec(0.3, true)];
+            place_random(&mut sites, 1.0, 1.0, true, &mut rng).unwrap();
+            for a in 0..3 {
+                for b in a + 1..3 {
+                    let dx = (sites[a].x - sites[b].x).abs();
+                    let dy = (sites[a].y - sites[b].y).abs();
+                    let d = dx.min(1.0 - dx).hypot(dy.min(1.0 - dy));
+                    assert!(d >= 0.4 - 1e-12, "{d}");
+                }
+            }
+        }
+    }
+}
