@@ -331,6 +331,8 @@ pub struct RobotBlock {
     pub combine_by_coin: bool,
     /// `reestimate own option`
     pub reestimate: bool,
+    /// `listen while resampling`
+    pub listen_while_resampling: bool,
     pub span: Span,
 }
 
@@ -392,6 +394,8 @@ pub enum Item {
     },
     Reaction(Reaction),
     At(TimedEvent),
+    /// `allow SW104, ...`: lint warnings this file accepts.
+    Allow(Vec<Spanned<String>>),
     Behaviour(Box<Behaviour>),
     Experiment(Box<Experiment>),
 }

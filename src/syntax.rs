@@ -171,8 +171,9 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         | Rule::r_after
         | Rule::r_share
         | Rule::r_combine
-        | Rule::r_reestimate => {
-            "a robot entry (update, broadcast, probability, estimate, after, share, combine, reestimate)"
+        | Rule::r_reestimate
+        | Rule::r_listen => {
+            "a robot entry (update, broadcast, probability, estimate, after, share, combine, reestimate, listen)"
         }
         Rule::place_rings | Rule::place_uniform => "`rings` or `uniform`",
         Rule::motion_straight | Rule::motion_walk => "`straight` or `random_walk(...)`",
@@ -267,6 +268,11 @@ impl Cx {
             }
             Rule::size_def => Item::Size(self.expr(inner.next().unwrap())),
             Rule::reaction => Item::Reaction(self.reaction(inner, span)),
+            Rule::allow => Item::Allow(
+                inner
+                    .map(|c| Spanned::new(c.as_str().to_string(), self.span(&c)))
+                    .collect(),
+            ),
             Rule::at_event => {
                 let time = self.expr(inner.next().unwrap());
                 let assignments = inner
@@ -730,6 +736,12 @@ impl Cx {
                         self.duplicate(espan, "`combine by coin`");
                     }
                     r.combine_by_coin = true;
+                }
+                Rule::r_listen => {
+                    if r.listen_while_resampling {
+                        self.duplicate(espan, "`listen while resampling`");
+                    }
+                    r.listen_while_resampling = true;
                 }
                 Rule::r_reestimate => {
                     if r.reestimate {

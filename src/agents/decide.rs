@@ -59,6 +59,14 @@ pub fn decide(p: &Program, v: &View, rng: &mut Stream) -> Option<Choice> {
     }
 }
 
+/// An agent on its way to resample (`listen while resampling`) considers only the message
+/// it heard: message rules, one draw.
+pub fn decide_social(p: &Program, v: &View, rng: &mut Stream) -> Option<Choice> {
+    v.heard?;
+    let u = rng.uniform();
+    draw(p, v, u, |t| matches!(t, RuleTrigger::Message(_)))
+}
+
 fn decide_in_order(p: &Program, v: &View, rng: &mut Stream) -> Option<Choice> {
     let u = rng.uniform();
     let first = draw(p, v, u, |t| {

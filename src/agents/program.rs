@@ -28,6 +28,9 @@ pub struct Program {
     pub combine_by_coin: bool,
     /// `reestimate own option`: finding its own option again refreshes the estimate.
     pub reestimate: bool,
+    /// `listen while resampling`: an agent on its way to resample still takes message
+    /// rules (only those: see [`crate::agents::decide::decide_social`]).
+    pub listen_while_resampling: bool,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]

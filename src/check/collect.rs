@@ -127,6 +127,27 @@ fn add_item(
         }
         Item::Reaction(r) => add_reaction(m, r, errors),
         Item::At(ev) => m.events.push(ev.clone()),
+        Item::Allow(codes) => {
+            for c in codes {
+                if crate::lint::REGISTRY.iter().any(|r| r.code == c.node) {
+                    m.allowed.push(c.clone());
+                } else {
+                    let checker = crate::lint::CHECKER_CODES.iter().any(|(k, _)| *k == c.node);
+                    errors.push(
+                        Diagnostic::error("SW001", format!("`{}` is not a lint rule", c.node))
+                            .at(
+                                c.span,
+                                if checker {
+                                    "an error code: errors cannot be allowed"
+                                } else {
+                                    "unknown code"
+                                },
+                            )
+                            .help("`swarm lint --rules` lists the lint rules"),
+                    );
+                }
+            }
+        }
         Item::Behaviour(b) => add_behaviour(m, b, at, errors),
         Item::Experiment(x) => add_experiment(m, x, is_root, at, errors),
     }

@@ -73,6 +73,8 @@ pub struct Model {
     /// Every behaviour as written (its transitions are also in `reactions`).
     pub behaviours: Vec<ast::Behaviour>,
     pub events: Vec<ast::TimedEvent>,
+    /// Lint codes the scenario accepts (`allow SW104`), with where they are written.
+    pub allowed: Vec<crate::span::Spanned<String>>,
     pub experiment: ast::Experiment,
     pub symbols: BTreeMap<String, Symbol>,
 }

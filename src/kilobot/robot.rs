@@ -111,11 +111,14 @@ impl Robot {
     ) {
         let gps = self.receive(cx, ark, inbox, rng);
         if let Some(p) = cx.program {
-            if !matches!(self.goal, Some(Goal::Resample { .. }))
-                && cx.ticks > self.last_update + p.update_ticks
-            {
-                self.last_update = cx.ticks;
-                self.update(p, cx, rng);
+            if cx.ticks > self.last_update + p.update_ticks {
+                if !matches!(self.goal, Some(Goal::Resample { .. })) {
+                    self.last_update = cx.ticks;
+                    self.update(p, cx, rng);
+                } else if p.listen_while_resampling {
+                    self.last_update = cx.ticks;
+                    self.update_social(p, cx, rng);
+                }
             }
             if cx.ticks > self.last_broadcast + p.broadcast_ticks {
                 self.last_broadcast = cx.ticks;
@@ -166,7 +169,8 @@ impl Robot {
             }) => gps = Some((x, y, heading)),
             None => {}
         }
-        if matches!(self.goal, Some(Goal::Resample { .. })) {
+        let listening = cx.program.is_some_and(|p| p.listen_while_resampling);
+        if matches!(self.goal, Some(Goal::Resample { .. })) && !listening {
             return gps;
         }
         for m in inbox {
@@ -189,6 +193,23 @@ impl Robot {
             quantum: cx.quantum,
         };
         if let Some(c) = decide::decide(p, &view, rng) {
+            self.take(p, c.rule, c.estimate, cx, rng);
+        }
+        self.discovered = None;
+        self.last_message = None;
+    }
+
+    /// On the way to resample (`listen while resampling`): only the message rules.
+    fn update_social(&mut self, p: &Program, cx: &Context, rng: &mut Stream) {
+        let view = View {
+            state: self.state,
+            estimate: self.estimate,
+            found: None,
+            heard: self.last_message,
+            t: cx.t,
+            quantum: cx.quantum,
+        };
+        if let Some(c) = decide::decide_social(p, &view, rng) {
             self.take(p, c.rule, c.estimate, cx, rng);
         }
         self.discovered = None;

@@ -151,7 +151,10 @@ pub fn lint(checked: &Checked) -> Vec<Diagnostic> {
         experiment: prepared.as_ref(),
     };
     for rule in REGISTRY {
-        out.extend((rule.check)(&cx));
+        let allowed = checked.model.allowed.iter().any(|a| a.node == rule.code);
+        if !allowed {
+            out.extend((rule.check)(&cx));
+        }
     }
     diagnostic::normalise(&mut out);
     out

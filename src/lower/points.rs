@@ -69,6 +69,7 @@ pub(super) fn build(lw: &mut Lowerer, plan: &Plan) -> Option<PointsSetup> {
         step_length: get("step_length"),
         straight_steps: get("straight_steps") as u32,
         comm_radius: get("comm_radius"),
+        latent_hears_higher_index: get("latent_hears_higher_index") == 1.0,
         sites,
         site_events,
         program,
@@ -98,7 +99,11 @@ fn kilobot_only_entries(lw: &mut Lowerer, w: &crate::ast::World, exp_span: crate
         lw.error(
             Diagnostic::error(
                 "SW017",
-                format!("{} only apply to the kilobot back-end", found.join(", ")),
+                format!(
+                    "{} {} only to the kilobot back-end",
+                    found.join(", "),
+                    if found.len() == 1 { "applies" } else { "apply" }
+                ),
             )
             .at(exp_span, "this experiment runs on `points`")
             .help("points move by `points { step_length = ..., straight_steps = ... }` and start uniformly placed; remove the kilobot entries or run `--backend kilobot`"),

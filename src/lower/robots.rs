@@ -596,6 +596,7 @@ pub(super) fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Opti
         share,
         combine_by_coin: robot.combine_by_coin,
         reestimate: robot.reestimate,
+        listen_while_resampling: robot.listen_while_resampling,
     })
 }
 

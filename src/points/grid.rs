@@ -10,9 +10,14 @@ pub struct Grid {
     torus: bool,
     nx: usize,
     ny: usize,
-    /// Points sorted by cell (a counting sort), and where each cell's run starts.
-    order: Vec<u32>,
+    /// Points sorted by cell (a counting sort): their positions and numbers, and where
+    /// each cell's run starts.
+    sorted: Vec<(f64, f64, u32)>,
     start: Vec<u32>,
+    /// Each cell's distinct neighbouring cells (itself included), computed once.
+    around: Vec<([u32; 9], u8)>,
+    cells: Vec<usize>,
+    fill: Vec<u32>,
 }
 
 impl Grid {
@@ -25,16 +30,33 @@ impl Grid {
             }
         };
         let (nx, ny) = (cells(width), cells(height));
-        Grid {
+        let mut g = Grid {
             width,
             height,
             radius,
             torus,
             nx,
             ny,
-            order: vec![],
+            sorted: vec![],
             start: vec![0; nx * ny + 1],
-        }
+            around: vec![],
+            cells: vec![],
+            fill: vec![],
+        };
+        g.around = (0..nx * ny)
+            .map(|c| {
+                let mut list = [0u32; 9];
+                let mut len = 0;
+                for y in g.span(c / nx, ny) {
+                    for x in g.span(c % nx, nx) {
+                        list[len] = (y * nx + x) as u32;
+                        len += 1;
+                    }
+                }
+                (list, len as u8)
+            })
+            .collect();
+        g
     }
 
     fn cell(&self, x: f64, y: f64) -> (usize, usize) {
@@ -45,24 +67,25 @@ impl Grid {
 
     pub fn rebuild(&mut self, points: &[(f64, f64)]) {
         self.start.iter_mut().for_each(|s| *s = 0);
-        let cells: Vec<usize> = points
-            .iter()
-            .map(|&(x, y)| {
-                let (cx, cy) = self.cell(x, y);
-                cy * self.nx + cx
-            })
-            .collect();
-        for &c in &cells {
+        self.cells.clear();
+        for &(x, y) in points {
+            let (cx, cy) = self.cell(x, y);
+            self.cells.push(cy * self.nx + cx);
+        }
+        for &c in &self.cells {
             self.start[c + 1] += 1;
         }
         for k in 1..self.start.len() {
             self.start[k] += self.start[k - 1];
         }
-        let mut fill = self.start.clone();
-        self.order = vec![0; points.len()];
-        for (i, &c) in cells.iter().enumerate() {
-            self.order[fill[c] as usize] = i as u32;
-            fill[c] += 1;
+        self.fill.clear();
+        self.fill.extend_from_slice(&self.start);
+        self.sorted.clear();
+        self.sorted.resize(points.len(), (0.0, 0.0, 0));
+        for (i, &c) in self.cells.iter().enumerate() {
+            let (x, y) = points[i];
+            self.sorted[self.fill[c] as usize] = (x, y, i as u32);
+            self.fill[c] += 1;
         }
     }
 
@@ -70,8 +93,12 @@ impl Grid {
     pub fn distance2(&self, a: (f64, f64), b: (f64, f64)) -> f64 {
         let (mut dx, mut dy) = ((a.0 - b.0).abs(), (a.1 - b.1).abs());
         if self.torus {
-            dx = dx.min(self.width - dx);
-            dy = dy.min(self.height - dy);
+            if dx > 0.5 * self.width {
+                dx = self.width - dx;
+            }
+            if dy > 0.5 * self.height {
+                dy = self.height - dy;
+            }
         }
         dx * dx + dy * dy
     }
@@ -81,14 +108,12 @@ impl Grid {
         let p = points[i];
         let (cx, cy) = self.cell(p.0, p.1);
         let r2 = self.radius * self.radius;
-        for y in self.span(cy, self.ny) {
-            for x in self.span(cx, self.nx) {
-                let c = y * self.nx + x;
-                for &j in &self.order[self.start[c] as usize..self.start[c + 1] as usize] {
-                    let j = j as usize;
-                    if j != i && self.distance2(p, points[j]) <= r2 {
-                        f(j);
-                    }
+        let (list, len) = &self.around[cy * self.nx + cx];
+        for &c in &list[..*len as usize] {
+            let c = c as usize;
+            for &(x, y, j) in &self.sorted[self.start[c] as usize..self.start[c + 1] as usize] {
+                if j as usize != i && self.distance2(p, (x, y)) <= r2 {
+                    f(j as usize);
                 }
             }
         }

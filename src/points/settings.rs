@@ -42,6 +42,15 @@ pub const SETTINGS: &[Setting] = &[
         integer: false,
         what: "communication radius C_r: agents hear neighbours within it",
     },
+    Setting {
+        name: "latent_hears_higher_index",
+        dim: Dim::NONE,
+        default: 0.0,
+        min: 0.0,
+        max: 1.0,
+        integer: true,
+        what: "1: an agent going to resample hears only neighbours of higher index (DeMaMAS's pair-loop quirk, which the thesis's results depend on); 0: all neighbours",
+    },
 ];
 
 pub fn find(name: &str) -> Option<&'static Setting> {

@@ -17,6 +17,9 @@ pub struct PointsSetup {
     pub straight_steps: u32,
     /// Agents hear neighbours within this distance, m.
     pub comm_radius: f64,
+    /// DeMaMAS's quirk: an agent on its way to resample hears only neighbours of higher
+    /// index (see [`super::sim`]).
+    pub latent_hears_higher_index: bool,
     pub sites: Vec<SiteSpec>,
     /// Timed changes of the sites, sorted by time (in steps).
     pub site_events: Vec<SiteEvent>,

@@ -3,15 +3,21 @@
 //! are taken and the messages of the previous step are what can be heard. Then each agent,
 //! in index order:
 //!
-//! 1. hears one message chosen uniformly among its neighbours' (within `comm_radius`);
+//! 1. hears one message chosen uniformly among its neighbours' (within `comm_radius`).
+//!    DeMaMAS's pair loop checks only the higher-index agent of a pair for being latent,
+//!    so a latent agent hears only neighbours of higher index (MODELS.md 5.1);
+//!    `points { latent_hears_higher_index = 1 }` reproduces this, which the thesis's
+//!    adaptation times and its communication-range result depend on;
 //! 2. senses the sites it has just entered (first entry only: a site is reported again
 //!    only after the agent has left it); its own option refreshes its estimate
 //!    (`reestimate own option`; 0 if the option has gone), another present option is
 //!    what it found;
-//! 3. if it is going to resample an option it heard about (*latent*: it neither decides
-//!    nor sends), it heads for the option along the shortest path and, once within the
-//!    option's radius, estimates it and resumes exploring with a random heading;
-//!    otherwise it runs the decision update ([`crate::agents::decide`]);
+//! 3. if it is going to resample an option it heard about (*latent*: it sends nothing and
+//!    takes no discovery or spontaneous rule; with `listen while resampling` it may still
+//!    be recruited by the message it heard, as in DeMaMAS), it heads for the option along
+//!    the shortest path and, once within the option's radius, estimates it and resumes
+//!    exploring with a random heading; otherwise it runs the decision update
+//!    ([`crate::agents::decide`]);
 //! 4. moves `step_length` along its heading, which is redrawn uniformly every
 //!    `straight_steps` steps (the counter starts at a random phase), wrapping around the
 //!    torus or reflecting off the walls;
@@ -179,21 +185,44 @@ impl<'a> Sim<'a> {
 
     fn agent_step(&mut self, i: usize, t: f64, rng: &mut Stream) {
         let latent = matches!(self.agents[i].goal, Some(Goal::Site(_)));
-        let heard = if latent { None } else { self.hear(i, rng) };
+        let listens = !latent || self.program.listen_while_resampling;
+        let higher_only = latent && self.setup.latent_hears_higher_index;
+        let heard = if listens {
+            self.hear(i, higher_only, rng)
+        } else {
+            None
+        };
         let found = self.sense(i, rng);
-        match self.agents[i].goal {
-            Some(Goal::Site(k)) => self.resample(i, k, rng),
-            _ => self.update(i, found, heard, t, rng),
+        if latent {
+            // On its way it may be recruited again (`listen while resampling`).
+            if heard.is_some() {
+                let view = self.view(i, None, heard, t);
+                if let Some(c) = decide::decide_social(self.program, &view, rng) {
+                    self.take(i, c, rng);
+                }
+            }
+            if let Some(Goal::Site(k)) = self.agents[i].goal {
+                self.resample(i, k, rng);
+            }
+        } else {
+            let view = self.view(i, found, heard, t);
+            if let Some(c) = decide::decide(self.program, &view, rng) {
+                self.take(i, c, rng);
+            }
         }
         self.advance(i, rng);
         self.next_messages[i] = self.message(i, t, rng);
     }
 
     /// One message chosen uniformly among the neighbours' messages of the last step.
-    fn hear(&mut self, i: usize, rng: &mut Stream) -> Option<Message> {
+    /// (`higher_only`: DeMaMAS's quirk for latent agents, see the module docs.)
+    fn hear(&mut self, i: usize, higher_only: bool, rng: &mut Stream) -> Option<Message> {
         self.heard.clear();
         let (messages, heard) = (&self.messages, &mut self.heard);
         self.grid.neighbours(&self.points, i, |j| {
+            if higher_only && j < i {
+                return;
+            }
             if let Some(m) = messages[j] {
                 heard.push(m);
             }
@@ -262,27 +291,21 @@ impl<'a> Sim<'a> {
         }
     }
 
-    fn update(
-        &mut self,
-        i: usize,
-        found: Option<Found>,
-        heard: Option<Message>,
-        t: f64,
-        rng: &mut Stream,
-    ) {
-        let p = self.program;
+    fn view(&self, i: usize, found: Option<Found>, heard: Option<Message>, t: f64) -> View {
         let a = &self.agents[i];
-        let view = View {
+        View {
             state: a.state,
             estimate: a.estimate,
             found,
             heard,
             t,
             quantum: 0.0,
-        };
-        let Some(c) = decide::decide(p, &view, rng) else {
-            return;
-        };
+        }
+    }
+
+    /// Take the chosen rule: the new state and estimate, and where the agent goes.
+    fn take(&mut self, i: usize, c: decide::Choice, rng: &mut Stream) {
+        let p = self.program;
         let rule = &p.rules[c.rule];
         let before = self.agents[i].state;
         self.counts[before as usize] -= 1;

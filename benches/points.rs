@@ -1,0 +1,68 @@
+//! Agent-steps per second of the points back-end (one agent advancing one step is one
+//! agent-step): the weighted voter model with Compare (Fig 5.9's appearance scenario,
+//! dv = 0.1) at the thesis's density scale (S agents on the 1 x 1 torus, S_r = 0.2,
+//! C_r = 0.1), for a fixed number of steps, on one thread. The full pipeline is timed:
+//! site and agent placement, neighbour grid, messages, sensing, decisions, motion, the
+//! trailing average and the stop condition every step.
+//!
+//! Run with `cargo bench --bench points`. Environment: `POINTS_BENCH_STEPS` steps per run
+//! (default 20000), `POINTS_BENCH_ROUNDS` rounds per row (default 3; the table shows the
+//! median and the fastest). Parsing, checking and lowering are outside the timed region.
+
+use std::path::Path;
+use std::time::Instant;
+
+use swarmlang::experiment::{Overrides, prepare};
+use swarmlang::lower::Plan;
+use swarmlang::ssa::Stream;
+
+fn plan(agents: u32, comm_radius: f64, steps: f64) -> Plan {
+    let text = format!(
+        "import stdlib/adaptation/weighted_voter with {{ S = {agents}, n = 3, q1 = 0.8, q2 = 0.7, q3 = 0.1, rule = 0 }}\n\
+         experiment {{\n\
+           backend points\n  arena 1 m by 1 m\n  points {{ comm_radius = {comm_radius} m }}\n\
+           site option[i in 1..3] at random radius 20 cm quality v[i]\n\
+           at 10000 steps: option[1] appears\n\
+           replicates 1\n  seed 1\n\
+           stop when t > 10000 steps and average(C[1], 5000 steps) >= 0.99 * S or t >= {steps} steps\n}}\n"
+    );
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/points_bench.swarm");
+    let loaded =
+        swarmlang::loader::load_source(&path, text).unwrap_or_else(|(_, e)| panic!("{e:?}"));
+    let checked = swarmlang::check::check(&loaded);
+    assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+    let x = prepare(&checked.model, &Overrides::default()).unwrap_or_else(|e| panic!("{e:?}"));
+    x.conditions.into_iter().next().unwrap().plan
+}
+
+fn env_or(name: &str, default: f64) -> f64 {
+    std::env::var(name)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
+
+fn main() {
+    let steps = env_or("POINTS_BENCH_STEPS", 20000.0);
+    let rounds = env_or("POINTS_BENCH_ROUNDS", 3.0) as usize;
+    println!("agents  comm_radius   agent-steps/s (median)   (fastest)   agent-steps per run");
+    for &(agents, radius) in &[(50, 0.1), (200, 0.1), (200, 0.5), (1000, 0.1)] {
+        let p = plan(agents, radius, steps);
+        let mut rates = Vec::new();
+        let mut done = 0;
+        for round in 0..rounds {
+            let mut rng = Stream::new(1, 0, round as u64);
+            let start = Instant::now();
+            let run = swarmlang::points::sim::run_replicate(&p, &mut rng).expect("runs");
+            let secs = start.elapsed().as_secs_f64();
+            done = run.events;
+            rates.push(run.events as f64 / secs);
+        }
+        rates.sort_by(f64::total_cmp);
+        println!(
+            "{agents:>6} {radius:>12} {:>24.0} {:>11.0} {done:>21}",
+            rates[rates.len() / 2],
+            rates[rates.len() - 1]
+        );
+    }
+}
