@@ -30,5 +30,39 @@ fn a_failure_while_writing_removes_the_partial_output() {
     // And the same call succeeds once nothing is in the way.
     output::write_all(&dest, false, &x, &r, &summaries, &prov).unwrap();
     assert!(dest.join("manifest.json").is_file() && dest.join("trajectories.csv").is_file());
+    series_agrees_with_the_runs(&dest.join("series.csv"), &r.runs[0]);
     std::fs::remove_dir_all(&base).unwrap();
+}
+
+/// series.csv: per time and observable, the mean over the runs' samples inside its 95 %
+/// interval, which is 1.96 standard errors wide on each side.
+fn series_agrees_with_the_runs(path: &std::path::Path, runs: &[swarmlang::ssa::RunResult]) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).unwrap();
+    let mut rows = 0;
+    for line in lines {
+        let f: Vec<&str> = line.split(',').collect();
+        let num = |name: &str| f[col(name)].parse::<f64>().unwrap();
+        let time = num("time");
+        let k = runs[0]
+            .samples
+            .iter()
+            .position(|(t, _)| *t == time)
+            .unwrap();
+        let j = 0; // the first row is the first observable
+        if rows == 0 {
+            let mean = runs.iter().map(|r| r.samples[k].1[j]).sum::<f64>() / runs.len() as f64;
+            assert!((num("mean") - mean).abs() < 1e-9, "{line}");
+        }
+        let half = 1.96 * num("sd") / num("runs").sqrt();
+        assert!((num("ci_high") - num("mean") - half).abs() < 1e-9, "{line}");
+        assert!(
+            num("ci_low") <= num("mean") && num("mean") <= num("ci_high"),
+            "{line}"
+        );
+        rows += 1;
+    }
+    assert!(rows > 0);
 }

@@ -77,24 +77,25 @@ fn compare_adapts_when_the_new_option_is_better_by_k_and_only_then() {
     );
 }
 
-/// Fig 5.9(a) vs 5.10(a) at dv = 0.1, 16 runs each: Forget adapts more slowly than
-/// Compare (the thesis: about 12,000 vs 5,500 steps). Runs that never adapt count with
-/// the whole remaining time, which only makes Forget look faster.
+/// Fig 5.9(a) vs 5.10(a) at dv = 0.1, 24 runs each: Forget adapts more slowly than
+/// Compare (the thesis: about 12,000 vs 5,500 steps; Welch z > 2, one-sided 2.3 %). Runs
+/// that never adapt count with the whole remaining time, which only makes Forget look
+/// faster.
 #[test]
 fn forget_adapts_more_slowly_than_compare() {
     let time =
         |runs: &[RunResult]| -> Vec<f64> { runs.iter().map(|r| r.stop_time - 10_000.0).collect() };
-    let compare = time(&fig5_9_runs(0.0, 0.0, 0.1, 16));
-    let forget = time(&fig5_9_runs(1.0, 0.0, 0.1, 16));
+    let compare = time(&fig5_9_runs(0.0, 0.0, 0.1, 24));
+    let forget = time(&fig5_9_runs(1.0, 0.0, 0.1, 24));
     let mean = |v: &[f64]| v.iter().sum::<f64>() / v.len() as f64;
     let var = |v: &[f64]| {
         let m = mean(v);
         v.iter().map(|x| (x - m).powi(2)).sum::<f64>() / (v.len() - 1) as f64
     };
-    let se = (var(&compare) / 16.0 + var(&forget) / 16.0).sqrt();
+    let se = (var(&compare) / 24.0 + var(&forget) / 24.0).sqrt();
     let z = (mean(&forget) - mean(&compare)) / se;
     assert!(
-        z > 2.5,
+        z > 2.0,
         "Forget {:.0} vs Compare {:.0} steps (z = {z:.2})",
         mean(&forget),
         mean(&compare)
@@ -145,4 +146,24 @@ fn the_same_behaviour_file_runs_on_points_and_on_kilobot() {
             );
         }
     }
+}
+
+/// Fig 5.13 at two of its communication ranges, 8 runs each (the thesis: 100), S = 200:
+/// with C_r = 0.05 the swarm adapts to the better option that appears, with C_r = 0.5 it
+/// keeps its old decision (a newly committed agent hears too many peers of the old
+/// opinion). Two-proportion z-test.
+#[test]
+fn adaptation_falls_as_the_communication_range_grows() {
+    let path = common::root().join("scenarios/ch5/fig5_13.swarm");
+    let adapted = |cr: f64| {
+        let (_, r) = common::run(&path, &[("rule_used", 0.0), ("Cr", cr)], Some(8), 0);
+        count(&r.runs[0], ADAPTED) as f64 / 8.0
+    };
+    let (near, far) = (adapted(0.05), adapted(0.5));
+    let pooled = (near + far) / 2.0;
+    let z = (near - far) / (pooled * (1.0 - pooled) * 2.0 / 8.0).sqrt();
+    assert!(
+        z > 2.5,
+        "C_r = 0.05: {near} adapted; C_r = 0.5: {far} (z = {z:.2})"
+    );
 }

@@ -132,6 +132,25 @@ fn step_immigration_is_poisson_with_the_piecewise_mean() {
     dsmts("step_immigration.swarm", &truth);
 }
 
+/// `at T: k = v` changes a rate constant at T exactly (a breakpoint, as a step would).
+#[test]
+fn parameter_changes_are_exact_breakpoints() {
+    let segment =
+        |m0: f64, a: f64, mu: f64, s: f64| m0 * (-mu * s).exp() + a / mu * (1.0 - (-mu * s).exp());
+    let truth = move |t: f64| {
+        let m1 = segment(0.0, 1.0, 0.1, t.min(20.5));
+        let m = if t < 20.5 {
+            m1
+        } else if t < 35.5 {
+            segment(m1, 5.0, 0.1, t - 20.5)
+        } else {
+            segment(segment(m1, 5.0, 0.1, 15.0), 5.0, 0.3, t - 35.5)
+        };
+        (m, m)
+    };
+    dsmts("param_change.swarm", &truth);
+}
+
 #[test]
 fn competing_decays_split_a_shared_channel_by_rate() {
     let (a, b, x0) = (0.1, 0.3, 1000.0);

@@ -109,8 +109,9 @@ fn decide_by_coin(p: &Program, v: &View, rng: &mut Stream) -> Option<Choice> {
 /// passes `u`. A message rule must match the sender's state.
 fn draw(p: &Program, v: &View, u: f64, select: impl Fn(RuleTrigger) -> bool) -> Option<Choice> {
     let mut cumulative = 0.0;
-    for (k, r) in p.rules.iter().enumerate() {
-        if r.from != v.state || !select(r.trigger) {
+    for &k in &p.rules_from[v.state as usize] {
+        let (k, r) = (k as usize, &p.rules[k as usize]);
+        if !select(r.trigger) {
             continue;
         }
         // The context each trigger gives the rate (see `Rule::rate`).

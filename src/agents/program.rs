@@ -19,6 +19,8 @@ pub struct Program {
     pub scale: f64,
     pub estimate: Option<EstimateSpec>,
     pub rules: Vec<Rule>,
+    /// Per state, the rules leaving it, in rule order (derived from `rules`).
+    pub rules_from: Vec<Vec<u32>>,
     /// The site a state stands for (from the discovery rules into it), if any.
     pub state_site: Vec<Option<usize>>,
     /// Per state: the probability that a robot in it sends its message at a broadcast

@@ -108,6 +108,19 @@ impl<'a> Inferer<'a> {
         for ev in &m.events {
             self.constant(&ev.time, Want::Num(Dim::TIME), "the time of a timed change");
             for (target, value) in &ev.assignments {
+                if let Some(Symbol::Param(i)) = self.m.symbols.get(&target.name.node).copied()
+                    && target.indices.is_empty()
+                {
+                    // A parameter changes: the new value is a constant of the same unit.
+                    self.used.insert(target.name.node.clone());
+                    let want = match self.param(i).map(|p| p.ty) {
+                        Some(Ty::Num(d)) => Want::Num(d),
+                        _ => Want::AnyNum,
+                    };
+                    let what = format!("the new value of `{}`", target.name.node);
+                    self.constant(value, want, &what);
+                    continue;
+                }
                 self.species_target(target);
                 self.expect(value, Want::Num(Dim::NONE), "a species count");
             }
@@ -578,7 +591,7 @@ impl<'a> Inferer<'a> {
             Some(_) => self.errors.push(
                 Diagnostic::error("SW004", format!("`{}` is not a species", r.name.node)).at(
                     r.name.span,
-                    "reactions and timed changes act on species only",
+                    "reactions act on species; timed changes on species and parameters",
                 ),
             ),
             None => self.undefined(&r.name.node, r.name.span, true),

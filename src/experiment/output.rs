@@ -1,5 +1,6 @@
 //! Files written by `swarm run --out DIR`: `replicates.csv` (one row per run),
-//! `conditions.csv` (one row per condition and outcome), `trajectories.csv` (when the
+//! `conditions.csv` (one row per condition and outcome), `trajectories.csv` and
+//! `series.csv` (per-run samples and their mean with a 95 % interval, when the
 //! experiment samples), `positions.csv` (every robot's pose and state, when a kilobot
 //! experiment tracks them), and `manifest.json` (everything needed to reproduce the
 //! results).
@@ -114,6 +115,7 @@ fn write_into(
     write("conditions.csv", conditions_csv(x, summaries))?;
     if x.conditions.iter().any(|c| c.plan.sample_every.is_some()) {
         write("trajectories.csv", trajectories_csv(x, r))?;
+        write("series.csv", series_csv(x, r))?;
     }
     if r.runs.iter().flatten().any(|run| !run.tracks.is_empty()) {
         write("positions.csv", positions_csv(x, r))?;
@@ -222,6 +224,49 @@ fn trajectories_csv(x: &Experiment, r: &Results) -> String {
             for (t, vals) in &run.samples {
                 let vals: String = vals.iter().map(|v| format!(",{v}")).collect();
                 let _ = writeln!(out, "{}{},{k},{t}{vals}", c.index + 1, swept_values(c));
+            }
+        }
+    }
+    out
+}
+
+/// Per condition, sampling time and observable: the mean over the runs still going, its
+/// standard deviation and a 95 % interval for the mean (normal approximation; the
+/// thesis's bands), and the number of runs.
+fn series_csv(x: &Experiment, r: &Results) -> String {
+    let obs: Vec<&str> = x
+        .conditions
+        .first()
+        .map(|c| c.plan.observables.iter().map(|(n, _)| n.as_str()).collect())
+        .unwrap_or_default();
+    let mut out = format!(
+        "condition{},time,observable,runs,mean,sd,ci_low,ci_high\n",
+        swept_header(x)
+    );
+    for (c, runs) in x.conditions.iter().zip(&r.runs) {
+        let longest = runs.iter().map(|run| run.samples.len()).max().unwrap_or(0);
+        for k in 0..longest {
+            let rows: Vec<&(f64, Vec<f64>)> =
+                runs.iter().filter_map(|run| run.samples.get(k)).collect();
+            let time = rows[0].0;
+            for (j, name) in obs.iter().enumerate() {
+                let values: Vec<f64> = rows.iter().map(|(_, v)| v[j]).collect();
+                let Some(m) = super::stats::moments(&values) else {
+                    continue;
+                };
+                let half = 1.96 * m.sd / (values.len() as f64).sqrt();
+                let _ = writeln!(
+                    out,
+                    "{}{},{time},{},{},{},{},{},{}",
+                    c.index + 1,
+                    swept_values(c),
+                    field(name),
+                    values.len(),
+                    m.mean,
+                    m.sd,
+                    m.mean - half,
+                    m.mean + half
+                );
             }
         }
     }

@@ -334,7 +334,7 @@ impl<'a> Lowerer<'a> {
             return Some(v.clone());
         }
         match self.model.symbols.get(n).copied()? {
-            Symbol::Param(i) => self.param(i).map(Ex::Const),
+            Symbol::Param(i) => self.param_over_time(i),
             Symbol::Let(i) => {
                 let value = &self.model.lets[i].value;
                 self.nested(span, |lw| {
@@ -467,6 +467,43 @@ impl<'a> Lowerer<'a> {
 }
 
 impl Lowerer<'_> {
+    /// A parameter's value, or for one with timed changes (`at T: k = 2`) the piecewise
+    /// constant `if t < T1 then k0 else if t < T2 then k1 else ...`, whose jumps the ssa
+    /// engine takes as exact breakpoints.
+    fn param_over_time(&mut self, i: usize) -> Option<Ex> {
+        let v0 = self.param(i)?;
+        let name = &self.model.params[i].name.node;
+        let mut steps: Vec<(f64, f64)> = Vec::new();
+        let events = self.model.events.clone();
+        for ev in &events {
+            for (target, value) in &ev.assignments {
+                if target.name.node != *name || !target.indices.is_empty() {
+                    continue;
+                }
+                let saved = std::mem::take(&mut self.locals);
+                let t = self.constant(&ev.time, "the time of a timed change");
+                let v = self.constant(value, "the new value of a parameter");
+                self.locals = saved;
+                steps.push((t?, v?));
+            }
+        }
+        if steps.is_empty() {
+            return Some(Ex::Const(v0));
+        }
+        steps.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut e = Ex::Const(steps.last().expect("not empty").1);
+        for k in (0..steps.len()).rev() {
+            let before = if k == 0 { v0 } else { steps[k - 1].1 };
+            let jump = Ex::Bin(
+                crate::ast::BinaryOp::Lt,
+                Box::new(Ex::Time),
+                Box::new(Ex::Const(steps[k].0)),
+            );
+            e = Ex::If(Box::new(jump), Box::new(Ex::Const(before)), Box::new(e));
+        }
+        Some(e)
+    }
+
     /// `average(x, W)` becomes a slot the back-end fills with x's mean over the last W.
     fn average(&mut self, args: &[Expr]) -> Option<Ex> {
         let x = self.ex(&args[0]);

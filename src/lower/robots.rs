@@ -584,7 +584,12 @@ pub(super) fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Opti
         return None;
     }
     let share = share(lw, &robot, &state_site, sites, estimate_let)?;
+    let mut rules_from = vec![Vec::new(); states.len()];
+    for (k, r) in rules.iter().enumerate() {
+        rules_from[r.from as usize].push(k as u32);
+    }
     Some(Program {
+        rules_from,
         initial: plan.net.initial.clone(),
         states,
         update_ticks,

@@ -79,7 +79,6 @@ struct Sim<'a> {
     points: Vec<(f64, f64)>,
     messages: Vec<Option<Message>>,
     next_messages: Vec<Option<Message>>,
-    heard: Vec<Message>,
     counts: Vec<i64>,
     step: u64,
     recorder: Recorder<'a>,
@@ -144,7 +143,6 @@ impl<'a> Sim<'a> {
             points: Vec::with_capacity(n),
             messages: vec![None; n],
             next_messages: vec![None; n],
-            heard: Vec::new(),
             counts,
             step: 0,
             recorder: Recorder::new(plan),
@@ -217,21 +215,11 @@ impl<'a> Sim<'a> {
     /// One message chosen uniformly among the neighbours' messages of the last step.
     /// (`higher_only`: DeMaMAS's quirk for latent agents, see the module docs.)
     fn hear(&mut self, i: usize, higher_only: bool, rng: &mut Stream) -> Option<Message> {
-        self.heard.clear();
-        let (messages, heard) = (&self.messages, &mut self.heard);
-        self.grid.neighbours(&self.points, i, |j| {
-            if higher_only && j < i {
-                return;
-            }
-            if let Some(m) = messages[j] {
-                heard.push(m);
-            }
-        });
-        match self.heard.len() {
-            0 => None,
-            1 => Some(self.heard[0]),
-            n => Some(self.heard[((rng.uniform() * n as f64) as usize).min(n - 1)]),
-        }
+        let messages = &self.messages;
+        let j = self.grid.sample_neighbour(&self.points, i, rng, |j| {
+            messages[j as usize].is_some() && (!higher_only || j as usize > i)
+        })?;
+        self.messages[j as usize]
     }
 
     /// First-entry sensing: the own option refreshes the estimate, another present one is
