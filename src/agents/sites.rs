@@ -137,6 +137,9 @@ pub fn place_random(
         } else {
             (r, r, width - 2.0 * r, height - 2.0 * r)
         };
+        if span_x < 0.0 || span_y < 0.0 {
+            return None;
+        }
         let mut placed = false;
         for _ in 0..10_000 {
             let x = lo_x + rng.uniform() * span_x.max(0.0);

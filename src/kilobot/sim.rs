@@ -399,7 +399,10 @@ fn initial_estimates(
         return;
     };
     for r in robots {
-        if let Some(site) = p.state_site[r.state as usize] {
+        if let Some(site) = p.state_site[r.state as usize]
+            && sites.visible(site)
+            && !sites.gone(site)
+        {
             r.estimate = decide::sense(Some(p), sites.specs[site].quality, rng);
         }
     }

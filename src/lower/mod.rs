@@ -509,6 +509,15 @@ impl Lowerer<'_> {
         let x = self.ex(&args[0]);
         let w = self.constant(&args[1], "the averaging window");
         let (x, w) = (x?, w?);
+        let n = self.species_names.len() as u32;
+        if x.species().iter().any(|&s| s >= n) {
+            self.error(
+                Diagnostic::error("SW004", "`average` of an `average` is not supported")
+                    .at(args[0].span, "reads a trailing average")
+                    .help("average the state itself, e.g. `average(C[1], 5000 steps)`"),
+            );
+            return None;
+        }
         if w <= 0.0 {
             self.error(
                 Diagnostic::error(

@@ -47,6 +47,30 @@ pub(super) fn build(lw: &mut Lowerer, plan: &Plan) -> Option<PointsSetup> {
         (width?, height?, settings?, site_events?, program?, agents?);
     let get = |name: &str| settings[SETTINGS.iter().position(|s| s.name == name).unwrap()];
     let torus = get("torus") == 1.0;
+    if super::robots::random_sites_fit(lw, &sites, (width, height), torus, exp_span).is_some() {
+        return None;
+    }
+    let step_length = get("step_length");
+    if step_length >= 0.5 * width.min(height) {
+        let at = w
+            .points_settings
+            .iter()
+            .find(|a| a.name.node == "step_length");
+        lw.error(
+            Diagnostic::error(
+                "SW008",
+                format!(
+                    "`step_length` is {step_length} m, too long for a {width} m x {height} m arena"
+                ),
+            )
+            .at(
+                at.map_or(exp_span, |a| a.value.span),
+                "at least half the arena",
+            )
+            .help("agents move a small fraction of the arena per step (DeMaMAS: 0.005 of 1)"),
+        );
+        return None;
+    }
     for s in &sites {
         let inside = (0.0..=width).contains(&s.x) && (0.0..=height).contains(&s.y);
         if !s.random && !inside {
@@ -66,7 +90,7 @@ pub(super) fn build(lw: &mut Lowerer, plan: &Plan) -> Option<PointsSetup> {
         height,
         torus,
         agents,
-        step_length: get("step_length"),
+        step_length,
         straight_steps: get("straight_steps") as u32,
         comm_radius: get("comm_radius"),
         latent_hears_higher_index: get("latent_hears_higher_index") == 1.0,

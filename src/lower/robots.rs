@@ -80,6 +80,11 @@ pub(super) fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
         .clone()
         .map(|e| positive(lw, &e, "the tracking interval"));
     let site_events = site_events?;
+    if let (Some(w), Some(h)) = (width, height)
+        && random_sites_fit(lw, &sites, (w, h), false, exp_span).is_some()
+    {
+        return None;
+    }
     if sites.iter().any(|s| s.random) && rotate_sites.is_some_and(|r| r.is_some()) {
         lw.error(
             Diagnostic::error("SW017", "sites placed at random cannot also be rotated")
@@ -329,6 +334,31 @@ pub(super) fn sites(lw: &mut Lowerer) -> Vec<SiteSpec> {
         }
     }
     out
+}
+
+/// A site placed `at random` in a walled arena must fit inside it.
+pub(super) fn random_sites_fit(
+    lw: &mut Lowerer,
+    sites: &[SiteSpec],
+    (width, height): (f64, f64),
+    torus: bool,
+    span: Span,
+) -> Option<()> {
+    let bad = sites
+        .iter()
+        .find(|s| s.random && !torus && 2.0 * s.radius > width.min(height))?;
+    lw.error(
+        Diagnostic::error(
+            "SW017",
+            format!(
+                "site `{}` (radius {} m) does not fit in the arena",
+                bad.name, bad.radius
+            ),
+        )
+        .at(span, "placed at random")
+        .help("use a smaller radius or a larger arena"),
+    );
+    Some(())
 }
 
 /// The experiment's timed site changes, resolved to site numbers, sorted by time.

@@ -27,10 +27,13 @@ impl Grid {
     /// A grid with cells at least `radius` wide (as small as that allows, so that a
     /// random point of the 3 x 3 block is often within the radius: see
     /// [`Grid::sample_neighbour`]).
-    pub fn new(width: f64, height: f64, radius: f64, torus: bool) -> Grid {
+    /// (At most about 2 sqrt(points) cells per side: a tiny radius must not make a huge,
+    /// mostly empty grid.)
+    pub fn new(width: f64, height: f64, radius: f64, torus: bool, points: usize) -> Grid {
+        let most = (2.0 * (points as f64).sqrt()).ceil().max(1.0) as usize;
         let cells = |len: f64| {
             if radius > 0.0 {
-                ((len / radius).floor() as usize).clamp(1, 1024)
+                ((len / radius).floor() as usize).clamp(1, most)
             } else {
                 1
             }
@@ -145,6 +148,9 @@ impl Grid {
         accept: impl Fn(u32) -> bool,
     ) -> Option<u32> {
         const TRIES: usize = 16;
+        if self.radius <= 0.0 {
+            return None;
+        }
         let p = points[i];
         let (cx, cy) = self.cell(p.0, p.1);
         let r2 = self.radius * self.radius;
@@ -234,7 +240,7 @@ mod tests {
     fn sampled_neighbours_are_uniform_over_those_that_qualify() {
         let mut rng = Stream::new(11, 0, 0);
         let points: Vec<(f64, f64)> = (0..300).map(|_| (rng.uniform(), rng.uniform())).collect();
-        let mut g = Grid::new(1.0, 1.0, 0.3, true);
+        let mut g = Grid::new(1.0, 1.0, 0.3, true, points.len());
         g.rebuild(&points);
         let mut all = vec![];
         let n = g.neighbours(&points, 0, &mut all);
@@ -268,7 +274,7 @@ mod tests {
         for (torus, radius) in [(true, 0.1), (false, 0.1), (true, 0.45), (true, 0.03)] {
             let points: Vec<(f64, f64)> =
                 (0..300).map(|_| (rng.uniform(), rng.uniform())).collect();
-            let mut g = Grid::new(1.0, 1.0, radius, torus);
+            let mut g = Grid::new(1.0, 1.0, radius, torus, points.len());
             g.rebuild(&points);
             for i in 0..points.len() {
                 let mut got = vec![];

@@ -109,8 +109,10 @@ impl<'a> Sim<'a> {
                 let walk = ((rng.uniform() * setup.straight_steps as f64) as u32)
                     .min(setup.straight_steps - 1);
                 let estimate = match program.state_site[state as usize] {
-                    Some(k) => decide::sense(Some(program), sites.specs[k].quality, rng),
-                    None => 0.0,
+                    Some(k) if sites.visible(k) && !sites.gone(k) => {
+                        decide::sense(Some(program), sites.specs[k].quality, rng)
+                    }
+                    _ => 0.0,
                 };
                 Agent {
                     x,
@@ -125,13 +127,8 @@ impl<'a> Sim<'a> {
             })
             .collect();
         let n = agents.len();
-        let mut inside = vec![false; n * sites.specs.len()];
-        for (i, a) in agents.iter().enumerate() {
-            for k in 0..sites.specs.len() {
-                inside[i * sites.specs.len() + k] =
-                    sites.visible(k) && in_site(setup, &sites, k, a.x, a.y);
-            }
-        }
+        // Nothing has been sensed yet: an agent that starts on a site finds it at step 1.
+        let inside = vec![false; n * sites.specs.len()];
         let mut sim = Sim {
             plan,
             setup,
@@ -139,7 +136,7 @@ impl<'a> Sim<'a> {
             sites,
             agents,
             inside,
-            grid: Grid::new(setup.width, setup.height, setup.comm_radius, setup.torus),
+            grid: Grid::new(setup.width, setup.height, setup.comm_radius, setup.torus, n),
             points: Vec::with_capacity(n),
             messages: vec![None; n],
             next_messages: vec![None; n],
@@ -149,7 +146,7 @@ impl<'a> Sim<'a> {
             tracks: vec![],
             next_track: 0,
         };
-        // Messages sent at the end of step 0 (before the first move) are heard at step 1.
+        // Agents that start committed have a message out before the first step, heard in it.
         for i in 0..n {
             sim.next_messages[i] = sim.message(i, 0.0, rng);
         }
@@ -206,6 +203,11 @@ impl<'a> Sim<'a> {
             let view = self.view(i, found, heard, t);
             if let Some(c) = decide::decide(self.program, &view, rng) {
                 self.take(i, c, rng);
+                // A recruit sets off for the option in the same step (DeMaMAS's
+                // updateOpinion, then goToTotem, then move).
+                if let Some(Goal::Site(k)) = self.agents[i].goal {
+                    self.resample(i, k, rng);
+                }
             }
         }
         self.advance(i, rng);
@@ -255,7 +257,7 @@ impl<'a> Sim<'a> {
     }
 
     fn estimate_of(&self, k: usize, rng: &mut Stream) -> f64 {
-        if self.sites.gone(k) {
+        if self.sites.gone(k) || !self.sites.visible(k) {
             0.0
         } else {
             decide::sense(Some(self.program), self.sites.specs[k].quality, rng)
