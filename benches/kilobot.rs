@@ -9,10 +9,11 @@
 //! shows the median and the fastest). Parsing, checking and lowering are outside the timed
 //! region; placement and building the rapier world are inside it, as in real use.
 
-use std::path::Path;
+mod common;
+
+use common::env_or;
 use std::time::Instant;
 
-use swarmlang::experiment::{Overrides, prepare};
 use swarmlang::lower::Plan;
 use swarmlang::ssa::Stream;
 
@@ -29,20 +30,7 @@ fn plan(robots: u32, substeps: u32, iterations: u32, minutes: f64) -> Plan {
            replicates 1\n  seed 1\n  stop when t >= {minutes} min\n}}\n",
         c = side / 2.0
     );
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/kilobot_bench.swarm");
-    let loaded =
-        swarmlang::loader::load_source(&path, text).unwrap_or_else(|(_, e)| panic!("{e:?}"));
-    let checked = swarmlang::check::check(&loaded);
-    assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
-    let x = prepare(&checked.model, &Overrides::default()).unwrap_or_else(|e| panic!("{e:?}"));
-    x.conditions.into_iter().next().unwrap().plan
-}
-
-fn env_or(name: &str, default: f64) -> f64 {
-    std::env::var(name)
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
+    common::plan_from_text("kilobot_bench.swarm", text)
 }
 
 fn main() {

@@ -9,10 +9,11 @@
 //! (default 20000), `POINTS_BENCH_ROUNDS` rounds per row (default 3; the table shows the
 //! median and the fastest). Parsing, checking and lowering are outside the timed region.
 
-use std::path::Path;
+mod common;
+
+use common::env_or;
 use std::time::Instant;
 
-use swarmlang::experiment::{Overrides, prepare};
 use swarmlang::lower::Plan;
 use swarmlang::ssa::Stream;
 
@@ -26,20 +27,7 @@ fn plan(agents: u32, comm_radius: f64, steps: f64) -> Plan {
            replicates 1\n  seed 1\n\
            stop when t > 10000 steps and average(C[1], 5000 steps) >= 0.99 * S or t >= {steps} steps\n}}\n"
     );
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("benches/points_bench.swarm");
-    let loaded =
-        swarmlang::loader::load_source(&path, text).unwrap_or_else(|(_, e)| panic!("{e:?}"));
-    let checked = swarmlang::check::check(&loaded);
-    assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
-    let x = prepare(&checked.model, &Overrides::default()).unwrap_or_else(|e| panic!("{e:?}"));
-    x.conditions.into_iter().next().unwrap().plan
-}
-
-fn env_or(name: &str, default: f64) -> f64 {
-    std::env::var(name)
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
+    common::plan_from_text("points_bench.swarm", text)
 }
 
 fn main() {

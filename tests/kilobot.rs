@@ -4,20 +4,11 @@
 
 mod common;
 
-use swarmlang::experiment::{self, Experiment, Overrides};
+use swarmlang::experiment;
 use swarmlang::kilobot::motion::{Motors, Pose, WheelBias, actual_speeds};
 use swarmlang::kilobot::setup::RuleTrigger;
 use swarmlang::kilobot::world::{BODY_RADIUS, Physics, World, disc_centre};
 use swarmlang::ssa::Stream;
-
-fn prepare_text(name: &str, text: &str) -> Experiment {
-    let path = common::root().join("scenarios").join(name);
-    let loaded = swarmlang::loader::load_source(&path, text.to_string())
-        .unwrap_or_else(|(_, e)| panic!("{e:?}"));
-    let checked = swarmlang::check::check(&loaded);
-    assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
-    experiment::prepare(&checked.model, &Overrides::default()).unwrap_or_else(|e| panic!("{e:?}"))
-}
 
 /// A small CDCI swarm on robots: 50 robots in 1 m x 1 m (the thesis's density), options
 /// of radius 12.5 cm on a 25 cm polygon, tau0 = 10 min, 40 min limit.
@@ -42,7 +33,7 @@ fn small_cdci(strategy: u32, replicates: u32, seed: u32) -> String {
 
 #[test]
 fn same_seed_same_runs_on_any_number_of_threads() {
-    let x = prepare_text("kilobot_determinism.swarm", &small_cdci(1, 4, 3));
+    let x = common::prepare_text("kilobot_determinism.swarm", &small_cdci(1, 4, 3));
     let one = experiment::run(&x, 1, false).unwrap();
     let two = experiment::run(&x, 2, false).unwrap();
     let again = experiment::run(&x, 2, false).unwrap();
@@ -143,7 +134,7 @@ fn fig3_8_msd(substeps: u32) -> Vec<Vec<f64>> {
         )
         .replace("replicates 20", "replicates 24")
         .replace("sample every 1 s", "sample every 30 s");
-    let x = prepare_text("fig3_8_substeps.swarm", &text);
+    let x = common::prepare_text("fig3_8_substeps.swarm", &text);
     let r = experiment::run(&x, 0, false).unwrap();
     r.runs[0]
         .iter()
@@ -178,7 +169,7 @@ fn default_substeps_reproduce_the_fine_fig_3_8_msd() {
 /// the ssa plan, one for one (same name, source state, target state, trigger partner).
 #[test]
 fn robot_rules_are_the_ssa_reactions() {
-    let x = prepare_text("kilobot_rules.swarm", &small_cdci(1, 1, 1));
+    let x = common::prepare_text("kilobot_rules.swarm", &small_cdci(1, 1, 1));
     let plan = &x.conditions[0].plan;
     let program = plan.world.as_ref().unwrap().program.as_ref().unwrap();
     assert_eq!(program.rules.len(), plan.net.reactions.len());
@@ -221,7 +212,7 @@ fn robot_rules_are_the_ssa_reactions() {
 fn fig4_8_reduced_step_beats_constant_high_interaction() {
     let runs = 30;
     let outcomes = |strategy| {
-        let x = prepare_text("fig4_8_reduced.swarm", &small_cdci(strategy, runs, 2019));
+        let x = common::prepare_text("fig4_8_reduced.swarm", &small_cdci(strategy, runs, 2019));
         let r = experiment::run(&x, 0, false).unwrap();
         r.runs[0].clone()
     };
@@ -260,7 +251,7 @@ fn fig4_2_reduced_direct_comparison_suffers_from_noise() {
                outcome correct when max(C) >= 0.8 * S and argmax(C) == 1\n  outcome other otherwise\n}}\n",
             sigma2.sqrt()
         );
-        let x = prepare_text("fig4_2_reduced.swarm", &text);
+        let x = common::prepare_text("fig4_2_reduced.swarm", &text);
         let r = experiment::run(&x, 0, false).unwrap();
         r.runs[0].iter().filter(|r| r.outcome == 0).count() as f64 / 20.0
     };
@@ -311,7 +302,7 @@ fn an_internal_wall_stops_robots() {
     let text = "experiment {\n  backend kilobot\n  arena 1 m by 1 m\n  robots 20\n\
                 place uniform margin 5 cm\n  wall from (0.5 m, 0 m) to (0.5 m, 1 m)\n\
                 motion straight\n  track every 10 s\n  stop when t >= 80 s\n  replicates 1\n}\n";
-    let x = prepare_text("wall_test.swarm", text);
+    let x = common::prepare_text("wall_test.swarm", text);
     let r = experiment::run(&x, 1, false).unwrap();
     let tracks = &r.runs[0][0].tracks;
     let start = &tracks[0].1;
@@ -359,7 +350,7 @@ fn robots_go_to_a_point_by_gps() {
                 robot {\n    update every 10 ticks\n    after leave go to (0.8 m, 0.8 m)\n  }\n}\n\
                 experiment {\n  backend kilobot\n  arena 1 m by 1 m\n  place uniform margin 5 cm\n\
                 track every 60 s\n  stop when t >= 4 min\n  replicates 1\n  seed 5\n}\n";
-    let x = prepare_text("go_to_test.swarm", text);
+    let x = common::prepare_text("go_to_test.swarm", text);
     let r = experiment::run(&x, 1, false).unwrap();
     let run = &r.runs[0][0];
     assert_eq!(
@@ -382,7 +373,7 @@ fn sites_rotate_by_a_uniform_multiple_of_the_step() {
     let text = "let q = 1\nexperiment {\n  backend kilobot\n  arena 1 m by 1 m\n  robots 1\n\
                 site option at (0.75 m, 0.5 m) radius 10 cm quality q\n\
                 rotate sites about (0.5 m, 0.5 m) in 4 steps\n  stop when t >= 1 s\n}\n";
-    let x = prepare_text("rotate_test.swarm", text);
+    let x = common::prepare_text("rotate_test.swarm", text);
     let setup = x.conditions[0].plan.world.as_ref().unwrap();
     let mut rng = Stream::new(3, 0, 0);
     let mut counts = [0usize; 4];

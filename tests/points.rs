@@ -5,21 +5,12 @@
 
 mod common;
 
+use swarmlang::experiment;
 use swarmlang::experiment::stats::wilson;
-use swarmlang::experiment::{self, Experiment, Overrides};
 use swarmlang::ssa::RunResult;
 
 fn fig5_9() -> std::path::PathBuf {
     common::root().join("scenarios/ch5/fig5_9_10.swarm")
-}
-
-fn prepare_text(name: &str, text: &str) -> Experiment {
-    let path = common::root().join("scenarios").join(name);
-    let loaded = swarmlang::loader::load_source(&path, text.to_string())
-        .unwrap_or_else(|(_, e)| panic!("{e:?}"));
-    let checked = swarmlang::check::check(&loaded);
-    assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
-    experiment::prepare(&checked.model, &Overrides::default()).unwrap_or_else(|e| panic!("{e:?}"))
 }
 
 /// Runs of one Fig 5.9/5.10 condition (S = 50, 60,000 steps, as in the thesis).
@@ -128,7 +119,7 @@ fn the_same_behaviour_file_runs_on_points_and_on_kilobot() {
         ("voter_points.swarm", points, 2, 3),
         ("voter_kilobot.swarm", kilobot, 1, 2),
     ] {
-        let x = prepare_text(name, &text);
+        let x = common::prepare_text(name, &text);
         let r = experiment::run(&x, 0, false).unwrap();
         for run in &r.runs[0] {
             assert_eq!(run.final_state.iter().sum::<i64>(), 50, "{name}");

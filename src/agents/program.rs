@@ -4,6 +4,7 @@
 //! [`super::decide`] and the back-ends.
 
 use crate::lower::Ex;
+use crate::ssa::Stream;
 
 /// A behaviour compiled for robots: its states (the plan's species, in order), the robots
 /// starting in each, and its transitions as rules with compiled rate expressions.
@@ -74,4 +75,23 @@ pub enum AfterSpec {
     GoTo(f64, f64),
     /// Go to the new state's site and estimate its quality there.
     Resample,
+}
+
+impl Program {
+    /// Each agent's starting state: the initial counts (state 0 for any agents beyond
+    /// them), in a uniformly random agent order.
+    pub fn starting_states(&self, agents: usize, rng: &mut Stream) -> Vec<u32> {
+        let mut states: Vec<u32> = self
+            .initial
+            .iter()
+            .enumerate()
+            .flat_map(|(s, &n)| std::iter::repeat_n(s as u32, n.max(0) as usize))
+            .collect();
+        states.resize(agents, 0);
+        for i in (1..states.len()).rev() {
+            let j = ((rng.uniform() * (i + 1) as f64) as usize).min(i);
+            states.swap(i, j);
+        }
+        states
+    }
 }

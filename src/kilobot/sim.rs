@@ -408,20 +408,10 @@ fn initial_estimates(
     }
 }
 
-/// Each robot's starting state: the program's initial counts, in random robot order.
+/// Each robot's starting state (all in state 0 without a behaviour).
 fn initial_states(setup: &Setup, rng: &mut Stream) -> Vec<u32> {
-    let Some(p) = &setup.program else {
-        return vec![0; setup.robots];
-    };
-    let mut states: Vec<u32> = p
-        .initial
-        .iter()
-        .enumerate()
-        .flat_map(|(s, &n)| std::iter::repeat_n(s as u32, n.max(0) as usize))
-        .collect();
-    for i in (1..states.len()).rev() {
-        let j = ((rng.uniform() * (i + 1) as f64) as usize).min(i);
-        states.swap(i, j);
+    match &setup.program {
+        Some(p) => p.starting_states(setup.robots, rng),
+        None => vec![0; setup.robots],
     }
-    states
 }

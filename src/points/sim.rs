@@ -98,7 +98,7 @@ impl<'a> Sim<'a> {
             });
         }
         let sites = Sites::new(specs, &setup.site_events);
-        let states = shuffled_states(program, setup.agents, rng);
+        let states = program.starting_states(setup.agents, rng);
         let mut counts = vec![0; plan.net.species.len()];
         let agents: Vec<Agent> = states
             .iter()
@@ -457,20 +457,4 @@ fn reflect(v: &mut f64, h: &mut f64, len: f64) {
         *v = 2.0 * len - *v;
         *h = -*h;
     }
-}
-
-/// Each agent's starting state: the program's initial counts, in random agent order.
-fn shuffled_states(p: &Program, agents: usize, rng: &mut Stream) -> Vec<u32> {
-    let mut states: Vec<u32> = p
-        .initial
-        .iter()
-        .enumerate()
-        .flat_map(|(s, &n)| std::iter::repeat_n(s as u32, n.max(0) as usize))
-        .collect();
-    states.resize(agents, 0);
-    for i in (1..states.len()).rev() {
-        let j = ((rng.uniform() * (i + 1) as f64) as usize).min(i);
-        states.swap(i, j);
-    }
-    states
 }

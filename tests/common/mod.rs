@@ -58,3 +58,13 @@ pub fn run(
     let r = experiment::run(&x, threads, false).unwrap_or_else(|e| panic!("{e:?}"));
     (x, r)
 }
+
+/// Load, check and prepare a scenario given as text, as if it were `scenarios/NAME`.
+pub fn prepare_text(name: &str, text: &str) -> Experiment {
+    let path = root().join("scenarios").join(name);
+    let loaded = swarmlang::loader::load_source(&path, text.to_string())
+        .unwrap_or_else(|(_, e)| panic!("{e:?}"));
+    let checked = swarmlang::check::check(&loaded);
+    assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+    experiment::prepare(&checked.model, &Overrides::default()).unwrap_or_else(|e| panic!("{e:?}"))
+}
