@@ -182,16 +182,7 @@ impl Robot {
     /// The decision update ([`decide`]); a rule taken on a message adopts the sender's
     /// estimate (second-hand), unless the robot goes to resample.
     fn update(&mut self, p: &Program, cx: &Context, rng: &mut Stream) {
-        let view = View {
-            state: self.state,
-            estimate: self.estimate,
-            found: self
-                .discovered
-                .map(|(site, estimate)| Found { site, estimate }),
-            heard: self.last_message,
-            t: cx.t,
-            quantum: cx.quantum,
-        };
+        let view = self.view(cx, true);
         if let Some(c) = decide::decide(p, &view, rng) {
             self.take(p, c.rule, c.estimate, cx, rng);
         }
@@ -201,19 +192,27 @@ impl Robot {
 
     /// On the way to resample (`listen while resampling`): only the message rules.
     fn update_social(&mut self, p: &Program, cx: &Context, rng: &mut Stream) {
-        let view = View {
-            state: self.state,
-            estimate: self.estimate,
-            found: None,
-            heard: self.last_message,
-            t: cx.t,
-            quantum: cx.quantum,
-        };
+        let view = self.view(cx, false);
         if let Some(c) = decide::decide_social(p, &view, rng) {
             self.take(p, c.rule, c.estimate, cx, rng);
         }
         self.discovered = None;
         self.last_message = None;
+    }
+
+    /// What the robot knows at an update (the site it found only when `with_found`).
+    fn view(&self, cx: &Context, with_found: bool) -> View {
+        View {
+            state: self.state,
+            estimate: self.estimate,
+            found: self
+                .discovered
+                .filter(|_| with_found)
+                .map(|(site, estimate)| Found { site, estimate }),
+            heard: self.last_message,
+            t: cx.t,
+            quantum: cx.quantum,
+        }
     }
 
     fn take(&mut self, p: &Program, k: usize, estimate: f64, cx: &Context, rng: &mut Stream) {
