@@ -147,12 +147,16 @@ fn swept_values(c: &super::Condition) -> String {
         .collect()
 }
 
-fn replicates_csv(x: &Experiment, r: &Results) -> String {
-    let obs: Vec<&str> = x
-        .conditions
+/// The observables' names (every condition has the same).
+fn observable_names(x: &Experiment) -> Vec<&str> {
+    x.conditions
         .first()
         .map(|c| c.plan.observables.iter().map(|(n, _)| n.as_str()).collect())
-        .unwrap_or_default();
+        .unwrap_or_default()
+}
+
+fn replicates_csv(x: &Experiment, r: &Results) -> String {
+    let obs = observable_names(x);
     let mut out = format!(
         "condition{},replicate,outcome,stop_time,events{}\n",
         swept_header(x),
@@ -207,11 +211,7 @@ fn conditions_csv(x: &Experiment, summaries: &[ConditionSummary]) -> String {
 }
 
 fn trajectories_csv(x: &Experiment, r: &Results) -> String {
-    let obs: Vec<&str> = x
-        .conditions
-        .first()
-        .map(|c| c.plan.observables.iter().map(|(n, _)| n.as_str()).collect())
-        .unwrap_or_default();
+    let obs = observable_names(x);
     let mut out = format!(
         "condition{},replicate,time{}\n",
         swept_header(x),
@@ -234,11 +234,7 @@ fn trajectories_csv(x: &Experiment, r: &Results) -> String {
 /// standard deviation and a 95 % interval for the mean (normal approximation; the
 /// thesis's bands), and the number of runs.
 fn series_csv(x: &Experiment, r: &Results) -> String {
-    let obs: Vec<&str> = x
-        .conditions
-        .first()
-        .map(|c| c.plan.observables.iter().map(|(n, _)| n.as_str()).collect())
-        .unwrap_or_default();
+    let obs = observable_names(x);
     let mut out = format!(
         "condition{},time,observable,runs,mean,sd,ci_low,ci_high\n",
         swept_header(x)
