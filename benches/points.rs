@@ -7,7 +7,7 @@
 //!
 //! Run with `cargo bench --bench points`. Environment: `POINTS_BENCH_STEPS` steps per run
 //! (default 20000), `POINTS_BENCH_ROUNDS` rounds per row (default 3; the table shows the
-//! median and the fastest). Parsing, checking and lowering are outside the timed region.
+//! median and the fastest), `POINTS_BENCH_AGENTS` only the rows of that swarm size. Parsing, checking and lowering are outside the timed region.
 
 mod common;
 
@@ -34,7 +34,11 @@ fn main() {
     let steps = env_or("POINTS_BENCH_STEPS", 20000.0);
     let rounds = env_or("POINTS_BENCH_ROUNDS", 3.0) as usize;
     println!("agents  comm_radius   agent-steps/s (median)   (fastest)   agent-steps per run");
+    let only = std::env::var("POINTS_BENCH_AGENTS").ok();
     for &(agents, radius) in &[(50, 0.1), (200, 0.1), (200, 0.5), (1000, 0.1)] {
+        if only.as_deref().is_some_and(|o| o != agents.to_string()) {
+            continue;
+        }
         let p = plan(agents, radius, steps);
         let mut rates = Vec::new();
         let mut done = 0;

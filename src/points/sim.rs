@@ -75,8 +75,9 @@ struct Sim<'a> {
     agents: Vec<Agent>,
     /// Per agent and site: is the agent inside the site (for first-entry sensing)?
     inside: Vec<bool>,
+    /// The agents at their positions at the start of the step; those with a message out
+    /// (from the last step) can be heard.
     grid: Grid,
-    points: Vec<(f64, f64)>,
     messages: Vec<Option<Message>>,
     next_messages: Vec<Option<Message>>,
     counts: Vec<i64>,
@@ -137,7 +138,6 @@ impl<'a> Sim<'a> {
             agents,
             inside,
             grid: Grid::new(setup.width, setup.height, setup.comm_radius, setup.torus, n),
-            points: Vec::with_capacity(n),
             messages: vec![None; n],
             next_messages: vec![None; n],
             counts,
@@ -163,9 +163,9 @@ impl<'a> Sim<'a> {
         while self.step < steps {
             let t0 = self.step as f64;
             self.sites.advance(t0);
-            self.points.clear();
-            self.points.extend(self.agents.iter().map(|a| (a.x, a.y)));
-            self.grid.rebuild(&self.points);
+            let agents = self.agents.iter().zip(&self.messages);
+            self.grid
+                .rebuild(agents.map(|(a, m)| (a.x, a.y, m.is_some())));
             for i in 0..self.agents.len() {
                 self.agent_step(i, t0, rng);
             }
@@ -217,10 +217,9 @@ impl<'a> Sim<'a> {
     /// One message chosen uniformly among the neighbours' messages of the last step.
     /// (`higher_only`: DeMaMAS's quirk for latent agents, see the module docs.)
     fn hear(&mut self, i: usize, higher_only: bool, rng: &mut Stream) -> Option<Message> {
-        let messages = &self.messages;
-        let j = self.grid.sample_neighbour(&self.points, i, rng, |j| {
-            messages[j as usize].is_some() && (!higher_only || j as usize > i)
-        })?;
+        let j = self
+            .grid
+            .sample_neighbour(i as u32, rng, |j| !higher_only || j as usize > i)?;
         self.messages[j as usize]
     }
 
