@@ -247,6 +247,57 @@ pub enum MotionSpec {
     /// `random_walk(straight, turn_min to turn_max)`: go straight for `straight`, then turn
     /// on the spot (cw or ccw, 50/50) for a duration uniform in [turn_min, turn_max].
     RandomWalk(Box<RandomWalkSpec>),
+    /// `motion { walk: forward for 10 s then spin ... }`: a user-defined motion machine.
+    Machine(Box<MotionMachine>),
+}
+
+/// A motion machine: its states (the first is where robots start) and the decision states
+/// that put it into a state.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MotionMachine {
+    pub states: Vec<MotionState>,
+    pub whens: Vec<MotionWhen>,
+    pub span: Span,
+}
+
+/// `name: turn either for uniform(0 s, 4 s) then walk`
+#[derive(Clone, Debug, PartialEq)]
+pub struct MotionState {
+    pub name: Ident,
+    pub action: MotorAction,
+    /// How long the state lasts and the state after it (`None`: for ever).
+    pub then: Option<(Duration, Ident)>,
+    pub span: Span,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MotorAction {
+    Forward,
+    /// Turn on the spot; `None` = either way, 50/50 each time the state is entered.
+    Turn(Option<TurnSide>),
+    Stop,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum TurnSide {
+    Left,
+    Right,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Duration {
+    Fixed(Expr),
+    /// Uniform in [lo, hi], drawn each time the state is entered.
+    Uniform(Expr, Expr),
+}
+
+/// `when[i in 1..n]: C[i] -> rest`
+#[derive(Clone, Debug, PartialEq)]
+pub struct MotionWhen {
+    pub binders: Binders,
+    pub state: SpeciesRef,
+    pub to: Ident,
+    pub span: Span,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -333,7 +384,25 @@ pub struct RobotBlock {
     pub reestimate: bool,
     /// `listen while resampling`
     pub listen_while_resampling: bool,
+    /// `led[i in 1..n]: C[i] cyan`: the LED colour shown in a state.
+    pub leds: Vec<Led>,
     pub span: Span,
+}
+
+/// `led[i in 1..n]: C[i] rgb(r, g, b)` or a named colour.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Led {
+    pub binders: Binders,
+    pub state: SpeciesRef,
+    pub colour: LedColour,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum LedColour {
+    Named(Ident),
+    /// Channels 0..3 each.
+    Rgb(Box<[Expr; 3]>),
 }
 
 /// `share[i in 1..n]: C[i] probability v[i]`

@@ -172,11 +172,24 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         | Rule::r_share
         | Rule::r_combine
         | Rule::r_reestimate
-        | Rule::r_listen => {
-            "a robot entry (update, broadcast, probability, estimate, after, share, combine, reestimate, listen)"
+        | Rule::r_listen
+        | Rule::r_led => {
+            "a robot entry (update, broadcast, probability, estimate, after, share, combine, reestimate, listen, led)"
         }
+        Rule::led_rgb => {
+            "a colour (off, red, green, blue, yellow, magenta, cyan, white or rgb(r, g, b))"
+        }
+        Rule::motion_machine => "`{` (a motion machine)",
+        Rule::motion_state | Rule::motion_when => {
+            "a motion state (`name: forward | turn left | turn right | turn either | stop [for D then next]`) or `when`"
+        }
+        Rule::m_forward | Rule::m_turn | Rule::m_stop => "`forward`, `turn` or `stop`",
+        Rule::m_left | Rule::m_right | Rule::m_either => "`left`, `right` or `either`",
+        Rule::m_uniform => "a duration (or `uniform(lo, hi)`)",
         Rule::place_rings | Rule::place_uniform => "`rings` or `uniform`",
-        Rule::motion_straight | Rule::motion_walk => "`straight` or `random_walk(...)`",
+        Rule::motion_straight | Rule::motion_walk => {
+            "`straight`, `random_walk(...)` or a motion machine `{ ... }`"
+        }
         Rule::go_away | Rule::go_to | Rule::resample => "`go away`, `go to` or `resample`",
         Rule::sweep_list => "`[`",
         Rule::sweep_range => "a range `a to b step c`",
@@ -649,6 +662,9 @@ impl Cx {
         if p.as_rule() == Rule::motion_straight {
             return MotionSpec::Straight(span);
         }
+        if p.as_rule() == Rule::motion_machine {
+            return MotionSpec::Machine(Box::new(self.motion_machine(p, span)));
+        }
         let mut inner = p.into_inner();
         let straight = self.expr(inner.next().unwrap());
         let turn_min = self.expr(inner.next().unwrap());
@@ -659,6 +675,59 @@ impl Cx {
             turn_max,
             span,
         }))
+    }
+
+    fn motion_machine(&mut self, p: P, span: Span) -> MotionMachine {
+        let mut m = MotionMachine {
+            states: vec![],
+            whens: vec![],
+            span,
+        };
+        for entry in p.into_inner() {
+            let espan = self.span(&entry);
+            let rule = entry.as_rule();
+            let mut ei = entry.into_inner();
+            if rule == Rule::motion_when {
+                let (binders, next) = self.optional_binders(&mut ei);
+                let state = self.species_ref(next);
+                let to = self.ident(ei.next().unwrap());
+                m.whens.push(MotionWhen {
+                    binders,
+                    state,
+                    to,
+                    span: espan,
+                });
+                continue;
+            }
+            let name = self.ident(ei.next().unwrap());
+            let act = ei.next().unwrap();
+            let action = match act.as_rule() {
+                Rule::m_forward => MotorAction::Forward,
+                Rule::m_stop => MotorAction::Stop,
+                _ => MotorAction::Turn(match act.into_inner().next().unwrap().as_rule() {
+                    Rule::m_left => Some(TurnSide::Left),
+                    Rule::m_right => Some(TurnSide::Right),
+                    _ => None,
+                }),
+            };
+            let then = ei.next().map(|d| {
+                let duration = if d.as_rule() == Rule::m_uniform {
+                    let mut lh = d.into_inner();
+                    let lo = self.expr(lh.next().unwrap());
+                    Duration::Uniform(lo, self.expr(lh.next().unwrap()))
+                } else {
+                    Duration::Fixed(self.expr(d))
+                };
+                (duration, self.ident(ei.next().unwrap()))
+            });
+            m.states.push(MotionState {
+                name,
+                action,
+                then,
+                span: espan,
+            });
+        }
+        m
     }
 
     fn robot_block(&mut self, inner: pest::iterators::Pairs<Rule>, span: Span) -> RobotBlock {
@@ -742,6 +811,24 @@ impl Cx {
                         self.duplicate(espan, "`listen while resampling`");
                     }
                     r.listen_while_resampling = true;
+                }
+                Rule::r_led => {
+                    let (binders, next) = self.optional_binders(&mut ei);
+                    let state = self.species_ref(next);
+                    let c = ei.next().unwrap();
+                    let colour = if c.as_rule() == Rule::led_rgb {
+                        let mut ch = c.into_inner().map(|e| self.expr(e));
+                        let (r0, g0, b0) = (ch.next(), ch.next(), ch.next());
+                        LedColour::Rgb(Box::new([r0.unwrap(), g0.unwrap(), b0.unwrap()]))
+                    } else {
+                        LedColour::Named(self.ident(c))
+                    };
+                    r.leds.push(Led {
+                        binders,
+                        state,
+                        colour,
+                        span: espan,
+                    });
                 }
                 Rule::r_reestimate => {
                     if r.reestimate {

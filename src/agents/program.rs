@@ -34,6 +34,33 @@ pub struct Program {
     /// `listen while resampling`: an agent on its way to resample still takes message
     /// rules (only those: see [`crate::agents::decide::decide_social`]).
     pub listen_while_resampling: bool,
+    /// Per state, the LED colour a robot shows in it (off when `None`; kilobot only).
+    pub leds: Vec<Option<Rgb>>,
+}
+
+/// An LED colour, 2 bits per channel (0..3), as a Kilobot's `RGB(r, g, b)`.
+pub type Rgb = [u8; 3];
+
+/// The named LED colours (`red` is what the ARK reads as a GPS request).
+pub const COLOURS: [(&str, Rgb); 8] = [
+    ("off", [0, 0, 0]),
+    ("red", [3, 0, 0]),
+    ("green", [0, 3, 0]),
+    ("blue", [0, 0, 3]),
+    ("yellow", [3, 3, 0]),
+    ("magenta", [3, 0, 3]),
+    ("cyan", [0, 3, 3]),
+    ("white", [3, 3, 3]),
+];
+
+pub const RED: Rgb = [3, 0, 0];
+
+/// A colour's name, or `rgb(r g b)` for an unnamed one (no commas: it goes into CSV).
+pub fn colour_name(c: Rgb) -> String {
+    match COLOURS.iter().find(|(_, rgb)| *rgb == c) {
+        Some((name, _)) => name.to_string(),
+        None => format!("rgb({} {} {})", c[0], c[1], c[2]),
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]

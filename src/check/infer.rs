@@ -244,6 +244,23 @@ impl<'a> Inferer<'a> {
             self.constant(turn_min, time, "the shortest turn");
             self.constant(turn_max, time, "the longest turn");
         }
+        if let Some(MotionSpec::Machine(m)) = &w.motion {
+            for st in &m.states {
+                match &st.then {
+                    Some((crate::ast::Duration::Fixed(d), _)) => {
+                        self.constant(d, time, "a motion state's duration");
+                    }
+                    Some((crate::ast::Duration::Uniform(lo, hi), _)) => {
+                        self.constant(lo, time, "a motion state's shortest duration");
+                        self.constant(hi, time, "a motion state's longest duration");
+                    }
+                    None => {}
+                }
+            }
+            for wh in &m.whens {
+                self.with_binders(&wh.binders, |cx| cx.species_target(&wh.state));
+            }
+        }
         for site in &w.sites {
             self.with_binders(&site.binders, |cx| {
                 if let Some((x, y)) = &site.at {
@@ -378,6 +395,16 @@ impl<'a> Inferer<'a> {
             self.with_binders(&sh.binders, |cx| {
                 cx.species_target(&sh.state);
                 cx.expect(&sh.probability, Want::Num(Dim::NONE), "a share probability");
+            });
+        }
+        for led in &r.leds {
+            self.with_binders(&led.binders, |cx| {
+                cx.species_target(&led.state);
+                if let crate::ast::LedColour::Rgb(ch) = &led.colour {
+                    for c in ch.iter() {
+                        cx.constant(c, Want::Num(Dim::NONE), "an LED channel");
+                    }
+                }
             });
         }
     }

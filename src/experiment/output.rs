@@ -269,10 +269,11 @@ fn series_csv(x: &Experiment, r: &Results) -> String {
     out
 }
 
-/// Every robot's tracked origin (m), heading (rad) and state, on the `track every` grid.
+/// Every robot's tracked origin (m), heading (rad), state and LED colour, on the
+/// `track every` grid.
 fn positions_csv(x: &Experiment, r: &Results) -> String {
     let mut out = format!(
-        "condition{},replicate,time,robot,x,y,heading,state\n",
+        "condition{},replicate,time,robot,x,y,heading,state,led\n",
         swept_header(x)
     );
     for (c, runs) in x.conditions.iter().zip(&r.runs) {
@@ -283,13 +284,14 @@ fn positions_csv(x: &Experiment, r: &Results) -> String {
                     let state = states.get(p.state as usize).map_or("", |s| s.as_str());
                     let _ = writeln!(
                         out,
-                        "{}{},{k},{t},{i},{},{},{},{}",
+                        "{}{},{k},{t},{i},{},{},{},{},{}",
                         c.index + 1,
                         swept_values(c),
                         p.x,
                         p.y,
                         p.theta,
-                        field(state)
+                        field(state),
+                        crate::agents::program::colour_name(p.led)
                     );
                 }
             }

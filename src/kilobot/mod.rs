@@ -22,4 +22,5 @@ pub mod robot;
 pub mod settings;
 pub mod setup;
 pub mod sim;
+pub mod walk;
 pub mod world;

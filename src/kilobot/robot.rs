@@ -11,17 +11,13 @@
 use super::ark::ArkMessage;
 use super::motion::{Motors, WheelBias};
 use super::setup::{AfterSpec, Motion, Program};
+use super::walk::{Walk, turn};
 use crate::agents::decide::{self, Found, View};
+use crate::agents::program::{RED, Rgb};
 use crate::agents::sites::Sites;
 use crate::ssa::Stream;
 
 pub use crate::agents::decide::Message;
-
-#[derive(Clone, Copy, Debug, PartialEq)]
-enum Walk {
-    Straight { until: f64 },
-    Turn { left: bool, until: f64 },
-}
 
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Goal {
@@ -38,8 +34,9 @@ pub struct Robot {
     pub estimate: f64,
     pub bias: WheelBias,
     pub motors: Motors,
-    /// Red LED: the robot asks the ARK for GPS.
-    pub led_red: bool,
+    /// The LED colour (red asks the ARK for GPS): red while navigating, otherwise the
+    /// state's `led` colour.
+    pub led: Rgb,
     pub tx: Option<Message>,
     walk: Walk,
     goal: Option<Goal>,
@@ -82,7 +79,7 @@ impl Robot {
             estimate: 0.0,
             bias,
             motors: Motors::Stop,
-            led_red: false,
+            led: [0, 0, 0],
             tx: None,
             walk: Walk::Straight { until: 0.0 },
             goal: None,
@@ -95,10 +92,8 @@ impl Robot {
     }
 
     /// Start the exploration walk (all robots together at t = 0).
-    pub fn start(&mut self, motion: &Motion) {
-        if let Motion::RandomWalk { straight, .. } = motion {
-            self.walk = Walk::Straight { until: *straight };
-        }
+    pub fn start(&mut self, motion: &Motion, rng: &mut Stream) {
+        self.walk = Walk::start(motion, rng);
     }
 
     /// One control step of the controller.
@@ -218,6 +213,7 @@ impl Robot {
     fn take(&mut self, p: &Program, k: usize, estimate: f64, cx: &Context, rng: &mut Stream) {
         let r = &p.rules[k];
         self.state = r.to;
+        self.walk = self.walk.on_decision(cx.motion, r.to, cx.ticks, rng);
         let site = p.state_site[r.to as usize];
         self.estimate = decide::estimate_after(p, r.to, estimate);
         self.goal = None;
@@ -275,9 +271,9 @@ impl Robot {
     /// exploration walk otherwise.
     fn move_on(&mut self, cx: &Context, gps: Option<(i32, i32, i32)>, rng: &mut Stream) {
         if let Some(goal) = self.goal {
-            self.led_red = true;
+            self.led = RED;
             if let Some((x, y, heading)) = gps {
-                self.navigate(goal, (x, y, heading), cx);
+                self.navigate(goal, (x, y, heading), cx, rng);
             }
             if self.goal.is_some() {
                 self.motors = match self.steer {
@@ -288,12 +284,21 @@ impl Robot {
                 return;
             }
         }
-        self.led_red = false;
-        self.motors = self.explore(cx, rng);
+        self.led = cx
+            .program
+            .and_then(|p| p.leds[self.state as usize])
+            .unwrap_or([0, 0, 0]);
+        self.motors = self.walk.motors(cx.motion, cx.ticks, rng);
     }
 
     /// On a GPS fix: arrived, or head straight on, or turn toward the goal (MODELS.md §3).
-    fn navigate(&mut self, goal: Goal, (x, y, heading): (i32, i32, i32), cx: &Context) {
+    fn navigate(
+        &mut self,
+        goal: Goal,
+        (x, y, heading): (i32, i32, i32),
+        cx: &Context,
+        rng: &mut Stream,
+    ) {
         let (gx, gy) = match goal {
             Goal::Away { cx, cy } | Goal::Resample { cx, cy, .. } => (cx, cy),
         };
@@ -302,7 +307,7 @@ impl Robot {
                 Goal::Away { .. } => {
                     self.goal = None;
                     self.steer = None;
-                    self.walk = Walk::Straight { until: cx.ticks };
+                    self.walk = self.walk.resume(cx.motion, cx.ticks, rng);
                 }
                 Goal::Resample { .. } => {
                     self.steer = None;
@@ -320,47 +325,6 @@ impl Robot {
             // |angle| / 45 degrees per second, in the code's 30 ticks per second.
             self.steer = Some((off > 0.0, cx.ticks + off.abs() / 45.0 * 30.0));
         }
-    }
-
-    fn explore(&mut self, cx: &Context, rng: &mut Stream) -> Motors {
-        match cx.motion {
-            Motion::Stop => Motors::Stop,
-            Motion::Straight => Motors::Forward,
-            Motion::RandomWalk {
-                straight,
-                turn_min,
-                turn_max,
-            } => {
-                match self.walk {
-                    Walk::Straight { until } if cx.ticks >= until => {
-                        let left = rng.uniform() < 0.5;
-                        let d = turn_min + rng.uniform() * (turn_max - turn_min);
-                        self.walk = Walk::Turn {
-                            left,
-                            until: cx.ticks + d,
-                        };
-                    }
-                    Walk::Turn { until, .. } if cx.ticks >= until => {
-                        self.walk = Walk::Straight {
-                            until: cx.ticks + straight,
-                        };
-                    }
-                    _ => {}
-                }
-                match self.walk {
-                    Walk::Straight { .. } => Motors::Forward,
-                    Walk::Turn { left, .. } => turn(left),
-                }
-            }
-        }
-    }
-}
-
-fn turn(left: bool) -> Motors {
-    if left {
-        Motors::TurnLeft
-    } else {
-        Motors::TurnRight
     }
 }
 

@@ -54,6 +54,25 @@ pub enum Motion {
         turn_min: f64,
         turn_max: f64,
     },
+    /// A user-defined motion machine (`motion { ... }`), run by [`super::walk`].
+    Machine(MotionProgram),
+}
+
+/// A compiled motion machine: robots start in state 0.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MotionProgram {
+    pub states: Vec<MotionStep>,
+    pub names: Vec<String>,
+    /// (decision state, motion state): entering the decision state puts the motion machine
+    /// into the motion state.
+    pub when: Vec<(u32, usize)>,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MotionStep {
+    pub action: crate::ast::MotorAction,
+    /// The duration, uniform in [lo, hi] ticks, and the next state (`None`: for ever).
+    pub then: Option<(f64, f64, usize)>,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -161,7 +161,7 @@ impl<'a> Sim<'a> {
                     right: setup.noise.bias_mean + setup.noise.bias_sd * rng.normal(),
                 };
                 let mut r = Robot::new(s, bias, program, rng);
-                r.start(&setup.motion);
+                r.start(&setup.motion, rng);
                 r
             })
             .collect();
@@ -295,9 +295,14 @@ impl<'a> Sim<'a> {
             quantum: setup.probability_quantum,
         };
         for (i, robot) in self.robots.iter_mut().enumerate() {
-            let message =
-                self.ark
-                    .message(i, self.poses[i], robot.led_red, self.t, &self.sites, rng);
+            let message = self.ark.message(
+                i,
+                self.poses[i],
+                robot.led == crate::agents::program::RED,
+                self.t,
+                &self.sites,
+                rng,
+            );
             let before = robot.state;
             // At most 4 packets per step, the ARK's first.
             let room = ir::MAX_RX - usize::from(message.is_some());
@@ -335,6 +340,7 @@ impl<'a> Sim<'a> {
                     y: p.y,
                     theta: p.theta,
                     state: r.state,
+                    led: r.led,
                 })
                 .collect();
             self.tracks.push((time, robots));

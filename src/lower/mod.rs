@@ -5,6 +5,7 @@
 
 pub mod ex;
 pub mod interval;
+mod motion;
 mod plan;
 mod points;
 mod robots;

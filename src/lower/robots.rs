@@ -497,6 +497,7 @@ fn motion(lw: &mut Lowerer) -> Option<Motion> {
                 turn_max: hi * TICKS,
             })
         }
+        Some(MotionSpec::Machine(m)) => super::motion::machine(lw, &m).map(Motion::Machine),
     }
 }
 
@@ -614,6 +615,7 @@ pub(super) fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Opti
         return None;
     }
     let share = share(lw, &robot, &state_site, sites, estimate_let)?;
+    let leds = super::motion::leds(lw, &robot, states.len())?;
     let mut rules_from = vec![Vec::new(); states.len()];
     for (k, r) in rules.iter().enumerate() {
         rules_from[r.from as usize].push(k as u32);
@@ -632,6 +634,7 @@ pub(super) fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Opti
         combine_by_coin: robot.combine_by_coin,
         reestimate: robot.reestimate,
         listen_while_resampling: robot.listen_while_resampling,
+        leds,
     })
 }
 

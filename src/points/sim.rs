@@ -406,6 +406,7 @@ impl<'a> Sim<'a> {
                     y: a.y,
                     theta: a.hy.atan2(a.hx),
                     state: a.state,
+                    led: [0, 0, 0],
                 })
                 .collect();
             self.tracks.push((time, agents));

@@ -28,7 +28,7 @@ pub struct RunResult {
     pub samples: Vec<(f64, Vec<f64>)>,
     pub final_state: Vec<i64>,
     /// Robot poses on the tracking grid (kilobot back-end with `track every`): per time,
-    /// per robot (x, y, heading, state).
+    /// per robot (x, y, heading, state, LED).
     pub tracks: Vec<(f64, Vec<TrackedRobot>)>,
 }
 
@@ -39,6 +39,8 @@ pub struct TrackedRobot {
     pub y: f64,
     pub theta: f64,
     pub state: u32,
+    /// The LED colour (kilobot back-end; off elsewhere).
+    pub led: [u8; 3],
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -1,0 +1,214 @@
+//! Lowering of what a Kilobot shows and how it explores: a `motion { ... }` machine
+//! becomes a [`MotionProgram`] (durations in Kilobot ticks, state names resolved), and the
+//! robot block's `led` entries become a colour per decision state.
+//!
+//! Errors name the entry and point at it: a motion state defined twice, a `then` or `when`
+//! naming no motion state (with a did-you-mean), a negative or inverted duration, an
+//! unknown colour, an LED channel outside 0..3.
+
+use super::{Lowerer, plan::species_ref};
+use crate::agents::program::{COLOURS, Rgb};
+use crate::ast::{self, Duration, LedColour};
+use crate::diagnostic::Diagnostic;
+use crate::kilobot::setup::{MotionProgram, MotionStep};
+
+/// Kilobot clock, ticks per second.
+const TICKS: f64 = 31.0;
+
+pub(super) fn machine(lw: &mut Lowerer, m: &ast::MotionMachine) -> Option<MotionProgram> {
+    if m.states.is_empty() {
+        lw.error(
+            Diagnostic::error("SW017", "the motion machine has no states")
+                .at(m.span, "empty motion machine")
+                .help("add a state such as `walk: forward for 10 s then spin`"),
+        );
+        return None;
+    }
+    let names: Vec<String> = m.states.iter().map(|s| s.name.node.clone()).collect();
+    let mut ok = true;
+    for (k, s) in m.states.iter().enumerate() {
+        if let Some(first) = m.states[..k].iter().find(|o| o.name.node == s.name.node) {
+            lw.error(
+                Diagnostic::error(
+                    "SW017",
+                    format!("motion state `{}` is defined twice", s.name.node),
+                )
+                .at(s.name.span, "second definition")
+                .at(first.name.span, "first definition"),
+            );
+            ok = false;
+        }
+    }
+    let mut states = Vec::new();
+    for s in &m.states {
+        let then = match &s.then {
+            None => Some(None),
+            Some((d, next)) => duration(lw, d, &s.name.node)
+                .zip(state_named(lw, &names, next))
+                .map(|((lo, hi), k)| Some((lo, hi, k))),
+        };
+        match then {
+            Some(then) => states.push(MotionStep {
+                action: s.action,
+                then,
+            }),
+            None => ok = false,
+        }
+    }
+    let mut when = Vec::new();
+    for w in &m.whens {
+        let Some(to) = state_named(lw, &names, &w.to) else {
+            ok = false;
+            continue;
+        };
+        let Some(tuples) = lw.enumerate(&w.binders) else {
+            ok = false;
+            continue;
+        };
+        for tuple in tuples {
+            match lw.with_indices(&w.binders, &tuple, |lw| species_ref(lw, &w.state)) {
+                Some(state) => when.push((state, to)),
+                None => ok = false,
+            }
+        }
+    }
+    ok.then_some(MotionProgram {
+        states,
+        names,
+        when,
+    })
+}
+
+/// A state's duration in ticks, as (lo, hi) of a uniform draw (lo = hi when fixed).
+fn duration(lw: &mut Lowerer, d: &Duration, state: &str) -> Option<(f64, f64)> {
+    let what = format!("the duration of motion state `{state}`");
+    match d {
+        Duration::Fixed(e) => {
+            let v = non_negative(lw, e, &what)?;
+            Some((v * TICKS, v * TICKS))
+        }
+        Duration::Uniform(lo, hi) => {
+            let (l, h) = (non_negative(lw, lo, &what)?, non_negative(lw, hi, &what)?);
+            if h < l {
+                lw.error(
+                    Diagnostic::error(
+                        "SW008",
+                        format!("{what}: the longest ({h} s) is shorter than the shortest ({l} s)"),
+                    )
+                    .at(hi.span, "below the shortest")
+                    .help("write `uniform(shortest, longest)`"),
+                );
+                return None;
+            }
+            Some((l * TICKS, h * TICKS))
+        }
+    }
+}
+
+fn non_negative(lw: &mut Lowerer, e: &ast::Expr, what: &str) -> Option<f64> {
+    let v = lw.constant(e, what)?;
+    if v >= 0.0 {
+        return Some(v);
+    }
+    lw.error(
+        Diagnostic::error(
+            "SW008",
+            format!("{what} must be at least 0, but it is {v} s"),
+        )
+        .at(e.span, "negative"),
+    );
+    None
+}
+
+fn state_named(lw: &mut Lowerer, names: &[String], name: &ast::Ident) -> Option<usize> {
+    if let Some(k) = names.iter().position(|n| *n == name.node) {
+        return Some(k);
+    }
+    let mut d = Diagnostic::error(
+        "SW017",
+        format!("the motion machine has no state `{}`", name.node),
+    )
+    .at(name.span, "not a motion state");
+    d = match crate::check::suggest(&name.node, names.iter().map(String::as_str)) {
+        Some(s) => d.help(format!("did you mean `{s}`?")),
+        None => {
+            let mut distinct: Vec<&str> = vec![];
+            for n in names {
+                if !distinct.contains(&n.as_str()) {
+                    distinct.push(n);
+                }
+            }
+            d.help(format!("motion states: {}", distinct.join(", ")))
+        }
+    };
+    lw.error(d);
+    None
+}
+
+/// Per decision state, its LED colour from the robot block's `led` entries.
+pub(super) fn leds(
+    lw: &mut Lowerer,
+    robot: &ast::RobotBlock,
+    states: usize,
+) -> Option<Vec<Option<Rgb>>> {
+    let mut out = vec![None; states];
+    let mut ok = true;
+    for led in &robot.leds {
+        let Some(tuples) = lw.enumerate(&led.binders) else {
+            ok = false;
+            continue;
+        };
+        for tuple in tuples {
+            let got = lw.with_indices(&led.binders, &tuple, |lw| {
+                let state = species_ref(lw, &led.state)?;
+                Some((state, colour(lw, &led.colour)?))
+            });
+            match got {
+                Some((state, c)) => out[state as usize] = Some(c),
+                None => ok = false,
+            }
+        }
+    }
+    ok.then_some(out)
+}
+
+fn colour(lw: &mut Lowerer, c: &LedColour) -> Option<Rgb> {
+    match c {
+        LedColour::Named(name) => {
+            if let Some((_, rgb)) = COLOURS.iter().find(|(n, _)| *n == name.node) {
+                return Some(*rgb);
+            }
+            let names = COLOURS.iter().map(|(n, _)| *n);
+            let mut d = Diagnostic::error("SW017", format!("unknown LED colour `{}`", name.node))
+                .at(name.span, "not a colour");
+            d = match crate::check::suggest(&name.node, names.clone()) {
+                Some(s) => d.help(format!("did you mean `{s}`?")),
+                None => d.help(format!(
+                    "colours: {}, or rgb(r, g, b) with channels 0..3",
+                    names.collect::<Vec<_>>().join(", ")
+                )),
+            };
+            lw.error(d);
+            None
+        }
+        LedColour::Rgb(ch) => {
+            let mut rgb = [0u8; 3];
+            for (slot, e) in rgb.iter_mut().zip(ch.iter()) {
+                let v = lw.constant(e, "an LED channel")?;
+                if !(0.0..=3.0).contains(&v) || v.fract() != 0.0 {
+                    lw.error(
+                        Diagnostic::error(
+                            "SW008",
+                            format!("an LED channel must be 0, 1, 2 or 3, but it is {v}"),
+                        )
+                        .at(e.span, "out of range")
+                        .help("a Kilobot LED has 2 bits per channel"),
+                    );
+                    return None;
+                }
+                *slot = v as u8;
+            }
+            Some(rgb)
+        }
+    }
+}
