@@ -342,6 +342,8 @@ pub enum Trigger {
     Message(SpeciesRef),
     /// `on discovery(i)`: the robot finds option i.
     Discovery(Expr),
+    /// `on arrival`: the robot has reached its navigation goal (robot back-ends only).
+    Arrival(Span),
 }
 
 /// `transition name[binders]: A -> B on ... rate r`
@@ -422,6 +424,8 @@ pub struct Estimate {
     pub noise: Expr,
     pub low: Expr,
     pub high: Expr,
+    /// `step q`: estimates are rounded down to a multiple of q.
+    pub step: Option<Expr>,
 }
 
 /// `after recruit resample` / `after discover go away 50 cm`

@@ -477,12 +477,14 @@ impl Cx {
         let trigger = if next.as_rule() == Rule::trigger {
             let t = next.into_inner().next().unwrap();
             next = inner.next().unwrap();
-            let is_message = t.as_rule() == Rule::on_message;
-            let arg = t.into_inner().next().unwrap();
-            Some(if is_message {
-                Trigger::Message(self.species_ref(arg))
-            } else {
-                Trigger::Discovery(self.expr(arg))
+            let rule = t.as_rule();
+            let tspan = self.span(&t);
+            Some(match rule {
+                Rule::on_arrival => Trigger::Arrival(tspan),
+                Rule::on_message => {
+                    Trigger::Message(self.species_ref(t.into_inner().next().unwrap()))
+                }
+                _ => Trigger::Discovery(self.expr(t.into_inner().next().unwrap())),
             })
         } else {
             None
@@ -763,6 +765,7 @@ impl Cx {
                     let noise = self.expr(ei.next().unwrap());
                     let low = self.expr(ei.next().unwrap());
                     let high = self.expr(ei.next().unwrap());
+                    let step = ei.next().map(|e| self.expr(e));
                     if r.estimate.is_some() {
                         self.duplicate(espan, "an estimate");
                     }
@@ -771,6 +774,7 @@ impl Cx {
                         noise,
                         low,
                         high,
+                        step,
                     });
                 }
                 Rule::r_after => {

@@ -1,7 +1,8 @@
 //! Motion machines (`motion { ... }`) and LED colours (`led: C green`) on the kilobot
 //! back-end: the machine that spells out the built-in random walk runs it exactly, a `when`
 //! entry stops robots as they commit while the others keep driving, and every tracked LED
-//! is its state's colour.
+//! is its state's colour. And `on arrival` transitions (goal reached) on the kilobot and
+//! points back-ends.
 
 mod common;
 
@@ -97,5 +98,64 @@ fn robots_stop_when_they_commit_and_show_their_state_colour() {
     assert!(
         moving_seconds > 30,
         "only {moving_seconds} robot-seconds of driving"
+    );
+}
+
+/// `transition home: Away -> There on arrival rate 1` fires once a robot has reached the
+/// point it was sent to (`after leave go to`), and not before: on the kilobot back-end 8
+/// robots all end in `There` near the goal, and at every tracked time a robot in `There`
+/// is within 15 cm of it; on the points back-end (20 agents, walled 1 m arena) the same
+/// behaviour file sends every agent there too. A transition on arrival cannot run on ssa.
+#[test]
+fn on_arrival_fires_when_the_goal_is_reached() {
+    let behaviour = "behaviour b {\n  states Home = N, Away, There\n\
+                     transition leave: Home -> Away rate 1\n\
+                     transition home: Away -> There on arrival rate 1\n\
+                     robot {\n    update every 10 ticks\n    after leave go to (0.8 m, 0.8 m)\n  }\n}\n";
+    let kilobot = format!(
+        "param N = 8\n{behaviour}experiment {{\n  backend kilobot\n  arena 1 m by 1 m\n\
+         place uniform margin 5 cm\n  track every 10 s\n  stop when t >= 4 min\n\
+         replicates 1\n  seed 5\n}}\n"
+    );
+    let x = common::prepare_text("arrival_kilobot.swarm", &kilobot);
+    let r = experiment::run(&x, 1, false).unwrap();
+    let run = &r.runs[0][0];
+    assert_eq!(run.final_state, vec![0, 0, 8], "every robot arrived");
+    let mut there_early = 0;
+    for (t, robots) in &run.tracks {
+        for (k, p) in robots.iter().enumerate() {
+            if p.state == 2 {
+                let d = (p.x - 0.8).hypot(p.y - 0.8);
+                assert!(
+                    d < 0.15,
+                    "robot {k} is There at t = {t} but {d:.3} m from the goal"
+                );
+                there_early += usize::from(*t < 120.0);
+            }
+        }
+    }
+    assert!(there_early < 8 * 12, "robots arrived implausibly early");
+    let points = format!(
+        "param N = 20\n{behaviour}experiment {{\n  backend points\n  arena 1 m by 1 m\n\
+         points {{ torus = 0 }}\n  stop when t >= 400 steps\n  replicates 1\n  seed 5\n}}\n"
+    );
+    let x = common::prepare_text("arrival_points.swarm", &points);
+    let r = experiment::run(&x, 1, false).unwrap();
+    assert_eq!(
+        r.runs[0][0].final_state,
+        vec![0, 0, 20],
+        "every agent arrived"
+    );
+    let ssa =
+        format!("param N = 8\n{behaviour}experiment {{\n  backend ssa\n  stop when t >= 1 s\n}}\n");
+    let path = common::root().join("scenarios").join("arrival_ssa.swarm");
+    let loaded = swarmlang::loader::load_source(&path, ssa).unwrap();
+    let checked = swarmlang::check::check(&loaded);
+    let errors = swarmlang::check_errors(&checked);
+    assert!(
+        errors
+            .iter()
+            .any(|d| d.message.contains("`on arrival` needs a robot back-end")),
+        "{errors:?}"
     );
 }

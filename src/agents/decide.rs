@@ -3,7 +3,8 @@
 //!
 //! Rules of the agent's state are grouped by trigger: *individual* (on discovery of the
 //! site found), *social* (on a message from the state of the message heard) and
-//! *spontaneous*. Each group draws once: rule k of the group fires when the uniform draw
+//! *spontaneous* (with the `on arrival` rules, enabled only at the first update after the
+//! agent reached its navigation goal). Each group draws once: rule k of the group fires when the uniform draw
 //! falls in its slice of the cumulative probabilities min(1, scale * rate).
 //!
 //! - Default order (the thesis's CDCI code): the spontaneous and individual rules share
@@ -38,6 +39,8 @@ pub struct View {
     pub estimate: f64,
     pub found: Option<Found>,
     pub heard: Option<Message>,
+    /// The agent has reached its navigation goal since its last update.
+    pub arrived: bool,
     pub t: f64,
     /// Probability grid of the thesis's C code (0 = exact); see [`probability`].
     pub quantum: f64,
@@ -70,7 +73,7 @@ pub fn decide_social(p: &Program, v: &View, rng: &mut Stream) -> Option<Choice> 
 fn decide_in_order(p: &Program, v: &View, rng: &mut Stream) -> Option<Choice> {
     let u = rng.uniform();
     let first = draw(p, v, u, |t| {
-        matches!(t, RuleTrigger::Spontaneous)
+        matches!(t, RuleTrigger::Spontaneous | RuleTrigger::Arrival)
             || matches!((t, v.found), (RuleTrigger::Discovery(s), Some(f)) if s == f.site)
     });
     first.or_else(|| {
@@ -101,7 +104,9 @@ fn decide_by_coin(p: &Program, v: &View, rng: &mut Stream) -> Option<Choice> {
     };
     changed.or_else(|| {
         let u = rng.uniform();
-        draw(p, v, u, |t| t == RuleTrigger::Spontaneous)
+        draw(p, v, u, |t| {
+            matches!(t, RuleTrigger::Spontaneous | RuleTrigger::Arrival)
+        })
     })
 }
 
@@ -117,6 +122,8 @@ fn draw(p: &Program, v: &View, u: f64, select: impl Fn(RuleTrigger) -> bool) -> 
         // The context each trigger gives the rate (see `Rule::rate`).
         let (context, estimate) = match (r.trigger, v.found, v.heard) {
             (RuleTrigger::Spontaneous, _, _) => ([v.estimate, 0.0], v.estimate),
+            // An arrival rule is a spontaneous one enabled by the arrival.
+            (RuleTrigger::Arrival, _, _) if v.arrived => ([v.estimate, 0.0], v.estimate),
             (RuleTrigger::Discovery(_), Some(f), _) => ([f.estimate, v.estimate], f.estimate),
             (RuleTrigger::Message(s), _, Some(m)) if s == m.sender_state => {
                 ([v.estimate, m.estimate], m.estimate)
@@ -153,12 +160,23 @@ pub fn estimate_after(p: &Program, to: u32, estimate: f64) -> f64 {
     }
 }
 
-/// A noisy estimate of a quality, clipped to the estimate's range (exact without an
-/// `estimate` entry).
+/// A noisy estimate of a quality, clipped to the estimate's range and, with a `step`,
+/// rounded down to its grid (still within the range; exact without an `estimate` entry).
 pub fn sense(p: Option<&Program>, quality: f64, rng: &mut Stream) -> f64 {
     match p.and_then(|p| p.estimate) {
-        Some(e) => (quality + e.noise * rng.normal()).clamp(e.low, e.high),
+        Some(e) => clip(&e, quality + e.noise * rng.normal()),
         None => quality,
+    }
+}
+
+/// A raw estimate clipped to the range and rounded down to the step's grid.
+fn clip(e: &super::program::EstimateSpec, v: f64) -> f64 {
+    let v = v.clamp(e.low, e.high);
+    if e.step > 0.0 {
+        // The small tolerance keeps 0.3 / 0.1 = 2.9999... on 0.3.
+        ((v / e.step + 1e-9).floor() * e.step).clamp(e.low, e.high)
+    } else {
+        v
     }
 }
 
@@ -176,6 +194,26 @@ pub fn probability(scale: f64, rate: f64, quantum: f64) -> f64 {
 
 #[cfg(test)]
 mod tests {
+    /// `estimate v noise s within 0.1 to 10 step 0.1`: the thesis's (uint8)(10 v), clipped
+    /// first (so a negative draw gives the lower bound, not undefined behaviour).
+    #[test]
+    fn estimates_are_clipped_then_rounded_down_to_the_step() {
+        use super::clip;
+        let e = crate::agents::program::EstimateSpec {
+            noise: 1.0,
+            low: 0.1,
+            high: 10.0,
+            step: 0.1,
+        };
+        let close = |a: f64, b: f64| (a - b).abs() < 1e-12;
+        assert!(close(clip(&e, 9.87), 9.8));
+        assert!(close(clip(&e, 0.3), 0.3));
+        assert!(close(clip(&e, -2.0), 0.1));
+        assert!(close(clip(&e, 12.0), 10.0));
+        assert!(close(clip(&e, 0.05), 0.1));
+        let exact = crate::agents::program::EstimateSpec { step: 0.0, ..e };
+        assert_eq!(clip(&exact, 9.87), 9.87);
+    }
     #[test]
     fn quantised_probabilities_follow_the_thesis_code() {
         use super::probability;

@@ -68,6 +68,8 @@ pub struct EstimateSpec {
     pub noise: f64,
     pub low: f64,
     pub high: f64,
+    /// Estimates are rounded down to a multiple of this (0 = exact).
+    pub step: f64,
 }
 
 #[derive(Clone, Debug, PartialEq)]
@@ -92,6 +94,8 @@ pub enum RuleTrigger {
     Discovery(usize),
     /// The robot's last message came from a robot in this state.
     Message(u32),
+    /// The robot has reached its navigation goal since its last update (`on arrival`).
+    Arrival,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -30,7 +30,9 @@ fn reaction(b: &Behaviour, t: &Transition, errors: &mut Vec<Diagnostic>) -> Opti
         species: r.clone(),
     };
     let (reactants, products) = match &t.trigger {
-        None | Some(Trigger::Discovery(_)) => (vec![term(&t.from)], vec![term(&t.to)]),
+        None | Some(Trigger::Discovery(_)) | Some(Trigger::Arrival(_)) => {
+            (vec![term(&t.from)], vec![term(&t.to)])
+        }
         Some(Trigger::Message(sender)) => {
             ok &= is_state(b, sender, errors);
             (

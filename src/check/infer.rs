@@ -378,6 +378,9 @@ impl<'a> Inferer<'a> {
             self.constant(&est.noise, Want::AnyNum, "the estimate's noise");
             self.constant(&est.low, Want::AnyNum, "the estimate's lower bound");
             self.constant(&est.high, Want::AnyNum, "the estimate's upper bound");
+            if let Some(s) = &est.step {
+                self.constant(s, Want::AnyNum, "the estimate's step");
+            }
         }
         for a in &r.after {
             match &a.action {

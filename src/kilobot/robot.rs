@@ -46,6 +46,8 @@ pub struct Robot {
     last_broadcast: f64,
     discovered: Option<(usize, f64)>,
     last_message: Option<Message>,
+    /// Reached its navigation goal since the last update (`on arrival` rules).
+    arrived: bool,
 }
 
 /// What a robot's step needs to know of the world.
@@ -88,6 +90,7 @@ impl Robot {
             last_broadcast: broadcast,
             discovered: None,
             last_message: None,
+            arrived: false,
         }
     }
 
@@ -183,6 +186,7 @@ impl Robot {
         }
         self.discovered = None;
         self.last_message = None;
+        self.arrived = false;
     }
 
     /// On the way to resample (`listen while resampling`): only the message rules.
@@ -205,6 +209,7 @@ impl Robot {
                 .filter(|_| with_found)
                 .map(|(site, estimate)| Found { site, estimate }),
             heard: self.last_message,
+            arrived: self.arrived,
             t: cx.t,
             quantum: cx.quantum,
         }
@@ -305,6 +310,7 @@ impl Robot {
         if (x, y) == (gx, gy) {
             match goal {
                 Goal::Away { .. } => {
+                    self.arrived = true;
                     self.goal = None;
                     self.steer = None;
                     self.walk = self.walk.resume(cx.motion, cx.ticks, rng);

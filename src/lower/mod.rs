@@ -58,6 +58,15 @@ pub fn lower(model: &Model, params: &ParamValues, backend: &str) -> Result<Plan,
                 .help("use `backend points` or `backend kilobot`, or stop on the state itself"),
         );
     }
+    if backend == "ssa"
+        && let Some(span) = arrival_transition(model)
+    {
+        lw.error(
+            Diagnostic::error("SW016", "`on arrival` needs a robot back-end")
+                .at(span, "transition on arriving at a goal")
+                .help("arrival is an event of a navigating robot: use `backend kilobot` or `backend points`"),
+        );
+    }
     if backend == "points" {
         plan.points = points::build(&mut lw, &plan).map(Box::new);
     }
@@ -75,6 +84,18 @@ pub fn lower(model: &Model, params: &ParamValues, backend: &str) -> Result<Plan,
     } else {
         Err(lw.errors)
     }
+}
+
+/// The first transition triggered `on arrival`, if any.
+fn arrival_transition(model: &Model) -> Option<Span> {
+    model
+        .behaviours
+        .iter()
+        .flat_map(|b| &b.transitions)
+        .find_map(|t| match t.trigger {
+            Some(crate::ast::Trigger::Arrival(span)) => Some(span),
+            _ => None,
+        })
 }
 
 /// The ssa back-end keeps no trailing averages: where the experiment uses one, if it does.

@@ -548,6 +548,10 @@ pub(super) fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Opti
             noise: at_least(lw, &e.noise, "the estimate's noise", 0.0)?,
             low: lw.constant(&e.low, "the estimate's lower bound")?,
             high: lw.constant(&e.high, "the estimate's upper bound")?,
+            step: match &e.step {
+                Some(s) => positive(lw, s, "the estimate's step")?,
+                None => 0.0,
+            },
         }),
         None => None,
     };
@@ -699,7 +703,7 @@ fn estimate_slots(
                 slots.push((sites[site].index.clone(), 1));
             }
         }
-        RuleTrigger::Spontaneous => {}
+        RuleTrigger::Spontaneous | RuleTrigger::Arrival => {}
     }
     if let Some(site) = state_site[from as usize]
         && !slots.iter().any(|(t, _)| *t == sites[site].index)
@@ -765,6 +769,7 @@ fn shape(
     let trigger = match &t.trigger {
         None => RuleTrigger::Spontaneous,
         Some(Trigger::Message(sender)) => RuleTrigger::Message(species_ref(lw, sender)?),
+        Some(Trigger::Arrival(_)) => RuleTrigger::Arrival,
         Some(Trigger::Discovery(e)) => {
             let i = lw.index(e)?;
             match sites.iter().position(|s| s.index == [i]) {

@@ -65,6 +65,8 @@ struct Agent {
     state: u32,
     estimate: f64,
     goal: Option<Goal>,
+    /// Reached its `go to` / `go away` point since its last decision (`on arrival`).
+    arrived: bool,
 }
 
 struct Sim<'a> {
@@ -124,6 +126,7 @@ impl<'a> Sim<'a> {
                     state,
                     estimate,
                     goal: None,
+                    arrived: false,
                 }
             })
             .collect();
@@ -201,6 +204,7 @@ impl<'a> Sim<'a> {
             }
         } else {
             let view = self.view(i, found, heard, t);
+            self.agents[i].arrived = false;
             if let Some(c) = decide::decide(self.program, &view, rng) {
                 self.take(i, c, rng);
                 // A recruit sets off for the option in the same step (DeMaMAS's
@@ -287,6 +291,7 @@ impl<'a> Sim<'a> {
             estimate: a.estimate,
             found,
             heard,
+            arrived: a.arrived,
             t,
             quantum: 0.0,
         }
@@ -351,6 +356,7 @@ impl<'a> Sim<'a> {
                 let a = &self.agents[i];
                 if self.grid.distance2((a.x, a.y), (x, y)) <= s.step_length * s.step_length {
                     self.agents[i].goal = None;
+                    self.agents[i].arrived = true;
                 } else {
                     self.head_for(i, x, y);
                 }
