@@ -315,9 +315,17 @@ pub struct Site {
     pub binders: Binders,
     /// `None` for `at random`: each run places the site uniformly, not overlapping others.
     pub at: Option<(Expr, Expr)>,
-    pub radius: Expr,
+    pub shape: SiteShape,
     pub quality: Expr,
     pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum SiteShape {
+    /// `radius r`: a disc.
+    Radius(Expr),
+    /// `size w by h`: an axis-aligned rectangle centred at the site's point.
+    Size(Expr, Expr),
 }
 
 /// `at 25 s: X = 50`

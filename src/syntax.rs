@@ -573,13 +573,20 @@ impl Cx {
                         let x0 = self.expr(next);
                         Some((x0, self.expr(ei.next().unwrap())))
                     };
-                    let radius = self.expr(ei.next().unwrap());
+                    let sh = ei.next().unwrap();
+                    let shape = if sh.as_rule() == Rule::site_size {
+                        let mut wh = sh.into_inner();
+                        let w = self.expr(wh.next().unwrap());
+                        SiteShape::Size(w, self.expr(wh.next().unwrap()))
+                    } else {
+                        SiteShape::Radius(self.expr(sh.into_inner().next().unwrap()))
+                    };
                     let quality = self.expr(ei.next().unwrap());
                     x.world.sites.push(Site {
                         name,
                         binders,
                         at,
-                        radius,
+                        shape,
                         quality,
                         span: espan,
                     });

@@ -158,3 +158,42 @@ fn adaptation_falls_as_the_communication_range_grows() {
         "C_r = 0.05: {near} adapted; C_r = 0.5: {far} (z = {z:.2})"
     );
 }
+
+/// A rectangular area (`site nest at (0.5 m, 0.5 m) size 40 cm by 10 cm`) is found only
+/// inside it: 300 agents on the torus commit on first entering it (probability 1), and every
+/// agent that commits in a step started that step within the rectangle (tracked every
+/// step), and many commit more than 5 cm from its centre along x (it is 40 cm wide, not a
+/// 10 cm disc).
+#[test]
+fn a_rectangular_area_is_found_only_inside_it() {
+    let text = "behaviour b {\n  states U = 300, C[i in 1..1]\n\
+                transition find[i in 1..1]: U -> C[i] on discovery(i) rate 1\n}\n\
+                experiment {\n  backend points\n  arena 1 m by 1 m\n\
+                site nest[i in 1..1] at (0.5 m, 0.5 m) size 40 cm by 10 cm quality 1\n\
+                track every 1 steps\n  stop when t >= 300 steps\n  replicates 1\n  seed 3\n}\n";
+    let x = common::prepare_text("rect_area.swarm", text);
+    let r = experiment::run(&x, 1, false).unwrap();
+    let tracks = &r.runs[0][0].tracks;
+    let (mut commits, mut off_axis) = (0, 0);
+    for pair in tracks.windows(2) {
+        let ((_, before), (t, after)) = (&pair[0], &pair[1]);
+        for (k, (b, a)) in before.iter().zip(after).enumerate() {
+            if b.state == 0 && a.state == 1 {
+                let (dx, dy) = ((b.x - 0.5).abs(), (b.y - 0.5).abs());
+                assert!(
+                    dx <= 0.2 + 1e-12 && dy <= 0.05 + 1e-12,
+                    "agent {k} committed at step {t} from ({:.3}, {:.3}), outside the area",
+                    b.x,
+                    b.y
+                );
+                commits += 1;
+                off_axis += usize::from(dx > 0.05);
+            }
+        }
+    }
+    assert!(commits > 50, "only {commits} agents found the area");
+    assert!(
+        off_axis > 10,
+        "only {off_axis} found it away from its centre"
+    );
+}

@@ -13,8 +13,25 @@ pub struct SiteSpec {
     pub y: f64,
     /// Placed uniformly at random in each run (`site ... at random`); `x`, `y` unused.
     pub random: bool,
+    /// A disc's radius; for a rectangle, the radius of the circle around it (what the
+    /// placement keeps clear).
     pub radius: f64,
+    /// A rectangle's half width and half height (`size w by h`); `None` for a disc.
+    pub half: Option<(f64, f64)>,
     pub quality: f64,
+}
+
+impl SiteSpec {
+    /// Is a point at offset (dx, dy) from the site's centre inside it? `strict`: on the
+    /// boundary counts as outside (the ARK's test), otherwise as inside (DeMaMAS's).
+    pub fn contains(&self, dx: f64, dy: f64, strict: bool) -> bool {
+        match self.half {
+            Some((hw, hh)) if strict => dx.abs() < hw && dy.abs() < hh,
+            Some((hw, hh)) => dx.abs() <= hw && dy.abs() <= hh,
+            None if strict => dx * dx + dy * dy < self.radius * self.radius,
+            None => dx * dx + dy * dy <= self.radius * self.radius,
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -174,8 +191,26 @@ pub fn place_random(
 mod tests {
     use super::*;
 
+    /// Discs and rectangles, with the boundary inside (DeMaMAS) or outside (the ARK).
+    #[test]
+    fn sites_contain_points_by_shape_and_boundary_rule() {
+        let disc = SiteSpec {
+            radius: 0.5,
+            ..spec(1.0, false)
+        };
+        assert!(disc.contains(0.0, -0.5, false) && !disc.contains(0.0, -0.5, true));
+        assert!(disc.contains(0.25, 0.25, true) && !disc.contains(0.375, 0.375, false));
+        let rect = SiteSpec {
+            half: Some((0.25, 0.0625)),
+            ..spec(1.0, false)
+        };
+        assert!(rect.contains(0.2, -0.05, true) && rect.contains(-0.25, 0.0625, false));
+        assert!(!rect.contains(-0.25, 0.0, true) && !rect.contains(0.0, 0.07, false));
+    }
+
     fn spec(q: f64, random: bool) -> SiteSpec {
         SiteSpec {
+            half: None,
             name: "s".into(),
             index: vec![1],
             x: 0.5,

@@ -267,7 +267,15 @@ impl<'a> Inferer<'a> {
                     cx.constant(x, length, "a site's x position");
                     cx.constant(y, length, "a site's y position");
                 }
-                cx.constant(&site.radius, length, "a site's radius");
+                match &site.shape {
+                    crate::ast::SiteShape::Radius(r) => {
+                        cx.constant(r, length, "a site's radius");
+                    }
+                    crate::ast::SiteShape::Size(w, h) => {
+                        cx.constant(w, length, "a site's width");
+                        cx.constant(h, length, "a site's height");
+                    }
+                }
                 cx.constant(&site.quality, Want::AnyNum, "a site's quality");
             });
         }

@@ -75,7 +75,7 @@ impl Ark {
                 continue;
             }
             let (dx, dy) = (pose.x - s.x, pose.y - s.y);
-            if dx * dx + dy * dy < s.radius * s.radius {
+            if s.contains(dx, dy, true) {
                 self.in_sites.push(k);
             }
         }

@@ -320,13 +320,35 @@ pub(super) fn sites(lw: &mut Lowerer) -> Vec<SiteSpec> {
                     ),
                     None => (f64::NAN, f64::NAN),
                 };
+                let (radius, half) = match &s.shape {
+                    ast::SiteShape::Radius(r) => (positive(lw, r, "a site's radius")?, None),
+                    ast::SiteShape::Size(w, h) => {
+                        let (w, h) = (
+                            positive(lw, w, "a site's width")?,
+                            positive(lw, h, "a site's height")?,
+                        );
+                        if s.at.is_none() {
+                            lw.error(
+                                Diagnostic::error(
+                                    "SW017",
+                                    "only disc sites can be placed at random",
+                                )
+                                .at(s.span, "a rectangular area `at random`")
+                                .help("give the area's centre, `at (x, y)`, or use `radius r`"),
+                            );
+                            return None;
+                        }
+                        (0.5 * w.hypot(h), Some((0.5 * w, 0.5 * h)))
+                    }
+                };
                 Some(SiteSpec {
                     name: display_name(&s.name.node, &tuple),
                     index: tuple.clone(),
                     x,
                     y,
                     random: s.at.is_none(),
-                    radius: positive(lw, &s.radius, "a site's radius")?,
+                    radius,
+                    half,
                     quality: lw.constant(&s.quality, "a site's quality")?,
                 })
             });

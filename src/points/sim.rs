@@ -442,7 +442,7 @@ fn in_site(setup: &PointsSetup, sites: &Sites, k: usize, x: f64, y: f64) -> bool
         dx = dx.min(setup.width - dx);
         dy = dy.min(setup.height - dy);
     }
-    dx * dx + dy * dy <= s.radius * s.radius
+    s.contains(dx, dy, false)
 }
 
 fn wrap(v: f64, len: f64) -> f64 {
