@@ -46,6 +46,19 @@ impl Diagnostic {
         }
     }
 
+    /// A name given twice: the error, pointing at the second definition and the first (one
+    /// shape for every "defined twice" of the checker and the lowering).
+    pub fn defined_twice(
+        code: &'static str,
+        message: impl Into<String>,
+        second: Span,
+        first: Span,
+    ) -> Self {
+        Self::error(code, message)
+            .at(second, "second definition")
+            .at(first, "first definition here")
+    }
+
     pub fn at(mut self, span: Span, text: impl Into<String>) -> Self {
         self.labels.push(Label {
             span,

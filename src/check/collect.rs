@@ -35,10 +35,13 @@ fn define(
 ) -> bool {
     if let Some(first) = defined_at.get(&name.node) {
         errors.push(
-            Diagnostic::error("SW002", format!("`{}` is defined twice", name.node))
-                .at(name.span, "second definition")
-                .at(*first, "first definition here")
-                .help("every parameter, species, function and observable needs its own name"),
+            Diagnostic::defined_twice(
+                "SW002",
+                format!("`{}` is defined twice", name.node),
+                name.span,
+                *first,
+            )
+            .help("every parameter, species, function and observable needs its own name"),
         );
         return false;
     }
@@ -180,14 +183,12 @@ fn add_behaviour(
 
 fn add_reaction(m: &mut Model, r: &ast::Reaction, errors: &mut Vec<Diagnostic>) {
     if let Some(first) = m.reactions.iter().find(|q| q.name.node == r.name.node) {
-        errors.push(
-            Diagnostic::error(
-                "SW002",
-                format!("reaction `{}` is defined twice", r.name.node),
-            )
-            .at(r.name.span, "second definition")
-            .at(first.name.span, "first definition here"),
-        );
+        errors.push(Diagnostic::defined_twice(
+            "SW002",
+            format!("reaction `{}` is defined twice", r.name.node),
+            r.name.span,
+            first.name.span,
+        ));
         return;
     }
     m.reactions.push(r.clone());

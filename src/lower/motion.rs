@@ -28,14 +28,12 @@ pub(super) fn machine(lw: &mut Lowerer, m: &ast::MotionMachine) -> Option<Motion
     let mut ok = true;
     for (k, s) in m.states.iter().enumerate() {
         if let Some(first) = m.states[..k].iter().find(|o| o.name.node == s.name.node) {
-            lw.error(
-                Diagnostic::error(
-                    "SW017",
-                    format!("motion state `{}` is defined twice", s.name.node),
-                )
-                .at(s.name.span, "second definition")
-                .at(first.name.span, "first definition"),
-            );
+            lw.error(Diagnostic::defined_twice(
+                "SW017",
+                format!("motion state `{}` is defined twice", s.name.node),
+                s.name.span,
+                first.name.span,
+            ));
             ok = false;
         }
     }

@@ -263,14 +263,12 @@ pub(super) fn settings_table(
             continue; // reported by the checker
         };
         if let Some(first) = given[..k].iter().find(|f| f.name.node == a.name.node) {
-            lw.error(
-                Diagnostic::error(
-                    "SW002",
-                    format!("{kind} setting `{}` is given twice", a.name.node),
-                )
-                .at(a.name.span, "second value")
-                .at(first.name.span, "first value here"),
-            );
+            lw.error(Diagnostic::defined_twice(
+                "SW002",
+                format!("{kind} setting `{}` is given twice", a.name.node),
+                a.name.span,
+                first.name.span,
+            ));
             ok = false;
             continue;
         }
