@@ -6,7 +6,8 @@
 //! naming no motion state (with a did-you-mean), a negative or inverted duration, an
 //! unknown colour, an LED channel outside 0..3.
 
-use super::{Lowerer, plan::species_ref};
+use super::Lowerer;
+use super::robots::{at_least, per_state};
 use crate::agents::program::{COLOURS, Rgb};
 use crate::ast::{self, Duration, LedColour};
 use crate::diagnostic::Diagnostic;
@@ -59,15 +60,9 @@ pub(super) fn machine(lw: &mut Lowerer, m: &ast::MotionMachine) -> Option<Motion
             ok = false;
             continue;
         };
-        let Some(tuples) = lw.enumerate(&w.binders) else {
-            ok = false;
-            continue;
-        };
-        for tuple in tuples {
-            match lw.with_indices(&w.binders, &tuple, |lw| species_ref(lw, &w.state)) {
-                Some(state) => when.push((state, to)),
-                None => ok = false,
-            }
+        match per_state(lw, &w.binders, &w.state, |_, _| Some(to)) {
+            Some(pairs) => when.extend(pairs),
+            None => ok = false,
         }
     }
     ok.then_some(MotionProgram {
@@ -82,11 +77,11 @@ fn duration(lw: &mut Lowerer, d: &Duration, state: &str) -> Option<(f64, f64)> {
     let what = format!("the duration of motion state `{state}`");
     match d {
         Duration::Fixed(e) => {
-            let v = non_negative(lw, e, &what)?;
+            let v = at_least(lw, e, &what, 0.0)?;
             Some((v * TICKS, v * TICKS))
         }
         Duration::Uniform(lo, hi) => {
-            let (l, h) = (non_negative(lw, lo, &what)?, non_negative(lw, hi, &what)?);
+            let (l, h) = (at_least(lw, lo, &what, 0.0)?, at_least(lw, hi, &what, 0.0)?);
             if h < l {
                 lw.error(
                     Diagnostic::error(
@@ -101,21 +96,6 @@ fn duration(lw: &mut Lowerer, d: &Duration, state: &str) -> Option<(f64, f64)> {
             Some((l * TICKS, h * TICKS))
         }
     }
-}
-
-fn non_negative(lw: &mut Lowerer, e: &ast::Expr, what: &str) -> Option<f64> {
-    let v = lw.constant(e, what)?;
-    if v >= 0.0 {
-        return Some(v);
-    }
-    lw.error(
-        Diagnostic::error(
-            "SW008",
-            format!("{what} must be at least 0, but it is {v} s"),
-        )
-        .at(e.span, "negative"),
-    );
-    None
 }
 
 fn state_named(lw: &mut Lowerer, names: &[String], name: &ast::Ident) -> Option<usize> {
@@ -152,19 +132,11 @@ pub(super) fn leds(
     let mut out = vec![None; states];
     let mut ok = true;
     for led in &robot.leds {
-        let Some(tuples) = lw.enumerate(&led.binders) else {
-            ok = false;
-            continue;
-        };
-        for tuple in tuples {
-            let got = lw.with_indices(&led.binders, &tuple, |lw| {
-                let state = species_ref(lw, &led.state)?;
-                Some((state, colour(lw, &led.colour)?))
-            });
-            match got {
-                Some((state, c)) => out[state as usize] = Some(c),
-                None => ok = false,
-            }
+        match per_state(lw, &led.binders, &led.state, |lw, _| {
+            colour(lw, &led.colour)
+        }) {
+            Some(cs) => cs.into_iter().for_each(|(s, c)| out[s as usize] = Some(c)),
+            None => ok = false,
         }
     }
     ok.then_some(out)

@@ -228,7 +228,7 @@ pub(super) fn positive(lw: &mut Lowerer, e: &ast::Expr, what: &str) -> Option<f6
     None
 }
 
-fn at_least(lw: &mut Lowerer, e: &ast::Expr, what: &str, min: f64) -> Option<f64> {
+pub(super) fn at_least(lw: &mut Lowerer, e: &ast::Expr, what: &str, min: f64) -> Option<f64> {
     let v = lw.constant(e, what)?;
     if v >= min {
         return Some(v);
@@ -662,6 +662,30 @@ pub(super) fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Opti
     })
 }
 
+/// For every state an entry names (`entry[i in 1..n]: C[i] ...`), the state and the
+/// entry's value for it; `None` if any instance fails (every failure is reported).
+pub(super) fn per_state<T>(
+    lw: &mut Lowerer,
+    binders: &ast::Binders,
+    state: &ast::SpeciesRef,
+    mut value: impl FnMut(&mut Lowerer, u32) -> Option<T>,
+) -> Option<Vec<(u32, T)>> {
+    let tuples = lw.enumerate(binders)?;
+    let mut out = Vec::with_capacity(tuples.len());
+    let mut ok = true;
+    for tuple in tuples {
+        let got = lw.with_indices(binders, &tuple, |lw| {
+            let s = species_ref(lw, state)?;
+            Some((s, value(lw, s)?))
+        });
+        match got {
+            Some(v) => out.push(v),
+            None => ok = false,
+        }
+    }
+    ok.then_some(out)
+}
+
 /// Per state, the probability that a robot in it sends its message: `share` entries (over
 /// the robot's own estimate), or always when there are none.
 fn share(
@@ -677,25 +701,20 @@ fn share(
     let mut out = vec![None; state_site.len()];
     let mut ok = true;
     for sh in &robot.share {
-        let Some(tuples) = lw.enumerate(&sh.binders) else {
-            ok = false;
-            continue;
-        };
-        for tuple in tuples {
-            let p = lw.with_indices(&sh.binders, &tuple, |lw| {
-                let state = species_ref(lw, &sh.state)?;
-                let own = state_site[state as usize]
-                    .map(|s| vec![(sites[s].index.clone(), 0)])
-                    .unwrap_or_default();
-                lw.estimate = estimate_let.map(|f| (f, own));
-                let ex = lw.ex(&sh.probability);
-                lw.estimate = None;
-                Some((state, finish_rate(lw, ex?, sh.probability.span)?))
-            });
-            match p {
-                Some((state, ex)) => out[state as usize] = Some(ex),
-                None => ok = false,
-            }
+        let probabilities = per_state(lw, &sh.binders, &sh.state, |lw, state| {
+            let own = state_site[state as usize]
+                .map(|s| vec![(sites[s].index.clone(), 0)])
+                .unwrap_or_default();
+            lw.estimate = estimate_let.map(|f| (f, own));
+            let ex = lw.ex(&sh.probability);
+            lw.estimate = None;
+            finish_rate(lw, ex?, sh.probability.span)
+        });
+        match probabilities {
+            Some(ps) => ps
+                .into_iter()
+                .for_each(|(s, ex)| out[s as usize] = Some(ex)),
+            None => ok = false,
         }
     }
     ok.then_some(out)
