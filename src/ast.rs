@@ -385,6 +385,8 @@ pub struct RobotBlock {
     /// `probability scale D`: a transition with rate r fires with probability D * r.
     pub scale: Option<Expr>,
     pub estimate: Option<Estimate>,
+    /// `memory visits = 0`: numbers each robot keeps.
+    pub memory: Vec<Memory>,
     pub after: Vec<After>,
     /// `share[i in 1..n]: C[i] probability p`: who sends messages, and how often.
     pub share: Vec<Share>,
@@ -436,11 +438,21 @@ pub struct Estimate {
     pub step: Option<Expr>,
 }
 
-/// `after recruit resample` / `after discover go away 50 cm`
+/// `memory visits = 0`: a number each robot keeps, starting at a constant value.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Memory {
+    pub name: Ident,
+    pub initial: Expr,
+}
+
+/// `after recruit resample` / `after discover go away 50 cm set visits = visits + 1`
 #[derive(Clone, Debug, PartialEq)]
 pub struct After {
     pub transition: Ident,
-    pub action: AfterAction,
+    /// Where the robot goes (`None`: it carries on as its motion says).
+    pub action: Option<AfterAction>,
+    /// `set name = value, ...`: memory changes, all read with the memory as it was.
+    pub sets: Vec<(Ident, Expr)>,
 }
 
 #[derive(Clone, Debug, PartialEq)]

@@ -168,13 +168,14 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         | Rule::r_broadcast
         | Rule::r_scale
         | Rule::r_estimate
+        | Rule::r_memory
         | Rule::r_after
         | Rule::r_share
         | Rule::r_combine
         | Rule::r_reestimate
         | Rule::r_listen
         | Rule::r_led => {
-            "a robot entry (update, broadcast, probability, estimate, after, share, combine, reestimate, listen, led)"
+            "a robot entry (update, broadcast, probability, estimate, memory, after, share, combine, reestimate, listen, led)"
         }
         Rule::led_rgb => {
             "a colour (off, red, green, blue, yellow, magenta, cyan, white or rgb(r, g, b))"
@@ -190,7 +191,10 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         Rule::motion_straight | Rule::motion_walk => {
             "`straight`, `random_walk(...)` or a motion machine `{ ... }`"
         }
-        Rule::go_away | Rule::go_to | Rule::resample => "`go away`, `go to` or `resample`",
+        Rule::go_away | Rule::go_to | Rule::resample | Rule::after_set => {
+            "`go away`, `go to`, `resample` or `set`"
+        }
+        Rule::memory_assign => "a memory change `name = value`",
         Rule::sweep_list => "`[`",
         Rule::sweep_range => "a range `a to b step c`",
         Rule::outcome_when | Rule::outcome_otherwise => "`when` or `otherwise`",
@@ -786,19 +790,33 @@ impl Cx {
                 }
                 Rule::r_after => {
                     let transition = self.ident(ei.next().unwrap());
-                    let act = ei.next().unwrap();
-                    let action = match act.as_rule() {
-                        Rule::go_away => {
-                            AfterAction::GoAway(self.expr(act.into_inner().next().unwrap()))
-                        }
-                        Rule::go_to => {
-                            let mut xy = act.into_inner();
-                            let x0 = self.expr(xy.next().unwrap());
-                            AfterAction::GoTo(x0, self.expr(xy.next().unwrap()))
-                        }
-                        _ => AfterAction::Resample,
+                    let mut after = After {
+                        transition,
+                        action: None,
+                        sets: Vec::new(),
                     };
-                    r.after.push(After { transition, action });
+                    for part in ei {
+                        match part.as_rule() {
+                            Rule::go_away => {
+                                let d = self.expr(part.into_inner().next().unwrap());
+                                after.action = Some(AfterAction::GoAway(d));
+                            }
+                            Rule::go_to => {
+                                let mut xy = part.into_inner();
+                                let x0 = self.expr(xy.next().unwrap());
+                                let y0 = self.expr(xy.next().unwrap());
+                                after.action = Some(AfterAction::GoTo(x0, y0));
+                            }
+                            Rule::resample => after.action = Some(AfterAction::Resample),
+                            _ => after.sets = self.memory_sets(part),
+                        }
+                    }
+                    r.after.push(after);
+                }
+                Rule::r_memory => {
+                    let name = self.ident(ei.next().unwrap());
+                    let initial = self.expr(ei.next().unwrap());
+                    r.memory.push(Memory { name, initial });
                 }
                 Rule::r_share => {
                     let (binders, next) = self.optional_binders(&mut ei);
@@ -851,6 +869,17 @@ impl Cx {
             }
         }
         r
+    }
+
+    /// `set a = x, b = y` after a transition.
+    fn memory_sets(&mut self, p: P) -> Vec<(Ident, Expr)> {
+        p.into_inner()
+            .map(|assign| {
+                let mut ai = assign.into_inner();
+                let name = self.ident(ai.next().unwrap());
+                (name, self.expr(ai.next().unwrap()))
+            })
+            .collect()
     }
 
     /// A setting given twice in one block.

@@ -15,7 +15,8 @@
 //!   sender shares its opinion). Only if nothing changed do the spontaneous rules draw
 //!   (Forget applies to an agent that did not just change its mind).
 
-use super::program::{Program, RuleTrigger};
+use super::program::{CONTEXT, MAX_MEMORY, Program, RuleTrigger};
+use crate::lower::Ex;
 use crate::ssa::Stream;
 
 /// A message between agents: the sender's state and its quality estimate.
@@ -34,9 +35,11 @@ pub struct Found {
 
 /// What an agent knows at an update.
 #[derive(Clone, Copy, Debug)]
-pub struct View {
+pub struct View<'a> {
     pub state: u32,
     pub estimate: f64,
+    /// Its memory (`memory x = ...`), in the program's order.
+    pub memory: &'a [f64],
     pub found: Option<Found>,
     pub heard: Option<Message>,
     /// The agent has reached its navigation goal since its last update.
@@ -52,6 +55,9 @@ pub struct View {
 pub struct Choice {
     pub rule: usize,
     pub estimate: f64,
+    /// The estimates the rule's rate read (context slots 0 and 1); its memory changes
+    /// read them too.
+    pub estimates: [f64; 2],
 }
 
 pub fn decide(p: &Program, v: &View, rng: &mut Stream) -> Option<Choice> {
@@ -114,13 +120,15 @@ fn decide_by_coin(p: &Program, v: &View, rng: &mut Stream) -> Option<Choice> {
 /// passes `u`. A message rule must match the sender's state.
 fn draw(p: &Program, v: &View, u: f64, select: impl Fn(RuleTrigger) -> bool) -> Option<Choice> {
     let mut cumulative = 0.0;
+    let mut context = [0.0; CONTEXT];
+    let len = with_memory(&mut context, v.memory);
     for &k in &p.rules_from[v.state as usize] {
         let (k, r) = (k as usize, &p.rules[k as usize]);
         if !select(r.trigger) {
             continue;
         }
-        // The context each trigger gives the rate (see `Rule::rate`).
-        let (context, estimate) = match (r.trigger, v.found, v.heard) {
+        // The estimates each trigger gives the rate (see `Rule::rate`).
+        let (estimates, estimate) = match (r.trigger, v.found, v.heard) {
             (RuleTrigger::Spontaneous, _, _) => ([v.estimate, 0.0], v.estimate),
             // An arrival rule is a spontaneous one enabled by the arrival.
             (RuleTrigger::Arrival, _, _) if v.arrived => ([v.estimate, 0.0], v.estimate),
@@ -130,23 +138,65 @@ fn draw(p: &Program, v: &View, u: f64, select: impl Fn(RuleTrigger) -> bool) -> 
             }
             _ => continue,
         };
-        cumulative += probability(p.scale, r.rate.eval_f(&context, v.t), v.quantum);
+        context[..2].copy_from_slice(&estimates);
+        let rate = r.rate.eval_f(&context[..len], v.t);
+        cumulative += probability(p.scale, rate, v.quantum);
         if u < cumulative {
-            return Some(Choice { rule: k, estimate });
+            return Some(Choice {
+                rule: k,
+                estimate,
+                estimates,
+            });
         }
     }
     None
 }
 
+/// Copies the memory into its context slots; returns the context's length.
+fn with_memory(context: &mut [f64; CONTEXT], memory: &[f64]) -> usize {
+    context[2..2 + memory.len()].copy_from_slice(memory);
+    2 + memory.len()
+}
+
 /// Does an agent in `state` send its message at this broadcast? (`share` entries; without
 /// them every agent always sends.)
-pub fn shares(p: &Program, state: u32, estimate: f64, t: f64, rng: &mut Stream) -> bool {
+pub fn shares(
+    p: &Program,
+    state: u32,
+    estimate: f64,
+    memory: &[f64],
+    t: f64,
+    rng: &mut Stream,
+) -> bool {
     match &p.share[state as usize] {
         None => false,
+        Some(Ex::Const(q)) if *q >= 1.0 => true,
         Some(e) => {
-            let q = e.eval_f(&[estimate], t).clamp(0.0, 1.0);
+            let mut context = [0.0; CONTEXT];
+            context[0] = estimate;
+            let len = with_memory(&mut context, memory);
+            let q = e.eval_f(&context[..len], t).clamp(0.0, 1.0);
             q >= 1.0 || (q > 0.0 && rng.uniform() < q)
         }
+    }
+}
+
+/// The memory changes of the rule chosen (`after ... set`): every new value is computed
+/// over the rule's context (its estimates, the memory as it was), then all are stored.
+pub fn remember(p: &Program, c: &Choice, memory: &mut [f64], t: f64) {
+    let sets = &p.rules[c.rule].sets;
+    if sets.is_empty() {
+        return;
+    }
+    let mut context = [0.0; CONTEXT];
+    context[..2].copy_from_slice(&c.estimates);
+    let len = with_memory(&mut context, memory);
+    let mut new = [0.0; MAX_MEMORY];
+    for (slot, (_, value)) in new.iter_mut().zip(sets) {
+        *slot = value.eval_f(&context[..len], t);
+    }
+    for ((m, _), v) in sets.iter().zip(new) {
+        memory[*m as usize] = v;
     }
 }
 

@@ -36,7 +36,16 @@ pub struct Program {
     pub listen_while_resampling: bool,
     /// Per state, the LED colour a robot shows in it (off when `None`; kilobot only).
     pub leds: Vec<Option<Rgb>>,
+    /// The robot's memory (`memory visits = 0`): names and starting values. Memory k is
+    /// slot `2 + k` of a rule's context.
+    pub memory: Vec<(String, f64)>,
 }
+
+/// The most memory entries a behaviour may declare.
+pub const MAX_MEMORY: usize = 8;
+/// The length of the context a robot evaluates its expressions over: two estimates (see
+/// [`Rule::rate`]) and its memory.
+pub const CONTEXT: usize = 2 + MAX_MEMORY;
 
 /// An LED colour, 2 bits per channel (0..3), as a Kilobot's `RGB(r, g, b)`.
 pub type Rgb = [u8; 3];
@@ -80,9 +89,11 @@ pub struct Rule {
     pub trigger: RuleTrigger,
     /// The rate, over the robot's context: `Ex::Species(0)` is its own quality estimate
     /// (for a discovery, that of the site found, and then `Ex::Species(1)` its own),
-    /// `Ex::Species(1)` the sender's.
+    /// `Ex::Species(1)` the sender's, `Ex::Species(2 + k)` memory k.
     pub rate: Ex,
     pub after: Option<AfterSpec>,
+    /// `after ... set`: memory k becomes the value (over the context, memory as it was).
+    pub sets: Vec<(u32, Ex)>,
     /// The transition in the source (for diagnostics).
     pub span: crate::span::Span,
 }

@@ -41,7 +41,7 @@ fn define(
                 name.span,
                 *first,
             )
-            .help("every parameter, species, function and observable needs its own name"),
+            .help("every parameter, species, function, observable and robot memory needs its own name"),
         );
         return false;
     }
@@ -177,6 +177,14 @@ fn add_behaviour(
     }
     if let Some(robot) = &b.robot {
         super::behaviour::check_robot_block(b, robot, errors);
+        for mem in &robot.memory {
+            if define(m, &mem.name, Symbol::Memory(m.memory.len()), at, errors) {
+                m.memory.push(MemoryDef {
+                    name: mem.name.clone(),
+                    initial: mem.initial.clone(),
+                });
+            }
+        }
     }
     m.behaviours.push(b.clone());
 }

@@ -18,6 +18,8 @@ pub struct Info {
     pub ty: Ty,
     pub species: bool,
     pub time: bool,
+    /// Reads a robot's memory (`memory x = ...`).
+    pub memory: bool,
     zero: bool,
 }
 
@@ -27,6 +29,7 @@ impl Info {
             ty: Ty::Num(dim),
             species: false,
             time: false,
+            memory: false,
             zero: false,
         }
     }
@@ -35,6 +38,7 @@ impl Info {
             ty,
             species: self.species || other.species,
             time: self.time || other.time,
+            memory: self.memory || other.memory,
             zero: false,
         }
     }
@@ -65,6 +69,7 @@ struct Inferer<'a> {
     params: Vec<Option<Option<Info>>>,
     lets: Vec<Option<Option<Info>>>,
     observables: Vec<Option<Option<Info>>>,
+    memory: Vec<Option<Option<Info>>>,
     in_progress: Vec<String>,
     locals: Vec<(String, Info)>,
 }
@@ -78,6 +83,7 @@ impl<'a> Inferer<'a> {
             params: vec![None; m.params.len()],
             lets: vec![None; m.lets.len()],
             observables: vec![None; m.experiment.observables.len()],
+            memory: vec![None; m.memory.len()],
             in_progress: vec![],
             locals: vec![],
         }
@@ -165,7 +171,7 @@ impl<'a> Inferer<'a> {
         self.world(&x.world);
         for b in &self.m.behaviours {
             if let Some(r) = &b.robot {
-                self.robot_block(r);
+                self.robot_block(b, r);
             }
         }
         self.stop_has_time_limit();
@@ -356,7 +362,7 @@ impl<'a> Inferer<'a> {
         }
     }
 
-    fn robot_block(&mut self, r: &crate::ast::RobotBlock) {
+    fn robot_block(&mut self, b: &crate::ast::Behaviour, r: &crate::ast::RobotBlock) {
         let time = Want::Num(Dim::TIME);
         if let Some(e) = &r.update {
             self.constant(e, time, "the update period");
@@ -390,17 +396,34 @@ impl<'a> Inferer<'a> {
                 self.constant(s, Want::AnyNum, "the estimate's step");
             }
         }
+        for mem in &r.memory {
+            if let Some(Symbol::Memory(k)) = self.m.symbols.get(&mem.name.node).copied() {
+                self.memory_info(k);
+            }
+        }
         for a in &r.after {
             match &a.action {
-                crate::ast::AfterAction::GoAway(d) => {
+                Some(crate::ast::AfterAction::GoAway(d)) => {
                     self.constant(d, Want::Num(Dim::LENGTH), "the go-away distance");
                 }
-                crate::ast::AfterAction::GoTo(x, y) => {
+                Some(crate::ast::AfterAction::GoTo(x, y)) => {
                     self.constant(x, Want::Num(Dim::LENGTH), "the goal's x");
                     self.constant(y, Want::Num(Dim::LENGTH), "the goal's y");
                 }
-                crate::ast::AfterAction::Resample => {}
+                Some(crate::ast::AfterAction::Resample) | None => {}
             }
+            // The transition's index variables are in scope (`set chosen = i`).
+            let binders = b
+                .transitions
+                .iter()
+                .find(|t| t.name.node == a.transition.node)
+                .map(|t| t.binders.clone())
+                .unwrap_or_default();
+            self.with_binders(&binders, |cx| {
+                for (name, value) in &a.sets {
+                    cx.memory_set(name, value);
+                }
+            });
         }
         for sh in &r.share {
             self.with_binders(&sh.binders, |cx| {
@@ -539,6 +562,57 @@ impl<'a> Inferer<'a> {
         info
     }
 
+    /// A memory reads as its initial value's type (a constant).
+    fn memory_info(&mut self, k: usize) -> Option<Info> {
+        if let Some(done) = self.memory[k] {
+            return done;
+        }
+        let mem = &self.m.memory[k];
+        if !self.enter(&mem.name.node, mem.name.span) {
+            return None;
+        }
+        let saved = std::mem::take(&mut self.locals);
+        let info = self.constant(&mem.initial, Want::AnyNum, "a memory's initial value");
+        self.locals = saved;
+        self.in_progress.pop();
+        let info = info.map(|i| Info {
+            memory: true,
+            zero: false,
+            ..i
+        });
+        self.memory[k] = Some(info);
+        info
+    }
+
+    /// `after T set x = value`: `x` must be a robot memory, the value of its unit.
+    fn memory_set(&mut self, name: &crate::ast::Ident, value: &Expr) {
+        let Some(Symbol::Memory(k)) = self.m.symbols.get(&name.node).copied() else {
+            let mut d =
+                Diagnostic::error("SW016", format!("`{}` is not a robot memory", name.node))
+                    .at(name.span, "not declared with `memory`");
+            let names = self.m.memory.iter().map(|m| m.name.node.as_str());
+            d = match suggest(&name.node, names) {
+                Some(s) => d.help(format!("did you mean `{s}`?")),
+                None => d.help(format!(
+                    "declare it in the robot block, e.g. `memory {} = 0`",
+                    name.node
+                )),
+            };
+            self.errors.push(d);
+            self.infer(value);
+            return;
+        };
+        self.used.insert(name.node.clone());
+        let Some(Info {
+            ty: Ty::Num(dim), ..
+        }) = self.memory_info(k)
+        else {
+            return;
+        };
+        let what = format!("the new value of `{}`", name.node);
+        self.expect(value, Want::Num(dim), &what);
+    }
+
     // ---- contexts -------------------------------------------------------------------------
 
     fn with_binders<T>(&mut self, b: &Binders, f: impl FnOnce(&mut Self) -> T) -> T {
@@ -566,9 +640,11 @@ impl<'a> Inferer<'a> {
     /// As [`Self::expect`], for contexts evaluated once per condition (no species, no `t`).
     fn constant(&mut self, e: &Expr, want: Want, what: &str) -> Option<Info> {
         let info = self.expect(e, want, what)?;
-        if info.species || info.time {
+        if info.species || info.time || info.memory {
             let reads = if info.species {
                 "species counts"
+            } else if info.memory {
+                "a robot's memory"
             } else {
                 "the time `t`"
             };
@@ -707,6 +783,7 @@ impl<'a> Inferer<'a> {
         match sym {
             Symbol::Param(i) => self.param(i),
             Symbol::Observable(k) => self.observable(k),
+            Symbol::Memory(k) => self.memory_info(k),
             Symbol::Let(i) if self.m.lets[i].binders.vars.is_empty() => self.let_info(i),
             Symbol::Species(i) if self.m.species[i].binders.vars.is_empty() => Some(Info {
                 species: true,

@@ -60,6 +60,15 @@ pub enum Symbol {
     Fn(usize),
     Species(usize),
     Observable(usize),
+    /// A robot's memory (`memory visits = 0` in a behaviour's robot block).
+    Memory(usize),
+}
+
+/// `memory visits = 0` in a behaviour's `robot` block.
+#[derive(Clone, Debug)]
+pub struct MemoryDef {
+    pub name: Ident,
+    pub initial: Expr,
 }
 
 #[derive(Clone, Debug, Default)]
@@ -69,6 +78,8 @@ pub struct Model {
     pub fns: Vec<FnDef>,
     pub size: Option<Expr>,
     pub species: Vec<SpeciesDef>,
+    /// Robot memory, over every behaviour (robot back-ends run one behaviour).
+    pub memory: Vec<MemoryDef>,
     pub reactions: Vec<ast::Reaction>,
     /// Every behaviour as written (its transitions are also in `reactions`).
     pub behaviours: Vec<ast::Behaviour>,

@@ -272,9 +272,17 @@ fn series_csv(x: &Experiment, r: &Results) -> String {
 /// Every robot's tracked origin (m), heading (rad), state and LED colour, on the
 /// `track every` grid.
 fn positions_csv(x: &Experiment, r: &Results) -> String {
+    // Memory columns are named after the first condition's program (every condition
+    // lowers the same behaviour).
+    let memory = x
+        .conditions
+        .first()
+        .map(|c| c.plan.memory_names())
+        .unwrap_or_default();
     let mut out = format!(
-        "condition{},replicate,time,robot,x,y,heading,state,led\n",
-        swept_header(x)
+        "condition{},replicate,time,robot,x,y,heading,state,led{}\n",
+        swept_header(x),
+        memory.iter().map(|m| format!(",{m}")).collect::<String>()
     );
     for (c, runs) in x.conditions.iter().zip(&r.runs) {
         let states = &c.plan.net.species;
@@ -282,7 +290,7 @@ fn positions_csv(x: &Experiment, r: &Results) -> String {
             for (t, robots) in &run.tracks {
                 for (i, p) in robots.iter().enumerate() {
                     let state = states.get(p.state as usize).map_or("", |s| s.as_str());
-                    let _ = writeln!(
+                    let _ = write!(
                         out,
                         "{}{},{k},{t},{i},{},{},{},{},{}",
                         c.index + 1,
@@ -293,6 +301,10 @@ fn positions_csv(x: &Experiment, r: &Results) -> String {
                         field(state),
                         crate::agents::program::colour_name(p.led)
                     );
+                    for v in &p.memory[..memory.len()] {
+                        let _ = write!(out, ",{v}");
+                    }
+                    out.push('\n');
                 }
             }
         }

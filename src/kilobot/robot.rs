@@ -12,7 +12,7 @@ use super::ark::ArkMessage;
 use super::motion::{Motors, WheelBias};
 use super::setup::{AfterSpec, Motion, Program};
 use super::walk::{Walk, turn};
-use crate::agents::decide::{self, Found, View};
+use crate::agents::decide::{self, Choice, Found, View};
 use crate::agents::program::{RED, Rgb};
 use crate::agents::sites::Sites;
 use crate::ssa::Stream;
@@ -48,6 +48,8 @@ pub struct Robot {
     last_message: Option<Message>,
     /// Reached its navigation goal since the last update (`on arrival` rules).
     arrived: bool,
+    /// `memory x = ...`, in the program's order.
+    pub memory: Vec<f64>,
 }
 
 /// What a robot's step needs to know of the world.
@@ -91,6 +93,7 @@ impl Robot {
             discovered: None,
             last_message: None,
             arrived: false,
+            memory: program.map_or_else(Vec::new, |p| p.memory.iter().map(|m| m.1).collect()),
         }
     }
 
@@ -120,7 +123,7 @@ impl Robot {
             }
             if cx.ticks > self.last_broadcast + p.broadcast_ticks {
                 self.last_broadcast = cx.ticks;
-                self.tx = decide::shares(p, self.state, self.estimate, cx.t, rng)
+                self.tx = decide::shares(p, self.state, self.estimate, &self.memory, cx.t, rng)
                     .then(|| self.broadcast());
             }
         }
@@ -182,7 +185,7 @@ impl Robot {
     fn update(&mut self, p: &Program, cx: &Context, rng: &mut Stream) {
         let view = self.view(cx, true);
         if let Some(c) = decide::decide(p, &view, rng) {
-            self.take(p, c.rule, c.estimate, cx, rng);
+            self.take(p, &c, cx, rng);
         }
         self.discovered = None;
         self.last_message = None;
@@ -193,17 +196,18 @@ impl Robot {
     fn update_social(&mut self, p: &Program, cx: &Context, rng: &mut Stream) {
         let view = self.view(cx, false);
         if let Some(c) = decide::decide_social(p, &view, rng) {
-            self.take(p, c.rule, c.estimate, cx, rng);
+            self.take(p, &c, cx, rng);
         }
         self.discovered = None;
         self.last_message = None;
     }
 
     /// What the robot knows at an update (the site it found only when `with_found`).
-    fn view(&self, cx: &Context, with_found: bool) -> View {
+    fn view(&self, cx: &Context, with_found: bool) -> View<'_> {
         View {
             state: self.state,
             estimate: self.estimate,
+            memory: &self.memory,
             found: self
                 .discovered
                 .filter(|_| with_found)
@@ -215,8 +219,9 @@ impl Robot {
         }
     }
 
-    fn take(&mut self, p: &Program, k: usize, estimate: f64, cx: &Context, rng: &mut Stream) {
-        let r = &p.rules[k];
+    fn take(&mut self, p: &Program, c: &Choice, cx: &Context, rng: &mut Stream) {
+        let (r, estimate) = (&p.rules[c.rule], c.estimate);
+        decide::remember(p, c, &mut self.memory, cx.t);
         self.state = r.to;
         self.walk = self.walk.on_decision(cx.motion, r.to, cx.ticks, rng);
         let site = p.state_site[r.to as usize];

@@ -341,6 +341,7 @@ impl<'a> Sim<'a> {
                     theta: p.theta,
                     state: r.state,
                     led: r.led,
+                    memory: crate::points::sim::tracked_memory(&r.memory),
                 })
                 .collect();
             self.tracks.push((time, robots));

@@ -4,7 +4,8 @@
 //! probability `scale * r` per decision update. For every condition of the sweep, this
 //! rule evaluates that product at 64 times across the run and just before and after each
 //! breakpoint, with the robot's estimates at 9 values across the estimate's range, and
-//! reports the first value above 1 or below 0.
+//! reports the first value above 1 or below 0. Rates that read the robot's memory are
+//! not checked (its values are not known before the run).
 //!
 //! **Why is this bad.** The robot clamps the probability to [0, 1], so the transition fires
 //! less often than the rate says: the robot model and the ssa model drift apart silently.
@@ -33,7 +34,10 @@ pub fn check(cx: &Context) -> Vec<Diagnostic> {
         let times = sample_times(c.plan.horizon, p);
         let levels = estimate_levels(p);
         for r in &p.rules {
-            if reported.contains(&r.span) {
+            // A rate that reads the robot's memory (context slots from 2) is not checked:
+            // the memory's range is not known.
+            let reads_memory = r.rate.species().iter().any(|&s| s >= 2);
+            if reported.contains(&r.span) || reads_memory {
                 continue;
             }
             let found = times.iter().find_map(|&t| {

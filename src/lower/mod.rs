@@ -49,7 +49,7 @@ pub fn resolve_params(
 pub fn lower(model: &Model, params: &ParamValues, backend: &str) -> Result<Plan, Vec<Diagnostic>> {
     let mut lw = Lowerer::new(model, params.iter().map(|v| Some(*v)).collect());
     lw.layout_species();
-    let mut plan = plan::build(&mut lw);
+    let mut plan = plan::build(&mut lw, backend != "ssa");
     plan.averages = std::mem::take(&mut lw.averages);
     if let Some(span) = average_on_ssa(model, backend, &plan) {
         lw.error(
@@ -144,6 +144,10 @@ pub(crate) struct Lowerer<'a> {
     /// index tuple reads which slot of the robot's context (its own estimate, the
     /// sender's).
     pub estimate: Option<EstimateView>,
+    /// While lowering what a robot evaluates (rates, share probabilities, memory changes):
+    /// its memory `k` reads as `Ex::Species(robots::MEMORY_SLOT - k)`. Elsewhere reading a
+    /// memory is an error.
+    pub memory: bool,
     /// The trailing averages `average(x, W)` met so far: (x, W in s). The k-th reads as
     /// `Ex::Species(species + k)` (see [`ex::WithAverages`]).
     pub averages: Vec<(Ex, f64)>,
@@ -167,6 +171,7 @@ impl<'a> Lowerer<'a> {
             errors: vec![],
             depth: 0,
             estimate: None,
+            memory: false,
             averages: vec![],
         }
     }
@@ -370,6 +375,15 @@ impl<'a> Lowerer<'a> {
             Symbol::Observable(k) => {
                 let value = &self.model.experiment.observables[k].value;
                 self.nested(span, |lw| lw.ex(value))
+            }
+            Symbol::Memory(k) if self.memory => Some(Ex::Species(robots::MEMORY_SLOT - k as u32)),
+            Symbol::Memory(_) => {
+                self.error(
+                    Diagnostic::error("SW016", format!("`{n}` is a robot's memory, which only a robot can read"))
+                        .at(span, "robot memory")
+                        .help("memory is read by a robot's rates, share probabilities and memory changes, on `backend kilobot` or `backend points`; track it with `track every` (positions.csv)"),
+                );
+                None
             }
             Symbol::Fn(_) => None,
         }

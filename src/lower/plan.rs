@@ -71,15 +71,33 @@ pub struct Plan {
     pub averages: Vec<(Ex, f64)>,
 }
 
-pub(super) fn build(lw: &mut Lowerer) -> Plan {
+impl Plan {
+    /// The robot memory's names (agent back-ends), in the program's order.
+    pub fn memory_names(&self) -> Vec<&str> {
+        let program = match (&self.world, &self.points) {
+            (Some(w), _) => w.program.as_ref(),
+            (None, Some(p)) => Some(&p.program),
+            (None, None) => None,
+        };
+        program.map_or_else(Vec::new, |p| {
+            p.memory.iter().map(|m| m.0.as_str()).collect()
+        })
+    }
+}
+
+/// The plan of one condition; `robots`: for an agent back-end, where transitions may
+/// read robot memory (their reactions are then not run, only the robots' rules).
+pub(super) fn build(lw: &mut Lowerer, robots: bool) -> Plan {
     let initial = initial_counts(lw);
     let size = size(lw);
+    lw.memory = robots;
     let reactions = lw
         .model
         .reactions
         .iter()
         .flat_map(|r| reactions(lw, r))
         .collect();
+    lw.memory = false;
     let mut changes: Vec<TimedChange> = lw
         .model
         .events

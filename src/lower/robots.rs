@@ -24,9 +24,13 @@ use crate::kilobot::setup::*;
 use crate::kilobot::world::Physics;
 use crate::span::Span;
 
-/// Where estimates are read while lowering a robot rate: slot k is `ESTIMATE_SLOT - k`,
-/// remapped to `Ex::Species(k)` of the robot's context afterwards.
+/// Where a robot's context is read while lowering its expressions: estimate slot k is
+/// `ESTIMATE_SLOT - k`, memory k is `MEMORY_SLOT - k`; both are remapped to
+/// `Ex::Species(slot)` of the context afterwards (see [`Program`]'s `memory`).
 pub(super) const ESTIMATE_SLOT: u32 = u32::MAX;
+pub(super) const MEMORY_SLOT: u32 = ESTIMATE_SLOT - 2;
+/// The lowest id that stands for a context slot (lower ids are state counts).
+const LOWEST_SLOT: u32 = ESTIMATE_SLOT - (CONTEXT as u32 - 1);
 /// Kilobot clock, ticks per second.
 const TICKS: f64 = 31.0;
 
@@ -585,6 +589,7 @@ pub(super) fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Opti
         Some(e) => at_least(lw, e, "the probability scale", 0.0)?,
         None => 1.0,
     };
+    let memory = memory(lw, &robot);
     let mut shapes = Vec::new();
     let mut ok = true;
     let reactions = lw.model.reactions.clone();
@@ -619,25 +624,27 @@ pub(super) fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Opti
     let mut rules = Vec::new();
     for (t, tuple, (from, to, trigger), after) in shapes {
         let slots = estimate_slots(from, trigger, &state_site, sites);
-        let rate = lw.with_indices(&t.binders, &tuple, |lw| {
-            robot_rate(lw, t, estimate_let.map(|f| (f, slots)))
-        });
-        match rate {
-            Some(rate) => rules.push(Rule {
+        let view = estimate_let.map(|f| (f, slots));
+        let rate = lw.with_indices(&t.binders, &tuple, |lw| robot_rate(lw, t, view.clone()));
+        let sets = lw.with_indices(&t.binders, &tuple, |lw| memory_sets(lw, &robot, t, view));
+        match (rate, sets) {
+            (Some(rate), Some(sets)) => rules.push(Rule {
                 name: display_name(&t.name.node, &tuple),
                 from,
                 to,
                 trigger,
                 rate,
                 after,
+                sets,
                 span: t.span,
             }),
-            None => ok = false,
+            _ => ok = false,
         }
     }
     if !ok {
         return None;
     }
+    let memory = memory?;
     let share = share(lw, &robot, &state_site, sites, estimate_let)?;
     let leds = super::motion::leds(lw, &robot, states.len())?;
     let mut rules_from = vec![Vec::new(); states.len()];
@@ -659,7 +666,60 @@ pub(super) fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Opti
         reestimate: robot.reestimate,
         listen_while_resampling: robot.listen_while_resampling,
         leds,
+        memory,
     })
+}
+
+/// The robot's memory: names and starting values, at most [`MAX_MEMORY`] of them.
+fn memory(lw: &mut Lowerer, robot: &ast::RobotBlock) -> Option<Vec<(String, f64)>> {
+    if let Some(extra) = robot.memory.get(MAX_MEMORY) {
+        lw.error(
+            Diagnostic::error(
+                "SW016",
+                format!("a robot keeps at most {MAX_MEMORY} numbers in memory"),
+            )
+            .at(extra.name.span, "one too many")
+            .help("a Kilobot has 2 KB of RAM; combine values, or use states for what is discrete"),
+        );
+        return None;
+    }
+    let mut out = Vec::with_capacity(robot.memory.len());
+    for m in &robot.memory {
+        let v = lw.constant(&m.initial, "a memory's initial value")?;
+        out.push((m.name.node.clone(), v));
+    }
+    Some(out)
+}
+
+/// The memory changes after a transition (`after T set x = value`), lowered over the
+/// rule's context (the estimates its rate reads, the memory).
+fn memory_sets(
+    lw: &mut Lowerer,
+    robot: &ast::RobotBlock,
+    t: &ast::Transition,
+    estimate: Option<super::EstimateView>,
+) -> Option<Vec<(u32, Ex)>> {
+    let Some(a) = robot
+        .after
+        .iter()
+        .find(|a| a.transition.node == t.name.node)
+    else {
+        return Some(Vec::new());
+    };
+    let mut out = Vec::with_capacity(a.sets.len());
+    for (name, value) in &a.sets {
+        let Some(crate::check::Symbol::Memory(k)) = lw.model.symbols.get(&name.node).copied()
+        else {
+            return None;
+        };
+        lw.estimate = estimate.clone();
+        lw.memory = true;
+        let ex = lw.ex(value);
+        lw.estimate = None;
+        lw.memory = false;
+        out.push((k as u32, finish_rate(lw, ex?, value.span)?));
+    }
+    Some(out)
 }
 
 /// For every state an entry names (`entry[i in 1..n]: C[i] ...`), the state and the
@@ -706,8 +766,10 @@ fn share(
                 .map(|s| vec![(sites[s].index.clone(), 0)])
                 .unwrap_or_default();
             lw.estimate = estimate_let.map(|f| (f, own));
+            lw.memory = true;
             let ex = lw.ex(&sh.probability);
             lw.estimate = None;
+            lw.memory = false;
             finish_rate(lw, ex?, sh.probability.span)
         });
         match probabilities {
@@ -774,7 +836,10 @@ fn after_action(
     else {
         return Some(None);
     };
-    Some(Some(match &a.action {
+    let Some(action) = &a.action else {
+        return Some(None);
+    };
+    Some(Some(match action {
         AfterAction::GoAway(d) => AfterSpec::GoAway(at_least(lw, d, "the go-away distance", 0.0)?),
         AfterAction::GoTo(x, y) => AfterSpec::GoTo(
             lw.constant(x, "the goal's x")?,
@@ -849,8 +914,10 @@ fn robot_rate(
         }
     };
     lw.estimate = estimate;
+    lw.memory = true;
     let ex = lw.ex(e);
     lw.estimate = None;
+    lw.memory = false;
     finish_rate(lw, ex?, e.span)
 }
 
@@ -859,10 +926,10 @@ fn finish_rate(lw: &mut Lowerer, ex: Ex, span: Span) -> Option<Ex> {
         lw.error(
             Diagnostic::error(
                 "SW016",
-                "a robot's rate cannot read the swarm's state counts",
+                "a robot cannot read the swarm's state counts",
             )
             .at(span, "reads a state count")
-            .help("on robots a rate may use parameters, `t` and the robot's estimate"),
+            .help("on robots a rate may use parameters, `t`, the robot's estimates and its memory"),
         );
         return None;
     }
@@ -871,7 +938,7 @@ fn finish_rate(lw: &mut Lowerer, ex: Ex, span: Span) -> Option<Ex> {
 
 fn reads_state(e: &Ex) -> bool {
     match e {
-        Ex::Species(k) => *k < ESTIMATE_SLOT - 1,
+        Ex::Species(k) => *k < LOWEST_SLOT,
         Ex::Agg(..) => true,
         Ex::Const(_) | Ex::Time => false,
         Ex::Neg(a) | Ex::Not(a) => reads_state(a),
@@ -884,7 +951,7 @@ fn reads_state(e: &Ex) -> bool {
 fn remap_estimate(e: Ex) -> Ex {
     let b = |x: Box<Ex>| Box::new(remap_estimate(*x));
     match e {
-        Ex::Species(k) if k >= ESTIMATE_SLOT - 1 => Ex::Species(ESTIMATE_SLOT - k),
+        Ex::Species(k) if k >= LOWEST_SLOT => Ex::Species(ESTIMATE_SLOT - k),
         Ex::Neg(a) => Ex::Neg(b(a)),
         Ex::Not(a) => Ex::Not(b(a)),
         Ex::Bin(op, x, y) => Ex::Bin(op, b(x), b(y)),

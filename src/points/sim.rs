@@ -75,6 +75,9 @@ struct Sim<'a> {
     program: &'a Program,
     sites: Sites,
     agents: Vec<Agent>,
+    /// Per agent, its memory (`memory x = ...`): agent i's is `memory[i * m..(i + 1) * m]`
+    /// for the program's m entries.
+    memory: Vec<f64>,
     /// Per agent and site: is the agent inside the site (for first-entry sensing)?
     inside: Vec<bool>,
     /// The agents at their positions at the start of the step; those with a message out
@@ -133,12 +136,15 @@ impl<'a> Sim<'a> {
         let n = agents.len();
         // Nothing has been sensed yet: an agent that starts on a site finds it at step 1.
         let inside = vec![false; n * sites.specs.len()];
+        let start: Vec<f64> = program.memory.iter().map(|m| m.1).collect();
+        let memory = start.repeat(n);
         let mut sim = Sim {
             plan,
             setup,
             program,
             sites,
             agents,
+            memory,
             inside,
             grid: Grid::new(setup.width, setup.height, setup.comm_radius, setup.torus, n),
             messages: vec![None; n],
@@ -196,7 +202,7 @@ impl<'a> Sim<'a> {
             if heard.is_some() {
                 let view = self.view(i, None, heard, t);
                 if let Some(c) = decide::decide_social(self.program, &view, rng) {
-                    self.take(i, c, rng);
+                    self.take(i, c, t, rng);
                 }
             }
             if let Some(Goal::Site(k)) = self.agents[i].goal {
@@ -204,9 +210,10 @@ impl<'a> Sim<'a> {
             }
         } else {
             let view = self.view(i, found, heard, t);
+            let choice = decide::decide(self.program, &view, rng);
             self.agents[i].arrived = false;
-            if let Some(c) = decide::decide(self.program, &view, rng) {
-                self.take(i, c, rng);
+            if let Some(c) = choice {
+                self.take(i, c, t, rng);
                 // A recruit sets off for the option in the same step (DeMaMAS's
                 // updateOpinion, then goToTotem, then move).
                 if let Some(Goal::Site(k)) = self.agents[i].goal {
@@ -284,11 +291,18 @@ impl<'a> Sim<'a> {
         }
     }
 
-    fn view(&self, i: usize, found: Option<Found>, heard: Option<Message>, t: f64) -> View {
+    /// Agent i's memory.
+    fn memory_of(&self, i: usize) -> &[f64] {
+        let m = self.program.memory.len();
+        &self.memory[i * m..(i + 1) * m]
+    }
+
+    fn view(&self, i: usize, found: Option<Found>, heard: Option<Message>, t: f64) -> View<'_> {
         let a = &self.agents[i];
         View {
             state: a.state,
             estimate: a.estimate,
+            memory: self.memory_of(i),
             found,
             heard,
             arrived: a.arrived,
@@ -298,9 +312,11 @@ impl<'a> Sim<'a> {
     }
 
     /// Take the chosen rule: the new state and estimate, and where the agent goes.
-    fn take(&mut self, i: usize, c: decide::Choice, rng: &mut Stream) {
+    fn take(&mut self, i: usize, c: decide::Choice, t: f64, rng: &mut Stream) {
         let p = self.program;
         let rule = &p.rules[c.rule];
+        let m = p.memory.len();
+        decide::remember(p, &c, &mut self.memory[i * m..(i + 1) * m], t);
         let before = self.agents[i].state;
         self.counts[before as usize] -= 1;
         self.counts[rule.to as usize] += 1;
@@ -390,7 +406,8 @@ impl<'a> Sim<'a> {
         if matches!(a.goal, Some(Goal::Site(_))) {
             return None;
         }
-        decide::shares(self.program, a.state, a.estimate, t, rng).then_some(Message {
+        let memory = self.memory_of(i);
+        decide::shares(self.program, a.state, a.estimate, memory, t, rng).then_some(Message {
             sender_state: a.state,
             estimate: a.estimate,
         })
@@ -404,15 +421,17 @@ impl<'a> Sim<'a> {
         };
         while (self.next_track as f64) * dt <= t + 1e-9 * dt {
             let time = (self.next_track as f64 * dt).min(self.plan.horizon);
-            let agents = self
-                .agents
-                .iter()
-                .map(|a| TrackedRobot {
-                    x: a.x,
-                    y: a.y,
-                    theta: a.hy.atan2(a.hx),
-                    state: a.state,
-                    led: [0, 0, 0],
+            let agents = (0..self.agents.len())
+                .map(|i| {
+                    let a = &self.agents[i];
+                    TrackedRobot {
+                        x: a.x,
+                        y: a.y,
+                        theta: a.hy.atan2(a.hx),
+                        state: a.state,
+                        led: [0, 0, 0],
+                        memory: tracked_memory(self.memory_of(i)),
+                    }
                 })
                 .collect();
             self.tracks.push((time, agents));
@@ -463,4 +482,11 @@ fn reflect(v: &mut f64, h: &mut f64, len: f64) {
         *v = 2.0 * len - *v;
         *h = -*h;
     }
+}
+
+/// A memory as a tracked record keeps it (unused slots 0).
+pub(crate) fn tracked_memory(memory: &[f64]) -> [f64; crate::agents::program::MAX_MEMORY] {
+    let mut out = [0.0; crate::agents::program::MAX_MEMORY];
+    out[..memory.len()].copy_from_slice(memory);
+    out
 }

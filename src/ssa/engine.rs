@@ -41,6 +41,8 @@ pub struct TrackedRobot {
     pub state: u32,
     /// The LED colour (kilobot back-end; off elsewhere).
     pub led: [u8; 3],
+    /// The robot's memory (`memory x = ...`), in the program's order; unused slots 0.
+    pub memory: [f64; crate::agents::program::MAX_MEMORY],
 }
 
 #[derive(Clone, Debug, PartialEq)]
