@@ -47,6 +47,18 @@ pub fn lookup(name: &str) -> Option<Builtin> {
 }
 
 impl Builtin {
+    /// Does a call with `n` plain arguments fit? (A call on a whole species family, such
+    /// as `max(C)`, is an aggregate and is not counted here.)
+    pub fn accepts(self, n: usize) -> bool {
+        match self {
+            Builtin::Min | Builtin::Max => n >= 2,
+            Builtin::Clamp => n == 3,
+            Builtin::Sum | Builtin::ArgMax | Builtin::ArgMin => false,
+            Builtin::Average => n == 2,
+            _ => n == 1,
+        }
+    }
+
     /// Takes a whole species family, e.g. `max(C)`, `argmax(C)`, `sum(C)`.
     pub fn can_aggregate(self) -> bool {
         matches!(

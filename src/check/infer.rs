@@ -714,10 +714,17 @@ impl<'a> Inferer<'a> {
 
     fn check_arity(&mut self, name: &str, want: usize, got: usize, span: Span, what: &str) -> bool {
         if want != got {
+            // `what` is a plural ("arguments", "indices"); one of them reads singular.
+            let what = match (want, what) {
+                (1, "arguments") => "argument",
+                (1, "indices") => "index",
+                _ => what,
+            };
+            let were = if got == 1 { "was" } else { "were" };
             self.errors.push(
                 Diagnostic::error(
                     "SW003",
-                    format!("`{name}` takes {want} {what}, but {got} were given"),
+                    format!("`{name}` takes {want} {what}, but {got} {were} given"),
                 )
                 .at(span, format!("expected {want} {what}")),
             );
@@ -966,13 +973,7 @@ impl<'a> Inferer<'a> {
             .iter()
             .map(|a| self.infer(a))
             .collect::<Option<Vec<_>>>()?;
-        let arity_ok = match b {
-            Builtin::Min | Builtin::Max => args.len() >= 2,
-            Builtin::Clamp => args.len() == 3,
-            Builtin::Sum | Builtin::ArgMax | Builtin::ArgMin => false,
-            _ => args.len() == 1,
-        };
-        if !arity_ok {
+        if !b.accepts(args.len()) {
             let want = match b {
                 Builtin::Min | Builtin::Max => "two or more arguments (or one species family)",
                 Builtin::Clamp => "three arguments: clamp(x, low, high)",

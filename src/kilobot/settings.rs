@@ -121,6 +121,15 @@ pub const SETTINGS: &[Setting] = &[
         what: "draw robot probabilities as the thesis's C code does: P -> min(1, (floor(P / q) + 1) q) for P > 0 (q = 1e-4 in ch. 4; 0 = exact)",
     },
     Setting {
+        name: "rand_soft",
+        dim: Dim::NONE,
+        default: 0.0,
+        min: 0.0,
+        max: 1.0,
+        integer: true,
+        what: "1: draw random motion durations as the Kilobot code does, lo + rand_soft() % (hi - lo + 1) whole ticks with an 8-bit rand_soft (for 1..150 ticks, 1-106 are twice as likely as 107-150); 0: uniform in [lo, hi]",
+    },
+    Setting {
         name: "gps_cells",
         dim: Dim::NONE,
         default: 32.0,

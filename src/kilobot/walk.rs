@@ -4,7 +4,8 @@
 //! decision machine.
 //!
 //! A motion machine starts every robot in its first state at t = 0. Entering a state draws
-//! its turn side (for `turn either`, 50/50) and then its duration (uniform in [lo, hi]);
+//! its turn side (for `turn either`, 50/50) and then its duration (uniform in [lo, hi], or
+//! as the Kilobot's 8-bit `rand_soft() % span` with `kilobot { rand_soft = 1 }`);
 //! when the duration is up the robot enters the state's `then` state (a chain of
 //! zero-length states is followed at most once round the machine per step). A `when` entry
 //! puts the machine into its state as soon as the decision machine enters the named
@@ -80,11 +81,12 @@ impl Walk {
                 straight,
                 turn_min,
                 turn_max,
+                draw,
             } => {
                 match *self {
                     Walk::Straight { until } if ticks >= until => {
                         let left = rng.uniform() < 0.5;
-                        let d = turn_min + rng.uniform() * (turn_max - turn_min);
+                        let d = draw.draw(*turn_min, *turn_max, rng);
                         *self = Walk::Turn {
                             left,
                             until: ticks + d,
@@ -136,7 +138,7 @@ fn enter(m: &MotionProgram, k: usize, ticks: f64, rng: &mut Stream) -> Walk {
         MotorAction::Forward | MotorAction::Stop => false,
     };
     let until = match step.then {
-        Some((lo, hi, _)) if hi > lo => ticks + lo + rng.uniform() * (hi - lo),
+        Some((lo, hi, _)) if hi > lo => ticks + m.draw.draw(lo, hi, rng),
         Some((lo, _, _)) => ticks + lo,
         None => f64::INFINITY,
     };

@@ -480,6 +480,10 @@ impl<'a> Lowerer<'a> {
                     .unwrap_or_default();
                 return Some(Ex::Agg(b, ids));
             }
+            if !b.accepts(args.len()) {
+                // The checker has reported it (lowering runs on for value errors).
+                return None;
+            }
             let vals: Vec<Option<Ex>> = args.iter().map(|a| self.ex(a)).collect();
             let vals: Vec<Ex> = vals.into_iter().collect::<Option<_>>()?;
             return Some(fold_call(b, vals));

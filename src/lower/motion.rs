@@ -66,6 +66,8 @@ pub(super) fn machine(lw: &mut Lowerer, m: &ast::MotionMachine) -> Option<Motion
         }
     }
     ok.then_some(MotionProgram {
+        // `kilobot { rand_soft = 1 }` changes this (see `robots::rand_soft_durations`).
+        draw: crate::kilobot::setup::DurationDraw::Uniform,
         states,
         names,
         when,

@@ -115,6 +115,16 @@ pub(super) fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
         None => None,
     };
     let get = |name: &str| settings[SETTINGS.iter().position(|s| s.name == name).unwrap()];
+    let mut motion = motion;
+    if get("rand_soft") == 1.0 {
+        let at = w
+            .settings
+            .iter()
+            .rev()
+            .find(|a| a.name.node == "rand_soft")
+            .map_or(exp_span, |a| a.name.span.to(a.value.span));
+        rand_soft_durations(lw, &mut motion, at)?;
+    }
     if let Placement::Uniform { margin } = placement {
         let usable = (width - 2.0 * margin) * (height - 2.0 * margin);
         // Random sequential packing of discs jams near 55 % of the area: ask for less.
@@ -519,9 +529,48 @@ fn motion(lw: &mut Lowerer) -> Option<Motion> {
                 straight: s * TICKS,
                 turn_min: lo * TICKS,
                 turn_max: hi * TICKS,
+                draw: DurationDraw::Uniform,
             })
         }
         Some(MotionSpec::Machine(m)) => super::motion::machine(lw, &m).map(Motion::Machine),
+    }
+}
+
+/// `kilobot { rand_soft = 1 }`: random durations drawn as the Kilobot code does, which
+/// cannot span more than the 256 values of an 8-bit draw.
+fn rand_soft_durations(lw: &mut Lowerer, motion: &mut Motion, at: Span) -> Option<()> {
+    let spans: Vec<f64> = match motion {
+        Motion::RandomWalk {
+            turn_min,
+            turn_max,
+            draw,
+            ..
+        } => {
+            *draw = DurationDraw::RandSoft;
+            vec![*turn_max - *turn_min]
+        }
+        Motion::Machine(m) => {
+            m.draw = DurationDraw::RandSoft;
+            m.states
+                .iter()
+                .filter_map(|s| s.then.map(|(lo, hi, _)| hi - lo))
+                .collect()
+        }
+        Motion::Stop | Motion::Straight => vec![],
+    };
+    match spans.into_iter().find(|s| s.round() > 255.0) {
+        Some(span) => {
+            lw.error(
+                Diagnostic::error(
+                    "SW017",
+                    format!("`rand_soft = 1` draws durations from 256 values, but a random duration here takes {} whole-tick values", span.round() + 1.0),
+                )
+                .at(at, "8-bit duration draws")
+                .help("shorten the range to at most 256 ticks (8.3 s), or draw uniformly (`rand_soft = 0`)"),
+            );
+            None
+        }
+        None => Some(()),
     }
 }
 
