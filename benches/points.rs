@@ -7,7 +7,8 @@
 //!
 //! Run with `cargo bench --bench points`. Environment: `POINTS_BENCH_STEPS` steps per run
 //! (default 20000), `POINTS_BENCH_ROUNDS` rounds per row (default 3; the table shows the
-//! median and the fastest), `POINTS_BENCH_AGENTS` only the rows of that swarm size. Parsing, checking and lowering are outside the timed region.
+//! median and the fastest), `POINTS_BENCH_AGENTS` only the rows of that swarm size, `POINTS_BENCH_RADIUS` only those of
+//! that communication radius (e.g. 0.1). Parsing, checking and lowering are outside the timed region.
 
 mod common;
 
@@ -35,8 +36,13 @@ fn main() {
     let rounds = env_or("POINTS_BENCH_ROUNDS", 3.0) as usize;
     println!("agents  comm_radius   agent-steps/s (median)   (fastest)   agent-steps per run");
     let only = std::env::var("POINTS_BENCH_AGENTS").ok();
+    let only_radius = std::env::var("POINTS_BENCH_RADIUS").ok();
     for &(agents, radius) in &[(50, 0.1), (200, 0.1), (200, 0.5), (1000, 0.1)] {
-        if only.as_deref().is_some_and(|o| o != agents.to_string()) {
+        if only.as_deref().is_some_and(|o| o != agents.to_string())
+            || only_radius
+                .as_deref()
+                .is_some_and(|o| o != radius.to_string())
+        {
             continue;
         }
         let p = plan(agents, radius, steps);

@@ -4,8 +4,9 @@
 //! Rules of the agent's state are grouped by trigger: *individual* (on discovery of the
 //! site found), *social* (on a message from the state of the message heard) and
 //! *spontaneous* (with the `on arrival` rules, enabled only at the first update after the
-//! agent reached its navigation goal). Each group draws once: rule k of the group fires when the uniform draw
-//! falls in its slice of the cumulative probabilities min(1, scale * rate).
+//! agent reached its navigation goal). Each group draws once (not at all when none of its
+//! rules can fire): rule k of the group fires when the uniform draw falls in its slice of
+//! the cumulative probabilities min(1, scale * rate).
 //!
 //! - Default order (the thesis's CDCI code): the spontaneous and individual rules share
 //!   the first draw; if none fires, the social rules draw.
@@ -72,29 +73,23 @@ pub fn decide(p: &Program, v: &View, rng: &mut Stream) -> Option<Choice> {
 /// it heard: message rules, one draw.
 pub fn decide_social(p: &Program, v: &View, rng: &mut Stream) -> Option<Choice> {
     v.heard?;
-    let u = rng.uniform();
-    draw(p, v, u, |t| matches!(t, RuleTrigger::Message(_)))
+    draw(p, v, rng, |t| matches!(t, RuleTrigger::Message(_)))
 }
 
 fn decide_in_order(p: &Program, v: &View, rng: &mut Stream) -> Option<Choice> {
-    let u = rng.uniform();
-    let first = draw(p, v, u, |t| {
+    let first = draw(p, v, rng, |t| {
         matches!(t, RuleTrigger::Spontaneous | RuleTrigger::Arrival)
             || matches!((t, v.found), (RuleTrigger::Discovery(s), Some(f)) if s == f.site)
     });
     first.or_else(|| {
         v.heard?;
-        let u = rng.uniform();
-        draw(p, v, u, |t| matches!(t, RuleTrigger::Message(_)))
+        draw(p, v, rng, |t| matches!(t, RuleTrigger::Message(_)))
     })
 }
 
 fn decide_by_coin(p: &Program, v: &View, rng: &mut Stream) -> Option<Choice> {
     let individual = match v.found {
-        Some(f) => {
-            let u = rng.uniform();
-            draw(p, v, u, |t| t == RuleTrigger::Discovery(f.site))
-        }
+        Some(f) => draw(p, v, rng, |t| t == RuleTrigger::Discovery(f.site)),
         None => None,
     };
     let consider_social = match (individual, v.heard) {
@@ -103,22 +98,49 @@ fn decide_by_coin(p: &Program, v: &View, rng: &mut Stream) -> Option<Choice> {
         (Some(_), Some(_)) => rng.uniform() >= 0.5,
     };
     let changed = if consider_social {
-        let u = rng.uniform();
-        draw(p, v, u, |t| matches!(t, RuleTrigger::Message(_)))
+        draw(p, v, rng, |t| matches!(t, RuleTrigger::Message(_)))
     } else {
         individual
     };
     changed.or_else(|| {
-        let u = rng.uniform();
-        draw(p, v, u, |t| {
+        draw(p, v, rng, |t| {
             matches!(t, RuleTrigger::Spontaneous | RuleTrigger::Arrival)
         })
     })
 }
 
 /// The first rule of the agent's state accepted by `select` whose cumulative probability
-/// passes `u`. A message rule must match the sender's state.
-fn draw(p: &Program, v: &View, u: f64, select: impl Fn(RuleTrigger) -> bool) -> Option<Choice> {
+/// passes a uniform draw. A message rule must match the sender's state. When no rule of
+/// the state that `select` takes can fire ([`applies`]), nothing is drawn.
+fn draw(
+    p: &Program,
+    v: &View,
+    rng: &mut Stream,
+    select: impl Fn(RuleTrigger) -> bool,
+) -> Option<Choice> {
+    let rules = &p.rules_from[v.state as usize];
+    let candidate = |&k: &u32| {
+        let t = p.rules[k as usize].trigger;
+        select(t) && applies(t, v)
+    };
+    if !rules.iter().any(candidate) {
+        return None;
+    }
+    draw_at(p, v, rng.uniform(), select)
+}
+
+/// Can a rule with this trigger fire at this update at all?
+fn applies(t: RuleTrigger, v: &View) -> bool {
+    match t {
+        RuleTrigger::Spontaneous => true,
+        RuleTrigger::Arrival => v.arrived,
+        RuleTrigger::Discovery(s) => v.found.is_some_and(|f| f.site == s),
+        RuleTrigger::Message(s) => v.heard.is_some_and(|m| m.sender_state == s),
+    }
+}
+
+/// [`draw`] with the uniform draw `u`.
+fn draw_at(p: &Program, v: &View, u: f64, select: impl Fn(RuleTrigger) -> bool) -> Option<Choice> {
     let mut cumulative = 0.0;
     let mut context = [0.0; CONTEXT];
     let len = with_memory(&mut context, v.memory);

@@ -20,7 +20,8 @@ pub struct Program {
     pub scale: f64,
     pub estimate: Option<EstimateSpec>,
     pub rules: Vec<Rule>,
-    /// Per state, the rules leaving it, in rule order (derived from `rules`).
+    /// Per state, the rules leaving it that can fire, in rule order (derived from `rules`;
+    /// a rate that is a constant <= 0 is left out).
     pub rules_from: Vec<Vec<u32>>,
     /// The site a state stands for (from the discovery rules into it), if any.
     pub state_site: Vec<Option<usize>>,

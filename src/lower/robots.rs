@@ -698,7 +698,11 @@ pub(super) fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Opti
     let leds = super::motion::leds(lw, &robot, states.len())?;
     let mut rules_from = vec![Vec::new(); states.len()];
     for (k, r) in rules.iter().enumerate() {
-        rules_from[r.from as usize].push(k as u32);
+        // A rule whose rate is a constant <= 0 never fires: leaving it out changes no
+        // draw (its slice of the cumulative probabilities is empty) and saves the work.
+        if !matches!(r.rate, Ex::Const(c) if c <= 0.0) {
+            rules_from[r.from as usize].push(k as u32);
+        }
     }
     Some(Program {
         rules_from,

@@ -250,9 +250,13 @@ impl Grid {
             // Branch-free compaction (see `compact_near`).
             let mut near = [0u32; SCAN];
             let mut n = 0;
-            for &(x, y, j) in runs.iter().flat_map(|r| r.iter()) {
-                near[n] = j;
-                n += usize::from((self.distance2(p, (x, y)) <= r2) & (j != me));
+            // Nested loops, not `flat_map`: its per-item bookkeeping cost more than the
+            // distance test (callgrind).
+            for run in runs {
+                for &(x, y, j) in run.iter() {
+                    near[n] = j;
+                    n += usize::from((self.distance2(p, (x, y)) <= r2) & (j != me));
+                }
             }
             return pick(&near[..n], &accept, rng);
         }
