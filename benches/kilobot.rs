@@ -14,8 +14,8 @@ mod common;
 use common::env_or;
 use std::time::Instant;
 
-use swarmlang::lower::Plan;
-use swarmlang::ssa::Stream;
+use swarmlang::ir::Plan;
+use swarmlang::rng::Stream;
 
 fn plan(robots: u32, substeps: u32, iterations: u32, minutes: f64) -> Plan {
     let side = 2.0 * (robots as f64 / 200.0).sqrt();
@@ -56,7 +56,7 @@ fn main() {
         for round in 0..rounds {
             let mut rng = Stream::new(1, 0, round as u64);
             let start = Instant::now();
-            let run = swarmlang::kilobot::sim::run_replicate(&p, &mut rng).expect("runs");
+            let run = swarmlang::backend::kilobot::sim::run_replicate(&p, &mut rng).expect("runs");
             let secs = start.elapsed().as_secs_f64();
             steps = run.events;
             rates.push(run.events as f64 / secs);

@@ -15,8 +15,8 @@ mod common;
 use common::env_or;
 use std::time::Instant;
 
-use swarmlang::lower::Plan;
-use swarmlang::ssa::Stream;
+use swarmlang::ir::Plan;
+use swarmlang::rng::Stream;
 
 fn plan(agents: u32, comm_radius: f64, steps: f64) -> Plan {
     let text = format!(
@@ -51,7 +51,7 @@ fn main() {
         for round in 0..rounds {
             let mut rng = Stream::new(1, 0, round as u64);
             let start = Instant::now();
-            let run = swarmlang::points::sim::run_replicate(&p, &mut rng).expect("runs");
+            let run = swarmlang::backend::points::sim::run_replicate(&p, &mut rng).expect("runs");
             let secs = start.elapsed().as_secs_f64();
             done = run.events;
             rates.push(run.events as f64 / secs);

@@ -9,17 +9,18 @@
 //!
 //! Every row runs whole replicates, one seeded stream each, on one thread, and divides the
 //! wall time by the number of events fired. Setup (parsing, checking, lowering,
-//! `Network::new`) is done once per row, outside the timed region; `run_replicate` (which
-//! builds its `Engine` each time) is inside it, as in real use.
+//! `Network::new`) is done once per row, outside the timed region; `Engine::new(..).run`
+//! (a new engine per replicate) is inside it, as in real use.
 
 use std::hint::black_box;
 use std::path::Path;
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
+use swarmlang::backend::ssa::{Engine, Network};
 use swarmlang::experiment::{Overrides, prepare};
-use swarmlang::lower::Plan;
-use swarmlang::ssa::{Network, Stream, run_replicate};
+use swarmlang::ir::Plan;
+use swarmlang::rng::Stream;
 
 const S: f64 = 200.0;
 const QUORUM: i64 = 160; // 0.8 * S
@@ -85,7 +86,9 @@ fn swarm_round(plan: &Plan, net: &Network, first: u64, budget: Duration) -> Roun
     let mut k = first;
     while start.elapsed() < budget {
         let mut rng = Stream::new(2024, 0, k);
-        let res = run_replicate(plan, net, &mut rng).expect("replicate runs");
+        let res = Engine::new(plan, net)
+            .run(&mut rng)
+            .expect("replicate runs");
         let res = black_box(res);
         r.events += res.events;
         r.replicates += 1;

@@ -176,6 +176,13 @@ pub struct Experiment {
 
 /// The robot world of an experiment (kilobot back-end): arena, swarm, placement, motion,
 /// option sites and physical settings.
+/// `NAME { key = value, ... }`: one back-end's settings block.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SettingsBlock {
+    pub name: Ident,
+    pub entries: Vec<Assign>,
+}
+
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct World {
     /// `arena W by H`
@@ -185,8 +192,8 @@ pub struct World {
     pub place: Option<Placement>,
     pub motion: Option<MotionSpec>,
     pub sites: Vec<Site>,
-    /// `kilobot { name = value, ... }`
-    pub settings: Vec<Assign>,
+    /// `NAME { key = value, ... }`: settings of the back-end called NAME, in file order.
+    pub settings: Vec<SettingsBlock>,
     /// `track every 1 s`: record every robot's pose on this grid.
     pub track: Option<Expr>,
     /// `wall from (x0, y0) to (x1, y1)`: straight walls inside the arena.
@@ -194,8 +201,6 @@ pub struct World {
     /// `rotate sites about (x, y) in k steps`: each run turns every site about the point by
     /// a random multiple of 360/k degrees.
     pub rotate: Option<(Expr, Expr, Expr)>,
-    /// `points { name = value, ... }`
-    pub points_settings: Vec<Assign>,
     /// `at T: option[1] appears, ...`: timed changes of the sites.
     pub changes: Vec<SiteChange>,
 }
@@ -497,4 +502,15 @@ pub enum Item {
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct File {
     pub items: Vec<Item>,
+}
+
+impl World {
+    /// Every entry of the `NAME { ... }` blocks for back-end `backend`, in file order.
+    pub fn settings_of(&self, backend: &str) -> Vec<Assign> {
+        self.settings
+            .iter()
+            .filter(|b| b.name.node == backend)
+            .flat_map(|b| b.entries.iter().cloned())
+            .collect()
+    }
 }

@@ -6,11 +6,7 @@ use crate::span::Span;
 use miette::{GraphicalReportHandler, GraphicalTheme, LabeledSpan, NamedSource};
 use std::fmt;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
-pub enum Severity {
-    Warning,
-    Error,
-}
+pub use crate::codes::Severity;
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Label {
@@ -20,7 +16,7 @@ pub struct Label {
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Diagnostic {
-    /// Stable code, e.g. `SW001`; see [`crate::lint::registry`] for the list.
+    /// Stable code, e.g. `SW001`; see [`crate::codes`] for the list.
     pub code: &'static str,
     pub severity: Severity,
     pub message: String,
@@ -217,4 +213,15 @@ pub fn render_short(sources: &SourceMap, diagnostics: &[Diagnostic]) -> String {
         out.push_str(&format!("{place}: {sev}[{}]: {}\n", d.code, d.message));
     }
     out
+}
+
+/// "did you mean" for a misspelt name, among `candidates`.
+pub fn suggest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Option<String> {
+    let limit = (name.chars().count() / 3).max(1);
+    candidates
+        .filter(|c| *c != name)
+        .map(|c| (strsim::damerau_levenshtein(name, c), c))
+        .filter(|(d, _)| *d <= limit)
+        .min()
+        .map(|(_, c)| c.to_string())
 }

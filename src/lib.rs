@@ -4,14 +4,25 @@
 //!
 //! # Steps
 //! 1. [`syntax`]: text -> spanned [`ast`] (the only code touching pest; grammar in `grammar/`).
-//! 2. [`loader`]: the scenario and its `import`s, each parsed once, into a [`source::SourceMap`].
+//! 2. [`loader`]: the scenario and its `import`s (files or the embedded [`stdlib`]), each
+//!    parsed once, into a [`source::SourceMap`].
 //! 3. [`check`]: names, arity, types and units -> a checked [`check::Model`].
-//! 4. [`lint`]: a registry of rules with stable codes over the checked model and its sweep.
-//! 5. [`lower`]: model + one condition's parameters -> a span-free [`lower::Plan`].
-//! 6. [`ssa`]: the exact stochastic simulator runs a plan, one seeded stream per replicate;
-//!    [`kilobot`] runs a plan's robot world (rapier2d physics, infrared messages, the ARK,
-//!    behaviours compiled to robot controllers), also one stream per replicate.
-//! 7. [`experiment`]: sweeps, replicates in parallel, summaries and output files.
+//! 4. [`lower`]: model + one condition's parameters -> the span-free plan core
+//!    ([`ir::Plan`]) and, for agent back-ends, the agent program ([`lower::agents`]).
+//! 5. [`backend`]: the registry; each back-end lowers its own world onto the plan and runs
+//!    replicates, one seeded stream each: [`backend::ssa`] (exact Gillespie),
+//!    [`backend::kilobot`] (rapier2d physics, infrared messages, the ARK),
+//!    [`backend::points`] (point agents, as DeMaMAS), the last two over the shared agent
+//!    runtime [`agents`].
+//! 6. [`experiment`]: sweeps, preparing every condition, replicates in parallel through the
+//!    registry, summaries and output files.
+//! 7. [`lint`]: a registry of rules with stable codes ([`codes`]) over the checked model and
+//!    the prepared sweep.
+//! 8. [`cli`]: the `swarm` commands, which only call the stages above.
+//!
+//! Layers import only downwards (foundation, front end, [`ir`], check, lower, agents,
+//! backend, experiment, lint, cli); `tests/all/layering.rs` enforces it and
+//! `docs/architecture.md` is the map.
 //!
 //! Diagnostics from every stage are [`diagnostic::Diagnostic`]s, rendered by miette at the edge.
 //!
@@ -23,87 +34,26 @@
 //! sweep with `--set` reproduces it exactly); conditions and reactions are iterated in
 //! source order, and results are gathered in (condition, replicate) order.
 
-pub mod agents;
-pub mod ast;
-pub mod check;
-pub mod cli;
+// Foundation: std and crates only (and each other, in this order).
+pub mod codes;
 pub mod diagnostic;
-pub mod experiment;
-pub mod kilobot;
-pub mod lint;
-pub mod loader;
-pub mod lower;
-pub mod points;
+pub mod rng;
 pub mod source;
 pub mod span;
-pub mod ssa;
+pub mod units;
+// Front end.
+pub mod ast;
+pub mod loader;
 pub mod stdlib;
 pub mod syntax;
-pub mod units;
-
-/// Load and check a scenario file: the sources (for rendering) and the checked model, or the
-/// diagnostics that stopped loading.
-pub fn load_and_check(
-    path: &std::path::Path,
-) -> (
-    source::SourceMap,
-    Result<check::Checked, Vec<diagnostic::Diagnostic>>,
-) {
-    match loader::load(path) {
-        Ok(loaded) => {
-            let checked = check::check(&loaded);
-            (loaded.sources, Ok(checked))
-        }
-        Err((loaded, errors)) => (loaded.sources, Err(errors)),
-    }
-}
-
-/// What `swarm check` reports: the checker's errors and, when there are none, those found
-/// by lowering every condition of the sweep (indices out of range, invalid counts,
-/// negative constant rates).
-pub fn check_errors(c: &check::Checked) -> Vec<diagnostic::Diagnostic> {
-    let mut errors: Vec<_> = c
-        .diagnostics
-        .iter()
-        .filter(|d| d.is_error())
-        .cloned()
-        .collect();
-    if !errors.is_empty() {
-        errors.extend(lowering_errors_despite(c));
-    } else if c.model.experiment.span.is_some()
-        && let Err(mut e) = experiment::prepare(&c.model, &Default::default())
-    {
-        errors.append(&mut e);
-    }
-    diagnostic::normalise(&mut errors);
-    errors
-}
-
-/// When the checker found errors, lowering still runs so that value errors (an index out
-/// of range, a count of 2.5, a negative rate) are reported with them; only those kinds are
-/// kept, and none where the checker already flagged something, so one mistake is told once.
-pub fn lowering_errors_despite(c: &check::Checked) -> Vec<diagnostic::Diagnostic> {
-    const VALUE_ERRORS: &[&str] = &["SW007", "SW008", "SW020"];
-    if c.model.experiment.span.is_none() {
-        return vec![];
-    }
-    let flagged: Vec<span::Span> = c
-        .diagnostics
-        .iter()
-        .filter_map(|d| d.primary_span())
-        .collect();
-    let same_place = |a: span::Span| {
-        flagged
-            .iter()
-            .any(|b| a.file == b.file && a.start < b.end && b.start < a.end)
-    };
-    match experiment::prepare(&c.model, &Default::default()) {
-        Ok(_) => vec![],
-        Err(errors) => errors
-            .into_iter()
-            .filter(|d| {
-                VALUE_ERRORS.contains(&d.code) && d.primary_span().is_some_and(|s| !same_place(s))
-            })
-            .collect(),
-    }
-}
+// Span-free data shared by lowering and the back-ends.
+pub mod ir;
+// Stages.
+pub mod agents;
+pub mod backend;
+pub mod check;
+pub mod lower;
+// Top: drivers.
+pub mod cli;
+pub mod experiment;
+pub mod lint;

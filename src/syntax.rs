@@ -154,14 +154,13 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         | Rule::place
         | Rule::motion
         | Rule::site
-        | Rule::kilobot
-        | Rule::points
+        | Rule::settings_block
         | Rule::change
         | Rule::times_from
         | Rule::track
         | Rule::wall
         | Rule::rotate => {
-            "an experiment entry (backend, replicates, seed, sweep, stop, outcome, observe, sample, arena, robots, place, motion, site, kilobot, points, track, wall, rotate, at, times from)"
+            "an experiment entry (backend, replicates, seed, sweep, stop, outcome, observe, sample, arena, robots, place, motion, site, track, wall, rotate, at, times from, or a back-end's settings such as kilobot { ... })"
         }
         Rule::robot_block => "`robot`",
         Rule::r_update
@@ -595,8 +594,11 @@ impl Cx {
                         span: espan,
                     });
                 }
-                Rule::kilobot => x.world.settings.extend(ei.map(|a| self.assign(a))),
-                Rule::points => x.world.points_settings.extend(ei.map(|a| self.assign(a))),
+                Rule::settings_block => {
+                    let name = self.ident(ei.next().unwrap());
+                    let entries = ei.map(|a| self.assign(a)).collect();
+                    x.world.settings.push(SettingsBlock { name, entries });
+                }
                 Rule::change => {
                     let time = self.expr(ei.next().unwrap());
                     for c in ei {

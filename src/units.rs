@@ -1,6 +1,12 @@
 //! Physical dimensions and the unit words of the language. Values are stored in base units
 //! (seconds, metres); a [`Dim`] records the exponents so the checker can reject `5 s + 2 m`.
 
+/// The Kilobot clock: 31 ticks per second (kilolib's TICKS_PER_SEC). Every tick count in
+/// the project (the `ticks` unit, robot timers, motion durations) converts through it.
+pub const TICKS_PER_SECOND: u32 = 31;
+/// [`TICKS_PER_SECOND`] as a rate, 1/s.
+pub const TICK_RATE: f64 = TICKS_PER_SECOND as f64;
+
 use std::fmt;
 
 /// Exponents of time and length. `Dim::NONE` is a plain number (a count, a probability, ...).
@@ -79,8 +85,7 @@ pub fn unit(text: &str) -> Option<(f64, Dim)> {
         "s" => (1.0, Dim::TIME),
         "min" => (60.0, Dim::TIME),
         "h" => (3600.0, Dim::TIME),
-        // The Kilobot clock: 31 ticks per second (kilolib's TICKS_PER_SEC).
-        "ticks" => (1.0 / 31.0, Dim::TIME),
+        "ticks" => (1.0 / TICK_RATE, Dim::TIME),
         // A step of the points back-end, which counts model time in steps of 1 s.
         "steps" => (1.0, Dim::TIME),
         "mm" => (1e-3, Dim::LENGTH),

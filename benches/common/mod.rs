@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use swarmlang::experiment::{Overrides, prepare};
-use swarmlang::lower::Plan;
+use swarmlang::ir::Plan;
 
 /// The first condition's plan of a scenario given as text (named `benches/NAME`).
 pub fn plan_from_text(name: &str, text: String) -> Plan {

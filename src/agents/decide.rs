@@ -16,9 +16,9 @@
 //!   sender shares its opinion). Only if nothing changed do the spontaneous rules draw
 //!   (Forget applies to an agent that did not just change its mind).
 
-use super::program::{CONTEXT, MAX_MEMORY, Program, RuleTrigger};
-use crate::lower::Ex;
-use crate::ssa::Stream;
+use crate::ir::Ex;
+use crate::ir::program::{CONTEXT, MAX_MEMORY, Program, RuleTrigger};
+use crate::rng::Stream;
 
 /// A message between agents: the sender's state and its quality estimate.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -242,7 +242,7 @@ pub fn sense(p: Option<&Program>, quality: f64, rng: &mut Stream) -> f64 {
 }
 
 /// A raw estimate clipped to the range and rounded down to the step's grid.
-fn clip(e: &super::program::EstimateSpec, v: f64) -> f64 {
+fn clip(e: &crate::ir::program::EstimateSpec, v: f64) -> f64 {
     let v = v.clamp(e.low, e.high);
     if e.step > 0.0 {
         // The small tolerance keeps 0.3 / 0.1 = 2.9999... on 0.3.
@@ -271,7 +271,7 @@ mod tests {
     #[test]
     fn estimates_are_clipped_then_rounded_down_to_the_step() {
         use super::clip;
-        let e = crate::agents::program::EstimateSpec {
+        let e = crate::ir::program::EstimateSpec {
             noise: 1.0,
             low: 0.1,
             high: 10.0,
@@ -283,7 +283,7 @@ mod tests {
         assert!(close(clip(&e, -2.0), 0.1));
         assert!(close(clip(&e, 12.0), 10.0));
         assert!(close(clip(&e, 0.05), 0.1));
-        let exact = crate::agents::program::EstimateSpec { step: 0.0, ..e };
+        let exact = crate::ir::program::EstimateSpec { step: 0.0, ..e };
         assert_eq!(clip(&exact, 9.87), 9.87);
     }
     #[test]

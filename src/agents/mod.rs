@@ -1,8 +1,8 @@
-//! What the agent back-ends (kilobot and points) share: the compiled behaviour
-//! ([`program`]), its decision update ([`decide`]) and the option sites with their timed
-//! changes ([`sites`]).
+//! The runtime the agent back-ends (kilobot and points) share: the decision update of the
+//! compiled behaviour ([`decide`]), the option sites as agents perceive them with their
+//! timed changes ([`sites`]), and the time-grid recorder of samples and tracks ([`record`]).
+//! May import: foundation, `ir`.
 
 pub mod decide;
-pub mod program;
 pub mod record;
 pub mod sites;

@@ -5,8 +5,8 @@
 //! A trailing average is the mean of x over the steps in the last W of the run (times in
 //! (t - W, t]); before W has passed, over the steps so far, starting with t = 0.
 
-use crate::lower::Plan;
-use crate::lower::ex::WithAverages;
+use crate::ir::Plan;
+use crate::ir::ex::WithAverages;
 use std::collections::VecDeque;
 
 struct Window {

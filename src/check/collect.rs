@@ -45,7 +45,7 @@ fn define(
         );
         return false;
     }
-    if super::builtins::lookup(&name.node).is_some() {
+    if crate::ir::builtin::lookup(&name.node).is_some() {
         errors.push(
             Diagnostic::error(
                 "SW002",
@@ -132,10 +132,11 @@ fn add_item(
         Item::At(ev) => m.events.push(ev.clone()),
         Item::Allow(codes) => {
             for c in codes {
-                if crate::lint::REGISTRY.iter().any(|r| r.code == c.node) {
+                let known = crate::codes::find(&c.node);
+                if known.is_some_and(|k| k.is_lint()) {
                     m.allowed.push(c.clone());
                 } else {
-                    let checker = crate::lint::CHECKER_CODES.iter().any(|(k, _)| *k == c.node);
+                    let checker = known.is_some();
                     errors.push(
                         Diagnostic::error("SW001", format!("`{}` is not a lint rule", c.node))
                             .at(

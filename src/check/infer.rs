@@ -2,11 +2,11 @@
 //! rate must be per-time or plain, an initial count constant and plain, a stop condition a
 //! truth value, ...). User functions are checked at each call with the argument types.
 
-use super::builtins::{self, Builtin};
 use super::model::*;
 use super::suggest;
 use crate::ast::{BinaryOp, Binders, Expr, ExprKind, RateLaw, SweepValues, UnaryOp};
 use crate::diagnostic::Diagnostic;
+use crate::ir::builtin::{self as builtins, Builtin};
 use crate::span::Span;
 use crate::units::Dim;
 use std::collections::BTreeSet;
@@ -164,7 +164,7 @@ impl<'a> Inferer<'a> {
             self.constant(e, Want::Num(Dim::TIME), "the origin of reported times");
         }
         if let Some(b) = &x.backend
-            && let Some(d) = crate::lower::backend_problem(b)
+            && let Some(d) = crate::ir::catalogue::lookup(&b.node, b.span).err()
         {
             self.errors.push(d);
         }
@@ -288,12 +288,9 @@ impl<'a> Inferer<'a> {
         for c in &w.changes {
             self.site_change(w, c);
         }
-        self.settings_block(&w.settings, crate::kilobot::settings::SETTINGS, "kilobot");
-        self.settings_block(
-            &w.points_settings,
-            crate::points::settings::SETTINGS,
-            "points",
-        );
+        for block in &w.settings {
+            self.settings_block(block);
+        }
     }
 
     /// `at T: option[1] appears, ...`: a time, sites that exist, constant qualities.
@@ -330,34 +327,40 @@ impl<'a> Inferer<'a> {
         }
     }
 
-    /// `kilobot { ... }` / `points { ... }`: known names, each with its unit.
-    fn settings_block(
-        &mut self,
-        given: &[crate::ast::Assign],
-        table: &[crate::kilobot::settings::Setting],
-        kind: &str,
-    ) {
-        for a in given {
-            match table.iter().find(|s| s.name == a.name.node) {
+    /// `NAME { ... }`: a back-end of the catalogue, and known keys, each with its unit. A
+    /// block for another back-end than the one that runs is checked the same way and
+    /// ignored by the run, so one file carries the settings of several back-ends.
+    fn settings_block(&mut self, block: &crate::ast::SettingsBlock) {
+        use crate::ir::catalogue;
+        let Some(backend) = catalogue::find(&block.name.node) else {
+            let names = catalogue::CATALOGUE
+                .iter()
+                .filter(|b| !b.settings.is_empty());
+            let mut d = Diagnostic::error(
+                "SW017",
+                format!(
+                    "`{} {{ ... }}` is not a back-end's settings block",
+                    block.name.node
+                ),
+            )
+            .at(block.name.span, "not a back-end");
+            let listed = names.clone().map(|b| format!("`{} {{ ... }}`", b.name));
+            d = match suggest(&block.name.node, names.map(|b| b.name)) {
+                Some(s) => d.help(format!("did you mean `{s} {{ ... }}`?")),
+                None => d.help(format!(
+                    "settings blocks: {}",
+                    listed.collect::<Vec<_>>().join(", ")
+                )),
+            };
+            self.errors.push(d);
+            return;
+        };
+        for a in &block.entries {
+            match backend.setting(&a.name.node) {
                 Some(s) => {
                     self.constant(&a.value, Want::Num(s.dim), s.what);
                 }
-                None => {
-                    let names = table.iter().map(|s| s.name);
-                    let mut d = Diagnostic::error(
-                        "SW017",
-                        format!("`{}` is not a {kind} setting", a.name.node),
-                    )
-                    .at(a.name.span, "unknown setting");
-                    d = match suggest(&a.name.node, names.clone()) {
-                        Some(s) => d.help(format!("did you mean `{s}`?")),
-                        None => d.help(format!(
-                            "the settings are: {}",
-                            names.collect::<Vec<_>>().join(", ")
-                        )),
-                    };
-                    self.errors.push(d);
-                }
+                None => self.errors.push(unknown_setting(backend, a)),
             }
         }
     }
@@ -1197,5 +1200,28 @@ fn unit_help(a: Dim, b: Dim) -> String {
         "give the plain number a time unit, e.g. `10 s`, `5 min` or `2 h`".to_string()
     } else {
         "both sides need the same unit".to_string()
+    }
+}
+
+/// A key that `backend`'s settings table does not have.
+fn unknown_setting(
+    backend: &crate::ir::catalogue::BackendInfo,
+    a: &crate::ast::Assign,
+) -> Diagnostic {
+    let names = backend.settings.iter().map(|s| s.name);
+    let d = Diagnostic::error(
+        "SW017",
+        format!("`{}` is not a {} setting", a.name.node, backend.name),
+    )
+    .at(a.name.span, "unknown setting");
+    match suggest(&a.name.node, names.clone()) {
+        Some(s) => d.help(format!("did you mean `{s}`?")),
+        None if backend.settings.is_empty() => {
+            d.help(format!("the {} back-end has no settings", backend.name))
+        }
+        None => d.help(format!(
+            "the settings are: {}",
+            names.collect::<Vec<_>>().join(", ")
+        )),
     }
 }

@@ -2,7 +2,6 @@
 //! and unit of every expression in its context ([`infer`]). All problems are reported at once.
 
 mod behaviour;
-pub mod builtins;
 mod collect;
 mod infer;
 pub mod model;
@@ -42,13 +41,21 @@ pub fn check(loaded: &Loaded) -> Checked {
     }
 }
 
-/// "did you mean" for a misspelt name, among `candidates`.
-pub fn suggest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Option<String> {
-    let limit = (name.chars().count() / 3).max(1);
-    candidates
-        .filter(|c| *c != name)
-        .map(|c| (strsim::damerau_levenshtein(name, c), c))
-        .filter(|(d, _)| *d <= limit)
-        .min()
-        .map(|(_, c)| c.to_string())
+pub use crate::diagnostic::suggest;
+
+/// Load and check a scenario file: the sources (for rendering) and the checked model, or the
+/// diagnostics that stopped loading.
+pub fn load_and_check(
+    path: &std::path::Path,
+) -> (
+    crate::source::SourceMap,
+    Result<Checked, Vec<crate::diagnostic::Diagnostic>>,
+) {
+    match crate::loader::load(path) {
+        Ok(loaded) => {
+            let checked = check(&loaded);
+            (loaded.sources, Ok(checked))
+        }
+        Err((loaded, errors)) => (loaded.sources, Err(errors)),
+    }
 }

@@ -36,9 +36,9 @@ pub fn execute(a: CheckArgs) -> i32 {
         }
     }
     let file = a.file.expect("clap requires a file unless --explain");
-    let (sources, checked) = crate::load_and_check(&file);
+    let (sources, checked) = crate::check::load_and_check(&file);
     let diagnostics = match checked {
-        Ok(c) => crate::check_errors(&c),
+        Ok(c) => crate::experiment::check_errors(&c),
         Err(e) => e,
     };
     if report(&sources, &diagnostics) {

@@ -18,22 +18,23 @@ pub struct LintArgs {
 
 pub fn execute(a: LintArgs) -> i32 {
     if a.rules {
-        for (code, what) in crate::lint::CHECKER_CODES {
-            println!("{code}  error    {what}");
-        }
-        for r in crate::lint::REGISTRY {
-            let sev = if r.severity == crate::diagnostic::Severity::Error {
-                "error  "
-            } else {
-                "warning"
-            };
-            println!("{}  {sev}  {} ({})", r.code, r.summary, r.name);
+        for c in crate::codes::CODES {
+            match c.name {
+                None => println!("{}  error    {}", c.code, c.summary),
+                Some(name) => {
+                    let sev = match c.severity {
+                        crate::codes::Severity::Error => "error  ",
+                        crate::codes::Severity::Warning => "warning",
+                    };
+                    println!("{}  {sev}  {} ({name})", c.code, c.summary);
+                }
+            }
         }
         return EXIT_OK;
     }
     let mut failed = false;
     for file in &a.files {
-        let (sources, checked) = crate::load_and_check(file);
+        let (sources, checked) = crate::check::load_and_check(file);
         let diagnostics = match checked {
             Ok(c) => crate::lint::lint(&c),
             Err(e) => e,

@@ -5,6 +5,7 @@ use super::{EXIT_FAILURE, EXIT_OK, EXIT_USAGE, report};
 use crate::ast::{ExprKind, UnaryOp};
 use crate::check::Model;
 use crate::experiment::{self, Overrides, output, summary};
+use crate::ir::catalogue;
 use std::path::PathBuf;
 
 #[derive(clap::Args, Debug)]
@@ -35,21 +36,23 @@ pub struct RunArgs {
 }
 
 pub fn execute(a: RunArgs) -> i32 {
-    let (sources, checked) = crate::load_and_check(&a.file);
+    let (sources, checked) = crate::check::load_and_check(&a.file);
     let checked = match checked {
         Ok(c) if !c.has_errors() => c,
         Ok(c) => return fail(&sources, &c.diagnostics),
         Err(e) => return fail(&sources, &e),
     };
-    if let Some(b) = &a.backend
-        && !crate::lower::BACKENDS.contains(&b.as_str())
-    {
-        eprintln!(
-            "error: unknown or unavailable back-end `{b}` (available: {})",
-            crate::lower::BACKENDS.join(", ")
-        );
-        return EXIT_USAGE;
-    }
+    let backend = match a.backend.as_deref().map(|b| (b, catalogue::find(b))) {
+        None => None,
+        Some((_, Some(info))) => Some(info),
+        Some((b, None)) => {
+            eprintln!(
+                "error: unknown or unavailable back-end `{b}` (available: {})",
+                catalogue::names()
+            );
+            return EXIT_USAGE;
+        }
+    };
     if a.threads > 1024 {
         eprintln!("error: --threads {} is more than 1024", a.threads);
         return EXIT_USAGE;
@@ -75,7 +78,7 @@ pub fn execute(a: RunArgs) -> i32 {
         params,
         replicates: a.replicates,
         seed: a.seed,
-        backend: a.backend.clone(),
+        backend,
     };
     let x = match experiment::prepare(&checked.model, &overrides) {
         Ok(x) => x,
@@ -153,7 +156,7 @@ pub fn parse_sets(
         let name = name.trim();
         let Some(i) = model.param_index(name) else {
             let hint =
-                crate::check::suggest(name, model.params.iter().map(|p| p.name.node.as_str()))
+                crate::diagnostic::suggest(name, model.params.iter().map(|p| p.name.node.as_str()))
                     .map(|s| format!("; did you mean `{s}`?"))
                     .unwrap_or_default();
             return Err(format!(

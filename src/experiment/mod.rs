@@ -2,14 +2,19 @@
 //! replicate (in parallel, each on its own seeded stream) and gathers the results in a fixed
 //! order, so results are identical for any number of threads.
 
+mod diagnose;
 pub mod output;
 pub mod stats;
 pub mod summary;
 
+use crate::backend;
 use crate::check::Model;
 use crate::diagnostic::Diagnostic;
-use crate::lower::{self, ParamValues, Plan, Settings};
-use crate::ssa::{self, Network, RunResult, Stream};
+use crate::ir::catalogue::{self, BackendInfo};
+use crate::ir::{Plan, RunError, RunResult};
+use crate::lower::{self, ParamValues, Settings};
+use crate::rng::Stream;
+pub use diagnose::{check_errors, lowering_errors_despite};
 use rayon::prelude::*;
 use std::collections::BTreeMap;
 
@@ -29,7 +34,7 @@ pub struct Condition {
 /// SplitMix64-fold of the parameter values' bit patterns.
 fn condition_key(params: &[f64]) -> u64 {
     params.iter().fold(0x5157_4152_4D4C_414E, |h, v| {
-        crate::ssa::rng::mix(h ^ v.to_bits())
+        crate::rng::mix(h ^ v.to_bits())
     })
 }
 
@@ -50,7 +55,7 @@ pub struct Overrides {
     pub replicates: Option<u64>,
     pub seed: Option<u64>,
     /// `--backend`: run on this back-end instead of the experiment's.
-    pub backend: Option<String>,
+    pub backend: Option<&'static BackendInfo>,
 }
 
 /// Resolve settings and every condition's plan. All lowering errors are returned together.
@@ -65,7 +70,7 @@ pub fn prepare(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<D
         Err(mut errors) => {
             // Report the default condition's problems too: users see every error at once.
             if let Err(more) = lower::resolve_params(model, &overrides.params)
-                .and_then(|p| lower::lower(model, &p, "ssa"))
+                .and_then(|p| backend::lower(model, &p, &catalogue::SSA))
             {
                 errors.extend(more);
             }
@@ -76,8 +81,8 @@ pub fn prepare(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<D
     settings
         .sweeps
         .retain(|axis| !overrides.params.contains_key(&axis.param));
-    if let Some(b) = &overrides.backend {
-        settings.backend = b.clone();
+    if let Some(b) = overrides.backend {
+        settings.backend = b;
     }
     settings.replicates = overrides.replicates.unwrap_or(settings.replicates);
     settings.seed = overrides.seed.unwrap_or(settings.seed);
@@ -90,7 +95,7 @@ pub fn prepare(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<D
             fixed.insert(axis.param, *v);
         }
         let result = lower::resolve_params(model, &fixed)
-            .and_then(|params| Ok((lower::lower(model, &params, &settings.backend)?, params)));
+            .and_then(|params| Ok((backend::lower(model, &params, settings.backend)?, params)));
         match result {
             Ok((plan, params)) => {
                 let swept = settings
@@ -180,7 +185,7 @@ fn grid(settings: &Settings) -> Vec<Vec<f64>> {
 pub struct RunFailure {
     pub condition: usize,
     pub replicate: u64,
-    pub error: ssa::RunError,
+    pub error: RunError,
 }
 
 pub struct Results {
@@ -194,12 +199,7 @@ pub fn run(x: &Experiment, threads: usize, progress: bool) -> Result<Results, Ru
         .num_threads(threads)
         .build()
         .expect("a thread pool can be built");
-    let backend = x.settings.backend.as_str();
-    let networks: Vec<Option<Network>> = x
-        .conditions
-        .iter()
-        .map(|c| (backend == "ssa").then(|| Network::new(&c.plan)))
-        .collect();
+    let backend = backend::get(x.settings.backend);
     let reps = x.settings.replicates;
     let jobs: Vec<(usize, u64)> = (0..x.conditions.len())
         .flat_map(|c| (0..reps).map(move |k| (c, k)))
@@ -210,11 +210,7 @@ pub fn run(x: &Experiment, threads: usize, progress: bool) -> Result<Results, Ru
             .map(|&(c, k)| {
                 let mut rng = Stream::new(x.settings.seed, x.conditions[c].key, k);
                 let plan = &x.conditions[c].plan;
-                let r = match (&networks[c], backend) {
-                    (Some(net), _) => ssa::run_replicate(plan, net, &mut rng),
-                    (None, "points") => crate::points::sim::run_replicate(plan, &mut rng),
-                    (None, _) => crate::kilobot::sim::run_replicate(plan, &mut rng),
-                };
+                let r = (backend.run)(plan, &mut rng);
                 bar.inc(1);
                 r.map_err(|error| RunFailure {
                     condition: c,

@@ -299,7 +299,7 @@ fn positions_csv(x: &Experiment, r: &Results) -> String {
                         p.y,
                         p.theta,
                         field(state),
-                        crate::agents::program::colour_name(p.led)
+                        crate::ir::program::colour_name(p.led)
                     );
                     for v in &p.memory[..memory.len()] {
                         let _ = write!(out, ",{v}");
@@ -328,7 +328,7 @@ fn manifest(x: &Experiment, prov: &Provenance) -> String {
         "scenario": prov.scenario,
         "scenario_sha256": prov.scenario_hash,
         "command": prov.command,
-        "backend": x.settings.backend,
+        "backend": x.settings.backend.name,
         "seed": x.settings.seed,
         "replicates": x.settings.replicates,
         "threads": prov.threads,

@@ -3,7 +3,7 @@
 
 use super::stats::{self, Moments};
 use super::{Condition, Experiment, Results};
-use crate::ssa::RunResult;
+use crate::ir::RunResult;
 use std::fmt::Write;
 
 #[derive(Clone, Debug, PartialEq)]
@@ -121,7 +121,7 @@ pub fn render(title: &str, x: &Experiment, summaries: &[ConditionSummary]) -> St
         "{title}: {} condition(s) x {} replicate(s), back-end {}, seed {}",
         summaries.len(),
         s.replicates,
-        s.backend,
+        s.backend.name,
         s.seed
     );
     if !x.pinned.is_empty() {

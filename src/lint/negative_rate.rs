@@ -12,7 +12,7 @@
 use super::Context;
 use crate::diagnostic::Diagnostic;
 use crate::experiment::summary::num;
-use crate::lower::Ex;
+use crate::ir::Ex;
 use std::collections::BTreeSet;
 
 const SAMPLES: usize = 256;
@@ -55,7 +55,7 @@ pub fn check(cx: &Context) -> Vec<Diagnostic> {
     out
 }
 
-fn sample_times(horizon: f64, plan: &crate::lower::Plan) -> Vec<f64> {
+fn sample_times(horizon: f64, plan: &crate::ir::Plan) -> Vec<f64> {
     let mut ts: Vec<f64> = (0..=SAMPLES)
         .map(|k| horizon * k as f64 / SAMPLES as f64)
         .collect();

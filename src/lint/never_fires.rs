@@ -11,7 +11,7 @@
 
 use super::Context;
 use crate::diagnostic::Diagnostic;
-use crate::lower::{LoweredReaction, Plan};
+use crate::ir::{LoweredReaction, Plan};
 use crate::span::Span;
 use std::collections::BTreeMap;
 

@@ -14,9 +14,9 @@
 //! 10: the probability reaches 10.
 
 use super::Context;
+use crate::backend::kilobot::setup::Program;
 use crate::diagnostic::Diagnostic;
 use crate::experiment::summary::num;
-use crate::kilobot::setup::Program;
 
 const TIMES: usize = 64;
 const LEVELS: usize = 9;
@@ -28,7 +28,7 @@ pub fn check(cx: &Context) -> Vec<Diagnostic> {
     let mut out: Vec<Diagnostic> = Vec::new();
     let mut reported = std::collections::BTreeSet::new();
     for c in &x.conditions {
-        let Some(p) = c.plan.world.as_ref().and_then(|w| w.program.as_ref()) else {
+        let Some(p) = c.plan.program() else {
             continue;
         };
         let times = sample_times(c.plan.horizon, p);

@@ -13,7 +13,7 @@
 use super::Context;
 use crate::ast::BinaryOp;
 use crate::diagnostic::Diagnostic;
-use crate::lower::Ex;
+use crate::ir::Ex;
 
 pub fn check(cx: &Context) -> Vec<Diagnostic> {
     let Some(x) = cx.experiment else {

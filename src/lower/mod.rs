@@ -3,24 +3,21 @@
 //! changes, with every expression as an [`Ex`]. Values that are only known now (an index out
 //! of range, a negative count) are diagnosed here, pointing at the generic source line.
 
-pub mod ex;
-pub mod interval;
-mod motion;
+pub mod agents;
 mod plan;
-mod points;
-mod robots;
 mod settings;
 
-pub use ex::Ex;
-pub use plan::{Law, LoweredReaction, Plan, ReactionSet, TimedChange};
-pub use settings::{BACKENDS, Settings, SweepAxis, backend_problem, settings};
+pub use settings::{Settings, SweepAxis, settings};
 
 use crate::ast::{Binders, Expr, ExprKind, UnaryOp};
-use crate::check::builtins::{self, Builtin};
 use crate::check::{Model, Symbol};
 use crate::diagnostic::Diagnostic;
+use crate::ir::builtin::{self, Builtin};
+use crate::ir::catalogue::BackendInfo;
+use crate::ir::{BackendPlan, Ex, Plan};
 use crate::span::Span;
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
 /// Parameter values (base units) for one condition, indexed like `model.params`.
 pub type ParamValues = Vec<f64>;
@@ -45,20 +42,27 @@ pub fn resolve_params(
     }
 }
 
-/// Lower one condition for `backend` (the kilobot back-end also gets its world).
-pub fn lower(model: &Model, params: &ParamValues, backend: &str) -> Result<Plan, Vec<Diagnostic>> {
+/// Lower one condition for `backend`: the plan core here, then the back-end's world by
+/// `world` (its registry hook, `backend::lower`), with the same lowerer so every error
+/// of the condition is reported together.
+pub fn lower(
+    model: &Model,
+    params: &ParamValues,
+    backend: &BackendInfo,
+    world: impl FnOnce(&mut Lowerer, &mut Plan) -> Option<Arc<dyn BackendPlan>>,
+) -> Result<Plan, Vec<Diagnostic>> {
     let mut lw = Lowerer::new(model, params.iter().map(|v| Some(*v)).collect());
     lw.layout_species();
-    let mut plan = plan::build(&mut lw, backend != "ssa");
+    let mut plan = plan::build(&mut lw, backend.agents);
     plan.averages = std::mem::take(&mut lw.averages);
-    if let Some(span) = average_on_ssa(model, backend, &plan) {
+    if let Some(span) = average_without_agents(model, backend, &plan) {
         lw.error(
             Diagnostic::error("SW017", "`average(x, W)` needs an agent back-end")
                 .at(span, "trailing average")
                 .help("use `backend points` or `backend kilobot`, or stop on the state itself"),
         );
     }
-    if backend == "ssa"
+    if !backend.agents
         && let Some(span) = arrival_transition(model)
     {
         lw.error(
@@ -67,18 +71,7 @@ pub fn lower(model: &Model, params: &ParamValues, backend: &str) -> Result<Plan,
                 .help("arrival is an event of a navigating robot: use `backend kilobot` or `backend points`"),
         );
     }
-    if backend == "points" {
-        plan.points = points::build(&mut lw, &plan).map(Box::new);
-    }
-    if backend == "kilobot" {
-        plan.world = robots::build(&mut lw, &plan).map(Box::new);
-        // The back-end fills this column with the swarm's mean squared displacement.
-        let msd = crate::kilobot::sim::MSD;
-        if !plan.observables.iter().any(|(n, _)| n == msd) {
-            plan.observables
-                .push((msd.to_string(), Ex::Const(f64::NAN)));
-        }
-    }
+    plan.backend = world(&mut lw, &mut plan);
     if lw.errors.is_empty() {
         Ok(plan)
     } else {
@@ -98,9 +91,9 @@ fn arrival_transition(model: &Model) -> Option<Span> {
         })
 }
 
-/// The ssa back-end keeps no trailing averages: where the experiment uses one, if it does.
-fn average_on_ssa(model: &Model, backend: &str, plan: &Plan) -> Option<Span> {
-    if backend != "ssa" || plan.averages.is_empty() {
+/// Only agent back-ends keep trailing averages: where the experiment uses one, if it does.
+fn average_without_agents(model: &Model, backend: &BackendInfo, plan: &Plan) -> Option<Span> {
+    if backend.agents || plan.averages.is_empty() {
         return None;
     }
     let x = &model.experiment;
@@ -127,12 +120,15 @@ fn average_call(e: &Expr) -> Option<Span> {
 
 /// One species family laid out: each index tuple's flat species number.
 #[derive(Clone, Debug, Default)]
-pub(crate) struct Layout {
+pub struct Layout {
     pub flat: BTreeMap<Vec<i64>, u32>,
     pub ids: Vec<u32>,
 }
 
-pub(crate) struct Lowerer<'a> {
+/// The state of lowering one condition: the model, the parameter values, the species
+/// layout, the scoped locals and the errors found so far. Back-ends lower their worlds
+/// through it (`backend/<name>/lower.rs`).
+pub struct Lowerer<'a> {
     pub model: &'a Model,
     params: Vec<Option<f64>>,
     pub layouts: Vec<Layout>,
@@ -145,7 +141,7 @@ pub(crate) struct Lowerer<'a> {
     /// sender's).
     pub estimate: Option<EstimateView>,
     /// While lowering what a robot evaluates (rates, share probabilities, memory changes):
-    /// its memory `k` reads as `Ex::Species(robots::MEMORY_SLOT - k)`. Elsewhere reading a
+    /// its memory `k` reads as `Ex::Species(agents::MEMORY_SLOT - k)`. Elsewhere reading a
     /// memory is an error.
     pub memory: bool,
     /// The trailing averages `average(x, W)` met so far: (x, W in s). The k-th reads as
@@ -326,7 +322,9 @@ impl<'a> Lowerer<'a> {
             ExprKind::Binary(op, a, b) => {
                 let (a, b) = (self.ex(a), self.ex(b));
                 Some(match (a?, b?) {
-                    (Ex::Const(x), Ex::Const(y)) => Ex::Const(ex::apply_binary(*op, x, y)),
+                    (Ex::Const(x), Ex::Const(y)) => {
+                        Ex::Const(crate::ir::ex::apply_binary(*op, x, y))
+                    }
                     (a, b) => Ex::Bin(*op, Box::new(a), Box::new(b)),
                 })
             }
@@ -376,7 +374,7 @@ impl<'a> Lowerer<'a> {
                 let value = &self.model.experiment.observables[k].value;
                 self.nested(span, |lw| lw.ex(value))
             }
-            Symbol::Memory(k) if self.memory => Some(Ex::Species(robots::MEMORY_SLOT - k as u32)),
+            Symbol::Memory(k) if self.memory => Some(Ex::Species(agents::MEMORY_SLOT - k as u32)),
             Symbol::Memory(_) => {
                 self.error(
                     Diagnostic::error("SW016", format!("`{n}` is a robot's memory, which only a robot can read"))
@@ -415,9 +413,9 @@ impl<'a> Lowerer<'a> {
                     && *family == i
                 {
                     return match slots.iter().find(|(t, _)| *t == tuple) {
-                        Some((_, slot)) => Some(Ex::Species(robots::ESTIMATE_SLOT - slot)),
+                        Some((_, slot)) => Some(Ex::Species(agents::ESTIMATE_SLOT - slot)),
                         None => {
-                            self.error(robots::unknown_estimate(n, &tuple, span));
+                            self.error(agents::unknown_estimate(n, &tuple, span));
                             None
                         }
                     };
@@ -463,8 +461,8 @@ impl<'a> Lowerer<'a> {
     }
 
     fn call(&mut self, n: &str, args: &[Expr], span: Span) -> Option<Ex> {
-        if let Some(b) = builtins::lookup(n) {
-            if b == builtins::Builtin::Average {
+        if let Some(b) = builtin::lookup(n) {
+            if b == Builtin::Average {
                 return self.average(args);
             }
             if b.can_aggregate()
@@ -581,7 +579,7 @@ impl Lowerer<'_> {
 
 fn fold_call(b: Builtin, args: Vec<Ex>) -> Ex {
     match args.iter().map(Ex::constant).collect::<Option<Vec<f64>>>() {
-        Some(vals) => Ex::Const(ex::apply_builtin(b, &vals)),
+        Some(vals) => Ex::Const(crate::ir::ex::apply_builtin(b, &vals)),
         None => Ex::Call(b, args),
     }
 }

@@ -1,89 +1,11 @@
-//! The lowered, span-free description of one condition that a back-end runs.
+//! Builds a condition's [`Plan`] core (reaction set, stop rule, outcomes, observables) from
+//! the checked model.
 
-use super::{Ex, Lowerer, display_name};
+use super::{Lowerer, display_name};
 use crate::ast::{self, BinaryOp, RateLaw};
 use crate::diagnostic::Diagnostic;
-use crate::span::Span;
-
-#[derive(Clone, Debug, PartialEq)]
-pub enum Law {
-    /// Mass action with this rate constant (may depend on `t`, not on the state).
-    MassAction(Ex),
-    /// An explicit propensity.
-    Propensity(Ex),
-}
-
-impl Law {
-    /// The rate constant or propensity expression.
-    pub fn expr(&self) -> &Ex {
-        match self {
-            Law::MassAction(e) | Law::Propensity(e) => e,
-        }
-    }
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct LoweredReaction {
-    pub name: String,
-    /// (species, multiplicity), species unique.
-    pub reactants: Vec<(u32, u32)>,
-    /// Net change per firing, species unique, zero changes dropped.
-    pub delta: Vec<(u32, i64)>,
-    pub law: Law,
-    /// The source reaction (kept for run-time error messages).
-    pub span: Span,
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct TimedChange {
-    pub time: f64,
-    pub sets: Vec<(u32, Ex)>,
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct ReactionSet {
-    pub species: Vec<String>,
-    pub initial: Vec<i64>,
-    /// The system size S of the mass-action convention (1 when the file sets none).
-    pub size: f64,
-    pub reactions: Vec<LoweredReaction>,
-    /// Sorted by time.
-    pub changes: Vec<TimedChange>,
-}
-
-#[derive(Clone, Debug, PartialEq)]
-pub struct Plan {
-    pub net: ReactionSet,
-    pub stop: Ex,
-    /// The run ends at this time at the latest (from `or t >= T` in the stop condition).
-    pub horizon: f64,
-    pub outcomes: Vec<(String, Option<Ex>)>,
-    pub observables: Vec<(String, Ex)>,
-    pub sample_every: Option<f64>,
-    /// Outcome times are reported from here (`times from T`; 0 by default).
-    pub times_from: f64,
-    /// The robot world and program (kilobot back-end only).
-    pub world: Option<Box<crate::kilobot::setup::Setup>>,
-    /// The point-agent world and program (points back-end only).
-    pub points: Option<Box<crate::points::setup::PointsSetup>>,
-    /// Trailing averages `average(x, W)` that stop, outcomes and observables read (agent
-    /// back-ends): x over the last W seconds, read as the species after the real ones.
-    pub averages: Vec<(Ex, f64)>,
-}
-
-impl Plan {
-    /// The robot memory's names (agent back-ends), in the program's order.
-    pub fn memory_names(&self) -> Vec<&str> {
-        let program = match (&self.world, &self.points) {
-            (Some(w), _) => w.program.as_ref(),
-            (None, Some(p)) => Some(&p.program),
-            (None, None) => None,
-        };
-        program.map_or_else(Vec::new, |p| {
-            p.memory.iter().map(|m| m.0.as_str()).collect()
-        })
-    }
-}
+use crate::ir::Ex;
+use crate::ir::plan::{Law, LoweredReaction, Plan, ReactionSet, TimedChange};
 
 /// The plan of one condition; `robots`: for an agent back-end, where transitions may
 /// read robot memory (their reactions are then not run, only the robots' rules).
@@ -148,12 +70,11 @@ pub(super) fn build(lw: &mut Lowerer, robots: bool) -> Plan {
         stop: stop.unwrap_or(Ex::Const(1.0)),
         horizon,
         outcomes,
-        points: None,
         averages: vec![],
         observables,
         sample_every,
         times_from,
-        world: None,
+        backend: None,
     }
 }
 

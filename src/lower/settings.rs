@@ -5,6 +5,7 @@ use super::Lowerer;
 use crate::ast::SweepValues;
 use crate::check::Model;
 use crate::diagnostic::Diagnostic;
+use crate::ir::catalogue::{self, BackendInfo, CATALOGUE};
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct SweepAxis {
@@ -15,61 +16,25 @@ pub struct SweepAxis {
 
 #[derive(Clone, Debug, PartialEq)]
 pub struct Settings {
-    pub backend: String,
+    pub backend: &'static BackendInfo,
     pub replicates: u64,
     pub seed: u64,
     pub sweeps: Vec<SweepAxis>,
 }
 
-pub const BACKENDS: &[&str] = &["ssa", "kilobot", "points"];
-pub const PLANNED_BACKENDS: &[&str] = &[];
 pub const DEFAULT_REPLICATES: u64 = 100;
 pub const DEFAULT_SEED: u64 = 1;
 const MAX_SWEEP_POINTS: usize = 100_000;
-
-/// The diagnostic for a back-end name this version cannot run, if any.
-pub fn backend_problem(b: &crate::ast::Ident) -> Option<Diagnostic> {
-    if BACKENDS.contains(&b.node.as_str()) {
-        return None;
-    }
-    let d = Diagnostic::error("SW009", format!("unknown back-end `{}`", b.node))
-        .at(b.span, "not a back-end");
-    Some(if PLANNED_BACKENDS.contains(&b.node.as_str()) {
-        d.help(format!(
-            "the `{}` back-end is not available in this version; available: {}",
-            b.node,
-            BACKENDS.join(", ")
-        ))
-    } else {
-        let hint = match crate::check::suggest(
-            &b.node,
-            BACKENDS.iter().chain(PLANNED_BACKENDS).copied(),
-        ) {
-            Some(s) if PLANNED_BACKENDS.contains(&s.as_str()) => {
-                format!("did you mean `{s}`? It is not available in this version; ")
-            }
-            Some(s) => format!("did you mean `{s}`? "),
-            None => String::new(),
-        };
-        d.help(format!(
-            "{hint}available back-ends: {}",
-            BACKENDS.join(", ")
-        ))
-    })
-}
 
 pub fn settings(model: &Model) -> Result<Settings, Vec<Diagnostic>> {
     let mut lw = Lowerer::new(model, vec![None; model.params.len()]);
     let x = &model.experiment;
     let backend = match &x.backend {
-        None => "ssa".to_string(),
-        Some(b) => match backend_problem(b) {
-            None => b.node.clone(),
-            Some(d) => {
-                lw.error(d);
-                String::new()
-            }
-        },
+        None => CATALOGUE[0],
+        Some(b) => catalogue::lookup(&b.node, b.span).unwrap_or_else(|d| {
+            lw.error(d);
+            CATALOGUE[0]
+        }),
     };
     let replicates = x
         .replicates

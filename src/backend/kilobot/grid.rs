@@ -1,0 +1,139 @@
+//! A uniform grid over the plane for neighbour queries: points are binned into square cells
+//! at least as wide as the query radius, so all neighbours within the radius lie in the
+//! 3 x 3 block around a point's cell. Flat layout (a counting sort of the points by cell),
+//! rebuilt each step without per-cell allocation.
+
+pub struct Grid {
+    cell: f64,
+    nx: i64,
+    ny: i64,
+    /// Each point's cell, the points in cell order, and each cell's start in that order.
+    cells: Vec<u32>,
+    order: Vec<u32>,
+    starts: Vec<u32>,
+}
+
+impl Grid {
+    /// Bin `points` into cells of side at least `radius` (> 0). Sparse swarms in large
+    /// arenas get wider cells so the grid stays near a few cells per point.
+    pub fn new(points: &[(f64, f64)], radius: f64) -> Grid {
+        assert!(radius > 0.0, "a grid needs a positive cell size");
+        let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
+        for &(x, y) in points {
+            (x0, y0, x1, y1) = (x0.min(x), y0.min(y), x1.max(x), y1.max(y));
+        }
+        if points.is_empty() {
+            (x0, y0, x1, y1) = (0.0, 0.0, 0.0, 0.0);
+        }
+        let max_cells = (4 * points.len() + 64) as f64;
+        let area = ((x1 - x0) * (y1 - y0)).max(0.0);
+        let cell = radius.max((area / max_cells).sqrt());
+        let nx = ((x1 - x0) / cell).floor() as i64 + 1;
+        let ny = ((y1 - y0) / cell).floor() as i64 + 1;
+        let cell_of = |(x, y): (f64, f64)| {
+            let cx = (((x - x0) / cell).floor() as i64).clamp(0, nx - 1);
+            let cy = (((y - y0) / cell).floor() as i64).clamp(0, ny - 1);
+            (cy * nx + cx) as u32
+        };
+        let cells: Vec<u32> = points.iter().map(|p| cell_of(*p)).collect();
+        let mut starts = vec![0u32; (nx * ny) as usize + 1];
+        for &c in &cells {
+            starts[c as usize + 1] += 1;
+        }
+        for k in 1..starts.len() {
+            starts[k] += starts[k - 1];
+        }
+        let mut fill = starts.clone();
+        let mut order = vec![0u32; points.len()];
+        for (i, &c) in cells.iter().enumerate() {
+            order[fill[c as usize] as usize] = i as u32;
+            fill[c as usize] += 1;
+        }
+        Grid {
+            cell,
+            nx,
+            ny,
+            cells,
+            order,
+            starts,
+        }
+    }
+
+    /// Indices of the points strictly closer than `radius` to point `i` (itself excluded),
+    /// in increasing index order. `radius` must not exceed the cell size.
+    pub fn neighbours(&self, points: &[(f64, f64)], i: usize, radius: f64) -> Vec<u32> {
+        let mut out = Vec::new();
+        self.neighbours_into(points, i, radius, &mut out);
+        out
+    }
+
+    /// As [`Self::neighbours`], appending to `out` (which is cleared first).
+    pub fn neighbours_into(
+        &self,
+        points: &[(f64, f64)],
+        i: usize,
+        radius: f64,
+        out: &mut Vec<u32>,
+    ) {
+        debug_assert!(radius <= self.cell);
+        out.clear();
+        let c = self.cells[i] as i64;
+        let (cx, cy) = (c % self.nx, c / self.nx);
+        let (px, py) = points[i];
+        for gy in (cy - 1).max(0)..=(cy + 1).min(self.ny - 1) {
+            let row = gy * self.nx;
+            let a = self.starts[(row + (cx - 1).max(0)) as usize] as usize;
+            let b = self.starts[(row + (cx + 1).min(self.nx - 1)) as usize + 1] as usize;
+            for &j in &self.order[a..b] {
+                let (qx, qy) = points[j as usize];
+                if j as usize != i && (qx - px).powi(2) + (qy - py).powi(2) < radius * radius {
+                    out.push(j);
+                }
+            }
+        }
+        out.sort_unstable();
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Grid;
+    use crate::rng::Stream;
+
+    #[test]
+    fn grid_neighbours_equal_brute_force() {
+        let mut rng = Stream::new(5, 0, 0);
+        let points: Vec<(f64, f64)> = (0..400)
+            .map(|_| (rng.uniform() * 2.0 - 1.0, rng.uniform() * 2.0))
+            .collect();
+        let r = 0.1;
+        let grid = Grid::new(&points, r);
+        for i in 0..points.len() {
+            let brute: Vec<u32> = (0..points.len() as u32)
+                .filter(|&j| {
+                    j as usize != i
+                        && (points[j as usize].0 - points[i].0).powi(2)
+                            + (points[j as usize].1 - points[i].1).powi(2)
+                            < r * r
+                })
+                .collect();
+            assert_eq!(grid.neighbours(&points, i, r), brute, "point {i}");
+        }
+    }
+
+    #[test]
+    fn sparse_points_get_wide_cells_and_the_same_answers() {
+        let mut rng = Stream::new(6, 0, 0);
+        // 50 points over 100 m x 100 m, plus a tight pair: the grid stays small.
+        let mut points: Vec<(f64, f64)> = (0..50)
+            .map(|_| (rng.uniform() * 100.0, rng.uniform() * 100.0))
+            .collect();
+        points.push((50.0, 50.0));
+        points.push((50.05, 50.0));
+        let grid = Grid::new(&points, 0.1);
+        assert!(grid.starts.len() <= 2 * (4 * points.len() + 64));
+        assert_eq!(grid.neighbours(&points, 50, 0.1), vec![51]);
+        assert_eq!(grid.neighbours(&points, 51, 0.1), vec![50]);
+        assert_eq!(Grid::new(&[], 0.1).order.len(), 0);
+    }
+}

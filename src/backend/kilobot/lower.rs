@@ -1,0 +1,292 @@
+//! Lowering for the kilobot back-end: the experiment's world entries and its
+//! `kilobot { ... }` settings become a [`Setup`]; the behaviour becomes the agent program
+//! shared with the points back-end ([`crate::lower::agents`]).
+//! May import: foundation, front end, `ir`, `check`, `lower`, this back-end.
+
+use super::setup::*;
+use super::world::Physics;
+use crate::ast::{self, MotionSpec, Placement as AstPlacement};
+use crate::diagnostic::Diagnostic;
+use crate::ir::Plan;
+use crate::ir::catalogue::{self, kilobot::SETTINGS};
+use crate::lower::Lowerer;
+use crate::lower::agents::{
+    at_least, positive, program, random_sites_fit, robot_count, settings_table, site_events, sites,
+};
+use crate::span::Span;
+use crate::units::TICK_RATE;
+
+pub fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
+    let x = &lw.model.experiment;
+    let w = &x.world;
+    let exp_span = x.span.unwrap_or_default();
+    let Some((width, height, _)) = &w.arena else {
+        lw.error(
+            Diagnostic::error("SW017", "the kilobot back-end needs an arena")
+                .at(exp_span, "no `arena` entry")
+                .help("add e.g. `arena 2 m by 2 m` to the experiment"),
+        );
+        return None;
+    };
+    let width = positive(lw, width, "the arena width");
+    let height = positive(lw, height, "the arena height");
+    let settings = settings(lw);
+    let sites = sites(lw);
+    let site_events = site_events(lw, &sites);
+    let program = program(lw, plan, &sites);
+    let from_states =
+        (!lw.model.behaviours.is_empty()).then(|| plan.net.initial.iter().sum::<i64>() as f64);
+    let robots = robot_count(lw, from_states);
+    let placement = placement(lw);
+    let motion = motion(lw);
+    let walls = walls(lw);
+    let rotate_sites = match w.rotate.clone() {
+        None => Some(None),
+        Some((x, y, k)) => (|| {
+            let (x, y) = (
+                lw.constant(&x, "the rotation centre")?,
+                lw.constant(&y, "the rotation centre")?,
+            );
+            let k = at_least(lw, &k, "the number of rotation steps", 1.0)?;
+            Some(Some((x, y, k as u32)))
+        })(),
+    };
+    let track_every = w
+        .track
+        .clone()
+        .map(|e| positive(lw, &e, "the tracking interval"));
+    let site_events = site_events?;
+    if let (Some(w), Some(h)) = (width, height)
+        && random_sites_fit(lw, &sites, (w, h), false, exp_span).is_some()
+    {
+        return None;
+    }
+    if sites.iter().any(|s| s.random) && rotate_sites.is_some_and(|r| r.is_some()) {
+        lw.error(
+            Diagnostic::error("SW017", "sites placed at random cannot also be rotated")
+                .at(exp_span, "`at random` sites and `rotate sites`")
+                .help("rotate sites declared at fixed positions, or drop `rotate sites`"),
+        );
+        return None;
+    }
+    let (width, height, robots, placement, motion, settings, walls, rotate_sites) = (
+        width?,
+        height?,
+        robots?,
+        placement?,
+        motion?,
+        settings?,
+        walls?,
+        rotate_sites?,
+    );
+    if let Placement::Rings(rings) = &placement {
+        rings_fit(lw, rings, robots, width, height)?;
+    }
+    let track_every = match track_every {
+        Some(t) => Some(t?),
+        None => None,
+    };
+    let get = |name: &str| settings[SETTINGS.iter().position(|s| s.name == name).unwrap()];
+    let mut motion = motion;
+    if get("rand_soft") == 1.0 {
+        let given = w.settings_of("kilobot");
+        let at = given
+            .iter()
+            .rev()
+            .find(|a| a.name.node == "rand_soft")
+            .map_or(exp_span, |a| a.name.span.to(a.value.span));
+        rand_soft_durations(lw, &mut motion, at)?;
+    }
+    if let Placement::Uniform { margin } = placement {
+        let usable = (width - 2.0 * margin) * (height - 2.0 * margin);
+        // Random sequential packing of discs jams near 55 % of the area: ask for less.
+        let needed = robots as f64 * std::f64::consts::PI * 0.0175f64.powi(2);
+        if usable <= 0.0 || needed > 0.4 * usable {
+            let d = Diagnostic::error(
+                "SW017",
+                format!("{robots} robots do not fit in a {width} m x {height} m arena with a {margin} m margin"),
+            )
+            .at(exp_span, "too crowded to place")
+            .help("use fewer robots, a larger arena or a smaller margin");
+            lw.error(d);
+            return None;
+        }
+    }
+    Some(Setup {
+        width,
+        height,
+        robots,
+        placement,
+        motion,
+        physics: Physics {
+            robot_friction: get("friction"),
+            wall_friction: get("wall_friction"),
+            substeps: get("substeps") as u32,
+            solver_iterations: get("solver_iterations") as u32,
+        },
+        noise: Noise {
+            bias_mean: get("bias_mean"),
+            bias_sd: get("bias_sd"),
+            factor_sd: get("factor_sd"),
+        },
+        ir_range: get("ir_range"),
+        ir_drop: get("ir_drop"),
+        ark_message_time: get("ark_message_time"),
+        gps_cells: get("gps_cells") as u32,
+        probability_quantum: get("probability_quantum"),
+        sites,
+        site_events,
+        program,
+        track_every,
+        walls,
+        rotate_sites,
+    })
+}
+
+fn walls(lw: &mut Lowerer) -> Option<Vec<(f64, f64, f64, f64)>> {
+    let specs = lw.model.experiment.world.walls.clone();
+    let mut out = Vec::new();
+    let mut ok = true;
+    for w in &specs {
+        let ends = [&w.from.0, &w.from.1, &w.to.0, &w.to.1].map(|e| lw.constant(e, "a wall end"));
+        match ends {
+            [Some(x0), Some(y0), Some(x1), Some(y1)] if (x1 - x0).hypot(y1 - y0) > 0.0 => {
+                out.push((x0, y0, x1, y1))
+            }
+            [Some(_), Some(_), Some(_), Some(_)] => {
+                lw.error(
+                    Diagnostic::error("SW017", "a wall from a point to itself has no length")
+                        .at(w.span, "zero-length wall"),
+                );
+                ok = false;
+            }
+            _ => ok = false,
+        }
+    }
+    ok.then_some(out)
+}
+
+/// Rings must hold the swarm and lie inside the arena.
+fn rings_fit(
+    lw: &mut Lowerer,
+    rings: &[(usize, f64)],
+    robots: usize,
+    width: f64,
+    height: f64,
+) -> Option<()> {
+    let span = match &lw.model.experiment.world.place {
+        Some(AstPlacement::Rings { span, .. }) => *span,
+        _ => lw.model.experiment.span.unwrap_or_default(),
+    };
+    let total: usize = rings.iter().map(|r| r.0).sum();
+    let outer = rings.iter().map(|r| r.1).fold(0.0, f64::max);
+    let problem = if total != robots {
+        Some(format!(
+            "the rings hold {total} robots but the swarm has {robots}"
+        ))
+    } else if outer + 0.0175 >= width.min(height) / 2.0 {
+        Some(format!(
+            "the outer ring (radius {outer} m) does not fit in the arena"
+        ))
+    } else {
+        None
+    };
+    let Some(message) = problem else {
+        return Some(());
+    };
+    lw.error(
+        Diagnostic::error("SW017", message)
+            .at(span, "ring placement")
+            .help("the rings' counts must add up to the swarm, and their radii (doubling) stay inside the arena"),
+    );
+    None
+}
+
+/// Every setting's value: the default, or what `kilobot { ... }` gives (range-checked).
+fn settings(lw: &mut Lowerer) -> Option<Vec<f64>> {
+    settings_table(lw, &catalogue::KILOBOT)
+}
+
+fn placement(lw: &mut Lowerer) -> Option<Placement> {
+    match lw.model.experiment.world.place.clone() {
+        None => Some(Placement::Uniform { margin: 0.0 }),
+        Some(AstPlacement::Uniform { margin, .. }) => Some(Placement::Uniform {
+            margin: match margin {
+                Some(m) => at_least(lw, &m, "the placement margin", 0.0)?,
+                None => 0.0,
+            },
+        }),
+        Some(AstPlacement::Rings { counts, radius, .. }) => {
+            let r0 = positive(lw, &radius, "the inner ring radius")?;
+            let mut rings = Vec::new();
+            for (k, c) in counts.iter().enumerate() {
+                let n = at_least(lw, c, "the robots on a ring", 1.0)?;
+                rings.push((n as usize, r0 * 2f64.powi(k as i32)));
+            }
+            Some(Placement::Rings(rings))
+        }
+    }
+}
+
+fn motion(lw: &mut Lowerer) -> Option<Motion> {
+    match lw.model.experiment.world.motion.clone() {
+        None => Some(Motion::Stop),
+        Some(MotionSpec::Straight(_)) => Some(Motion::Straight),
+        Some(MotionSpec::RandomWalk(walk)) => {
+            let ast::RandomWalkSpec {
+                straight,
+                turn_min,
+                turn_max,
+                ..
+            } = *walk;
+            let s = positive(lw, &straight, "the straight-walk duration")?;
+            let lo = at_least(lw, &turn_min, "the shortest turn", 0.0)?;
+            let hi = at_least(lw, &turn_max, "the longest turn", lo)?;
+            Some(Motion::RandomWalk {
+                straight: s * TICK_RATE,
+                turn_min: lo * TICK_RATE,
+                turn_max: hi * TICK_RATE,
+                draw: DurationDraw::Uniform,
+            })
+        }
+        Some(MotionSpec::Machine(m)) => super::lower_motion::machine(lw, &m).map(Motion::Machine),
+    }
+}
+
+/// `kilobot { rand_soft = 1 }`: random durations drawn as the Kilobot code does, which
+/// cannot span more than the 256 values of an 8-bit draw.
+fn rand_soft_durations(lw: &mut Lowerer, motion: &mut Motion, at: Span) -> Option<()> {
+    let spans: Vec<f64> = match motion {
+        Motion::RandomWalk {
+            turn_min,
+            turn_max,
+            draw,
+            ..
+        } => {
+            *draw = DurationDraw::RandSoft;
+            vec![*turn_max - *turn_min]
+        }
+        Motion::Machine(m) => {
+            m.draw = DurationDraw::RandSoft;
+            m.states
+                .iter()
+                .filter_map(|s| s.then.map(|(lo, hi, _)| hi - lo))
+                .collect()
+        }
+        Motion::Stop | Motion::Straight => vec![],
+    };
+    match spans.into_iter().find(|s| s.round() > 255.0) {
+        Some(span) => {
+            lw.error(
+                Diagnostic::error(
+                    "SW017",
+                    format!("`rand_soft = 1` draws durations from 256 values, but a random duration here takes {} whole-tick values", span.round() + 1.0),
+                )
+                .at(at, "8-bit duration draws")
+                .help("shorten the range to at most 256 ticks (8.3 s), or draw uniformly (`rand_soft = 0`)"),
+            );
+            None
+        }
+        None => Some(()),
+    }
+}

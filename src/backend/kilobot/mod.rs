@@ -1,0 +1,61 @@
+//! The Kilobot back-end (MODELS.md sections 1-3): simulated Kilobots in a rapier2d world
+//! with a simulated ARK, running behaviours compiled to controllers.
+//! May import: foundation, front end, `ir`, `check`, `lower`, `agents`; not a sibling.
+//!
+//! - [`lower`] (with [`lower_motion`]): the experiment's world and `kilobot { ... }`
+//!   settings become a [`setup::Setup`];
+//! - [`setup`]: what one condition runs, incl. the robot program compiled from the
+//!   scenario's behaviour;
+//! - [`world`]: rigid discs, walls and the ARGoS-style capped velocity drive;
+//! - [`motion`]: the thesis's motor-to-wheel mapping and the wheel-bias noise of eq 3.1;
+//! - [`ir`]: one step of infrared messaging over a uniform [`grid`];
+//! - [`ark`]: encounters, discovery and GPS messages, and the message-rate limit;
+//! - [`robot`]: one robot's controller (decision updates, broadcasts, exploration and
+//!   navigation); [`walk`]: its random walk and motion machines;
+//! - [`placement`]: the Fig 3.8 concentric-polygon layout;
+//! - [`sim`]: one replicate, step by step, in the ARGoS order.
+
+pub mod ark;
+pub mod grid;
+pub mod ir;
+pub mod lower;
+pub mod lower_motion;
+pub mod motion;
+pub mod placement;
+pub mod robot;
+pub mod setup;
+pub mod sim;
+pub mod walk;
+pub mod world;
+
+use super::Backend;
+use crate::ir::catalogue;
+use crate::ir::program::Program;
+use crate::ir::{BackendPlan, Ex, Plan};
+use crate::lower::Lowerer;
+use std::sync::Arc;
+
+pub const BACKEND: Backend = Backend {
+    info: &catalogue::KILOBOT,
+    lower: lower_world,
+    run: sim::run_replicate,
+};
+
+impl BackendPlan for setup::Setup {
+    fn program(&self) -> Option<&Program> {
+        self.program.as_ref()
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+}
+
+fn lower_world(lw: &mut Lowerer, plan: &mut Plan) -> Option<Arc<dyn BackendPlan>> {
+    let setup = lower::build(lw, plan)?;
+    // The back-end fills this column with the swarm's mean squared displacement.
+    if !plan.observables.iter().any(|(n, _)| n == sim::MSD) {
+        plan.observables
+            .push((sim::MSD.to_string(), Ex::Const(f64::NAN)));
+    }
+    Some(Arc::new(setup))
+}

@@ -1,0 +1,378 @@
+//! One robot's controller: the compiled behaviour [`Program`] run as the thesis's Kilobot
+//! code runs CDCI (MODELS.md §3), plus the exploration and navigation motion of Fig 4.4.
+//!
+//! Each control step a robot (1) reads its ARK message, then its infrared messages (the
+//! last one wins; none while it goes to resample), (2) steers if it navigates and a GPS
+//! message arrived, (3) runs a decision update when its update timer has passed (not while
+//! it goes to resample), (4) broadcasts when its broadcast timer has passed, and (5) sets
+//! its motors and LED, which take effect at the next step. Timers compare Kilobot ticks
+//! with `>`, as the thesis's code does, so a 50-tick period lasts 51-53 ticks.
+
+use super::ark::ArkMessage;
+use super::motion::{Motors, WheelBias};
+use super::setup::{AfterSpec, Motion, Program};
+use super::walk::{Walk, turn};
+use crate::agents::decide::{self, Choice, Found, View};
+use crate::agents::sites::Sites;
+use crate::ir::program::{RED, Rgb};
+use crate::rng::Stream;
+
+pub use crate::agents::decide::Message;
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Goal {
+    /// Go to this GPS cell, then resume exploring.
+    Away { cx: i32, cy: i32 },
+    /// Go to this site's cell and wait there for its discovery message.
+    Resample { site: usize, cx: i32, cy: i32 },
+}
+
+#[derive(Clone, Debug)]
+pub struct Robot {
+    pub state: u32,
+    /// The quality estimate of the robot's option (0 when it has none).
+    pub estimate: f64,
+    pub bias: WheelBias,
+    pub motors: Motors,
+    /// The LED colour (red asks the ARK for GPS): red while navigating, otherwise the
+    /// state's `led` colour.
+    pub led: Rgb,
+    pub tx: Option<Message>,
+    walk: Walk,
+    goal: Option<Goal>,
+    /// Navigation: turning toward the goal until this tick, then forward.
+    steer: Option<(bool, f64)>,
+    last_update: f64,
+    last_broadcast: f64,
+    discovered: Option<(usize, f64)>,
+    last_message: Option<Message>,
+    /// Reached its navigation goal since the last update (`on arrival` rules).
+    arrived: bool,
+    /// `memory x = ...`, in the program's order.
+    pub memory: Vec<f64>,
+}
+
+/// What a robot's step needs to know of the world.
+pub struct Context<'a> {
+    pub program: Option<&'a Program>,
+    pub motion: &'a Motion,
+    pub sites: &'a Sites,
+    /// Kilobot ticks since the start.
+    pub ticks: f64,
+    /// Seconds since the start.
+    pub t: f64,
+    pub gps_cells: i32,
+    /// The cell size of the ARK's GPS grid, m.
+    pub cell: f64,
+    /// Probabilities are drawn on this grid, as the thesis's C code does (0 = exact).
+    pub quantum: f64,
+}
+
+impl Robot {
+    pub fn new(state: u32, bias: WheelBias, program: Option<&Program>, rng: &mut Stream) -> Robot {
+        // Timers start at random phases, as in the thesis's controllers.
+        let (update, broadcast) = match program {
+            Some(p) => (
+                -rng.uniform() * p.update_ticks,
+                -rng.uniform() * p.broadcast_ticks,
+            ),
+            None => (0.0, 0.0),
+        };
+        Robot {
+            state,
+            estimate: 0.0,
+            bias,
+            motors: Motors::Stop,
+            led: [0, 0, 0],
+            tx: None,
+            walk: Walk::Straight { until: 0.0 },
+            goal: None,
+            steer: None,
+            last_update: update,
+            last_broadcast: broadcast,
+            discovered: None,
+            last_message: None,
+            arrived: false,
+            memory: program.map_or_else(Vec::new, |p| p.memory.iter().map(|m| m.1).collect()),
+        }
+    }
+
+    /// Start the exploration walk (all robots together at t = 0).
+    pub fn start(&mut self, motion: &Motion, rng: &mut Stream) {
+        self.walk = Walk::start(motion, rng);
+    }
+
+    /// One control step of the controller.
+    pub fn step(
+        &mut self,
+        cx: &Context,
+        ark: Option<ArkMessage>,
+        inbox: impl Iterator<Item = Message>,
+        rng: &mut Stream,
+    ) {
+        let gps = self.receive(cx, ark, inbox, rng);
+        if let Some(p) = cx.program {
+            if cx.ticks > self.last_update + p.update_ticks {
+                if !matches!(self.goal, Some(Goal::Resample { .. })) {
+                    self.last_update = cx.ticks;
+                    self.update(p, cx, rng);
+                } else if p.listen_while_resampling {
+                    self.last_update = cx.ticks;
+                    self.update_social(p, cx, rng);
+                }
+            }
+            if cx.ticks > self.last_broadcast + p.broadcast_ticks {
+                self.last_broadcast = cx.ticks;
+                self.tx = decide::shares(p, self.state, self.estimate, &self.memory, cx.t, rng)
+                    .then(|| self.broadcast());
+            }
+        }
+        self.move_on(cx, gps, rng);
+    }
+
+    /// Messages in: the ARK's first, then the neighbours' (the last one wins). Returns a GPS
+    /// fix if one arrived.
+    fn receive(
+        &mut self,
+        cx: &Context,
+        ark: Option<ArkMessage>,
+        inbox: impl Iterator<Item = Message>,
+        rng: &mut Stream,
+    ) -> Option<(i32, i32, i32)> {
+        let mut gps = None;
+        match ark {
+            Some(ArkMessage::Discovery(site)) => {
+                // A robot at a site that has gone sees that it is not there: estimate 0.
+                let gone = cx.sites.gone(site);
+                let q = if gone {
+                    0.0
+                } else {
+                    decide::sense(cx.program, cx.sites.specs[site].quality, rng)
+                };
+                let own = cx.program.and_then(|p| p.state_site[self.state as usize]) == Some(site);
+                let reestimate = cx.program.is_some_and(|p| p.reestimate);
+                match self.goal {
+                    Some(Goal::Resample { site: s, .. }) if s == site => {
+                        self.estimate = q;
+                        self.goal = None;
+                        self.steer = None;
+                        self.go_away_after_resample(cx, site, rng);
+                    }
+                    _ if own && reestimate => self.estimate = q,
+                    _ if !gone => self.discovered = Some((site, q)),
+                    _ => {}
+                }
+            }
+            Some(ArkMessage::Gps {
+                cx: x,
+                cy: y,
+                heading,
+            }) => gps = Some((x, y, heading)),
+            None => {}
+        }
+        let listening = cx.program.is_some_and(|p| p.listen_while_resampling);
+        if matches!(self.goal, Some(Goal::Resample { .. })) && !listening {
+            return gps;
+        }
+        for m in inbox {
+            self.last_message = Some(m);
+        }
+        gps
+    }
+
+    /// The decision update ([`decide`]); a rule taken on a message adopts the sender's
+    /// estimate (second-hand), unless the robot goes to resample.
+    fn update(&mut self, p: &Program, cx: &Context, rng: &mut Stream) {
+        let view = self.view(cx, true);
+        if let Some(c) = decide::decide(p, &view, rng) {
+            self.take(p, &c, cx, rng);
+        }
+        self.discovered = None;
+        self.last_message = None;
+        self.arrived = false;
+    }
+
+    /// On the way to resample (`listen while resampling`): only the message rules.
+    fn update_social(&mut self, p: &Program, cx: &Context, rng: &mut Stream) {
+        let view = self.view(cx, false);
+        if let Some(c) = decide::decide_social(p, &view, rng) {
+            self.take(p, &c, cx, rng);
+        }
+        self.discovered = None;
+        self.last_message = None;
+    }
+
+    /// What the robot knows at an update (the site it found only when `with_found`).
+    fn view(&self, cx: &Context, with_found: bool) -> View<'_> {
+        View {
+            state: self.state,
+            estimate: self.estimate,
+            memory: &self.memory,
+            found: self
+                .discovered
+                .filter(|_| with_found)
+                .map(|(site, estimate)| Found { site, estimate }),
+            heard: self.last_message,
+            arrived: self.arrived,
+            t: cx.t,
+            quantum: cx.quantum,
+        }
+    }
+
+    fn take(&mut self, p: &Program, c: &Choice, cx: &Context, rng: &mut Stream) {
+        let (r, estimate) = (&p.rules[c.rule], c.estimate);
+        decide::remember(p, c, &mut self.memory, cx.t);
+        self.state = r.to;
+        self.walk = self.walk.on_decision(cx.motion, r.to, cx.ticks, rng);
+        let site = p.state_site[r.to as usize];
+        self.estimate = decide::estimate_after(p, r.to, estimate);
+        self.goal = None;
+        self.steer = None;
+        match r.after {
+            Some(AfterSpec::GoAway(d)) => {
+                let from = site.map(|s| site_cell(cx, s));
+                self.goal = Some(away_goal(cx, d, from, rng));
+            }
+            Some(AfterSpec::GoTo(x, y)) => {
+                let n = cx.gps_cells - 1;
+                self.goal = Some(Goal::Away {
+                    cx: cell_of(x, cx.cell).clamp(0, n),
+                    cy: cell_of(y, cx.cell).clamp(0, n),
+                });
+            }
+            Some(AfterSpec::Resample) => {
+                if let Some(s) = site {
+                    let (x, y) = site_cell(cx, s);
+                    self.estimate = 0.0;
+                    self.goal = Some(Goal::Resample {
+                        site: s,
+                        cx: x,
+                        cy: y,
+                    });
+                }
+            }
+            None => {}
+        }
+    }
+
+    /// After resampling, a robot leaves the site as it does after a discovery, if the
+    /// behaviour says how far.
+    fn go_away_after_resample(&mut self, cx: &Context, site: usize, rng: &mut Stream) {
+        let Some(p) = cx.program else {
+            return;
+        };
+        let d = p.rules.iter().find_map(|r| match r.after {
+            Some(AfterSpec::GoAway(d)) => Some(d),
+            _ => None,
+        });
+        if let Some(d) = d {
+            self.goal = Some(away_goal(cx, d, Some(site_cell(cx, site)), rng));
+        }
+    }
+
+    fn broadcast(&self) -> Message {
+        Message {
+            sender_state: self.state,
+            estimate: self.estimate,
+        }
+    }
+
+    /// Motors and LED for the next step: navigation when the robot has a goal, the
+    /// exploration walk otherwise.
+    fn move_on(&mut self, cx: &Context, gps: Option<(i32, i32, i32)>, rng: &mut Stream) {
+        if let Some(goal) = self.goal {
+            self.led = RED;
+            if let Some((x, y, heading)) = gps {
+                self.navigate(goal, (x, y, heading), cx, rng);
+            }
+            if self.goal.is_some() {
+                self.motors = match self.steer {
+                    Some((left, until)) if cx.ticks < until => turn(left),
+                    Some((_, _)) => Motors::Forward,
+                    None => self.motors,
+                };
+                return;
+            }
+        }
+        self.led = cx
+            .program
+            .and_then(|p| p.leds[self.state as usize])
+            .unwrap_or([0, 0, 0]);
+        self.motors = self.walk.motors(cx.motion, cx.ticks, rng);
+    }
+
+    /// On a GPS fix: arrived, or head straight on, or turn toward the goal (MODELS.md §3).
+    fn navigate(
+        &mut self,
+        goal: Goal,
+        (x, y, heading): (i32, i32, i32),
+        cx: &Context,
+        rng: &mut Stream,
+    ) {
+        let (gx, gy) = match goal {
+            Goal::Away { cx, cy } | Goal::Resample { cx, cy, .. } => (cx, cy),
+        };
+        if (x, y) == (gx, gy) {
+            match goal {
+                Goal::Away { .. } => {
+                    self.arrived = true;
+                    self.goal = None;
+                    self.steer = None;
+                    self.walk = self.walk.resume(cx.motion, cx.ticks, rng);
+                }
+                Goal::Resample { .. } => {
+                    self.steer = None;
+                    self.motors = Motors::Stop;
+                }
+            }
+            return;
+        }
+        let bearing = ((gy - y) as f64).atan2((gx - x) as f64).to_degrees();
+        let facing = heading as f64 * 12.0;
+        let off = (bearing - facing + 180.0).rem_euclid(360.0) - 180.0;
+        if off.abs() <= 20.0 {
+            self.steer = Some((true, cx.ticks));
+        } else {
+            self.steer = Some((
+                off > 0.0,
+                cx.ticks + off.abs() / 45.0 * NAV_TICKS_PER_SECOND,
+            ));
+        }
+    }
+}
+
+/// The thesis's navigation code times a turn of |angle| at 45 degrees per second counting
+/// 30 ticks per second, not the clock's 31 (MODELS.md section 3): kept, since the turn
+/// lengths it produces are what the published runs did.
+const NAV_TICKS_PER_SECOND: f64 = 30.0;
+
+fn cell_of(v: f64, cell: f64) -> i32 {
+    (v / cell).ceil() as i32 - 1
+}
+
+fn site_cell(cx: &Context, site: usize) -> (i32, i32) {
+    let s = &cx.sites.specs[site];
+    (cell_of(s.x, cx.cell), cell_of(s.y, cx.cell))
+}
+
+/// A random GPS cell more than `d` away from the cell `from` (the site the robot is at:
+/// it knows the site's position, not its own), drawn by rejection on the grid.
+fn away_goal(cx: &Context, d: f64, from: Option<(i32, i32)>, rng: &mut Stream) -> Goal {
+    let n = cx.gps_cells.max(1);
+    let min_cells = d / cx.cell;
+    for _ in 0..1000 {
+        let gx = (rng.uniform() * n as f64) as i32;
+        let gy = (rng.uniform() * n as f64) as i32;
+        let far = match from {
+            Some((x, y)) => (((gx - x).pow(2) + (gy - y).pow(2)) as f64).sqrt() > min_cells,
+            None => true,
+        };
+        if far {
+            return Goal::Away {
+                cx: gx.min(n - 1),
+                cy: gy.min(n - 1),
+            };
+        }
+    }
+    Goal::Away { cx: 0, cy: 0 }
+}

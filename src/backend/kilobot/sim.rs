@@ -1,0 +1,423 @@
+//! One replicate on the kilobot back-end: place the swarm, then repeat the ARGoS control
+//! step (MODELS.md §1) until the stop condition holds or the horizon is reached:
+//!
+//! 1. the clock advances 0.1 s and 3.1 Kilobot ticks (3, 3, 3, ..., 4: accumulated
+//!    fractionally);
+//! 2. the motors set at the previous step drive the wheels (with each robot's bias noise);
+//! 3. physics ([`World::step`]);
+//! 4. infrared messages go out and arrive ([`super::ir`]);
+//! 5. the ARK reads poses and LEDs and sends its messages ([`Ark`]);
+//! 6. every controller runs ([`Robot::step`]), in robot order;
+//! 7. state counts are observed, samples recorded, the stop condition checked.
+//!
+//! All randomness of a replicate comes from its one stream, drawn in a fixed order, so a
+//! replicate is the same on any number of threads.
+
+use super::ark::Ark;
+use super::ir;
+use super::motion::{Motors, Pose, WheelBias, actual_speeds};
+use super::placement::concentric_polygons;
+use super::robot::{Context, Message, Robot};
+use super::setup::{Placement, Setup, SiteSpec};
+use super::world::{BODY_RADIUS, CONTROL_STEP, ECCENTRICITY, World};
+use crate::agents::decide;
+use crate::agents::record::Recorder;
+use crate::agents::sites::{self, Sites};
+use crate::ir::Plan;
+use crate::ir::{RunError, RunResult, TrackedRobot};
+use crate::rng::Stream;
+
+/// The observable column the back-end fills with the mean squared displacement (m^2).
+pub const MSD: &str = "msd";
+
+pub fn run_replicate(plan: &Plan, rng: &mut Stream) -> Result<RunResult, RunError> {
+    let setup = plan
+        .world::<Setup>()
+        .ok_or_else(|| error("the plan has no kilobot world"))?;
+    let poses = place(setup, rng)?;
+    let mut sim = Sim::new(plan, setup, poses, rng);
+    sim.run(rng);
+    Ok(sim.finish())
+}
+
+fn error(message: &str) -> RunError {
+    RunError {
+        message: message.to_string(),
+    }
+}
+
+/// Initial poses of the swarm.
+pub fn place(setup: &Setup, rng: &mut Stream) -> Result<Vec<Pose>, RunError> {
+    match &setup.placement {
+        Placement::Rings(rings) => {
+            let total: usize = rings.iter().map(|r| r.0).sum();
+            if total != setup.robots {
+                return Err(error(&format!(
+                    "the rings hold {total} robots but the swarm has {}",
+                    setup.robots
+                )));
+            }
+            Ok(concentric_polygons(
+                (setup.width / 2.0, setup.height / 2.0),
+                rings,
+            ))
+        }
+        Placement::Uniform { margin } => uniform(setup, *margin, rng),
+    }
+}
+
+/// Uniform positions and headings, by rejection: no disc overlaps another or a wall.
+fn uniform(setup: &Setup, margin: f64, rng: &mut Stream) -> Result<Vec<Pose>, RunError> {
+    let lo = margin + BODY_RADIUS;
+    let (hx, hy) = (setup.width - lo, setup.height - lo);
+    let mut poses: Vec<Pose> = Vec::with_capacity(setup.robots);
+    let gap = 2.0 * BODY_RADIUS;
+    // Placed disc centres binned in cells of one diameter: an overlapping disc lies in
+    // the 3 x 3 cells around a candidate.
+    let cell = |x: f64, y: f64| ((x / gap).floor() as i64, (y / gap).floor() as i64);
+    let mut discs: std::collections::HashMap<(i64, i64), Vec<(f64, f64)>> =
+        std::collections::HashMap::new();
+    let mut attempts = 0u64;
+    while poses.len() < setup.robots {
+        attempts += 1;
+        if attempts > 1_000_000 + 1000 * setup.robots as u64 {
+            return Err(error("could not place the swarm without overlaps"));
+        }
+        let (cx, cy) = (
+            lo + rng.uniform() * (hx - lo),
+            lo + rng.uniform() * (hy - lo),
+        );
+        let theta = rng.uniform() * std::f64::consts::TAU;
+        let on_wall = setup
+            .walls
+            .iter()
+            .any(|w| segment_distance((cx, cy), w) < BODY_RADIUS + 0.006);
+        let (kx, ky) = cell(cx, cy);
+        let overlaps = || {
+            (kx - 1..=kx + 1).any(|gx| {
+                (ky - 1..=ky + 1).any(|gy| {
+                    discs.get(&(gx, gy)).is_some_and(|v| {
+                        v.iter()
+                            .any(|(x, y)| (x - cx).powi(2) + (y - cy).powi(2) < gap * gap)
+                    })
+                })
+            })
+        };
+        if on_wall || overlaps() {
+            continue;
+        }
+        discs.entry((kx, ky)).or_default().push((cx, cy));
+        poses.push(Pose {
+            x: cx - ECCENTRICITY * theta.cos(),
+            y: cy - ECCENTRICITY * theta.sin(),
+            theta,
+        });
+    }
+    Ok(poses)
+}
+
+/// Distance from a point to a wall segment (x0, y0, x1, y1).
+fn segment_distance((px, py): (f64, f64), &(x0, y0, x1, y1): &(f64, f64, f64, f64)) -> f64 {
+    let (dx, dy) = (x1 - x0, y1 - y0);
+    let len2 = dx * dx + dy * dy;
+    let s = if len2 > 0.0 {
+        (((px - x0) * dx + (py - y0) * dy) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (px - x0 - s * dx).hypot(py - y0 - s * dy)
+}
+
+struct Sim<'a> {
+    plan: &'a Plan,
+    setup: &'a Setup,
+    /// The option sites of this run (turned when the experiment rotates them), as they
+    /// are now.
+    sites: Sites,
+    world: World,
+    ark: Ark,
+    robots: Vec<Robot>,
+    start: Vec<Pose>,
+    poses: Vec<Pose>,
+    counts: Vec<i64>,
+    step: u64,
+    t: f64,
+    recorder: Recorder<'a>,
+    tracks: Vec<(f64, Vec<TrackedRobot>)>,
+    next_track: u64,
+    msd_column: Option<usize>,
+}
+
+impl<'a> Sim<'a> {
+    fn new(plan: &'a Plan, setup: &'a Setup, poses: Vec<Pose>, rng: &mut Stream) -> Sim<'a> {
+        let program = setup.program.as_ref();
+        let states = initial_states(setup, rng);
+        let robots: Vec<Robot> = states
+            .iter()
+            .map(|&s| {
+                let bias = WheelBias {
+                    left: setup.noise.bias_mean + setup.noise.bias_sd * rng.normal(),
+                    right: setup.noise.bias_mean + setup.noise.bias_sd * rng.normal(),
+                };
+                let mut r = Robot::new(s, bias, program, rng);
+                r.start(&setup.motion, rng);
+                r
+            })
+            .collect();
+        let mut counts = vec![0; plan.net.species.len()];
+        if program.is_some() {
+            for &s in &states {
+                counts[s as usize] += 1;
+            }
+        }
+        let sites = Sites::new(run_sites(setup, rng), &setup.site_events);
+        let mut robots: Vec<Robot> = robots;
+        initial_estimates(&mut robots, program, &sites, rng);
+        let world = World::with_walls(
+            setup.width,
+            setup.height,
+            &setup.walls,
+            &poses,
+            &setup.physics,
+        );
+        Sim {
+            plan,
+            setup,
+            sites,
+            world,
+            ark: Ark::new(
+                setup.robots,
+                setup.ark_message_time,
+                setup.width,
+                setup.gps_cells,
+            ),
+            robots,
+            start: poses.clone(),
+            poses,
+            counts,
+            step: 0,
+            t: 0.0,
+            recorder: Recorder::new(plan),
+            tracks: vec![],
+            next_track: 0,
+            msd_column: plan.observables.iter().position(|(n, _)| n == MSD),
+        }
+    }
+
+    fn run(&mut self, rng: &mut Stream) {
+        let steps = (self.plan.horizon / CONTROL_STEP - 1e-9).ceil().max(0.0) as u64;
+        // As in ARGoS, controllers first run at the end of step 1, so their first motor
+        // command moves the robot from step 2 on: with the drive's acceleration limit a
+        // robot moves as if it started about 0.15 s late.
+        self.record_samples();
+        if self.stopped() {
+            return;
+        }
+        let mut wheels = vec![(0.0, 0.0); self.robots.len()];
+        while self.step < steps {
+            self.step += 1;
+            self.t = self.step as f64 * CONTROL_STEP;
+            self.sites.advance(self.t);
+            self.drive(&mut wheels, rng);
+            self.world.step(&wheels);
+            self.world.poses(&mut self.poses);
+            let inbox = self.infrared(rng);
+            self.control(&inbox, rng);
+            self.record_samples();
+            if self.stopped() {
+                break;
+            }
+        }
+    }
+
+    /// Kilobot ticks at the current step: 3.1 per step, accumulated fractionally.
+    fn ticks(&self) -> f64 {
+        ((self.step * crate::units::TICKS_PER_SECOND as u64) / 10) as f64
+    }
+
+    fn drive(&self, wheels: &mut [(f64, f64)], rng: &mut Stream) {
+        let factor_sd = self.setup.noise.factor_sd;
+        for (w, r) in wheels.iter_mut().zip(&self.robots) {
+            let (l, rt) = actual_speeds(r.motors, r.bias);
+            *w = if factor_sd > 0.0 && r.motors != Motors::Stop {
+                let f = 1.0 + factor_sd * rng.normal();
+                (f * l, f * rt)
+            } else {
+                (l, rt)
+            };
+        }
+    }
+
+    /// Messages that went out this step, per receiver.
+    fn infrared(&mut self, rng: &mut Stream) -> Vec<Vec<Message>> {
+        let origins: Vec<(f64, f64)> = self.poses.iter().map(|p| (p.x, p.y)).collect();
+        let attempting: Vec<bool> = self.robots.iter().map(|r| r.tx.is_some()).collect();
+        if !attempting.iter().any(|a| *a) {
+            return vec![Vec::new(); self.robots.len()];
+        }
+        let ex = ir::exchange(
+            &origins,
+            &attempting,
+            self.setup.ir_range,
+            self.setup.ir_drop,
+            ir::MAX_RX,
+            rng,
+        );
+        let messages: Vec<Option<Message>> = self.robots.iter().map(|r| r.tx).collect();
+        for (r, sent) in self.robots.iter_mut().zip(&ex.sent) {
+            if *sent {
+                r.tx = None;
+            }
+        }
+        ex.inbox
+            .iter()
+            .map(|senders| {
+                senders
+                    .iter()
+                    .filter_map(|&s| messages[s as usize])
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// The ARK and every controller.
+    fn control(&mut self, inbox: &[Vec<Message>], rng: &mut Stream) {
+        let setup = self.setup;
+        let cx = Context {
+            program: setup.program.as_ref(),
+            motion: &setup.motion,
+            sites: &self.sites,
+            ticks: self.ticks(),
+            t: self.t,
+            gps_cells: setup.gps_cells as i32,
+            cell: self.ark.cell_size(),
+            quantum: setup.probability_quantum,
+        };
+        for (i, robot) in self.robots.iter_mut().enumerate() {
+            let message = self.ark.message(
+                i,
+                self.poses[i],
+                robot.led == crate::ir::program::RED,
+                self.t,
+                &self.sites,
+                rng,
+            );
+            let before = robot.state;
+            // At most 4 packets per step, the ARK's first.
+            let room = ir::MAX_RX - usize::from(message.is_some());
+            robot.step(&cx, message, inbox[i].iter().take(room).copied(), rng);
+            if robot.state != before {
+                self.counts[before as usize] -= 1;
+                self.counts[robot.state as usize] += 1;
+            }
+        }
+    }
+
+    fn stopped(&self) -> bool {
+        self.recorder.stopped(&self.counts, self.t)
+    }
+
+    fn record_samples(&mut self) {
+        self.record_tracks();
+        let msd = self.msd_column.map(|k| (k, self.msd()));
+        let extra = |k: usize| msd.filter(|(c, _)| *c == k).map(|(_, v)| v);
+        self.recorder.step(&self.counts, self.t, extra);
+    }
+
+    fn record_tracks(&mut self) {
+        let Some(dt) = self.setup.track_every else {
+            return;
+        };
+        while (self.next_track as f64) * dt <= self.t + 1e-9 * dt {
+            let time = (self.next_track as f64 * dt).min(self.plan.horizon);
+            let robots = self
+                .poses
+                .iter()
+                .zip(&self.robots)
+                .map(|(p, r)| TrackedRobot {
+                    x: p.x,
+                    y: p.y,
+                    theta: p.theta,
+                    state: r.state,
+                    led: r.led,
+                    memory: TrackedRobot::memory_of(&r.memory),
+                })
+                .collect();
+            self.tracks.push((time, robots));
+            self.next_track += 1;
+        }
+    }
+
+    fn msd(&self) -> f64 {
+        let n = self.poses.len().max(1) as f64;
+        self.poses
+            .iter()
+            .zip(&self.start)
+            .map(|(p, s)| (p.x - s.x).powi(2) + (p.y - s.y).powi(2))
+            .sum::<f64>()
+            / n
+    }
+
+    fn finish(self) -> RunResult {
+        let msd = self.msd_column.map(|k| (k, self.msd()));
+        let extra = |k: usize| msd.filter(|(c, _)| *c == k).map(|(_, v)| v);
+        RunResult {
+            outcome: self.recorder.outcome(&self.counts, self.t),
+            stop_time: self.t,
+            events: self.step * self.robots.len() as u64,
+            final_values: self.recorder.observe(&self.counts, self.t, extra),
+            samples: self.recorder.samples,
+            final_state: self.counts,
+            tracks: self.tracks,
+        }
+    }
+}
+
+/// The sites of one run: as declared, or all turned about the rotation centre by a random
+/// multiple of 2 pi / k (the thesis's loop function randomises where the best option sits).
+pub fn run_sites(setup: &Setup, rng: &mut Stream) -> Vec<SiteSpec> {
+    let mut sites = setup.sites.clone();
+    if sites.iter().any(|s| s.random) {
+        // Checked at lowering to fit; a failure here would need an unlucky 10,000 draws.
+        let _ = sites::place_random(&mut sites, setup.width, setup.height, false, rng);
+    }
+    if let Some((cx, cy, k)) = setup.rotate_sites {
+        let turn = ((rng.uniform() * k as f64) as u32).min(k - 1);
+        let angle = turn as f64 * std::f64::consts::TAU / k as f64;
+        let (s, c) = angle.sin_cos();
+        for site in &mut sites {
+            let (dx, dy) = (site.x - cx, site.y - cy);
+            site.x = cx + c * dx - s * dy;
+            site.y = cy + s * dx + c * dy;
+        }
+    }
+    sites
+}
+
+/// Robots that start committed to a site start with an estimate of its quality.
+fn initial_estimates(
+    robots: &mut [Robot],
+    program: Option<&crate::backend::kilobot::setup::Program>,
+    sites: &Sites,
+    rng: &mut Stream,
+) {
+    let Some(p) = program else {
+        return;
+    };
+    for r in robots {
+        if let Some(site) = p.state_site[r.state as usize]
+            && sites.visible(site)
+            && !sites.gone(site)
+        {
+            r.estimate = decide::sense(Some(p), sites.specs[site].quality, rng);
+        }
+    }
+}
+
+/// Each robot's starting state (all in state 0 without a behaviour).
+fn initial_states(setup: &Setup, rng: &mut Stream) -> Vec<u32> {
+    match &setup.program {
+        Some(p) => p.starting_states(setup.robots, rng),
+        None => vec![0; setup.robots],
+    }
+}

@@ -1,0 +1,300 @@
+//! The Kilobot rigid-body world on rapier2d (MODELS.md §1): one dynamic disc per robot, the
+//! arena's static walls, and the ARGoS way of driving a body.
+//!
+//! - **Body.** A disc of radius 16.5 mm whose centre sits 9.2 mm ahead of the body origin;
+//!   the origin (the axle midpoint) is the body's frame and its centre of mass, as in the
+//!   Chipmunk model ARGoS uses. Mass 10 g; moment of inertia m·(½(2R)² + e²), keeping the
+//!   ARGoS quirk of passing the diameter where a radius belongs.
+//! - **Friction.** Coefficients combine by product, as in Chipmunk: robots carry 0.7 and
+//!   walls 0.1 by default, so robot-robot contacts have 0.49 and robot-wall 0.07.
+//!   Restitution 0.
+//! - **Drive.** ARGoS drags each body behind a kinematic control body through a pivot and a
+//!   gear joint whose force and torque are capped at 0.001 N and 0.001 N·m. Here each
+//!   sub-step applies the impulse that would bring the body to its commanded velocity,
+//!   capped at the same force and torque times the sub-step. A robot therefore needs about
+//!   0.1 s to reach 1 cm/s from rest (the ARGoS "full speed one step later"), a turn rate
+//!   is reached within a sub-step, and a pushed robot resists with at most 0.001 N.
+//! - **Walls.** The arena [0, W] x [0, H] is closed by four 1 cm boxes outside it.
+
+use super::motion::{AXLE, Pose};
+use rapier2d_f64::prelude::*;
+
+pub const BODY_RADIUS: f64 = 0.0165;
+/// Distance from the body origin (axle midpoint) forward to the disc centre.
+pub const ECCENTRICITY: f64 = 0.0092;
+pub const MASS: f64 = 0.01;
+/// The force and torque caps of the ARGoS velocity-control joints.
+pub const MAX_FORCE: f64 = 0.001;
+pub const MAX_TORQUE: f64 = 0.001;
+const WALL_THICKNESS: f64 = 0.01;
+
+/// The physical settings a scenario may change.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Physics {
+    /// Friction coefficient of a robot's shape (combined by product).
+    pub robot_friction: f64,
+    /// Friction coefficient of a wall's shape.
+    pub wall_friction: f64,
+    /// Physics sub-steps per 0.1 s control step (2: chosen by the Fig 3.8 MSD, see
+    /// BENCHMARKS.md; the `substeps` setting's default must agree).
+    pub substeps: u32,
+    /// rapier's solver iterations per sub-step.
+    pub solver_iterations: u32,
+}
+
+impl Default for Physics {
+    fn default() -> Self {
+        Physics {
+            robot_friction: 0.7,
+            wall_friction: 0.1,
+            substeps: 2,
+            solver_iterations: 4,
+        }
+    }
+}
+
+/// The moment of inertia ARGoS gives a Kilobot (see the module docs).
+pub fn moment_of_inertia() -> f64 {
+    let d = 2.0 * BODY_RADIUS;
+    MASS * (0.5 * d * d + ECCENTRICITY * ECCENTRICITY)
+}
+
+pub struct World {
+    bodies: RigidBodySet,
+    colliders: ColliderSet,
+    pipeline: PhysicsPipeline,
+    islands: IslandManager,
+    broad_phase: DefaultBroadPhase,
+    narrow_phase: NarrowPhase,
+    impulse_joints: ImpulseJointSet,
+    multibody_joints: MultibodyJointSet,
+    soft_bodies: SoftBodySet,
+    ccd: CCDSolver,
+    params: IntegrationParameters,
+    robots: Vec<RigidBodyHandle>,
+    substeps: u32,
+}
+
+/// The control step, s.
+pub const CONTROL_STEP: f64 = 0.1;
+
+impl World {
+    /// A world of `poses.len()` robots (poses of their origins) in a `width` x `height` arena.
+    pub fn new(width: f64, height: f64, poses: &[Pose], physics: &Physics) -> World {
+        World::with_walls(width, height, &[], poses, physics)
+    }
+
+    /// As [`World::new`], with straight walls (x0, y0, x1, y1) inside the arena: 1 cm
+    /// thick boxes along the segments.
+    pub fn with_walls(
+        width: f64,
+        height: f64,
+        walls: &[(f64, f64, f64, f64)],
+        poses: &[Pose],
+        physics: &Physics,
+    ) -> World {
+        let mut bodies = RigidBodySet::new();
+        let mut colliders = ColliderSet::new();
+        add_walls(&mut bodies, &mut colliders, width, height, physics);
+        for &(x0, y0, x1, y1) in walls {
+            add_segment(&mut bodies, &mut colliders, (x0, y0), (x1, y1), physics);
+        }
+        let robots = poses
+            .iter()
+            .map(|p| add_robot(&mut bodies, &mut colliders, *p, physics))
+            .collect();
+        let substeps = physics.substeps.max(1);
+        let params = IntegrationParameters {
+            dt: CONTROL_STEP / substeps as f64,
+            // Tolerances scale with the length unit: robots are centimetres across, so
+            // allow 0.05 mm of penetration rather than rapier's metre-scale default.
+            length_unit: 0.01,
+            num_solver_iterations: physics.solver_iterations.max(1) as usize,
+            ..IntegrationParameters::default()
+        };
+        World {
+            bodies,
+            colliders,
+            pipeline: PhysicsPipeline::new(),
+            islands: IslandManager::new(),
+            broad_phase: DefaultBroadPhase::default(),
+            narrow_phase: NarrowPhase::new(),
+            impulse_joints: ImpulseJointSet::new(),
+            multibody_joints: MultibodyJointSet::new(),
+            soft_bodies: SoftBodySet::new(),
+            ccd: CCDSolver::new(),
+            params,
+            robots,
+            substeps,
+        }
+    }
+
+    pub fn len(&self) -> usize {
+        self.robots.len()
+    }
+
+    pub fn is_empty(&self) -> bool {
+        self.robots.is_empty()
+    }
+
+    /// Advance one control step with each robot's actual wheel speeds (left, right), m/s.
+    pub fn step(&mut self, wheels: &[(f64, f64)]) {
+        assert_eq!(wheels.len(), self.robots.len(), "one wheel pair per robot");
+        let h = self.params.dt;
+        let max_impulse = (MAX_FORCE) * h;
+        let max_angular = (MAX_TORQUE) * h;
+        let inertia = moment_of_inertia();
+        for _ in 0..self.substeps {
+            for (handle, &(left, right)) in self.robots.iter().zip(wheels) {
+                let body = &mut self.bodies[*handle];
+                let v = (left + right) / 2.0;
+                let omega = (right - left) / AXLE;
+                let rot = body.rotation();
+                let want = Vector::new(rot.re, rot.im) * v;
+                let dv = want - body.linvel();
+                let impulse = (dv * MASS).clamp_length_max(max_impulse);
+                let dw = omega - body.angvel();
+                let torque = (dw * inertia).clamp(-max_angular, max_angular);
+                body.apply_impulse(impulse, true);
+                body.apply_torque_impulse(torque, true);
+            }
+            self.pipeline.step(
+                Vector::ZERO,
+                &self.params,
+                &mut self.islands,
+                &mut self.broad_phase,
+                &mut self.narrow_phase,
+                &mut self.bodies,
+                &mut self.colliders,
+                &mut self.impulse_joints,
+                &mut self.multibody_joints,
+                &mut self.soft_bodies,
+                &mut self.ccd,
+                &(),
+                &(),
+            );
+        }
+    }
+
+    /// The tracked pose (origin and heading) of robot `i`.
+    pub fn pose(&self, i: usize) -> Pose {
+        let body = &self.bodies[self.robots[i]];
+        let p = body.translation();
+        Pose {
+            x: p.x,
+            y: p.y,
+            theta: body.rotation().angle(),
+        }
+    }
+
+    pub fn poses(&self, out: &mut Vec<Pose>) {
+        out.clear();
+        out.extend((0..self.robots.len()).map(|i| self.pose(i)));
+    }
+}
+
+/// The centre of robot `p`'s disc.
+pub fn disc_centre(p: Pose) -> (f64, f64) {
+    (
+        p.x + ECCENTRICITY * p.theta.cos(),
+        p.y + ECCENTRICITY * p.theta.sin(),
+    )
+}
+
+fn add_robot(
+    bodies: &mut RigidBodySet,
+    colliders: &mut ColliderSet,
+    p: Pose,
+    physics: &Physics,
+) -> RigidBodyHandle {
+    let body = RigidBodyBuilder::dynamic()
+        .translation(Vector::new(p.x, p.y))
+        .rotation(p.theta)
+        .additional_mass_properties(MassProperties::new(Vector::ZERO, MASS, moment_of_inertia()))
+        .can_sleep(false)
+        .build();
+    let handle = bodies.insert(body);
+    let shape = ColliderBuilder::ball(BODY_RADIUS)
+        .translation(Vector::new(ECCENTRICITY, 0.0))
+        .density(0.0)
+        .friction(physics.robot_friction)
+        .friction_combine_rule(CoefficientCombineRule::Multiply)
+        .restitution(0.0)
+        .restitution_combine_rule(CoefficientCombineRule::Multiply)
+        .build();
+    colliders.insert_with_parent(shape, handle, bodies);
+    handle
+}
+
+fn add_segment(
+    bodies: &mut RigidBodySet,
+    colliders: &mut ColliderSet,
+    a: (f64, f64),
+    b: (f64, f64),
+    physics: &Physics,
+) {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let body = bodies.insert(
+        RigidBodyBuilder::fixed()
+            .translation(Vector::new((a.0 + b.0) / 2.0, (a.1 + b.1) / 2.0))
+            .rotation(dy.atan2(dx))
+            .build(),
+    );
+    let wall = ColliderBuilder::cuboid(dx.hypot(dy) / 2.0, WALL_THICKNESS / 2.0)
+        .friction(physics.wall_friction)
+        .friction_combine_rule(CoefficientCombineRule::Multiply)
+        .restitution(0.0)
+        .build();
+    colliders.insert_with_parent(wall, body, bodies);
+}
+
+fn add_walls(
+    bodies: &mut RigidBodySet,
+    colliders: &mut ColliderSet,
+    width: f64,
+    height: f64,
+    physics: &Physics,
+) {
+    let t = WALL_THICKNESS;
+    let boxes = [
+        // (centre x, centre y, half width, half height)
+        (width / 2.0, -t / 2.0, width / 2.0 + t, t / 2.0),
+        (width / 2.0, height + t / 2.0, width / 2.0 + t, t / 2.0),
+        (-t / 2.0, height / 2.0, t / 2.0, height / 2.0 + t),
+        (width + t / 2.0, height / 2.0, t / 2.0, height / 2.0 + t),
+    ];
+    for (x, y, hx, hy) in boxes {
+        let body = bodies.insert(
+            RigidBodyBuilder::fixed()
+                .translation(Vector::new(x, y))
+                .build(),
+        );
+        let wall = ColliderBuilder::cuboid(hx, hy)
+            .friction(physics.wall_friction)
+            .friction_combine_rule(CoefficientCombineRule::Multiply)
+            .restitution(0.0)
+            .build();
+        colliders.insert_with_parent(wall, body, bodies);
+    }
+}
+
+#[cfg(test)]
+mod settings_table {
+    use super::Physics;
+    use crate::ir::catalogue::kilobot::{SETTINGS, find};
+
+    #[test]
+    fn defaults_agree_with_the_world_and_lie_in_range() {
+        let p = Physics::default();
+        assert_eq!(find("substeps").unwrap().default, p.substeps as f64);
+        assert_eq!(
+            find("solver_iterations").unwrap().default,
+            p.solver_iterations as f64
+        );
+        assert_eq!(find("friction").unwrap().default, p.robot_friction);
+        assert_eq!(find("wall_friction").unwrap().default, p.wall_friction);
+        for s in SETTINGS {
+            assert!((s.min..=s.max).contains(&s.default), "{}", s.name);
+        }
+    }
+}

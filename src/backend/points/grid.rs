@@ -1,0 +1,437 @@
+//! Neighbours within a radius among points in a `width` x `height` region, periodic or
+//! not, from a uniform grid of cells at least the radius wide (so only the 3 x 3 block of
+//! cells around a point can hold its neighbours). Distances compare with `<=`, as
+//! DeMaMAS does.
+//!
+//! Every point is placed in a cell (a listener asks about its own neighbours), but only
+//! the *findable* ones are sorted into the cells' runs: on the points back-end these are
+//! the agents with a message out, so a listener's candidates are only those it could
+//! hear, and sampling one wastes no draws on silent neighbours.
+
+/// Up to this many points in the 3 x 3 block, scanning them all is cheaper than
+/// rejection sampling (measured with the points benchmark).
+const SCAN: usize = 32;
+
+/// Gather each cell's 3 x 3 block into one list once there are this many points per
+/// cell (measured with the points benchmark: a loss at 0.5 and 2 points per cell, a gain
+/// at 10).
+const GATHER_FROM: usize = 4;
+
+pub struct Grid {
+    width: f64,
+    height: f64,
+    radius: f64,
+    torus: bool,
+    nx: usize,
+    ny: usize,
+    /// Cells per metre along x and y.
+    per_x: f64,
+    per_y: f64,
+    /// Points sorted by cell (a counting sort): their positions and numbers, and where
+    /// each cell's run starts.
+    sorted: Vec<(f64, f64, u32)>,
+    start: Vec<u32>,
+    /// Per cell: the points of its 3 x 3 block, valid if `gathered` has this rebuild's
+    /// `generation` (see [`Grid::gather_block`]).
+    blocks: Vec<Vec<(f64, f64, u32)>>,
+    gathered: Vec<u64>,
+    generation: u64,
+    /// Gather blocks only when the swarm is dense enough that each is asked about several
+    /// times per rebuild; otherwise reading the nine runs in place is cheaper.
+    gather: bool,
+    /// Every point of the last rebuild: position, cell and whether it can be found.
+    positions: Vec<(f64, f64)>,
+    cells: Vec<u32>,
+    findable: Vec<bool>,
+    /// Each cell's distinct neighbouring cells (itself included) as ranges of consecutive
+    /// cells (first, last), computed once.
+    around: Vec<([(u32, u32); 9], u8)>,
+    fill: Vec<u32>,
+}
+
+impl Grid {
+    /// A grid with cells at least `radius` wide (as small as that allows, so that a
+    /// random point of the 3 x 3 block is often within the radius: see
+    /// [`Grid::sample_neighbour`]).
+    /// (At most about 2 sqrt(points) cells per side: a tiny radius must not make a huge,
+    /// mostly empty grid.)
+    pub fn new(width: f64, height: f64, radius: f64, torus: bool, points: usize) -> Grid {
+        let most = (2.0 * (points as f64).sqrt()).ceil().max(1.0) as usize;
+        let cells = |len: f64| {
+            if radius > 0.0 {
+                ((len / radius).floor() as usize).clamp(1, most)
+            } else {
+                1
+            }
+        };
+        let (nx, ny) = (cells(width), cells(height));
+        let mut g = Grid {
+            width,
+            height,
+            radius,
+            torus,
+            nx,
+            ny,
+            per_x: nx as f64 / width,
+            per_y: ny as f64 / height,
+            sorted: vec![],
+            positions: vec![],
+            findable: vec![],
+            blocks: vec![vec![]; nx * ny],
+            gathered: vec![0; nx * ny],
+            generation: 0,
+            gather: points >= GATHER_FROM * nx * ny,
+            start: vec![0; nx * ny + 1],
+            around: vec![],
+            cells: vec![],
+            fill: vec![],
+        };
+        g.around = (0..nx * ny)
+            .map(|c| {
+                // Cells next to each other in a row are next to each other in `sorted`:
+                // merge them into one range (usually three ranges per block, not nine).
+                let mut list = [(0u32, 0u32); 9];
+                let mut len = 0;
+                for y in g.span(c / nx, ny) {
+                    let mut xs: Vec<usize> = g.span(c % nx, nx).collect();
+                    xs.sort_unstable();
+                    for x in xs {
+                        let cell = (y * nx + x) as u32;
+                        if len > 0 && list[len - 1].1 + 1 == cell {
+                            list[len - 1].1 = cell;
+                        } else {
+                            list[len] = (cell, cell);
+                            len += 1;
+                        }
+                    }
+                }
+                (list, len as u8)
+            })
+            .collect();
+        g
+    }
+
+    fn cell(&self, x: f64, y: f64) -> (usize, usize) {
+        let cx = ((x * self.per_x) as usize).min(self.nx - 1);
+        let cy = ((y * self.per_y) as usize).min(self.ny - 1);
+        (cx, cy)
+    }
+
+    /// Takes the points 0, 1, ... (position, and whether it is one of the points that
+    /// can be found: only those are sorted into the cells).
+    pub fn rebuild(&mut self, points: impl Iterator<Item = (f64, f64, bool)>) {
+        self.generation += 1;
+        self.start.iter_mut().for_each(|s| *s = 0);
+        self.cells.clear();
+        self.positions.clear();
+        self.findable.clear();
+        for (x, y, findable) in points {
+            let (cx, cy) = self.cell(x, y);
+            let c = cy * self.nx + cx;
+            self.cells.push(c as u32);
+            self.positions.push((x, y));
+            self.findable.push(findable);
+            self.start[c + 1] += u32::from(findable);
+        }
+        for k in 1..self.start.len() {
+            self.start[k] += self.start[k - 1];
+        }
+        self.fill.clear();
+        self.fill.extend_from_slice(&self.start);
+        self.sorted.clear();
+        self.sorted
+            .resize(self.start[self.start.len() - 1] as usize, (0.0, 0.0, 0));
+        for (i, &c) in self.cells.iter().enumerate() {
+            if self.findable[i] {
+                let (x, y) = self.positions[i];
+                self.sorted[self.fill[c as usize] as usize] = (x, y, i as u32);
+                self.fill[c as usize] += 1;
+            }
+        }
+    }
+
+    /// Squared distance, wrapped on the torus.
+    pub fn distance2(&self, a: (f64, f64), b: (f64, f64)) -> f64 {
+        let (mut dx, mut dy) = ((a.0 - b.0).abs(), (a.1 - b.1).abs());
+        if self.torus {
+            // min without NaN handling, so it compiles to a plain minsd.
+            let fold = |d: f64, len: f64| if len - d < d { len - d } else { d };
+            dx = fold(dx, self.width);
+            dy = fold(dy, self.height);
+        }
+        dx * dx + dy * dy
+    }
+
+    /// The cell ranges of the 3 x 3 block around point i.
+    fn block(&self, i: u32) -> &[(u32, u32)] {
+        let (list, len) = &self.around[self.cells[i as usize] as usize];
+        &list[..*len as usize]
+    }
+
+    /// The points of the cells first..=last.
+    fn run(&self, (first, last): (u32, u32)) -> &[(f64, f64, u32)] {
+        &self.sorted[self.start[first as usize] as usize..self.start[last as usize + 1] as usize]
+    }
+
+    /// Every findable point within the radius of point `me`, other than itself, in grid
+    /// order: the first n entries of `out`, n returned (`out` is scratch space, grown to
+    /// hold every point).
+    pub fn neighbours(&self, me: u32, out: &mut Vec<u32>) -> usize {
+        if out.len() < self.sorted.len() {
+            out.resize(self.sorted.len(), 0);
+        }
+        self.compact_near(self.positions[me as usize], me, self.block(me), out)
+    }
+
+    /// Branch-free compaction: write every candidate of the cells, keep it only if it is
+    /// near (the test's outcome is unpredictable, so a branch on it would mostly
+    /// mispredict). `out` must hold every candidate.
+    fn compact_near(&self, p: (f64, f64), me: u32, cells: &[(u32, u32)], out: &mut [u32]) -> usize {
+        let r2 = self.radius * self.radius;
+        let mut n = 0;
+        for &c in cells {
+            for &(x, y, j) in self.run(c) {
+                out[n] = j;
+                n += usize::from((self.distance2(p, (x, y)) <= r2) & (j != me));
+            }
+        }
+        n
+    }
+
+    /// One point chosen uniformly among the findable points within the radius of point
+    /// `me`, other than itself, that `accept` takes, or `None` if there is none. When the 3 x 3 block of
+    /// cells holds few points, an exact scan decides; otherwise by rejection: a uniform
+    /// candidate of the block is kept if it qualifies (uniform over those that do), and
+    /// after `TRIES` misses an exact scan decides. Either way the choice is uniform, at
+    /// O(1) expected cost in dense swarms.
+    pub fn sample_neighbour(
+        &mut self,
+        me: u32,
+        rng: &mut crate::rng::Stream,
+        accept: impl Fn(u32) -> bool,
+    ) -> Option<u32> {
+        if self.radius <= 0.0 {
+            return None;
+        }
+        let p = self.positions[me as usize];
+        let c = self.cells[me as usize] as usize;
+        let mut runs: [&[(f64, f64, u32)]; 9] = [&[]; 9];
+        let len = if self.gather {
+            self.gather_block(c);
+            runs[0] = &self.blocks[c];
+            1
+        } else {
+            let (list, len) = &self.around[c];
+            for (run, &k) in runs.iter_mut().zip(&list[..*len as usize]) {
+                *run = self.run(k);
+            }
+            *len as usize
+        };
+        self.sample_among(&runs[..len], p, me, rng, accept)
+    }
+
+    /// [`Grid::sample_neighbour`] among the candidates in `runs`.
+    fn sample_among(
+        &self,
+        runs: &[&[(f64, f64, u32)]],
+        p: (f64, f64),
+        me: u32,
+        rng: &mut crate::rng::Stream,
+        accept: impl Fn(u32) -> bool,
+    ) -> Option<u32> {
+        const TRIES: usize = 16;
+        let mut upto = [0usize; 10];
+        for (k, run) in runs.iter().enumerate() {
+            upto[k + 1] = upto[k] + run.len();
+        }
+        let total = upto[runs.len()];
+        let r2 = self.radius * self.radius;
+        if total <= SCAN {
+            // Branch-free compaction (see `compact_near`).
+            let mut near = [0u32; SCAN];
+            let mut n = 0;
+            // Nested loops, not `flat_map`: its per-item bookkeeping cost more than the
+            // distance test (callgrind).
+            for run in runs {
+                for &(x, y, j) in run.iter() {
+                    near[n] = j;
+                    n += usize::from((self.distance2(p, (x, y)) <= r2) & (j != me));
+                }
+            }
+            return pick(&near[..n], &accept, rng);
+        }
+        let qualifies =
+            |&(x, y, j): &(f64, f64, u32)| j != me && self.distance2(p, (x, y)) <= r2 && accept(j);
+        for _ in 0..TRIES {
+            let r = ((rng.uniform() * total as f64) as usize).min(total - 1);
+            let k = (0..runs.len()).find(|&k| r < upto[k + 1]).unwrap_or(0);
+            let e = &runs[k][r - upto[k]];
+            if qualifies(e) {
+                return Some(e.2);
+            }
+        }
+        let all = runs.iter().flat_map(|r| r.iter());
+        let count = all.clone().filter(|e| qualifies(e)).count();
+        if count == 0 {
+            return None;
+        }
+        let pick = ((rng.uniform() * count as f64) as usize).min(count - 1);
+        all.filter(|e| qualifies(e)).nth(pick).map(|e| e.2)
+    }
+
+    /// Copies the points of cell c's 3 x 3 block into one contiguous list, once per
+    /// rebuild and only for cells that are asked about (a sparse swarm leaves most cells
+    /// unasked): sampling then indexes one slice instead of nine runs.
+    fn gather_block(&mut self, c: usize) {
+        if self.gathered[c] == self.generation {
+            return;
+        }
+        self.gathered[c] = self.generation;
+        let mut block = std::mem::take(&mut self.blocks[c]);
+        block.clear();
+        let (list, len) = self.around[c];
+        for &k in &list[..len as usize] {
+            block.extend_from_slice(self.run(k));
+        }
+        self.blocks[c] = block;
+    }
+
+    /// The distinct cells c - 1, c, c + 1 along an axis of n cells (wrapped on the torus).
+    fn span(&self, c: usize, n: usize) -> impl Iterator<Item = usize> + use<> {
+        let mut out = [usize::MAX; 3];
+        let mut len = 0;
+        for d in [-1i64, 0, 1] {
+            let k = c as i64 + d;
+            let k = if self.torus {
+                k.rem_euclid(n as i64)
+            } else if (0..n as i64).contains(&k) {
+                k
+            } else {
+                continue;
+            } as usize;
+            if !out[..len].contains(&k) {
+                out[len] = k;
+                len += 1;
+            }
+        }
+        out.into_iter().take(len)
+    }
+}
+
+/// A uniform choice among the near points that `accept` takes (all of them, in the
+/// usual case that it takes every one: no second pass).
+fn pick(near: &[u32], accept: &impl Fn(u32) -> bool, rng: &mut crate::rng::Stream) -> Option<u32> {
+    let choose = |from: &[u32], rng: &mut crate::rng::Stream| match from.len() {
+        0 => None,
+        1 => Some(from[0]),
+        n => Some(from[((rng.uniform() * n as f64) as usize).min(n - 1)]),
+    };
+    if near.iter().all(|&j| accept(j)) {
+        return choose(near, rng);
+    }
+    let mut kept = [0u32; SCAN];
+    let mut n = 0;
+    for &j in near.iter().filter(|&&j| accept(j)) {
+        kept[n] = j;
+        n += 1;
+    }
+    choose(&kept[..n], rng)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Grid;
+    use crate::rng::Stream;
+
+    fn ids(points: &[(f64, f64)]) -> impl Iterator<Item = (f64, f64, bool)> + '_ {
+        points.iter().map(|&(x, y)| (x, y, true))
+    }
+
+    /// Sampling is uniform over the qualifying neighbours, on each of its paths (block
+    /// read in place or gathered; exact scan or rejection): every third point cannot be
+    /// found, the even-numbered ones are accepted; each of point 0's qualifying neighbours
+    /// (by brute force) is drawn with frequency 1/k (chi-square over 40,000 draws, 99.9 %
+    /// critical value), and nothing else is ever drawn.
+    #[test]
+    fn sampled_neighbours_are_uniform_over_those_that_qualify() {
+        // (points, spread of their positions, radius, gathered?, more than SCAN in the
+        // block?)
+        let cases = [
+            (300, 1.0, 0.3, true, true),
+            (48, 1.0, 0.33, true, false),
+            (200, 0.3, 0.1, false, true),
+            (45, 0.2, 0.1, false, false),
+        ];
+        for (case, (count, spread, radius, gathered, dense)) in cases.into_iter().enumerate() {
+            // A stream per case, so that each case's points do not depend on how many
+            // draws the sampling of the cases before it took.
+            let mut rng = Stream::new(11, 0, case as u64);
+            let label = format!("{count} points in {spread} square, radius {radius}");
+            let points: Vec<(f64, f64)> = (0..count)
+                .map(|_| (spread * rng.uniform(), spread * rng.uniform()))
+                .collect();
+            let findable = |j: usize| j % 3 != 1;
+            let mut g = Grid::new(1.0, 1.0, radius, true, points.len());
+            g.rebuild(
+                points
+                    .iter()
+                    .enumerate()
+                    .map(|(j, &(x, y))| (x, y, findable(j))),
+            );
+            let block: usize = g.block(0).iter().map(|&c| g.run(c).len()).sum();
+            assert_eq!(
+                (g.gather, block > super::SCAN),
+                (gathered, dense),
+                "{label}"
+            );
+            let want: Vec<u32> = (1..count)
+                .filter(|&j| findable(j) && j % 2 == 0)
+                .filter(|&j| g.distance2(points[0], points[j]) <= radius * radius)
+                .map(|j| j as u32)
+                .collect();
+            assert!(
+                want.len() >= 3,
+                "{label}: {} qualifying neighbours",
+                want.len()
+            );
+            let draws = 40_000;
+            let mut seen = std::collections::BTreeMap::new();
+            for _ in 0..draws {
+                let j = g.sample_neighbour(0, &mut rng, |j| j % 2 == 0).unwrap();
+                *seen.entry(j).or_insert(0usize) += 1;
+            }
+            assert_eq!(seen.keys().copied().collect::<Vec<_>>(), want, "{label}");
+            let e = draws as f64 / want.len() as f64;
+            let chi2: f64 = seen.values().map(|&o| (o as f64 - e).powi(2) / e).sum();
+            let df = (want.len() - 1) as f64;
+            // Wilson-Hilferty approximation of the 99.9 % quantile of chi-square(df).
+            let crit = df * (1.0 - 2.0 / (9.0 * df) + 3.09 * (2.0 / (9.0 * df)).sqrt()).powi(3);
+            assert!(
+                chi2 < crit,
+                "{label}: chi2 = {chi2:.1} > {crit:.1} (df {df})"
+            );
+            assert_eq!(g.sample_neighbour(0, &mut rng, |_| false), None, "{label}");
+        }
+    }
+
+    #[test]
+    fn grid_neighbours_match_brute_force_on_the_torus_and_in_a_box() {
+        let mut rng = Stream::new(3, 0, 0);
+        for (torus, radius) in [(true, 0.1), (false, 0.1), (true, 0.45), (true, 0.03)] {
+            let points: Vec<(f64, f64)> =
+                (0..300).map(|_| (rng.uniform(), rng.uniform())).collect();
+            let mut g = Grid::new(1.0, 1.0, radius, torus, points.len());
+            g.rebuild(ids(&points));
+            for i in 0..points.len() {
+                let mut got = vec![];
+                let n = g.neighbours(i as u32, &mut got);
+                let mut got: Vec<usize> = got[..n].iter().map(|&j| j as usize).collect();
+                got.sort();
+                let want: Vec<usize> = (0..points.len())
+                    .filter(|&j| j != i && g.distance2(points[i], points[j]) <= radius * radius)
+                    .collect();
+                assert_eq!(got, want, "torus {torus}, radius {radius}, point {i}");
+            }
+        }
+    }
+}

@@ -1,0 +1,42 @@
+//! The points back-end: point agents on a periodic (or walled) arena, moving a fixed
+//! distance per step with random headings, sensing option sites within their radius and
+//! hearing neighbours within the communication radius, running the scenario's behaviour
+//! compiled to an agent program (MODELS.md section 5.1, DeMaMAS).
+//! May import: foundation, front end, `ir`, `check`, `lower`, `agents`; not a sibling.
+//!
+//! - [`lower`]: the experiment's world and `points { ... }` settings become a
+//!   [`setup::PointsSetup`].
+//! - [`setup`]: what one condition runs.
+//! - [`grid`]: neighbours within a radius on the torus.
+//! - [`sim`]: one replicate, step by step.
+
+pub mod grid;
+pub mod lower;
+pub mod setup;
+pub mod sim;
+
+use super::Backend;
+use crate::ir::catalogue;
+use crate::ir::program::Program;
+use crate::ir::{BackendPlan, Plan};
+use crate::lower::Lowerer;
+use std::sync::Arc;
+
+pub const BACKEND: Backend = Backend {
+    info: &catalogue::POINTS,
+    lower: lower_world,
+    run: sim::run_replicate,
+};
+
+impl BackendPlan for setup::PointsSetup {
+    fn program(&self) -> Option<&Program> {
+        Some(&self.program)
+    }
+    fn as_any(&self) -> &dyn std::any::Any {
+        self
+    }
+}
+
+fn lower_world(lw: &mut Lowerer, plan: &mut Plan) -> Option<Arc<dyn BackendPlan>> {
+    Some(Arc::new(lower::build(lw, plan)?))
+}

@@ -1,0 +1,501 @@
+//! The exact SSA kernel: Gillespie's direct method over bound propensities, with thinning
+//! for rates that vary in time.
+//!
+//! Time is cut into windows. A window never crosses a breakpoint (a rate jump, a timed
+//! change, a sampling time, the horizon). At a window start every time-varying reaction gets
+//! an upper bound of its propensity over the window by interval evaluation; reactions whose
+//! bound is a single value over the whole window are exact there (steps between their
+//! jumps). Candidate events are drawn from the bounding process and a candidate of an
+//! inexact reaction is accepted with probability a(t)/bound (Lewis-Shedler thinning), which
+//! is exact; a rejected candidate leaves the bounds valid, so nothing is recomputed.
+
+use super::network::{Network, Rate};
+use crate::ir::interval::bounds;
+use crate::ir::result::classify;
+use crate::ir::{Plan, RunError, RunResult};
+use crate::rng::Stream;
+
+/// Counts stay exact as floats up to 2^53; a run that goes past it is stopped with an error.
+const MAX_COUNT: i64 = 1 << 53;
+/// A run that needs more events than this is almost surely a runaway model.
+const MAX_EVENTS: u64 = 2_000_000_000;
+/// Recompute the running total from scratch this often, so rounding cannot accumulate.
+const RESUM_EVERY: u64 = 512;
+/// Target number of bounding events per thinning window: longer windows bound less often,
+/// shorter ones reject fewer candidates.
+const EVENTS_PER_WINDOW: f64 = 256.0;
+
+pub struct Engine<'a> {
+    plan: &'a Plan,
+    net: &'a Network,
+    x: Vec<i64>,
+    t: f64,
+    /// Bound of each propensity over the current window.
+    a: Vec<f64>,
+    coef_exact: Vec<bool>,
+    /// `[1.0, window bound of each distinct time-varying rate constant...]`: the
+    /// rate-constant slots of the network's hot entries.
+    slots: Vec<f64>,
+    /// The counts as floats, plus a trailing 1.0 (see the network's hot entries).
+    xf: Vec<f64>,
+    /// Whether reaction j's bound equals its propensity throughout the window.
+    exact: Vec<bool>,
+    total: f64,
+    window_end: f64,
+    events: u64,
+    next_sample: u64,
+    samples: Vec<(f64, Vec<f64>)>,
+}
+
+impl<'a> Engine<'a> {
+    pub fn new(plan: &'a Plan, net: &'a Network) -> Self {
+        let n = net.reactions.len();
+        Engine {
+            plan,
+            net,
+            x: plan.net.initial.clone(),
+            t: 0.0,
+            a: vec![0.0; n],
+            coef_exact: vec![true; net.coefficients.len()],
+            slots: vec![1.0; net.coefficients.len() + 1],
+            xf: plan
+                .net
+                .initial
+                .iter()
+                .map(|v| *v as f64)
+                .chain([1.0])
+                .collect(),
+            exact: vec![true; n],
+            total: 0.0,
+            window_end: 0.0,
+            events: 0,
+            next_sample: 0,
+            samples: vec![],
+        }
+    }
+
+    /// Run one replicate to its stop condition.
+    pub fn run(mut self, rng: &mut Stream) -> Result<RunResult, RunError> {
+        self.at_boundary()?;
+        if !self.stopped() {
+            self.advance(rng)?;
+        }
+        Ok(self.finish())
+    }
+
+    fn stopped(&self) -> bool {
+        self.t >= self.plan.horizon || self.plan.stop.eval(&self.x, self.t) != 0.0
+    }
+
+    fn advance(&mut self, rng: &mut Stream) -> Result<(), RunError> {
+        loop {
+            self.open_window()?;
+            if self.window(rng)? {
+                return Ok(());
+            }
+            self.t = self.window_end;
+            self.at_boundary()?;
+            if self.stopped() {
+                return Ok(());
+            }
+        }
+    }
+
+    /// Events inside the current window. Returns true when the stop condition held.
+    fn window(&mut self, rng: &mut Stream) -> Result<bool, RunError> {
+        loop {
+            if self.total <= 0.0 {
+                return Ok(false);
+            }
+            let t_next = self.t + rng.exponential() / self.total;
+            if t_next >= self.window_end {
+                return Ok(false);
+            }
+            self.t = t_next;
+            let (j, rest) = self.select(rng.uniform() * self.total);
+            // `rest / a[j]` is uniform in [0, 1) given j. It decides acceptance (thinning)
+            // and, rescaled, which member fires: given acceptance, u / p is again uniform.
+            let mut u = rest / self.a[j];
+            if !self.exact[j] {
+                let p = self.acceptance(j)?;
+                if u >= p {
+                    continue;
+                }
+                u /= p;
+            }
+            let m = self.member(j, u);
+            self.fire(m)?;
+            if self.net.stop.holds(&self.x, self.t) {
+                return Ok(true);
+            }
+        }
+    }
+
+    /// The channel whose cumulative bound first exceeds `target` (in [0, total)), and what
+    /// is left of `target` within it. Rounding can leave `target` just past the end; the
+    /// last channel with a positive bound is then chosen.
+    #[inline]
+    fn select(&self, mut target: f64) -> (usize, f64) {
+        for (j, &a) in self.a.iter().enumerate() {
+            if target < a {
+                return (j, target);
+            }
+            target -= a;
+        }
+        let j = self.a.iter().rposition(|a| *a > 0.0).unwrap_or(0);
+        (j, 0.0)
+    }
+
+    /// Which member of channel j fires, given `u` uniform in [0, 1): members split the
+    /// channel in proportion to their scales.
+    #[inline]
+    fn member(&self, j: usize, u: f64) -> usize {
+        let (start, end) = self.net.member_range[j];
+        if end - start == 1 {
+            return start;
+        }
+        (start..end)
+            .find(|&m| u < self.net.members[m].cumulative)
+            .unwrap_or(end - 1)
+    }
+
+    fn resum(&mut self) {
+        self.total = self.a.iter().sum();
+    }
+
+    #[inline]
+    fn set_bound(&mut self, k: usize, new: f64) {
+        self.total += new - self.a[k];
+        self.a[k] = new;
+    }
+
+    /// Thinning: the ratio of channel j's propensity now to its window bound. For a
+    /// time-varying rate constant the state factor cancels, leaving the constant's ratio.
+    fn acceptance(&self, j: usize) -> Result<f64, RunError> {
+        let r = &self.net.reactions[j];
+        match &r.rate {
+            Rate::Constant => Ok(1.0),
+            Rate::TimeCoefficient(c) => {
+                let now =
+                    self.check_value(j, self.net.coefficient_code[*c].eval(&self.x, self.t))?;
+                Ok(now / self.slots[*c + 1])
+            }
+            Rate::Propensity { expr, .. } => {
+                Ok(self.check_value(j, expr.eval(&self.x, self.t))? / self.a[j])
+            }
+        }
+    }
+
+    #[inline]
+    fn check_value(&self, j: usize, v: f64) -> Result<f64, RunError> {
+        if v >= 0.0 && v.is_finite() {
+            return Ok(v);
+        }
+        Err(self.bad_value(j, v))
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn bad_count(&self, m: usize, s: u32) -> RunError {
+        let source = self.net.members[m].source;
+        let name = &self.plan.net.reactions[source].name;
+        let species = &self.plan.net.species[s as usize];
+        let message = if self.x[s as usize] < 0 {
+            format!(
+                "reaction `{name}` fired with too few {species} and made its count negative at t = {}; its propensity must be 0 when a reactant is missing",
+                self.t
+            )
+        } else {
+            format!(
+                "the count of {species} passed {MAX_COUNT} at t = {} (reaction `{name}`); is it growing without bound?",
+                self.t
+            )
+        };
+        RunError { message }
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn bad_value(&self, j: usize, v: f64) -> RunError {
+        let name = &self.plan.net.reactions[self.net.channel_source(j)].name;
+        let what = if v.is_nan() {
+            "not a number".to_string()
+        } else {
+            format!("{v}")
+        };
+        RunError {
+            message: format!(
+                "the propensity of reaction `{name}` is {what} at t = {}",
+                self.t
+            ),
+        }
+    }
+
+    /// Apply member m's change of state and refresh the channels that read it.
+    fn fire(&mut self, j: usize) -> Result<(), RunError> {
+        let net = self.net;
+        for &(s, d) in &net.members[j].delta {
+            let v = &mut self.x[s as usize];
+            *v += d;
+            self.xf[s as usize] = *v as f64;
+            if !(0..=MAX_COUNT).contains(v) {
+                return Err(self.bad_count(j, s));
+            }
+        }
+        if self.events >= MAX_EVENTS {
+            let message = format!(
+                "the run exceeded {MAX_EVENTS} events by t = {}; is a species growing without bound?",
+                self.t
+            );
+            return Err(RunError { message });
+        }
+        self.events += 1;
+        let mut change = 0.0;
+        assert!(
+            self.a.len() == net.reactions.len()
+                && self.xf.len() == self.x.len() + 1
+                && self.slots.len() == net.coefficients.len() + 1
+        );
+        for h in &net.refresh_after[j] {
+            // SAFETY: `Network::new` checked every hot entry against exactly these lengths
+            // (k < reactions, a and b <= species, coef <= coefficients), asserted above; the
+            // engine never resizes these vectors. This loop runs ~25 times per event and the
+            // bounds checks were a fifth of the kernel's instructions.
+            unsafe {
+                let new = h.scale
+                    * *self.slots.get_unchecked(h.coef as usize)
+                    * (*self.xf.get_unchecked(h.a as usize) * *self.xf.get_unchecked(h.b as usize));
+                let slot = self.a.get_unchecked_mut(h.k as usize);
+                change += new - *slot;
+                *slot = new;
+            }
+        }
+        for &k in &net.refresh_after_general[j] {
+            self.refresh(k as usize)?;
+        }
+        self.total += change;
+        if self.events.is_multiple_of(RESUM_EVERY) {
+            self.resum();
+        }
+        Ok(())
+    }
+
+    /// Recompute reaction k's bound after a state change, within the current window.
+    #[inline]
+    fn refresh(&mut self, k: usize) -> Result<(), RunError> {
+        let r = &self.net.reactions[k];
+        let new = match &r.rate {
+            // scale >= 0 was checked when lowering and counts are never negative, so a
+            // constant mass-action propensity needs no check here.
+            Rate::Constant => r.scale * r.kernel.combinations(&self.x),
+            Rate::TimeCoefficient(c) => {
+                self.slots[*c + 1] * r.scale * r.kernel.combinations(&self.x)
+            }
+            Rate::Propensity {
+                expr,
+                reads_time: false,
+            } => self.check_value(k, expr.eval(&self.x, self.t))?,
+            Rate::Propensity {
+                expr,
+                reads_time: true,
+            } => {
+                let b = bounds(
+                    expr,
+                    &self.x,
+                    self.t,
+                    self.window_end.next_down().max(self.t),
+                );
+                self.exact[k] = b.is_point();
+                if b.is_point() {
+                    self.check_value(k, b.hi)?
+                } else {
+                    self.bound_value(Some(k), b.hi)?
+                }
+            }
+        };
+        self.set_bound(k, new);
+        Ok(())
+    }
+
+    /// A thinning bound from an interval's upper end. `k` names the reaction for errors
+    /// (None for a shared rate constant, checked later per reaction).
+    fn bound_value(&self, k: Option<usize>, hi: f64) -> Result<f64, RunError> {
+        if hi.is_nan() || hi == f64::INFINITY {
+            let name = k
+                .map(|k| {
+                    format!(
+                        "reaction `{}`",
+                        self.plan.net.reactions[self.net.channel_source(k)].name
+                    )
+                })
+                .unwrap_or_else(|| "a time-varying rate".into());
+            let message = format!("cannot bound the propensity of {name} near t = {}", self.t);
+            return Err(RunError { message });
+        }
+        if hi < 0.0 {
+            // Negative over the whole window: reported when the reaction is checked.
+            return Ok(hi);
+        }
+        // Bounds are widened by a few ulps so rounding in the point evaluation cannot exceed them.
+        Ok(hi * (1.0 + 4.0 * f64::EPSILON))
+    }
+
+    /// The next time the run must pause at: a breakpoint or a sampling time.
+    fn next_boundary(&self) -> f64 {
+        let i = self.net.breakpoints.partition_point(|b| *b <= self.t);
+        let bp = self
+            .net
+            .breakpoints
+            .get(i)
+            .copied()
+            .unwrap_or(self.plan.horizon);
+        match self.plan.sample_every {
+            Some(dt) => bp.min(self.sample_time(self.next_sample, dt)),
+            None => bp,
+        }
+    }
+
+    /// Open the window that starts now. If every time-varying rate is constant up to the
+    /// next boundary, the window reaches it; otherwise its length aims at
+    /// [`EVENTS_PER_WINDOW`] events at the current rates, so the bounds stay tight.
+    fn open_window(&mut self) -> Result<(), RunError> {
+        let boundary = self.next_boundary();
+        self.window_end = boundary;
+        if !self.bound_time_varying(boundary)? {
+            self.bound_time_varying(self.t)?;
+            self.resum();
+            let len = EVENTS_PER_WINDOW / self.total.max(f64::MIN_POSITIVE);
+            self.window_end = boundary.min(self.t + len.max(self.plan.horizon * 1e-9));
+            self.bound_time_varying(self.window_end)?;
+        }
+        self.resum();
+        Ok(())
+    }
+
+    /// Bound every time-varying reaction over [t, end); true when all bounds are exact.
+    /// The window is half-open: the value at `end` itself belongs to the next window, which
+    /// keeps a step that jumps exactly at a breakpoint exact on both sides.
+    fn bound_time_varying(&mut self, end: f64) -> Result<bool, RunError> {
+        let net = self.net;
+        let end = end.next_down().max(self.t);
+        let mut all_exact = true;
+        for (c, e) in net.coefficients.iter().enumerate() {
+            let b = net.coefficient_code[c]
+                .bounds(self.t, end)
+                .unwrap_or_else(|| bounds(e, &self.x, self.t, end));
+            self.coef_exact[c] = b.is_point();
+            all_exact &= b.is_point();
+            // A rate constant negative throughout the window is an error whatever the
+            // counts are (a zero count would otherwise hide it).
+            if b.hi < 0.0 || (b.is_point() && !(b.hi >= 0.0 && b.hi.is_finite())) {
+                return Err(self.bad_value(net.coefficient_owner[c], b.hi));
+            }
+            self.slots[c + 1] = if b.is_point() {
+                b.hi
+            } else {
+                self.bound_value(None, b.hi)?
+            };
+        }
+        for &k in &net.time_varying {
+            let k = k as usize;
+            let r = &net.reactions[k];
+            let (hi, exact) = match &r.rate {
+                Rate::TimeCoefficient(c) => (
+                    self.slots[*c + 1] * r.scale * r.kernel.combinations(&self.x),
+                    self.coef_exact[*c],
+                ),
+                Rate::Propensity { expr, .. } => {
+                    let b = bounds(expr, &self.x, self.t, end);
+                    (
+                        if b.is_point() {
+                            b.hi
+                        } else {
+                            self.bound_value(Some(k), b.hi)?
+                        },
+                        b.is_point(),
+                    )
+                }
+                Rate::Constant => continue,
+            };
+            self.exact[k] = exact;
+            all_exact &= exact;
+            self.a[k] = self.check_value(k, hi)?;
+        }
+        Ok(all_exact)
+    }
+
+    /// At a breakpoint: apply timed changes due now, refresh everything, record samples.
+    fn at_boundary(&mut self) -> Result<(), RunError> {
+        let t = self.t;
+        for change in self.plan.net.changes.iter().filter(|c| c.time == t) {
+            let values: Vec<f64> = change
+                .sets
+                .iter()
+                .map(|(_, e)| e.eval(&self.x, t))
+                .collect();
+            for ((s, _), v) in change.sets.iter().zip(values) {
+                if !(v >= 0.0 && v.fract() == 0.0) {
+                    let message = format!(
+                        "a timed change at t = {t} sets {} to {v}, which is not a count",
+                        self.plan.net.species[*s as usize]
+                    );
+                    return Err(RunError { message });
+                }
+                self.x[*s as usize] = v as i64;
+                self.xf[*s as usize] = v;
+            }
+        }
+        for k in 0..self.net.reactions.len() {
+            if !self.net.reactions[k].varies_in_time() {
+                self.refresh(k)?;
+            }
+        }
+        self.record_samples();
+        Ok(())
+    }
+
+    /// The k-th grid time. A grid time that rounding puts a hair past the horizon
+    /// (3 * 0.1 > 0.3) is the horizon, so the last sample is not lost.
+    fn sample_time(&self, k: u64, dt: f64) -> f64 {
+        let time = k as f64 * dt;
+        let h = self.plan.horizon;
+        if time > h && time - h <= 1e-9 * dt {
+            h
+        } else {
+            time
+        }
+    }
+
+    fn record_samples(&mut self) {
+        let Some(dt) = self.plan.sample_every else {
+            return;
+        };
+        while self.sample_time(self.next_sample, dt) <= self.t.min(self.plan.horizon) {
+            let time = self.sample_time(self.next_sample, dt);
+            let values = self.observe();
+            self.samples.push((time, values));
+            self.next_sample += 1;
+        }
+    }
+
+    fn observe(&self) -> Vec<f64> {
+        self.plan
+            .observables
+            .iter()
+            .map(|(_, e)| e.eval(&self.x, self.t))
+            .collect()
+    }
+
+    fn finish(self) -> RunResult {
+        let outcome = classify(&self.plan.outcomes, &self.x, self.t);
+        RunResult {
+            outcome,
+            stop_time: self.t,
+            events: self.events,
+            final_values: self.observe(),
+            samples: self.samples,
+            final_state: self.x,
+            tracks: Vec::new(),
+        }
+    }
+}

@@ -1,0 +1,466 @@
+//! A reaction set compiled for the SSA kernel: mass-action kernels specialised by shape,
+//! constant rate constants folded into a scale, a dependency graph built from everything a
+//! propensity reads (reactants, species inside the rate expression, and `t`), and the
+//! sorted breakpoints where a time-varying rate may jump.
+
+use crate::ir::{Ex, Law, Plan};
+
+#[derive(Clone, Debug)]
+pub(crate) enum Kernel {
+    Zero,
+    One(u32),
+    Two(u32, u32),
+    /// 2A: A (A - 1)
+    Square(u32),
+    General(Vec<(u32, u32)>),
+}
+
+impl Kernel {
+    fn new(reactants: &[(u32, u32)]) -> Kernel {
+        match reactants {
+            [] => Kernel::Zero,
+            [(a, 1)] => Kernel::One(*a),
+            [(a, 2)] => Kernel::Square(*a),
+            [(a, 1), (b, 1)] => Kernel::Two(*a, *b),
+            other => Kernel::General(other.to_vec()),
+        }
+    }
+
+    /// The combinatorial factor without the 1/m! terms (those live in the scale).
+    #[inline(always)]
+    pub(crate) fn combinations(&self, x: &[i64]) -> f64 {
+        match self {
+            Kernel::Zero => 1.0,
+            Kernel::One(a) => x[*a as usize] as f64,
+            // In floats: counts up to 2^53 must not overflow a product.
+            Kernel::Two(a, b) => x[*a as usize] as f64 * x[*b as usize] as f64,
+            Kernel::Square(a) => {
+                let n = x[*a as usize] as f64;
+                n * (n - 1.0)
+            }
+            Kernel::General(list) => list
+                .iter()
+                .map(|&(s, m)| {
+                    let n = x[s as usize];
+                    (0..m as i64).map(|k| (n - k) as f64).product::<f64>()
+                })
+                .product(),
+        }
+    }
+}
+
+#[derive(Clone, Debug)]
+pub(crate) enum Rate {
+    /// Mass action, constant rate constant folded into `scale`.
+    Constant,
+    /// Mass action with a rate constant that varies in time (never with the state): an
+    /// index into [`Network::coefficients`], shared by reactions with the same constant.
+    TimeCoefficient(usize),
+    /// Explicit propensity; `reads_time` tells whether it needs window bounds.
+    Propensity { expr: Ex, reads_time: bool },
+}
+
+/// The hot-loop view of a mass-action reaction of order <= 2 (other than 2A): its
+/// propensity is `scale * slot[coef] * xf[a] * xf[b]`, where `xf` holds the counts as
+/// floats plus a trailing 1.0 (so `a` or `b` may point at "one") and `slot[0]` is 1.0 for
+/// a constant rate. No branch, a handful of loads and multiplies.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Hot {
+    /// The reaction this entry refreshes.
+    pub k: u32,
+    pub a: u32,
+    pub b: u32,
+    pub coef: u32,
+    pub scale: f64,
+}
+
+impl Hot {
+    /// `None` for shapes that need the general path (2A, higher order, explicit propensities).
+    fn of(k: usize, r: &CompiledReaction, one: u32) -> Option<Hot> {
+        let coef = match r.rate {
+            Rate::Constant => 0,
+            Rate::TimeCoefficient(c) => c as u32 + 1,
+            Rate::Propensity { .. } => return None,
+        };
+        let (a, b) = match r.kernel {
+            Kernel::Zero => (one, one),
+            Kernel::One(a) => (a, one),
+            Kernel::Two(a, b) => (a, b),
+            Kernel::Square(_) | Kernel::General(_) => return None,
+        };
+        Some(Hot {
+            k: k as u32,
+            a,
+            b,
+            coef,
+            scale: r.scale,
+        })
+    }
+}
+
+#[derive(Clone, Debug)]
+pub(crate) struct CompiledReaction {
+    pub kernel: Kernel,
+    /// S^(1 - order) / prod(m!) (times the rate constant when it is constant).
+    pub scale: f64,
+    pub rate: Rate,
+    pub delta: Vec<(u32, i64)>,
+}
+
+impl CompiledReaction {
+    pub fn varies_in_time(&self) -> bool {
+        matches!(
+            self.rate,
+            Rate::TimeCoefficient(_)
+                | Rate::Propensity {
+                    reads_time: true,
+                    ..
+                }
+        )
+    }
+}
+
+#[derive(Clone, Debug)]
+pub struct Network {
+    /// The engine's unit is the channel (see [`channel_key`]), kept in selection-search
+    /// order (see [`search_order`]); each channel's members are
+    /// `members[member_range[j].0..member_range[j].1]`.
+    pub(crate) reactions: Vec<CompiledReaction>,
+    pub(crate) members: Vec<Member>,
+    pub(crate) member_range: Vec<(usize, usize)>,
+    /// For member m: the channels to refresh after m fires, packed for the hot loop...
+    pub(crate) refresh_after: Vec<Vec<Hot>>,
+    /// ... and those that take the general path.
+    pub(crate) refresh_after_general: Vec<Vec<u32>>,
+    /// Distinct time-varying rate constants (bounded once per window, not once per reaction).
+    pub(crate) coefficients: Vec<Ex>,
+    /// A channel using each rate constant (named in errors about it).
+    pub(crate) coefficient_owner: Vec<usize>,
+    /// The same, compiled for point evaluation at each thinning candidate.
+    pub(crate) coefficient_code: Vec<super::program::Coefficient>,
+    pub(crate) time_varying: Vec<u32>,
+    /// Sorted, unique times in (0, horizon] where the run pauses: rate breakpoints, timed
+    /// changes, stop thresholds and the horizon itself.
+    pub(crate) breakpoints: Vec<f64>,
+    /// The stop condition, compiled for evaluation after every event.
+    pub(crate) stop: super::program::EventStop,
+}
+
+fn factorial(m: u32) -> f64 {
+    (1..=m).map(f64::from).product()
+}
+
+fn compile(
+    r: &crate::ir::LoweredReaction,
+    size: f64,
+    coefficients: &mut Vec<Ex>,
+) -> CompiledReaction {
+    let order: u32 = r.reactants.iter().map(|(_, m)| m).sum();
+    let combinatorial: f64 = r.reactants.iter().map(|(_, m)| factorial(*m)).product();
+    let mass_scale = size.powi(1 - order as i32) / combinatorial;
+    let (kernel, scale, rate) = match &r.law {
+        Law::MassAction(Ex::Const(c)) => {
+            (Kernel::new(&r.reactants), mass_scale * c, Rate::Constant)
+        }
+        Law::MassAction(e) if e.species().is_empty() => {
+            let index = coefficients.iter().position(|c| c == e).unwrap_or_else(|| {
+                coefficients.push(e.clone());
+                coefficients.len() - 1
+            });
+            (
+                Kernel::new(&r.reactants),
+                mass_scale,
+                Rate::TimeCoefficient(index),
+            )
+        }
+        // A mass-action constant that reads the state is an explicit propensity in disguise.
+        Law::MassAction(e) => {
+            let expr = Ex::Bin(
+                crate::ast::BinaryOp::Mul,
+                Box::new(e.clone()),
+                Box::new(mass_action_ex(&r.reactants, mass_scale)),
+            );
+            (
+                Kernel::Zero,
+                1.0,
+                Rate::Propensity {
+                    reads_time: expr.reads_time(),
+                    expr,
+                },
+            )
+        }
+        Law::Propensity(e) => (
+            Kernel::Zero,
+            1.0,
+            Rate::Propensity {
+                expr: e.clone(),
+                reads_time: e.reads_time(),
+            },
+        ),
+    };
+    CompiledReaction {
+        kernel,
+        scale,
+        rate,
+        delta: r.delta.clone(),
+    }
+}
+
+/// scale * prod falling factorials, as an expression.
+fn mass_action_ex(reactants: &[(u32, u32)], scale: f64) -> Ex {
+    use crate::ast::BinaryOp::{Mul, Sub};
+    let mut e = Ex::Const(scale);
+    for &(s, m) in reactants {
+        for k in 0..m {
+            let term = Ex::Bin(Sub, Box::new(Ex::Species(s)), Box::new(Ex::Const(k as f64)));
+            e = Ex::Bin(Mul, Box::new(e), Box::new(term));
+        }
+    }
+    e
+}
+
+/// One way a channel can fire: a source reaction with its own change of state.
+#[derive(Clone, Debug)]
+pub(crate) struct Member {
+    /// Index of the reaction in the lowered plan (for names in errors).
+    pub source: usize,
+    pub delta: Vec<(u32, i64)>,
+    /// Cumulative share of the channel's scale up to and including this member.
+    pub cumulative: f64,
+}
+
+/// Reactions whose propensities are the same function of the state up to a constant
+/// factor (same reactants, same time-varying rate constant or none) share one channel:
+/// one propensity to refresh and to scan, split among members only when it fires. In
+/// CDCI the six discoveries (all `U -> C[i]`) become one channel and `C[i] + C[j]` and
+/// `C[j] + C[i]` inhibitions another, so an event refreshes about half as many values.
+fn channel_key(r: &CompiledReaction) -> Option<(u8, u32, u32, u32)> {
+    let coef = match r.rate {
+        Rate::Constant => 0,
+        Rate::TimeCoefficient(c) => c as u32 + 1,
+        Rate::Propensity { .. } => return None,
+    };
+    match r.kernel {
+        Kernel::Zero => Some((0, 0, 0, coef)),
+        Kernel::One(a) => Some((1, a, 0, coef)),
+        Kernel::Two(a, b) => Some((2, a.min(b), a.max(b), coef)),
+        Kernel::Square(a) => Some((3, a, 0, coef)),
+        Kernel::General(_) => None,
+    }
+}
+
+/// Merge compiled reactions (in source order) into channels; returns the channels and
+/// each channel's members.
+fn channels(
+    compiled: Vec<CompiledReaction>,
+) -> (Vec<CompiledReaction>, Vec<Vec<(usize, CompiledReaction)>>) {
+    let mut keys: Vec<Option<(u8, u32, u32, u32)>> = Vec::new();
+    let mut groups: Vec<Vec<(usize, CompiledReaction)>> = Vec::new();
+    for (i, r) in compiled.into_iter().enumerate() {
+        let key = channel_key(&r);
+        match key.and_then(|k| keys.iter().position(|q| *q == Some(k))) {
+            Some(g) => groups[g].push((i, r)),
+            None => {
+                keys.push(key);
+                groups.push(vec![(i, r)]);
+            }
+        }
+    }
+    let heads = groups
+        .iter()
+        .map(|g| {
+            let mut head = g[0].1.clone();
+            head.scale = g.iter().map(|(_, r)| r.scale).sum();
+            head
+        })
+        .collect();
+    (heads, groups)
+}
+
+impl Network {
+    pub fn new(plan: &Plan) -> Network {
+        let net = &plan.net;
+        let mut coefficients = Vec::new();
+        let compiled: Vec<CompiledReaction> = net
+            .reactions
+            .iter()
+            .map(|r| compile(r, net.size, &mut coefficients))
+            .collect();
+        let (heads, groups) = channels(compiled);
+        let order = search_order(&heads, &groups, &net.reactions);
+        let reactions: Vec<CompiledReaction> = order.iter().map(|&g| heads[g].clone()).collect();
+        let mut members = Vec::new();
+        let mut member_range = Vec::new();
+        for &g in &order {
+            let start = members.len();
+            let total = heads[g].scale;
+            let mut running = 0.0;
+            for (source, r) in &groups[g] {
+                running += r.scale;
+                members.push(Member {
+                    source: *source,
+                    delta: r.delta.clone(),
+                    cumulative: running / total,
+                });
+            }
+            member_range.push((start, members.len()));
+        }
+        let reads: Vec<Vec<u32>> = order
+            .iter()
+            .map(|&g| reads_of(&net.reactions[groups[g][0].0], &heads[g]))
+            .collect();
+        let dependents: Vec<Vec<u32>> = members
+            .iter()
+            .map(|m| {
+                let changed: Vec<u32> = m.delta.iter().map(|(s, _)| *s).collect();
+                (0..reactions.len() as u32)
+                    .filter(|k| reads[*k as usize].iter().any(|s| changed.contains(s)))
+                    .collect()
+            })
+            .collect();
+        let time_varying = (0..reactions.len() as u32)
+            .filter(|j| reactions[*j as usize].varies_in_time())
+            .collect();
+        let breakpoints = breakpoints(plan, &reactions, &coefficients);
+        let one = net.species.len() as u32;
+        let hot: Vec<Option<Hot>> = reactions
+            .iter()
+            .enumerate()
+            .map(|(k, r)| Hot::of(k, r, one))
+            .collect();
+        for h in hot.iter().flatten() {
+            // The engine's hot loop indexes without bounds checks on the strength of this.
+            assert!(
+                (h.k as usize) < reactions.len()
+                    && h.a <= one
+                    && h.b <= one
+                    && (h.coef as usize) <= coefficients.len(),
+                "hot entry out of range"
+            );
+        }
+        let refresh_after = dependents
+            .iter()
+            .map(|ks| ks.iter().filter_map(|k| hot[*k as usize]).collect())
+            .collect();
+        let refresh_after_general = dependents
+            .iter()
+            .map(|ks| {
+                ks.iter()
+                    .copied()
+                    .filter(|k| hot[*k as usize].is_none())
+                    .collect()
+            })
+            .collect();
+        let coefficient_owner = (0..coefficients.len())
+            .map(|c| {
+                reactions
+                    .iter()
+                    .position(|r| matches!(r.rate, Rate::TimeCoefficient(q) if q == c))
+                    .unwrap_or(0)
+            })
+            .collect();
+        Network {
+            coefficient_owner,
+            members,
+            member_range,
+            stop: super::program::EventStop::new(&plan.stop, plan.horizon),
+            coefficient_code: coefficients
+                .iter()
+                .map(super::program::Coefficient::new)
+                .collect(),
+            reactions,
+            refresh_after,
+            refresh_after_general,
+            coefficients,
+            time_varying,
+            breakpoints,
+        }
+    }
+
+    /// The source reaction named in errors about channel j (its first member).
+    pub(crate) fn channel_source(&self, j: usize) -> usize {
+        self.members[self.member_range[j].0].source
+    }
+}
+
+/// The order in which selection scans channels: higher-order (bimolecular) ones first, then
+/// source order. In swarm models interactions carry most of the propensity, so the linear
+/// search stops earlier. The order is fixed per network, so results stay deterministic; it
+/// only decides which uniform draw maps to which reaction.
+fn search_order(
+    heads: &[CompiledReaction],
+    groups: &[Vec<(usize, CompiledReaction)>],
+    lowered: &[crate::ir::LoweredReaction],
+) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..heads.len()).collect();
+    let degree = |g: &usize| {
+        lowered[groups[*g][0].0]
+            .reactants
+            .iter()
+            .map(|(_, m)| *m)
+            .sum::<u32>()
+    };
+    order.sort_by_key(|g| std::cmp::Reverse(degree(g)));
+    order
+}
+
+fn reads_of(lr: &crate::ir::LoweredReaction, cr: &CompiledReaction) -> Vec<u32> {
+    let mut s: Vec<u32> = lr.reactants.iter().map(|(s, _)| *s).collect();
+    if let Rate::Propensity { expr, .. } = &cr.rate {
+        s.extend(expr.species());
+    }
+    s.sort_unstable();
+    s.dedup();
+    s
+}
+
+fn breakpoints(plan: &Plan, reactions: &[CompiledReaction], coefficients: &[Ex]) -> Vec<f64> {
+    let mut b = vec![plan.horizon];
+    for r in reactions {
+        if let Rate::Propensity { expr: e, .. } = &r.rate {
+            e.breakpoints(&mut b);
+        }
+    }
+    for c in coefficients {
+        c.breakpoints(&mut b);
+    }
+    plan.stop.breakpoints(&mut b);
+    b.extend(plan.net.changes.iter().map(|c| c.time));
+    b.retain(|t| *t > 0.0 && *t <= plan.horizon && t.is_finite());
+    b.sort_by(f64::total_cmp);
+    b.dedup();
+    b
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Network;
+
+    #[test]
+    fn same_shaped_reactions_share_a_channel() {
+        let text = "species X = 5\nspecies Y = 0\nspecies Z = 0\n\
+            reaction a: X -> Y rate 1\nreaction b: X -> Z rate 2\n\
+            reaction c: Y + Z -> 0 rate 1\nreaction d: Z + Y -> X rate 1\n\
+            reaction e: X -> 0 propensity 0.5 * X\n\
+            experiment {\n stop when t >= 1 s\n}\n";
+        let loaded =
+            crate::loader::load_source(std::path::Path::new("t.swarm"), text.into()).unwrap();
+        let checked = crate::check::check(&loaded);
+        let x = crate::experiment::prepare(&checked.model, &Default::default()).unwrap();
+        let net = Network::new(&x.conditions[0].plan);
+        // {a, b} share X; {c, d} share Y Z; the explicit propensity stands alone.
+        assert_eq!(net.reactions.len(), 3);
+        assert_eq!(net.members.len(), 5);
+        let (start, end) = net.member_range[net
+            .member_range
+            .iter()
+            .position(|(s, e)| e - s == 2 && net.members[*s].source == 0)
+            .unwrap()];
+        assert_eq!(end - start, 2);
+        assert!(
+            (net.members[start].cumulative - 1.0 / 3.0).abs() < 1e-12,
+            "a has a third of the channel"
+        );
+        assert_eq!(net.members[start + 1].cumulative, 1.0);
+    }
+}

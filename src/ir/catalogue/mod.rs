@@ -1,0 +1,101 @@
+//! The back-end catalogue: every back-end's name, what it is, and its settings table
+//! (`NAME { key = value, ... }` in an experiment). The front end reads it to check names,
+//! units and blocks; lowering reads defaults and ranges. What a back-end *does* (its lower
+//! and run hooks) is registered in `backend::REGISTRY`, one row per catalogue row.
+//! May import: foundation (units, diagnostic).
+
+pub mod kilobot;
+pub mod points;
+
+use crate::diagnostic::{Diagnostic, suggest};
+use crate::span::Span;
+use crate::units::Dim;
+
+/// One `NAME { key = value }` setting of a back-end.
+#[derive(Debug)]
+pub struct Setting {
+    pub name: &'static str,
+    pub dim: Dim,
+    /// Default, in base units.
+    pub default: f64,
+    pub min: f64,
+    pub max: f64,
+    pub integer: bool,
+    pub what: &'static str,
+}
+
+/// What the front end knows of a back-end.
+#[derive(Debug)]
+pub struct BackendInfo {
+    /// `backend NAME` and the name of its settings block.
+    pub name: &'static str,
+    pub summary: &'static str,
+    /// Runs an agent program (robot memory, arrival, trailing averages), not reactions.
+    pub agents: bool,
+    /// The keys of its `NAME { ... }` block (empty: the back-end has no block).
+    pub settings: &'static [Setting],
+}
+
+impl PartialEq for BackendInfo {
+    fn eq(&self, other: &Self) -> bool {
+        self.name == other.name
+    }
+}
+
+impl BackendInfo {
+    /// The setting called `name`, if the back-end has one.
+    pub fn setting(&self, name: &str) -> Option<&'static Setting> {
+        self.settings.iter().find(|s| s.name == name)
+    }
+}
+
+pub const SSA: BackendInfo = BackendInfo {
+    name: "ssa",
+    summary: "exact stochastic simulation (Gillespie) of the reaction network",
+    agents: false,
+    settings: &[],
+};
+
+pub const KILOBOT: BackendInfo = BackendInfo {
+    name: "kilobot",
+    summary: "simulated Kilobots: rigid-body physics, infrared messages and the ARK",
+    agents: true,
+    settings: kilobot::SETTINGS,
+};
+
+pub const POINTS: BackendInfo = BackendInfo {
+    name: "points",
+    summary: "fast point agents on a periodic or walled arena, as DeMaMAS",
+    agents: true,
+    settings: points::SETTINGS,
+};
+
+/// Every back-end, in the order `swarm` lists them; the first is the default.
+pub static CATALOGUE: &[&BackendInfo] = &[&SSA, &KILOBOT, &POINTS];
+
+/// The back-end called `name`.
+pub fn find(name: &str) -> Option<&'static BackendInfo> {
+    CATALOGUE.iter().copied().find(|b| b.name == name)
+}
+
+/// The back-end names, for messages.
+pub fn names() -> String {
+    CATALOGUE
+        .iter()
+        .map(|b| b.name)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// The back-end called `name`, or the diagnostic for a name no back-end has.
+pub fn lookup(name: &str, span: Span) -> Result<&'static BackendInfo, Diagnostic> {
+    find(name).ok_or_else(|| {
+        let hint = match suggest(name, CATALOGUE.iter().map(|b| b.name)) {
+            Some(s) => format!("did you mean `{s}`? "),
+            None => String::new(),
+        };
+        Diagnostic::error("SW009", format!("unknown back-end `{name}`"))
+            .at(span, "not a back-end")
+            .help(format!("{hint}available back-ends: {}", names()))
+    })
+}

@@ -1,0 +1,18 @@
+//! The intermediate representation: span-free, name-free data that lowering produces and
+//! back-ends run, and nothing that simulates. Expressions ([`Ex`]) with their evaluation
+//! and interval bounds, the builtins, the condition [`plan::Plan`], the agent
+//! [`program::Program`], option sites, run results, and the back-end catalogue.
+//! May import: foundation, `ast` (operator enums only).
+
+pub mod builtin;
+pub mod catalogue;
+pub mod ex;
+pub mod interval;
+pub mod plan;
+pub mod program;
+pub mod result;
+pub mod sites;
+
+pub use ex::Ex;
+pub use plan::{BackendPlan, Law, LoweredReaction, Plan, ReactionSet, TimedChange};
+pub use result::{RunError, RunResult, TrackedRobot};

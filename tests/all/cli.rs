@@ -1,0 +1,137 @@
+//! The `swarm` binary as users run it: exit codes, messages, output files.
+
+use crate::common;
+
+use std::process::Command;
+
+fn swarm(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_swarm"))
+        .args(args)
+        .current_dir(common::root())
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}
+
+#[test]
+fn check_exits_zero_on_a_clean_file_and_one_on_errors() {
+    assert_eq!(swarm(&["check", "scenarios/ch4/fig4_7.swarm"]).0, 0);
+    let (code, _, err) = swarm(&["check", "tests/fixtures/invalid/units.swarm"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("SW005"), "{err}");
+}
+
+#[test]
+fn usage_errors_exit_two() {
+    assert_eq!(swarm(&["frobnicate"]).0, 2);
+    assert_eq!(swarm(&["run"]).0, 2);
+    let (code, _, err) = swarm(&["run", "scenarios/ch4/fig4_7.swarm", "--set", "kapa=1"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("did you mean `kappa`"), "{err}");
+    let (code, _, err) = swarm(&["run", "scenarios/ch4/fig4_7.swarm", "--set", "tau0=5"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("tau0"), "{err}");
+}
+
+#[test]
+fn a_missing_file_is_named() {
+    let (code, _, err) = swarm(&["check", "no/such/file.swarm"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("no/such/file.swarm"), "{err}");
+}
+
+#[test]
+fn run_writes_csv_and_a_manifest_and_refuses_to_overwrite() {
+    let dir = std::env::temp_dir().join(format!("swarm-cli-test-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    let d = dir.to_str().unwrap();
+    let args = [
+        "run",
+        "scenarios/ch4/fig4_7.swarm",
+        "--set",
+        "strategy=3",
+        "--set",
+        "n=3",
+        "--replicates",
+        "5",
+        "--out",
+        d,
+    ];
+    let (code, out, err) = swarm(&args);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("correct"), "{out}");
+    for f in ["replicates.csv", "conditions.csv", "manifest.json"] {
+        assert!(dir.join(f).is_file(), "{f} missing");
+    }
+    let replicates = std::fs::read_to_string(dir.join("replicates.csv")).unwrap();
+    assert_eq!(
+        replicates.lines().count(),
+        6,
+        "a header and one row per replicate"
+    );
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
+    assert_eq!(manifest["seed"], 2019);
+    assert_eq!(manifest["scenario_sha256"].as_str().unwrap().len(), 64);
+    assert_eq!(manifest["conditions"][0]["parameters"]["strategy"], 3.0);
+    let (code, _, err) = swarm(&args);
+    assert_eq!(code, 2, "refused before running");
+    assert!(err.contains("--force"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_failed_run_leaves_no_output_directory() {
+    let dir = std::env::temp_dir().join(format!("swarm-cli-fail-{}", std::process::id()));
+    let scenario = std::env::temp_dir().join(format!("swarm-neg-{}.swarm", std::process::id()));
+    std::fs::write(&scenario, "species X = 5\nreaction r: X -> 0 propensity 1 - t / (1 s)\nexperiment {\n stop when t >= 5 s\n}\n").unwrap();
+    let (code, _, err) = swarm(&[
+        "run",
+        scenario.to_str().unwrap(),
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("reaction `r`"), "{err}");
+    assert!(!dir.exists());
+    std::fs::remove_file(scenario).unwrap();
+}
+
+#[test]
+fn lint_lists_its_rules_with_codes() {
+    let (code, out, _) = swarm(&["lint", "--rules"]);
+    assert_eq!(code, 0);
+    for c in ["SW001", "SW101", "SW103", "SW104", "SW105", "SW106"] {
+        assert!(out.contains(c), "{c} missing from\n{out}");
+    }
+}
+
+#[test]
+fn running_a_module_says_there_is_no_experiment() {
+    let (code, _, err) = swarm(&["run", "stdlib/decision/cdci.swarm"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("declares no experiment"), "{err}");
+}
+
+#[test]
+fn out_refuses_the_current_directory() {
+    let (code, _, err) = swarm(&[
+        "run",
+        "scenarios/ch4/fig4_7.swarm",
+        "--replicates",
+        "1",
+        "--out",
+        ".",
+        "--force",
+    ]);
+    assert_eq!(code, 2);
+    assert!(err.contains("current directory"), "{err}");
+    assert!(
+        common::root().join("Cargo.toml").is_file(),
+        "nothing was removed"
+    );
+}

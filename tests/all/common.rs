@@ -1,0 +1,70 @@
+//! Helpers shared by the integration tests: load, check, prepare and run a scenario.
+#![allow(dead_code)]
+
+use std::path::{Path, PathBuf};
+use swarmlang::experiment::{self, Experiment, Overrides, Results};
+
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// Load and check a scenario; panics with rendered diagnostics if it has errors.
+pub fn model(path: &Path) -> swarmlang::check::Model {
+    let (sources, checked) = swarmlang::check::load_and_check(path);
+    let checked = checked
+        .unwrap_or_else(|e| panic!("{}", swarmlang::diagnostic::render(&sources, &e, false)));
+    assert!(
+        !checked.has_errors(),
+        "{}",
+        swarmlang::diagnostic::render(&sources, &checked.diagnostics, false)
+    );
+    checked.model
+}
+
+/// `--set`-style overrides by name.
+pub fn overrides(
+    model: &swarmlang::check::Model,
+    sets: &[(&str, f64)],
+    replicates: Option<u64>,
+) -> Overrides {
+    let params = sets
+        .iter()
+        .map(|(n, v)| {
+            (
+                model
+                    .param_index(n)
+                    .unwrap_or_else(|| panic!("no parameter {n}")),
+                *v,
+            )
+        })
+        .collect();
+    Overrides {
+        params,
+        replicates,
+        seed: None,
+        backend: None,
+    }
+}
+
+pub fn run(
+    path: &Path,
+    sets: &[(&str, f64)],
+    replicates: Option<u64>,
+    threads: usize,
+) -> (Experiment, Results) {
+    let m = model(path);
+    let x = experiment::prepare(&m, &overrides(&m, sets, replicates))
+        .unwrap_or_else(|e| panic!("{e:?}"));
+    let r = experiment::run(&x, threads, false).unwrap_or_else(|e| panic!("{e:?}"));
+    (x, r)
+}
+
+/// Load, check and prepare a scenario given as text, as if it were `scenarios/NAME`.
+pub fn prepare_text(name: &str, text: &str) -> Experiment {
+    let path = root().join("scenarios").join(name);
+    let loaded = swarmlang::loader::load_source(&path, text.to_string())
+        .unwrap_or_else(|(_, e)| panic!("{e:?}"));
+    let checked = swarmlang::check::check(&loaded);
+    assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+    experiment::prepare(&checked.model, &Overrides::default()).unwrap_or_else(|e| panic!("{e:?}"))
+}

@@ -1,0 +1,397 @@
+//! The kilobot back-end end to end: determinism, physics invariants, the sub-stepping
+//! chosen by fidelity, the micro-macro link (robot rules = the ssa reactions), and the
+//! qualitative Fig 4.8 ordering at reduced size.
+
+use crate::common;
+
+use swarmlang::backend::kilobot::motion::{Motors, Pose, WheelBias, actual_speeds};
+use swarmlang::backend::kilobot::setup::RuleTrigger;
+use swarmlang::backend::kilobot::world::{BODY_RADIUS, Physics, World, disc_centre};
+use swarmlang::experiment;
+use swarmlang::rng::Stream;
+
+/// A small CDCI swarm on robots: 50 robots in 1 m x 1 m (the thesis's density), options
+/// of radius 12.5 cm on a 25 cm polygon, tau0 = 10 min, 40 min limit.
+fn small_cdci(strategy: u32, replicates: u32, seed: u32) -> String {
+    format!(
+        "import stdlib/decision/cdci_behaviour with {{\n\
+           S = 50, n = 3, kappa = 0.9, r = 100, H_max = 100, tau0 = 10 min,\n\
+           schedule = {schedule}, sigma = 1 }}\n\
+         let pi = 3.141592653589793\n\
+         experiment {{\n\
+           backend kilobot\n  arena 1 m by 1 m\n  place uniform margin 5 cm\n\
+           motion random_walk(300 ticks, 1 ticks to 150 ticks)\n\
+           site option[i in 1..n] at (0.5 m + 25 cm * cos(2 * pi * (i - 1) / n), 0.5 m + 25 cm * sin(2 * pi * (i - 1) / n)) radius 12.5 cm quality v[i]\n\
+           replicates {replicates}\n  seed {seed}\n\
+           stop when max(C) >= 0.8 * S or t >= 40 min\n\
+           outcome correct when max(C) >= 0.8 * S and argmax(C) == 1\n\
+           outcome wrong when max(C) >= 0.8 * S\n  outcome undecided otherwise\n\
+           sample every 2 min\n}}\n",
+        schedule = if strategy == 3 { 2 } else { 0 },
+    )
+}
+
+#[test]
+fn same_seed_same_runs_on_any_number_of_threads() {
+    let x = common::prepare_text("kilobot_determinism.swarm", &small_cdci(1, 4, 3));
+    let one = experiment::run(&x, 1, false).unwrap();
+    let two = experiment::run(&x, 2, false).unwrap();
+    let again = experiment::run(&x, 2, false).unwrap();
+    for (a, b) in [(&one, &two), (&two, &again)] {
+        for (ra, rb) in a.runs[0].iter().zip(&b.runs[0]) {
+            assert_eq!(ra.final_state, rb.final_state);
+            assert_eq!(ra.stop_time, rb.stop_time);
+            assert_eq!(ra.samples, rb.samples);
+        }
+    }
+    // Different replicates are different runs.
+    assert_ne!(one.runs[0][0].samples, one.runs[0][1].samples);
+}
+
+/// 60 robots packed in a 0.4 m x 0.4 m box, each switching at random among forward and
+/// the two turns every second, for 2 min: positions stay finite and inside the walls and
+/// no two bodies overlap by 1 mm or more, at every step.
+#[test]
+fn a_crowded_box_keeps_bodies_apart_and_inside() {
+    let side = 0.4;
+    let mut rng = Stream::new(9, 0, 0);
+    let mut poses = Vec::new();
+    while poses.len() < 60 {
+        let (x, y) = (
+            0.03 + rng.uniform() * (side - 0.06),
+            0.03 + rng.uniform() * (side - 0.06),
+        );
+        let p = Pose {
+            x,
+            y,
+            theta: rng.uniform() * std::f64::consts::TAU,
+        };
+        let c = disc_centre(p);
+        let inside = c.0 > BODY_RADIUS
+            && c.0 < side - BODY_RADIUS
+            && c.1 > BODY_RADIUS
+            && c.1 < side - BODY_RADIUS;
+        if inside
+            && poses.iter().all(|q: &Pose| {
+                let d = disc_centre(*q);
+                (d.0 - c.0).hypot(d.1 - c.1) >= 2.0 * BODY_RADIUS
+            })
+        {
+            poses.push(p);
+        }
+    }
+    let mut world = World::new(side, side, &poses, &Physics::default());
+    let mut motors = vec![Motors::Forward; poses.len()];
+    let bias = WheelBias {
+        left: 0.0005,
+        right: -0.0003,
+    };
+    let mut worst_overlap: f64 = 0.0;
+    let mut out = Vec::new();
+    for step in 0..1200 {
+        if step % 10 == 0 {
+            for m in motors.iter_mut() {
+                *m = [Motors::Forward, Motors::TurnLeft, Motors::TurnRight]
+                    [(rng.uniform() * 3.0) as usize % 3];
+            }
+        }
+        let wheels: Vec<(f64, f64)> = motors.iter().map(|m| actual_speeds(*m, bias)).collect();
+        world.step(&wheels);
+        world.poses(&mut out);
+        for (i, p) in out.iter().enumerate() {
+            assert!(p.x.is_finite() && p.y.is_finite() && p.theta.is_finite());
+            let c = disc_centre(*p);
+            let slack = 0.001;
+            assert!(
+                c.0 > BODY_RADIUS - slack
+                    && c.0 < side - BODY_RADIUS + slack
+                    && c.1 > BODY_RADIUS - slack
+                    && c.1 < side - BODY_RADIUS + slack,
+                "robot {i} left the arena at step {step}: {c:?}"
+            );
+            for q in &out[i + 1..] {
+                let d = disc_centre(*q);
+                let overlap = 2.0 * BODY_RADIUS - (d.0 - c.0).hypot(d.1 - c.1);
+                worst_overlap = worst_overlap.max(overlap);
+            }
+        }
+    }
+    assert!(
+        worst_overlap < 0.001,
+        "bodies overlapped by {worst_overlap} m"
+    );
+}
+
+/// MSD of scenarios/ch3/fig3_8.swarm at 30, 60, 120 and 180 s for a sub-step count, 24
+/// replicates. The sub-step count is a literal in the file, so every count runs the same
+/// random streams (paired runs): differences come from the physics alone.
+fn fig3_8_msd(substeps: u32) -> Vec<Vec<f64>> {
+    let text = std::fs::read_to_string(common::root().join("scenarios/ch3/fig3_8.swarm")).unwrap();
+    let text = text
+        .replace(
+            "kilobot { friction = mu }",
+            &format!("kilobot {{ friction = mu, substeps = {substeps} }}"),
+        )
+        .replace("replicates 20", "replicates 24")
+        .replace("sample every 1 s", "sample every 30 s");
+    let x = common::prepare_text("fig3_8_substeps.swarm", &text);
+    let r = experiment::run(&x, 0, false).unwrap();
+    r.runs[0]
+        .iter()
+        .map(|run| [1, 2, 4, 6].iter().map(|&k| run.samples[k].1[0]).collect())
+        .collect()
+}
+
+/// The default sub-stepping (2 per 0.1 s step) was chosen by this comparison: its Fig 3.8
+/// MSD stays within 8 % of 10 sub-steps (ARGoS's 0.01 s) at every time, where 1 sub-step
+/// falls 10 % short in the first minute (BENCHMARKS.md).
+#[test]
+fn default_substeps_reproduce_the_fine_fig_3_8_msd() {
+    let fine = fig3_8_msd(10);
+    let default = fig3_8_msd(Physics::default().substeps);
+    assert_eq!(Physics::default().substeps, 2);
+    for (k, t) in [30, 60, 120, 180].iter().enumerate() {
+        let mean = |runs: &[Vec<f64>]| runs.iter().map(|r| r[k]).sum::<f64>() / runs.len() as f64;
+        let (a, b) = (mean(&default), mean(&fine));
+        assert!(
+            (a / b - 1.0).abs() < 0.08,
+            "t = {t} s: MSD {a:.5} vs {b:.5} with 10 sub-steps"
+        );
+    }
+    // Sanity: a dense swarm spreads, and the curve grows.
+    let m: Vec<f64> = (0..4)
+        .map(|k| fine.iter().map(|r| r[k]).sum::<f64>() / 24.0)
+        .collect();
+    assert!(m.windows(2).all(|w| w[1] > w[0]), "{m:?}");
+}
+
+/// The micro-macro link on robots: the CDCI behaviour's robot rules are the reactions of
+/// the ssa plan, one for one (same name, source state, target state, trigger partner).
+#[test]
+fn robot_rules_are_the_ssa_reactions() {
+    let x = common::prepare_text("kilobot_rules.swarm", &small_cdci(1, 1, 1));
+    let plan = &x.conditions[0].plan;
+    let program = plan.program().unwrap();
+    assert_eq!(program.rules.len(), plan.net.reactions.len());
+    for (rule, reaction) in program.rules.iter().zip(&plan.net.reactions) {
+        assert_eq!(rule.name, reaction.name);
+        let consumed: Vec<u32> = reaction
+            .delta
+            .iter()
+            .filter(|d| d.1 < 0)
+            .map(|d| d.0)
+            .collect();
+        let produced: Vec<u32> = reaction
+            .delta
+            .iter()
+            .filter(|d| d.1 > 0)
+            .map(|d| d.0)
+            .collect();
+        assert_eq!(consumed, vec![rule.from], "{}", rule.name);
+        assert_eq!(produced, vec![rule.to], "{}", rule.name);
+        let partners: Vec<u32> = reaction
+            .reactants
+            .iter()
+            .map(|r| r.0)
+            .filter(|&s| s != rule.from)
+            .collect();
+        match rule.trigger {
+            RuleTrigger::Message(sender) => assert_eq!(partners, vec![sender], "{}", rule.name),
+            _ => assert!(partners.is_empty(), "{}", rule.name),
+        }
+    }
+    // Discovering option i leads to state C[i], which stands for site i.
+    assert_eq!(program.state_site, vec![None, Some(0), Some(1), Some(2)]);
+}
+
+/// Fig 4.8 at reduced size (50 robots in 1 m x 1 m, options of radius 12.5 cm on a 25 cm
+/// polygon, tau0 = 10 min, 40 min limit, 30 runs per strategy): the step strategy is more
+/// accurate than constant r = 100 (two-proportion z > 2; about 95 % against 50 % here),
+/// decides correctly in at least 80 % of runs, and never before tau0.
+#[test]
+fn fig4_8_reduced_step_beats_constant_high_interaction() {
+    let runs = 30;
+    let outcomes = |strategy| {
+        let x = common::prepare_text("fig4_8_reduced.swarm", &small_cdci(strategy, runs, 2019));
+        let r = experiment::run(&x, 0, false).unwrap();
+        r.runs[0].clone()
+    };
+    let high = outcomes(1);
+    let step = outcomes(3);
+    let correct =
+        |runs: &[swarmlang::ir::RunResult]| runs.iter().filter(|r| r.outcome == 0).count() as f64;
+    let n = runs as f64;
+    let (ps, ph) = (correct(&step) / n, correct(&high) / n);
+    let pooled = (ps + ph) / 2.0;
+    let z = (ps - ph) / (2.0 * pooled * (1.0 - pooled) / n).sqrt();
+    assert!(z > 2.0, "step {ps:.2} vs r = 100 {ph:.2} (z = {z:.2})");
+    assert!(ps >= 0.8, "step decided correctly in {ps:.2} of runs");
+    for r in step.iter().filter(|r| r.outcome == 0) {
+        assert!(
+            r.stop_time > 600.0,
+            "a step run decided before tau0: {}",
+            r.stop_time
+        );
+    }
+}
+
+/// Fig 4.2 at reduced size (50 robots in 1 m x 1 m, n = 6, kappa = 0.9, 20 min limit, 20
+/// runs per noise level): direct comparison is accurate without noise and loses accuracy
+/// quickly with it (sigma^2 = 2), as in the thesis.
+#[test]
+fn fig4_2_reduced_direct_comparison_suffers_from_noise() {
+    let accuracy = |sigma2: f64| {
+        let text = format!(
+            "import stdlib/decision/dc_behaviour with {{ S = 50, n = 6, kappa = 0.9, sigma = {} }}\n\
+             let pi = 3.141592653589793\n\
+             experiment {{\n  backend kilobot\n  arena 1 m by 1 m\n  place uniform margin 5 cm\n\
+               motion random_walk(300 ticks, 1 ticks to 150 ticks)\n\
+               site option[i in 1..n] at (0.5 m + 25 cm * cos(2 * pi * (i - 1) / n), 0.5 m + 25 cm * sin(2 * pi * (i - 1) / n)) radius 12.5 cm quality v[i]\n\
+               replicates 20\n  seed 42\n  stop when max(C) >= 0.8 * S or t >= 20 min\n\
+               outcome correct when max(C) >= 0.8 * S and argmax(C) == 1\n  outcome other otherwise\n}}\n",
+            sigma2.sqrt()
+        );
+        let x = common::prepare_text("fig4_2_reduced.swarm", &text);
+        let r = experiment::run(&x, 0, false).unwrap();
+        r.runs[0].iter().filter(|r| r.outcome == 0).count() as f64 / 20.0
+    };
+    let (clean, noisy) = (accuracy(0.0), accuracy(2.0));
+    let pooled = (clean + noisy) / 2.0;
+    let z = (clean - noisy) / (2.0 * pooled * (1.0 - pooled) / 20.0).sqrt();
+    assert!(clean >= 0.9, "noise-free DC accuracy {clean}");
+    assert!(
+        z > 2.0,
+        "accuracy {clean} without noise vs {noisy} with sigma^2 = 2 (z = {z:.2})"
+    );
+}
+
+/// `track every 1 s` records every robot's origin: at t = 0 the Fig 3.8 rings exactly, and
+/// at every time the recorded `msd` column is the mean squared displacement of the tracks.
+#[test]
+fn tracked_positions_agree_with_the_placement_and_the_msd() {
+    let path = common::root().join("scenarios/ch3/fig3_8.swarm");
+    let (x, r) = common::run(&path, &[], Some(1), 0);
+    let run = &r.runs[0][0];
+    assert_eq!(run.tracks.len(), 181);
+    let start = &run.tracks[0].1;
+    assert_eq!(start.len(), 50);
+    assert!((start[0].x - 1.533).abs() < 1e-12 && (start[0].y - 1.5).abs() < 1e-12);
+    let column = x.conditions[0]
+        .plan
+        .observables
+        .iter()
+        .position(|(n, _)| n == "msd")
+        .unwrap();
+    for ((t, robots), (ts, values)) in run.tracks.iter().zip(&run.samples) {
+        assert_eq!(t, ts);
+        let msd = robots
+            .iter()
+            .zip(start)
+            .map(|(p, s)| (p.x - s.x).powi(2) + (p.y - s.y).powi(2))
+            .sum::<f64>()
+            / 50.0;
+        assert!((msd - values[column]).abs() < 1e-12, "t = {t}");
+    }
+}
+
+/// A wall inside the arena stops robots: 20 robots placed left of a wall across the arena
+/// at x = 0.5 m all drive toward +x for 80 s (80 cm); none gets past the wall, and the
+/// placement kept clear of it.
+#[test]
+fn an_internal_wall_stops_robots() {
+    let text = "experiment {\n  backend kilobot\n  arena 1 m by 1 m\n  robots 20\n\
+                place uniform margin 5 cm\n  wall from (0.5 m, 0 m) to (0.5 m, 1 m)\n\
+                motion straight\n  track every 10 s\n  stop when t >= 80 s\n  replicates 1\n}\n";
+    let x = common::prepare_text("wall_test.swarm", text);
+    let r = experiment::run(&x, 1, false).unwrap();
+    let tracks = &r.runs[0][0].tracks;
+    let start = &tracks[0].1;
+    for (k, p) in start.iter().enumerate() {
+        let c = disc_centre(Pose {
+            x: p.x,
+            y: p.y,
+            theta: p.theta,
+        });
+        assert!(
+            (c.0 - 0.5).abs() > BODY_RADIUS,
+            "robot {k} placed on the wall"
+        );
+    }
+    for (t, robots) in tracks {
+        for (k, (p, s)) in robots.iter().zip(start).enumerate() {
+            let (c, c0) = (
+                disc_centre(Pose {
+                    x: p.x,
+                    y: p.y,
+                    theta: p.theta,
+                }),
+                disc_centre(Pose {
+                    x: s.x,
+                    y: s.y,
+                    theta: s.theta,
+                }),
+            );
+            assert_eq!(
+                c.0 < 0.5,
+                c0.0 < 0.5,
+                "robot {k} crossed the wall by t = {t}"
+            );
+        }
+    }
+}
+
+/// `after leave go to (x, y)`: robots navigate by the ARK's GPS (cells of 1/32 of the
+/// arena, headings in 12-degree steps) to the point. 8 robots placed uniformly in a 1 m arena
+/// all end within 15 cm of (0.8 m, 0.8 m) after 4 min (they crowd around the goal cell).
+#[test]
+fn robots_go_to_a_point_by_gps() {
+    let text = "behaviour b {\n  states Home = 8, Away\n  transition leave: Home -> Away rate 1\n\
+                transition back: Away -> Home rate 0\n\
+                robot {\n    update every 10 ticks\n    after leave go to (0.8 m, 0.8 m)\n  }\n}\n\
+                experiment {\n  backend kilobot\n  arena 1 m by 1 m\n  place uniform margin 5 cm\n\
+                track every 60 s\n  stop when t >= 4 min\n  replicates 1\n  seed 5\n}\n";
+    let x = common::prepare_text("go_to_test.swarm", text);
+    let r = experiment::run(&x, 1, false).unwrap();
+    let run = &r.runs[0][0];
+    assert_eq!(
+        run.final_state,
+        vec![0, 8],
+        "every robot took the transition"
+    );
+    let (_, end) = run.tracks.last().unwrap();
+    for (k, p) in end.iter().enumerate() {
+        let d = (p.x - 0.8).hypot(p.y - 0.8);
+        assert!(d < 0.15, "robot {k} ended {d:.3} m from the goal");
+    }
+}
+
+/// `rotate sites about (x, y) in k steps`: each run turns the sites by a uniformly drawn
+/// multiple of 360/k degrees. 4000 draws for one site and k = 4: each of the four
+/// positions comes up 1000 +- 4 sd (sd = 27.4) times, and the site stays at radius 25 cm.
+#[test]
+fn sites_rotate_by_a_uniform_multiple_of_the_step() {
+    let text = "let q = 1\nexperiment {\n  backend kilobot\n  arena 1 m by 1 m\n  robots 1\n\
+                site option at (0.75 m, 0.5 m) radius 10 cm quality q\n\
+                rotate sites about (0.5 m, 0.5 m) in 4 steps\n  stop when t >= 1 s\n}\n";
+    let x = common::prepare_text("rotate_test.swarm", text);
+    let setup = x.conditions[0]
+        .plan
+        .world::<swarmlang::backend::kilobot::setup::Setup>()
+        .unwrap();
+    let mut rng = Stream::new(3, 0, 0);
+    let mut counts = [0usize; 4];
+    for _ in 0..4000 {
+        let s = &swarmlang::backend::kilobot::sim::run_sites(setup, &mut rng)[0];
+        assert!(((s.x - 0.5).hypot(s.y - 0.5) - 0.25).abs() < 1e-12);
+        let k = ((s.y - 0.5)
+            .atan2(s.x - 0.5)
+            .rem_euclid(std::f64::consts::TAU)
+            / std::f64::consts::FRAC_PI_2)
+            .round() as usize
+            % 4;
+        counts[k] += 1;
+    }
+    for c in counts {
+        assert!((c as f64 - 1000.0).abs() < 4.0 * 27.4, "{counts:?}");
+    }
+}

@@ -1,0 +1,22 @@
+//! The integration tests, one binary (one link on a 2-core machine instead of one per file).
+//! Each module is one area: run `cargo test --test all <module>::` for one of them.
+
+mod common;
+
+mod cli;
+mod determinism;
+mod diagnostics;
+mod golden;
+mod invariants;
+mod kilobot;
+mod kilobot_motion;
+mod layering;
+mod memory;
+mod micro_macro;
+mod motion_machines;
+mod output;
+mod points;
+mod robustness;
+mod stdlib;
+mod thesis;
+mod validation;
