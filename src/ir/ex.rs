@@ -9,7 +9,13 @@ use crate::ir::builtin::Builtin;
 #[derive(Clone, Debug, PartialEq)]
 pub enum Ex {
     Const(f64),
+    /// The count of species k.
     Species(u32),
+    /// Trailing average k of the plan (`average(x, W)`; agent back-ends fill it).
+    Average(u32),
+    /// Slot k of a robot rule's context (see [`crate::ir::program::Rule`]'s `rate`): 0 the
+    /// robot's own estimate, 1 the sender's, `2 + m` memory m.
+    Context(u32),
     Time,
     Neg(Box<Ex>),
     Not(Box<Ex>),
@@ -73,10 +79,18 @@ pub fn aggregate(b: Builtin, x: &[i64], ids: &[u32]) -> f64 {
     }
 }
 
-/// What `Ex::Species` and `Ex::Agg` read: species counts, or a robot's real-valued slots.
+/// What an expression reads: species counts (`Ex::Species`, `Ex::Agg`), trailing averages
+/// (`Ex::Average`) or a robot's context slots (`Ex::Context`). A view that has no such
+/// values reads NaN, which makes a lowering mistake visible instead of silently 0.
 pub trait Counts {
     fn count(&self, i: u32) -> f64;
     fn aggregate(&self, b: Builtin, ids: &[u32]) -> f64;
+    fn average(&self, _k: u32) -> f64 {
+        f64::NAN
+    }
+    fn context(&self, _k: u32) -> f64 {
+        f64::NAN
+    }
 }
 
 impl Counts for [i64] {
@@ -88,18 +102,21 @@ impl Counts for [i64] {
     }
 }
 
+/// A robot rule's context slots. Robot rates never read counts or aggregate (lowering
+/// rejects it).
 impl Counts for [f64] {
-    fn count(&self, i: u32) -> f64 {
-        self[i as usize]
+    fn count(&self, _: u32) -> f64 {
+        f64::NAN
     }
-    /// Robot rates never aggregate (lowering rejects it); NaN makes a mistake visible.
     fn aggregate(&self, _: Builtin, _: &[u32]) -> f64 {
         f64::NAN
     }
+    fn context(&self, k: u32) -> f64 {
+        self[k as usize]
+    }
 }
 
-/// Species counts followed by the current trailing averages (`average(x, W)`): species
-/// k < counts.len() reads a count, the next ones read the averages in order.
+/// Species counts and the current trailing averages (`average(x, W)`).
 pub struct WithAverages<'a> {
     pub counts: &'a [i64],
     pub averages: &'a [f64],
@@ -107,14 +124,13 @@ pub struct WithAverages<'a> {
 
 impl Counts for WithAverages<'_> {
     fn count(&self, i: u32) -> f64 {
-        let i = i as usize;
-        match self.counts.get(i) {
-            Some(&c) => c as f64,
-            None => self.averages[i - self.counts.len()],
-        }
+        self.counts[i as usize] as f64
     }
     fn aggregate(&self, b: Builtin, ids: &[u32]) -> f64 {
         aggregate(b, self.counts, ids)
+    }
+    fn average(&self, k: u32) -> f64 {
+        self.averages[k as usize]
     }
 }
 
@@ -156,6 +172,8 @@ impl Ex {
         match self {
             Ex::Const(v) => *v,
             Ex::Species(i) => x.count(*i),
+            Ex::Average(k) => x.average(*k),
+            Ex::Context(k) => x.context(*k),
             Ex::Time => t,
             Ex::Neg(a) => -a.eval_in(x, t),
             Ex::Not(a) => truth(a.eval_in(x, t) == 0.0),
@@ -193,6 +211,26 @@ impl Ex {
         found
     }
 
+    /// Whether it reads a trailing average.
+    pub fn reads_average(&self) -> bool {
+        let mut found = false;
+        self.visit(&mut |e| found |= matches!(e, Ex::Average(_)));
+        found
+    }
+
+    /// The context slots it reads, sorted and unique.
+    pub fn context_slots(&self) -> Vec<u32> {
+        let mut out = Vec::new();
+        self.visit(&mut |e| {
+            if let Ex::Context(k) = e {
+                out.push(*k)
+            }
+        });
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
     /// Species read by this expression, sorted and unique.
     pub fn species(&self) -> Vec<u32> {
         let mut out = Vec::new();
@@ -220,7 +258,12 @@ impl Ex {
                 a.visit(f);
                 b.visit(f);
             }
-            Ex::Const(_) | Ex::Species(_) | Ex::Time | Ex::Agg(..) => {}
+            Ex::Const(_)
+            | Ex::Species(_)
+            | Ex::Average(_)
+            | Ex::Context(_)
+            | Ex::Time
+            | Ex::Agg(..) => {}
         }
     }
 

@@ -66,7 +66,9 @@ impl Interval {
 pub fn bounds(e: &Ex, x: &[i64], t0: f64, t1: f64) -> Interval {
     match e {
         Ex::Time => Interval::new(t0, t1),
-        Ex::Const(_) | Ex::Species(_) | Ex::Agg(..) => Interval::point(e.eval(x, t0)),
+        Ex::Const(_) | Ex::Species(_) | Ex::Average(_) | Ex::Context(_) | Ex::Agg(..) => {
+            Interval::point(e.eval(x, t0))
+        }
         Ex::Neg(a) => {
             let i = bounds(a, x, t0, t1);
             Interval::new(-i.hi, -i.lo)

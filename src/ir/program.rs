@@ -1,7 +1,7 @@
 //! A behaviour compiled for agents (robots on the kilobot back-end, point agents on the
 //! points back-end): states, rules with compiled rate expressions, and how the agent
-//! shares, estimates and moves after a rule. Built by [`crate::lower`], run by
-//! [`super::decide`] and the back-ends.
+//! shares, estimates and moves after a rule. Built by `lower::agents`, run by
+//! `agents::decide` and the back-ends.
 
 use crate::ir::Ex;
 use crate::rng::Stream;
@@ -28,12 +28,12 @@ pub struct Program {
     /// Per state: the probability that a robot in it sends its message at a broadcast
     /// (over the context `[own estimate]`); `None` never sends.
     pub share: Vec<Option<Ex>>,
-    /// `combine by coin`: see [`crate::agents::decide`].
+    /// `combine by coin`: see `agents::decide`.
     pub combine_by_coin: bool,
     /// `reestimate own option`: finding its own option again refreshes the estimate.
     pub reestimate: bool,
     /// `listen while resampling`: an agent on its way to resample still takes message
-    /// rules (only those: see [`crate::agents::decide::decide_social`]).
+    /// rules (only those: see `agents::decide::decide_social`).
     pub listen_while_resampling: bool,
     /// Per state, the LED colour a robot shows in it (off when `None`; kilobot only).
     pub leds: Vec<Option<Rgb>>,
@@ -44,9 +44,12 @@ pub struct Program {
 
 /// The most memory entries a behaviour may declare.
 pub const MAX_MEMORY: usize = 8;
-/// The length of the context a robot evaluates its expressions over: two estimates (see
-/// [`Rule::rate`]) and its memory.
-pub const CONTEXT: usize = 2 + MAX_MEMORY;
+/// The context slot of memory entry 0 (slots 0 and 1 are the two estimates, see
+/// [`Rule::rate`]); memory m is `Ex::Context(MEMORY_SLOTS_FROM + m)`.
+pub const MEMORY_SLOTS_FROM: u32 = 2;
+/// The length of the context a robot evaluates its expressions over: two estimates and
+/// its memory.
+pub const CONTEXT: usize = MEMORY_SLOTS_FROM as usize + MAX_MEMORY;
 
 /// An LED colour, 2 bits per channel (0..3), as a Kilobot's `RGB(r, g, b)`.
 pub type Rgb = [u8; 3];
@@ -88,9 +91,9 @@ pub struct Rule {
     pub from: u32,
     pub to: u32,
     pub trigger: RuleTrigger,
-    /// The rate, over the robot's context: `Ex::Species(0)` is its own quality estimate
-    /// (for a discovery, that of the site found, and then `Ex::Species(1)` its own),
-    /// `Ex::Species(1)` the sender's, `Ex::Species(2 + k)` memory k.
+    /// The rate, over the robot's context: `Ex::Context(0)` is its own quality estimate
+    /// (for a discovery, that of the site found, and then `Ex::Context(1)` its own),
+    /// `Ex::Context(1)` the sender's, `Ex::Context(2 + k)` memory k.
     pub rate: Ex,
     pub after: Option<AfterSpec>,
     /// `after ... set`: memory k becomes the value (over the context, memory as it was).

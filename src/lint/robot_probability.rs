@@ -17,6 +17,7 @@ use super::Context;
 use crate::backend::kilobot::setup::Program;
 use crate::diagnostic::Diagnostic;
 use crate::experiment::summary::num;
+use crate::ir::program::MEMORY_SLOTS_FROM;
 
 const TIMES: usize = 64;
 const LEVELS: usize = 9;
@@ -34,9 +35,12 @@ pub fn check(cx: &Context) -> Vec<Diagnostic> {
         let times = sample_times(c.plan.horizon, p);
         let levels = estimate_levels(p);
         for r in &p.rules {
-            // A rate that reads the robot's memory (context slots from 2) is not checked:
-            // the memory's range is not known.
-            let reads_memory = r.rate.species().iter().any(|&s| s >= 2);
+            // A rate that reads the robot's memory is not checked: its range is not known.
+            let reads_memory = r
+                .rate
+                .context_slots()
+                .iter()
+                .any(|&k| k >= MEMORY_SLOTS_FROM);
             if reported.contains(&r.span) || reads_memory {
                 continue;
             }

@@ -51,6 +51,6 @@ fn reads_time_nonaffinely(e: &Ex) -> bool {
         Ex::Neg(a) | Ex::Not(a) => reads_time_nonaffinely(a),
         Ex::Call(_, args) => args.iter().any(reads_time_nonaffinely),
         Ex::If(c, a, b) => [c, a, b].iter().any(|e| reads_time_nonaffinely(e)),
-        Ex::Const(_) | Ex::Species(_) | Ex::Agg(..) => false,
+        Ex::Const(_) | Ex::Species(_) | Ex::Average(_) | Ex::Context(_) | Ex::Agg(..) => false,
     }
 }

@@ -28,14 +28,6 @@ use crate::ir::{Ex, Plan};
 use crate::span::Span;
 use crate::units::TICK_RATE;
 
-/// Where a robot's context is read while lowering its expressions: estimate slot k is
-/// `ESTIMATE_SLOT - k`, memory k is `MEMORY_SLOT - k`; both are remapped to
-/// `Ex::Species(slot)` of the context afterwards (see [`Program`]'s `memory`).
-pub const ESTIMATE_SLOT: u32 = u32::MAX;
-pub const MEMORY_SLOT: u32 = ESTIMATE_SLOT - 2;
-/// The lowest id that stands for a context slot (lower ids are state counts).
-const LOWEST_SLOT: u32 = ESTIMATE_SLOT - (CONTEXT as u32 - 1);
-
 pub fn positive(lw: &mut Lowerer, e: &ast::Expr, what: &str) -> Option<f64> {
     let v = lw.constant(e, what)?;
     if v > 0.0 {
@@ -699,31 +691,17 @@ fn finish_rate(lw: &mut Lowerer, ex: Ex, span: Span) -> Option<Ex> {
         );
         return None;
     }
-    Some(remap_estimate(ex))
+    Some(ex)
 }
 
 fn reads_state(e: &Ex) -> bool {
     match e {
-        Ex::Species(k) => *k < LOWEST_SLOT,
-        Ex::Agg(..) => true,
-        Ex::Const(_) | Ex::Time => false,
+        Ex::Species(_) | Ex::Average(_) | Ex::Agg(..) => true,
+        Ex::Const(_) | Ex::Context(_) | Ex::Time => false,
         Ex::Neg(a) | Ex::Not(a) => reads_state(a),
         Ex::Bin(_, a, b) => reads_state(a) || reads_state(b),
         Ex::Call(_, args) => args.iter().any(reads_state),
         Ex::If(a, b, c) => reads_state(a) || reads_state(b) || reads_state(c),
-    }
-}
-
-fn remap_estimate(e: Ex) -> Ex {
-    let b = |x: Box<Ex>| Box::new(remap_estimate(*x));
-    match e {
-        Ex::Species(k) if k >= LOWEST_SLOT => Ex::Species(ESTIMATE_SLOT - k),
-        Ex::Neg(a) => Ex::Neg(b(a)),
-        Ex::Not(a) => Ex::Not(b(a)),
-        Ex::Bin(op, x, y) => Ex::Bin(op, b(x), b(y)),
-        Ex::Call(f, args) => Ex::Call(f, args.into_iter().map(remap_estimate).collect()),
-        Ex::If(x, y, z) => Ex::If(b(x), b(y), b(z)),
-        other => other,
     }
 }
 

@@ -141,11 +141,11 @@ pub struct Lowerer<'a> {
     /// sender's).
     pub estimate: Option<EstimateView>,
     /// While lowering what a robot evaluates (rates, share probabilities, memory changes):
-    /// its memory `k` reads as `Ex::Species(agents::MEMORY_SLOT - k)`. Elsewhere reading a
+    /// its memory `k` reads as `Ex::Context(MEMORY_SLOTS_FROM + k)`. Elsewhere reading a
     /// memory is an error.
     pub memory: bool,
     /// The trailing averages `average(x, W)` met so far: (x, W in s). The k-th reads as
-    /// `Ex::Species(species + k)` (see [`ex::WithAverages`]).
+    /// `Ex::Average(k)`.
     pub averages: Vec<(Ex, f64)>,
 }
 
@@ -374,7 +374,9 @@ impl<'a> Lowerer<'a> {
                 let value = &self.model.experiment.observables[k].value;
                 self.nested(span, |lw| lw.ex(value))
             }
-            Symbol::Memory(k) if self.memory => Some(Ex::Species(agents::MEMORY_SLOT - k as u32)),
+            Symbol::Memory(k) if self.memory => Some(Ex::Context(
+                crate::ir::program::MEMORY_SLOTS_FROM + k as u32,
+            )),
             Symbol::Memory(_) => {
                 self.error(
                     Diagnostic::error("SW016", format!("`{n}` is a robot's memory, which only a robot can read"))
@@ -413,7 +415,7 @@ impl<'a> Lowerer<'a> {
                     && *family == i
                 {
                     return match slots.iter().find(|(t, _)| *t == tuple) {
-                        Some((_, slot)) => Some(Ex::Species(agents::ESTIMATE_SLOT - slot)),
+                        Some((_, slot)) => Some(Ex::Context(*slot)),
                         None => {
                             self.error(agents::unknown_estimate(n, &tuple, span));
                             None
@@ -547,8 +549,7 @@ impl Lowerer<'_> {
         let x = self.ex(&args[0]);
         let w = self.constant(&args[1], "the averaging window");
         let (x, w) = (x?, w?);
-        let n = self.species_names.len() as u32;
-        if x.species().iter().any(|&s| s >= n) {
+        if x.reads_average() {
             self.error(
                 Diagnostic::error("SW004", "`average` of an `average` is not supported")
                     .at(args[0].span, "reads a trailing average")
@@ -573,7 +574,7 @@ impl Lowerer<'_> {
                 self.averages.len() - 1
             }
         };
-        Some(Ex::Species((self.species_names.len() + k) as u32))
+        Some(Ex::Average(k as u32))
     }
 }
 

@@ -51,6 +51,9 @@ impl Program {
         match e {
             Ex::Const(v) => self.push(Op::Const(*v), 1),
             Ex::Species(s) => self.push(Op::Species(*s), 1),
+            // Lowering keeps averages and robot contexts out of reaction networks; NaN
+            // shows a mistake instead of hiding it.
+            Ex::Average(_) | Ex::Context(_) => self.push(Op::Const(f64::NAN), 1),
             Ex::Time => self.push(Op::Time, 1),
             Ex::Neg(a) => {
                 let d = self.emit(a);
