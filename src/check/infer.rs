@@ -56,10 +56,10 @@ enum Want {
 
 /// Returns the names used, the diagnostics, and each parameter's dimension.
 pub fn infer_model(m: &Model) -> (BTreeSet<String>, Vec<Diagnostic>, Vec<Dim>) {
-    let mut cx = Inferer::new(m);
-    cx.run();
-    let dims = (0..m.params.len()).map(|i| cx.param_dim(i)).collect();
-    (cx.used, cx.errors, dims)
+    let mut inferer = Inferer::new(m);
+    inferer.run();
+    let dims = (0..m.params.len()).map(|i| inferer.param_dim(i)).collect();
+    (inferer.used, inferer.errors, dims)
 }
 
 struct Inferer<'a> {
@@ -104,8 +104,8 @@ impl<'a> Inferer<'a> {
             self.constant(s, Want::Num(Dim::NONE), "the system size");
         }
         for s in &m.species {
-            self.with_binders(&s.binders, |cx| {
-                cx.constant(&s.initial, Want::Num(Dim::NONE), "an initial count")
+            self.with_binders(&s.binders, |inferer| {
+                inferer.constant(&s.initial, Want::Num(Dim::NONE), "an initial count")
             });
         }
         for r in &m.reactions {
@@ -135,16 +135,16 @@ impl<'a> Inferer<'a> {
     }
 
     fn reaction(&mut self, r: &crate::ast::Reaction) {
-        self.with_binders(&r.binders, |cx| {
+        self.with_binders(&r.binders, |inferer| {
             for term in r.reactants.iter().chain(&r.products) {
-                cx.species_target(&term.species);
+                inferer.species_target(&term.species);
                 if let Some(c) = &term.coefficient {
-                    cx.constant(c, Want::Num(Dim::NONE), "a stoichiometric coefficient");
+                    inferer.constant(c, Want::Num(Dim::NONE), "a stoichiometric coefficient");
                 }
             }
             match &r.law {
-                RateLaw::MassAction(e) => cx.expect(e, Want::Rate, "a rate constant"),
-                RateLaw::Propensity(e) => cx.expect(e, Want::Rate, "a propensity"),
+                RateLaw::MassAction(e) => inferer.expect(e, Want::Rate, "a rate constant"),
+                RateLaw::Propensity(e) => inferer.expect(e, Want::Rate, "a propensity"),
             };
         });
     }
@@ -214,9 +214,9 @@ impl<'a> Inferer<'a> {
         if let Some(e) = &w.track {
             self.constant(e, time, "the tracking interval");
         }
-        if let Some((cx, cy, k)) = &w.rotate {
-            self.constant(cx, length, "the rotation centre's x");
-            self.constant(cy, length, "the rotation centre's y");
+        if let Some((centre_x, centre_y, k)) = &w.rotate {
+            self.constant(centre_x, length, "the rotation centre's x");
+            self.constant(centre_y, length, "the rotation centre's y");
             self.constant(k, Want::Num(Dim::NONE), "the number of rotation steps");
         }
         for wall in &w.walls {
@@ -264,25 +264,25 @@ impl<'a> Inferer<'a> {
                 }
             }
             for wh in &m.whens {
-                self.with_binders(&wh.binders, |cx| cx.species_target(&wh.state));
+                self.with_binders(&wh.binders, |inferer| inferer.species_target(&wh.state));
             }
         }
         for site in &w.sites {
-            self.with_binders(&site.binders, |cx| {
+            self.with_binders(&site.binders, |inferer| {
                 if let Some((x, y)) = &site.at {
-                    cx.constant(x, length, "a site's x position");
-                    cx.constant(y, length, "a site's y position");
+                    inferer.constant(x, length, "a site's x position");
+                    inferer.constant(y, length, "a site's y position");
                 }
                 match &site.shape {
                     crate::ast::SiteShape::Radius(r) => {
-                        cx.constant(r, length, "a site's radius");
+                        inferer.constant(r, length, "a site's radius");
                     }
                     crate::ast::SiteShape::Size(w, h) => {
-                        cx.constant(w, length, "a site's width");
-                        cx.constant(h, length, "a site's height");
+                        inferer.constant(w, length, "a site's width");
+                        inferer.constant(h, length, "a site's height");
                     }
                 }
-                cx.constant(&site.quality, Want::AnyNum, "a site's quality");
+                inferer.constant(&site.quality, Want::AnyNum, "a site's quality");
             });
         }
         for c in &w.changes {
@@ -422,24 +422,24 @@ impl<'a> Inferer<'a> {
                 .find(|t| t.name.node == a.transition.node)
                 .map(|t| t.binders.clone())
                 .unwrap_or_default();
-            self.with_binders(&binders, |cx| {
+            self.with_binders(&binders, |inferer| {
                 for (name, value) in &a.sets {
-                    cx.memory_set(name, value);
+                    inferer.memory_set(name, value);
                 }
             });
         }
         for sh in &r.share {
-            self.with_binders(&sh.binders, |cx| {
-                cx.species_target(&sh.state);
-                cx.expect(&sh.probability, Want::Num(Dim::NONE), "a share probability");
+            self.with_binders(&sh.binders, |inferer| {
+                inferer.species_target(&sh.state);
+                inferer.expect(&sh.probability, Want::Num(Dim::NONE), "a share probability");
             });
         }
         for led in &r.leds {
-            self.with_binders(&led.binders, |cx| {
-                cx.species_target(&led.state);
+            self.with_binders(&led.binders, |inferer| {
+                inferer.species_target(&led.state);
                 if let crate::ast::LedColour::Rgb(ch) = &led.colour {
                     for c in ch.iter() {
-                        cx.constant(c, Want::Num(Dim::NONE), "an LED channel");
+                        inferer.constant(c, Want::Num(Dim::NONE), "an LED channel");
                     }
                 }
             });
@@ -519,9 +519,9 @@ impl<'a> Inferer<'a> {
         if !self.enter(&p.name.node, p.name.span) {
             return None;
         }
-        let saved = std::mem::take(&mut self.locals);
-        let info = self.constant(&p.default, Want::AnyNum, "a parameter default");
-        self.locals = saved;
+        let info = self.scoped(vec![], |inferer| {
+            inferer.constant(&p.default, Want::AnyNum, "a parameter default")
+        });
         self.in_progress.pop();
         let info = info.map(|i| Info { zero: false, ..i });
         self.params[i] = Some(info);
@@ -535,6 +535,15 @@ impl<'a> Inferer<'a> {
         }
     }
 
+    /// Run `f` with exactly `locals` in scope (a definition sees its own arguments, not
+    /// the caller's index variables), then restore the caller's.
+    fn scoped<T>(&mut self, locals: Vec<(String, Info)>, f: impl FnOnce(&mut Self) -> T) -> T {
+        let saved = std::mem::replace(&mut self.locals, locals);
+        let out = f(self);
+        self.locals = saved;
+        out
+    }
+
     fn let_info(&mut self, i: usize) -> Option<Info> {
         if let Some(done) = self.lets[i] {
             return done;
@@ -543,9 +552,9 @@ impl<'a> Inferer<'a> {
         if !self.enter(&l.name.node, l.name.span) {
             return None;
         }
-        let saved = std::mem::take(&mut self.locals);
-        let info = self.with_binders(&l.binders, |cx| cx.infer(&l.value));
-        self.locals = saved;
+        let info = self.scoped(vec![], |inferer| {
+            inferer.with_binders(&l.binders, |inferer| inferer.infer(&l.value))
+        });
         self.in_progress.pop();
         self.lets[i] = Some(info);
         info
@@ -574,9 +583,9 @@ impl<'a> Inferer<'a> {
         if !self.enter(&mem.name.node, mem.name.span) {
             return None;
         }
-        let saved = std::mem::take(&mut self.locals);
-        let info = self.constant(&mem.initial, Want::AnyNum, "a memory's initial value");
-        self.locals = saved;
+        let info = self.scoped(vec![], |inferer| {
+            inferer.constant(&mem.initial, Want::AnyNum, "a memory's initial value")
+        });
         self.in_progress.pop();
         let info = info.map(|i| Info {
             memory: true,
@@ -904,10 +913,8 @@ impl<'a> Inferer<'a> {
         if !self.enter(&f.name.node, span) {
             return None;
         }
-        let saved = std::mem::take(&mut self.locals);
-        self.locals = f.params.iter().map(|p| p.node.clone()).zip(infos).collect();
-        let out = self.infer(&f.body);
-        self.locals = saved;
+        let args = f.params.iter().map(|p| p.node.clone()).zip(infos).collect();
+        let out = self.scoped(args, |inferer| inferer.infer(&f.body));
         self.in_progress.pop();
         out
     }

@@ -185,9 +185,9 @@ impl<'a> Lowerer<'a> {
         let span = p.name.span;
         // The checker rejects circular parameters, but lowering also runs beside checker
         // errors; nesting depth keeps a cycle from recursing forever.
-        let saved = std::mem::take(&mut self.locals);
-        let v = self.nested(span, |lw| lw.constant(e, "a parameter value"));
-        self.locals = saved;
+        let v = self.scoped(vec![], |lw| {
+            lw.nested(span, |lw| lw.constant(e, "a parameter value"))
+        });
         self.params[i] = v;
         v
     }
@@ -252,6 +252,15 @@ impl<'a> Lowerer<'a> {
     }
 
     /// Run `f` with the first `values.len()` binder variables bound.
+    /// Run `f` with exactly `locals` in scope (a definition sees its own arguments, not
+    /// the caller's index variables), then restore the caller's.
+    pub fn scoped<T>(&mut self, locals: Vec<(String, Ex)>, f: impl FnOnce(&mut Self) -> T) -> T {
+        let saved = std::mem::replace(&mut self.locals, locals);
+        let out = f(self);
+        self.locals = saved;
+        out
+    }
+
     pub fn with_indices<T>(
         &mut self,
         b: &Binders,
@@ -362,12 +371,7 @@ impl<'a> Lowerer<'a> {
             Symbol::Param(i) => self.param_over_time(i),
             Symbol::Let(i) => {
                 let value = &self.model.lets[i].value;
-                self.nested(span, |lw| {
-                    let saved = std::mem::take(&mut lw.locals);
-                    let out = lw.ex(value);
-                    lw.locals = saved;
-                    out
-                })
+                self.nested(span, |lw| lw.scoped(vec![], |lw| lw.ex(value)))
             }
             Symbol::Species(i) => self.layouts.get(i)?.ids.first().map(|id| Ex::Species(*id)),
             Symbol::Observable(k) => {
@@ -423,10 +427,9 @@ impl<'a> Lowerer<'a> {
                     };
                 }
                 self.nested(span, |lw| {
-                    let saved = std::mem::take(&mut lw.locals);
-                    let out = lw.with_indices(&def.binders, &tuple, |lw| lw.ex(&def.value));
-                    lw.locals = saved;
-                    out
+                    lw.scoped(vec![], |lw| {
+                        lw.with_indices(&def.binders, &tuple, |lw| lw.ex(&def.value))
+                    })
                 })
             }
             _ => None,
@@ -494,15 +497,8 @@ impl<'a> Lowerer<'a> {
         let f = &self.model.fns[i];
         let vals: Vec<Option<Ex>> = args.iter().map(|a| self.ex(a)).collect();
         let vals: Vec<Ex> = vals.into_iter().collect::<Option<_>>()?;
-        self.nested(span, |lw| {
-            let saved = std::mem::replace(
-                &mut lw.locals,
-                f.params.iter().map(|p| p.node.clone()).zip(vals).collect(),
-            );
-            let out = lw.ex(&f.body);
-            lw.locals = saved;
-            out
-        })
+        let args = f.params.iter().map(|p| p.node.clone()).zip(vals).collect();
+        self.nested(span, |lw| lw.scoped(args, |lw| lw.ex(&f.body)))
     }
 }
 
@@ -520,10 +516,10 @@ impl Lowerer<'_> {
                 if target.name.node != *name || !target.indices.is_empty() {
                     continue;
                 }
-                let saved = std::mem::take(&mut self.locals);
-                let t = self.constant(&ev.time, "the time of a timed change");
-                let v = self.constant(value, "the new value of a parameter");
-                self.locals = saved;
+                let (t, v) = self.scoped(vec![], |lw| {
+                    let t = lw.constant(&ev.time, "the time of a timed change");
+                    (t, lw.constant(value, "the new value of a parameter"))
+                });
                 steps.push((t?, v?));
             }
         }
