@@ -48,7 +48,15 @@ pub struct Engine<'a> {
 }
 
 impl<'a> Engine<'a> {
+    /// An engine for `plan` on the network compiled from it. Panics if the network was
+    /// compiled for a plan with another species count: the hot loop's unchecked reads
+    /// rest on the two agreeing.
     pub fn new(plan: &'a Plan, net: &'a Network) -> Self {
+        assert_eq!(
+            plan.net.initial.len(),
+            net.species,
+            "the network was compiled for a plan with another number of species"
+        );
         let n = net.reactions.len();
         Engine {
             plan,
@@ -251,15 +259,11 @@ impl<'a> Engine<'a> {
         }
         self.events += 1;
         let mut change = 0.0;
-        assert!(
-            self.a.len() == net.reactions.len()
-                && self.xf.len() == self.x.len() + 1
-                && self.slots.len() == net.coefficients.len() + 1
-        );
         for h in &net.refresh_after[j] {
-            // SAFETY: `Network::new` checked every hot entry against exactly these lengths
-            // (k < reactions, a and b <= species, coef <= coefficients), asserted above; the
-            // engine never resizes these vectors. This loop runs ~25 times per event and the
+            // SAFETY: `Network::new` checked every hot entry against the network's own
+            // sizes (k < reactions, a and b <= species, coef <= coefficients); `Engine::new`
+            // checked the plan has that many species and sized `a` (reactions), `xf`
+            // (species + 1) and `slots` (coefficients + 1) from them; nothing resizes them. This loop runs ~25 times per event and the
             // bounds checks were a fifth of the kernel's instructions.
             unsafe {
                 let new = h.scale

@@ -122,6 +122,9 @@ impl CompiledReaction {
 
 #[derive(Clone, Debug)]
 pub struct Network {
+    /// The number of species it was compiled for: the hot entries index the state and
+    /// propensity vectors up to it, which [`super::Engine::new`] checks once.
+    pub(crate) species: usize,
     /// The engine's unit is the channel (see [`channel_key`]), kept in selection-search
     /// order (see [`search_order`]); each channel's members are
     /// `members[member_range[j].0..member_range[j].1]`.
@@ -360,6 +363,7 @@ impl Network {
             })
             .collect();
         Network {
+            species: net.species.len(),
             coefficient_owner,
             members,
             member_range,
@@ -462,5 +466,28 @@ mod tests {
             "a has a third of the channel"
         );
         assert_eq!(net.members[start + 1].cumulative, 1.0);
+    }
+
+    fn plan_of(text: &str) -> crate::ir::Plan {
+        let loaded =
+            crate::loader::load_source(std::path::Path::new("t.swarm"), text.into()).unwrap();
+        let checked = crate::check::check(&loaded);
+        let x = crate::experiment::prepare(&checked.model, &Default::default()).unwrap();
+        x.conditions[0].plan.clone()
+    }
+
+    /// The engine's unchecked reads rest on the network having the plan's species count:
+    /// pairing a network with another plan is refused when the engine is built.
+    #[test]
+    #[should_panic(expected = "compiled for a plan with another number of species")]
+    fn an_engine_refuses_a_network_of_another_plan() {
+        let small = plan_of(
+            "species X = 5\nreaction a: X -> 0 rate 1\nexperiment {\n stop when t >= 1 s\n}\n",
+        );
+        let large = plan_of(
+            "species X = 5\nspecies Y = 5\nreaction a: X + Y -> 0 rate 1\nexperiment {\n stop when t >= 1 s\n}\n",
+        );
+        let net = Network::new(&small);
+        let _ = crate::backend::ssa::Engine::new(&large, &net);
     }
 }
