@@ -6,7 +6,7 @@ use super::model::*;
 use super::suggest;
 use crate::ast::{BinaryOp, Binders, Expr, ExprKind, RateLaw, SweepValues, UnaryOp};
 use crate::diagnostic::Diagnostic;
-use crate::ir::builtin::{self as builtins, Builtin};
+use crate::ir::builtin::{self as builtins, Builtin, UnitRule};
 use crate::span::Span;
 use crate::units::Dim;
 use std::collections::BTreeSet;
@@ -984,11 +984,7 @@ impl<'a> Inferer<'a> {
             .map(|a| self.infer(a))
             .collect::<Option<Vec<_>>>()?;
         if !b.accepts(args.len()) {
-            let want = match b {
-                Builtin::Min | Builtin::Max => "two or more arguments (or one species family)",
-                Builtin::Clamp => "three arguments: clamp(x, low, high)",
-                _ => "one argument",
-            };
+            let want = b.arity_text();
             self.errors.push(
                 Diagnostic::error("SW003", format!("`{}` takes {want}", name.node))
                     .at(span, format!("{} given", args.len())),
@@ -1003,8 +999,8 @@ impl<'a> Inferer<'a> {
             acc = acc.join(*i, acc.ty);
         }
         let dim = |i: &Info| if let Ty::Num(d) = i.ty { d } else { Dim::NONE };
-        let out_dim = match b {
-            Builtin::Exp | Builtin::Log | Builtin::Ramp | Builtin::Sin | Builtin::Cos => {
+        let out_dim = match b.unit_rule() {
+            UnitRule::Plain => {
                 self.fits(
                     &args[0],
                     infos[0],
@@ -1014,13 +1010,11 @@ impl<'a> Inferer<'a> {
                 .then_some(())?;
                 Dim::NONE
             }
-            Builtin::Step => Dim::NONE,
-            Builtin::Abs => dim(&infos[0]),
-            Builtin::Sqrt => self.sqrt_dim(&args[0], dim(&infos[0]))?,
-            Builtin::Min | Builtin::Max | Builtin::Clamp => self.same_dims(args, &infos)?,
-            Builtin::Sum | Builtin::ArgMax | Builtin::ArgMin | Builtin::Average => {
-                unreachable!("checked above")
-            }
+            UnitRule::PlainResult => Dim::NONE,
+            UnitRule::Same => dim(&infos[0]),
+            UnitRule::Root => self.sqrt_dim(&args[0], dim(&infos[0]))?,
+            UnitRule::AllSame => self.same_dims(args, &infos)?,
+            UnitRule::Special => unreachable!("checked above"),
         };
         Some(Info {
             ty: Ty::Num(out_dim),

@@ -48,22 +48,9 @@ pub fn apply_binary(op: BinaryOp, a: f64, b: f64) -> f64 {
     }
 }
 
+/// The value of a plain builtin call (see [`Builtin::apply`]).
 pub fn apply_builtin(b: Builtin, args: &[f64]) -> f64 {
-    match b {
-        Builtin::Exp => args[0].exp(),
-        Builtin::Log => args[0].ln(),
-        Builtin::Sqrt => args[0].sqrt(),
-        Builtin::Abs => args[0].abs(),
-        Builtin::Sin => args[0].sin(),
-        Builtin::Cos => args[0].cos(),
-        Builtin::Min => args.iter().copied().fold(f64::INFINITY, f64::min),
-        Builtin::Max => args.iter().copied().fold(f64::NEG_INFINITY, f64::max),
-        Builtin::Clamp => args[0].max(args[1]).min(args[2]),
-        Builtin::Step => truth(args[0] >= 0.0),
-        Builtin::Ramp => args[0].clamp(0.0, 1.0),
-        Builtin::Sum | Builtin::ArgMax | Builtin::ArgMin => unreachable!("aggregates are Ex::Agg"),
-        Builtin::Average => unreachable!("averages are lowered to trailing-average slots"),
-    }
+    b.apply(args)
 }
 
 /// sum / max / min / argmax / argmin of the listed species (argmax is 1-based).
@@ -293,8 +280,9 @@ impl Ex {
         }
     }
 
-    /// Times where the expression may jump or kink: roots of `step` arguments, of compared
-    /// differences and of `ramp` ends, where those are affine in `t`.
+    /// Times where the expression may jump or kink: where a builtin's argument reaches one
+    /// of its kinks (`step` at 0, `ramp` at 0 and 1) and where compared differences are 0,
+    /// where those are affine in `t`.
     pub fn breakpoints(&self, out: &mut Vec<f64>) {
         let mut root = |e: &Ex, level: f64| {
             if let Some((s, c)) = e.affine()
@@ -304,10 +292,8 @@ impl Ex {
             }
         };
         self.visit(&mut |e| match e {
-            Ex::Call(Builtin::Step, a) => root(&a[0], 0.0),
-            Ex::Call(Builtin::Ramp, a) => {
-                root(&a[0], 0.0);
-                root(&a[0], 1.0);
+            Ex::Call(b, a) if !b.kinks().is_empty() => {
+                b.kinks().iter().for_each(|level| root(&a[0], *level))
             }
             Ex::Bin(op, a, b) if op.is_comparison() => {
                 root(&Ex::Bin(BinaryOp::Sub, a.clone(), b.clone()), 0.0)

@@ -4,6 +4,7 @@
 //! [`program::Program`], option sites, run results, and the back-end catalogue.
 //! May import: foundation, `ast` (operator enums only).
 
+pub mod bounds;
 pub mod builtin;
 pub mod catalogue;
 pub mod ex;

@@ -197,3 +197,37 @@ fn a_rectangular_area_is_found_only_inside_it() {
         "only {off_axis} found it away from its centre"
     );
 }
+
+/// One file carries the settings of both agent back-ends: each back-end reads its own
+/// block and ignores the other's, so `--backend` switches between them.
+#[test]
+fn a_file_with_both_settings_blocks_runs_on_either_back_end() {
+    use swarmlang::backend::kilobot::setup::Setup;
+    use swarmlang::backend::points::setup::PointsSetup;
+    use swarmlang::ir::catalogue;
+    let text = "behaviour b {\n  states U = 5, C\n  transition go: U -> C rate 0.01\n}\n\
+                experiment {\n  arena 1 m by 1 m\n  kilobot { ir_range = 7 cm }\n\
+                points { comm_radius = 3 cm }\n  stop when t >= 20 s\n}\n";
+    let path = common::root().join("scenarios/both_blocks.swarm");
+    let loaded = swarmlang::loader::load_source(&path, text.to_string()).unwrap();
+    let checked = swarmlang::check::check(&loaded);
+    assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+    let on = |b: &'static catalogue::BackendInfo| {
+        let over = experiment::Overrides {
+            backend: Some(b),
+            replicates: Some(2),
+            ..Default::default()
+        };
+        let x = experiment::prepare(&checked.model, &over).unwrap_or_else(|e| panic!("{e:?}"));
+        let results = experiment::run(&x, 1, false).unwrap();
+        assert_eq!(results.runs[0].len(), 2);
+        x
+    };
+    let kilobot = on(&catalogue::KILOBOT);
+    let setup = kilobot.conditions[0].plan.world::<Setup>().unwrap();
+    assert_eq!(setup.ir_range, 0.07);
+    let points = on(&catalogue::POINTS);
+    let setup = points.conditions[0].plan.world::<PointsSetup>().unwrap();
+    assert_eq!(setup.comm_radius, 0.03);
+    assert!(points.conditions[0].plan.world::<Setup>().is_none());
+}

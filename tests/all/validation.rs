@@ -191,3 +191,20 @@ fn closed_form_ramp_and_step_rate_constants_are_exact() {
     };
     dsmts("closed_form_schedules.swarm", &truth);
 }
+
+/// `floor` and `round` in a rate: X(t) ~ Poisson(integral of the rate), checked against the
+/// integral summed exactly (the rate is piecewise constant between whole jump times).
+#[test]
+fn staircase_immigration_of_floor_and_round_is_poisson() {
+    let rate = |s: f64| (s / 10.0).floor() + (s / 25.0).round();
+    let truth = move |t: f64| {
+        // The rate is constant on each interval between multiples of 2.5 s.
+        let pieces = (t / 2.5).floor() as usize;
+        let mut mean: f64 = (0..pieces).map(|k| 2.5 * rate(k as f64 * 2.5 + 1.25)).sum();
+        mean += (t - pieces as f64 * 2.5) * rate(pieces as f64 * 2.5 + 1e-9);
+        (mean, mean)
+    };
+    assert_eq!(truth(10.0).0, 0.0 + 0.0, "no arrivals before t = 10 s");
+    assert!((truth(50.0).0 - 150.0).abs() < 1e-9, "{}", truth(50.0).0);
+    dsmts("staircase_immigration.swarm", &truth);
+}

@@ -10,7 +10,7 @@
 //! is exact; a rejected candidate leaves the bounds valid, so nothing is recomputed.
 
 use super::network::{Network, Rate};
-use crate::ir::interval::bounds;
+use crate::ir::bounds::bounds;
 use crate::ir::result::classify;
 use crate::ir::{Plan, RunError, RunResult};
 use crate::rng::Stream;
