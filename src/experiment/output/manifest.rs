@@ -1,0 +1,38 @@
+//! `manifest.json`: everything needed to reproduce the results: tool version, scenario
+//! hash, command, back-end, seed, every condition's parameters.
+
+use super::Inputs;
+use super::Provenance;
+use crate::experiment::Experiment;
+
+/// The file's text.
+pub fn write(o: &Inputs) -> String {
+    manifest(o.x, o.provenance)
+}
+
+fn manifest(x: &Experiment, prov: &Provenance) -> String {
+    use serde_json::json;
+    let conditions: Vec<_> = x
+        .conditions
+        .iter()
+        .map(|c| {
+            let params: serde_json::Map<String, serde_json::Value> = x.param_names.iter().cloned().zip(c.params.iter().map(|v| json!(v))).collect();
+            json!({ "condition": c.index + 1, "swept": c.swept.iter().map(|(n, v)| json!({"name": n, "value": v})).collect::<Vec<_>>(), "parameters": params })
+        })
+        .collect();
+    let m = json!({
+        "tool": "swarmlang",
+        "version": env!("CARGO_PKG_VERSION"),
+        "scenario": prov.scenario,
+        "scenario_sha256": prov.scenario_hash,
+        "command": prov.command,
+        "backend": x.settings.backend.name,
+        "seed": x.settings.seed,
+        "replicates": x.settings.replicates,
+        "threads": prov.threads,
+        "rng": "Xoshiro256++ per replicate, seeded by SplitMix64(seed, hash of the condition's parameter values, replicate)",
+        "units": "time in seconds, length in metres",
+        "conditions": conditions,
+    });
+    serde_json::to_string_pretty(&m).expect("JSON values serialise") + "\n"
+}

@@ -1,0 +1,227 @@
+//! Files written by `swarm run --out DIR`: one module per file, each a row of [`FILES`]
+//! (its name, when it is written, what writes it). Files are written into a temporary
+//! sibling directory that is renamed into place only when everything succeeded, so a
+//! failure never leaves partial output.
+//! May import: everything below `experiment`, and `experiment`'s own results.
+
+mod conditions;
+mod manifest;
+mod positions;
+mod replicates;
+mod series;
+mod trajectories;
+
+use super::summary::{ConditionSummary, num};
+use super::{Experiment, Results};
+use std::path::{Path, PathBuf};
+
+/// What every output file is written from.
+pub struct Inputs<'a> {
+    pub x: &'a Experiment,
+    pub results: &'a Results,
+    pub summaries: &'a [ConditionSummary],
+    pub provenance: &'a Provenance,
+}
+
+/// One file of `--out DIR`.
+pub struct OutputFile {
+    pub name: &'static str,
+    /// Whether this run writes it (a sampled series only when the experiment samples).
+    pub wanted: fn(&Inputs) -> bool,
+    pub write: fn(&Inputs) -> String,
+}
+
+/// Every output file, in the order they are written (the manifest last).
+pub const FILES: &[OutputFile] = &[
+    OutputFile {
+        name: "replicates.csv",
+        wanted: always,
+        write: replicates::write,
+    },
+    OutputFile {
+        name: "conditions.csv",
+        wanted: always,
+        write: conditions::write,
+    },
+    OutputFile {
+        name: "trajectories.csv",
+        wanted: sampled,
+        write: trajectories::write,
+    },
+    OutputFile {
+        name: "series.csv",
+        wanted: sampled,
+        write: series::write,
+    },
+    OutputFile {
+        name: "positions.csv",
+        wanted: tracked,
+        write: positions::write,
+    },
+    OutputFile {
+        name: "manifest.json",
+        wanted: always,
+        write: manifest::write,
+    },
+];
+
+fn always(_: &Inputs) -> bool {
+    true
+}
+
+/// The experiment samples observables on a time grid.
+fn sampled(o: &Inputs) -> bool {
+    o.x.conditions.iter().any(|c| c.plan.sample_every.is_some())
+}
+
+/// Some run tracked its robots' poses.
+fn tracked(o: &Inputs) -> bool {
+    o.results
+        .runs
+        .iter()
+        .flatten()
+        .any(|run| !run.tracks.is_empty())
+}
+
+pub struct Provenance {
+    pub scenario: String,
+    /// SHA-256 of every source file (root and imports), in load order.
+    pub scenario_hash: String,
+    pub command: Vec<String>,
+    pub threads: usize,
+}
+
+/// Check before running that `dir` can receive the results: it must not be (or contain)
+/// the current directory, must not be a file, and must be empty unless `force`.
+pub fn check_destination(dir: &Path, force: bool) -> Result<PathBuf, String> {
+    let abs =
+        std::path::absolute(dir).map_err(|e| format!("cannot resolve `{}`: {e}", dir.display()))?;
+    let abs = normalise(&abs);
+    let cwd = std::env::current_dir()
+        .map(|c| normalise(&c))
+        .unwrap_or_default();
+    if abs.parent().is_none() || cwd.starts_with(&abs) {
+        return Err(format!(
+            "refusing to write results to `{}`: it is or contains the current directory",
+            dir.display()
+        ));
+    }
+    if abs.is_file() {
+        return Err(format!("`{}` is a file, not a directory", dir.display()));
+    }
+    let non_empty = abs.is_dir()
+        && std::fs::read_dir(&abs)
+            .map(|mut d| d.next().is_some())
+            .unwrap_or(true);
+    if non_empty && !force {
+        return Err(format!(
+            "output directory `{}` exists and is not empty; pass --force to replace it",
+            dir.display()
+        ));
+    }
+    Ok(abs)
+}
+
+/// `a/./b/../c` -> `a/c`, without touching the file system.
+fn normalise(p: &Path) -> PathBuf {
+    let mut out = PathBuf::new();
+    for c in p.components() {
+        match c {
+            std::path::Component::CurDir => {}
+            std::path::Component::ParentDir => {
+                out.pop();
+            }
+            other => out.push(other),
+        }
+    }
+    out
+}
+
+pub fn write_all(
+    dir: &Path,
+    force: bool,
+    x: &Experiment,
+    r: &Results,
+    summaries: &[ConditionSummary],
+    prov: &Provenance,
+) -> Result<(), String> {
+    let dir = check_destination(dir, force)?;
+    let tmp = temp_sibling(&dir);
+    let result = write_into(&tmp, x, r, summaries, prov).and_then(|_| replace(&tmp, &dir));
+    if result.is_err() {
+        let _ = std::fs::remove_dir_all(&tmp);
+    }
+    result
+}
+
+/// A hidden sibling of the (absolute, normalised) destination.
+fn temp_sibling(dir: &Path) -> PathBuf {
+    let name = dir
+        .file_name()
+        .map(|n| n.to_string_lossy().to_string())
+        .unwrap_or_else(|| "out".into());
+    dir.with_file_name(format!(".{name}.partial-{}", std::process::id()))
+}
+
+fn replace(tmp: &Path, dir: &Path) -> Result<(), String> {
+    if dir.exists() {
+        std::fs::remove_dir_all(dir)
+            .map_err(|e| format!("cannot replace `{}`: {e}", dir.display()))?;
+    }
+    std::fs::rename(tmp, dir).map_err(|e| format!("cannot create `{}`: {e}", dir.display()))
+}
+
+fn write_into(
+    tmp: &Path,
+    x: &Experiment,
+    r: &Results,
+    summaries: &[ConditionSummary],
+    prov: &Provenance,
+) -> Result<(), String> {
+    std::fs::create_dir_all(tmp).map_err(|e| format!("cannot create `{}`: {e}", tmp.display()))?;
+    let write = |name: &str, text: String| {
+        std::fs::write(tmp.join(name), text).map_err(|e| format!("cannot write {name}: {e}"))
+    };
+    let inputs = Inputs {
+        x,
+        results: r,
+        summaries,
+        provenance: prov,
+    };
+    for file in FILES.iter().filter(|f| (f.wanted)(&inputs)) {
+        write(file.name, (file.write)(&inputs))?;
+    }
+    Ok(())
+}
+
+/// A CSV header field, quoted when it holds a comma (`C[1, 2]`) or a quote.
+pub(super) fn field(name: &str) -> String {
+    if name.contains([',', '"']) {
+        format!("\"{}\"", name.replace('"', "\"\""))
+    } else {
+        name.to_string()
+    }
+}
+
+pub(super) fn swept_header(x: &Experiment) -> String {
+    x.settings
+        .sweeps
+        .iter()
+        .map(|a| format!(",{}", a.name))
+        .collect()
+}
+
+pub(super) fn swept_values(c: &super::Condition) -> String {
+    c.swept
+        .iter()
+        .map(|(_, v)| format!(",{}", num(*v)))
+        .collect()
+}
+
+/// The observables' names (every condition has the same).
+pub(super) fn observable_names(x: &Experiment) -> Vec<&str> {
+    x.conditions
+        .first()
+        .map(|c| c.plan.observables.iter().map(|(n, _)| n.as_str()).collect())
+        .unwrap_or_default()
+}
