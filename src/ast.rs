@@ -1,5 +1,6 @@
 //! The abstract syntax tree of a scenario file, exactly as written (names unresolved, units
 //! as literals). Produced by [`crate::syntax`], consumed by [`crate::check`].
+//! Front end: may import the foundation.
 
 use crate::span::{Span, Spanned};
 use crate::units::Dim;

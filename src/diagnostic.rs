@@ -1,5 +1,6 @@
 //! Diagnostics: a code, a severity, a message and labelled spans. Every pass returns a list of
 //! them (users see every problem at once); [`render`] turns them into miette reports at the edge.
+//! Foundation: may import `span`, `codes`, `source`.
 
 use crate::source::SourceMap;
 use crate::span::Span;

@@ -1,5 +1,6 @@
 //! Loads a scenario and, transitively, the modules it imports (`stdlib/...` or paths relative to
 //! the importing file), parsing each once. Import cycles and missing files are diagnostics.
+//! Front end: may import the foundation, `ast`, `syntax`, `stdlib`.
 
 use crate::ast::{self, Item};
 use crate::diagnostic::Diagnostic;

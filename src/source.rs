@@ -1,4 +1,5 @@
 //! Loaded source files. Spans index into this map; diagnostics read file names and text here.
+//! Foundation: may import `span`.
 
 use crate::span::{FileId, Span};
 use std::path::PathBuf;

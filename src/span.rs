@@ -1,5 +1,6 @@
 //! Source positions: which file, which bytes. Every AST node carries a [`Span`] so that every
 //! diagnostic can point at the text the user wrote.
+//! Foundation: imports no module of the crate.
 
 /// Index of a loaded source file in the [`crate::source::SourceMap`].
 pub type FileId = usize;

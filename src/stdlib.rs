@@ -2,6 +2,7 @@
 //! installed `swarm` with no source tree. Files on disk (`$SWARMLANG_STDLIB`, a `stdlib/`
 //! folder above the scenario, the crate's own) take precedence; `tests/stdlib.rs` checks
 //! this table lists every file of `stdlib/` with its current text.
+//! Front end: may import the foundation.
 
 /// (path under `stdlib/`, text)
 pub const FILES: &[(&str, &str)] = &[

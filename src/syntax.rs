@@ -1,5 +1,6 @@
 //! The only module that touches pest: parses a file's text into the spanned [`crate::ast`].
 //! Pest's own errors are converted to our [`Diagnostic`] with a span and readable rule names.
+//! Front end: may import the foundation and `ast`.
 
 use crate::ast::*;
 use crate::diagnostic::Diagnostic;

@@ -1,5 +1,6 @@
 //! Physical dimensions and the unit words of the language. Values are stored in base units
 //! (seconds, metres); a [`Dim`] records the exponents so the checker can reject `5 s + 2 m`.
+//! Foundation: imports no module of the crate.
 
 /// The Kilobot clock: 31 ticks per second (kilolib's TICKS_PER_SEC). Every tick count in
 /// the project (the `ticks` unit, robot timers, motion durations) converts through it.

@@ -1,6 +1,7 @@
 //! The `swarm` command line: clap arguments -> a [`Command`] whose variants each live in
 //! their own file and hold no simulation logic. Exit codes: 0 success, 1 diagnostics with
 //! errors or a failed run, 2 usage errors.
+//! May import: every layer; holds no simulation logic.
 
 mod check;
 mod lint;

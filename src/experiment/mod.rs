@@ -1,6 +1,8 @@
 //! The experiment runner: expands the sweep into conditions, lowers each, runs every
 //! replicate (in parallel, each on its own seeded stream) and gathers the results in a fixed
 //! order, so results are identical for any number of threads.
+//! May import: everything below it (foundation to `backend`); runs through the back-end
+//! registry, never a back-end by name.
 
 mod diagnose;
 pub mod output;

@@ -1,6 +1,7 @@
 //! The linter: a registry of rules with stable codes, each in its own file with its doc.
 //! Rules see the checked model and, when the file lowers cleanly, every sweep condition's
 //! lowered plan, so value-dependent problems ("negative for kappa = 0.5") can be found.
+//! May import: everything below it (foundation to `experiment`).
 
 mod negative_rate;
 mod never_fires;
@@ -94,4 +95,31 @@ pub fn lint(checked: &Checked) -> Vec<Diagnostic> {
     }
     diagnostic::normalise(&mut out);
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::REGISTRY;
+    use crate::codes::CODES;
+
+    /// Every lint code in the table has exactly one rule, and every rule a lint code.
+    #[test]
+    fn the_registry_and_the_code_table_agree() {
+        let lint_codes: Vec<&str> = CODES
+            .iter()
+            .filter(|c| c.is_lint())
+            .map(|c| c.code)
+            .collect();
+        let rules: Vec<&str> = REGISTRY.iter().map(|r| r.code).collect();
+        assert_eq!(lint_codes, rules);
+    }
+
+    #[test]
+    fn codes_are_unique_and_sorted() {
+        let codes: Vec<&str> = CODES.iter().map(|c| c.code).collect();
+        let mut sorted = codes.clone();
+        sorted.sort_unstable();
+        sorted.dedup();
+        assert_eq!(codes, sorted);
+    }
 }

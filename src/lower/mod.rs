@@ -2,6 +2,8 @@
 //! index-resolved [`Plan`]: the reaction set, the stop rule, outcomes, observables and timed
 //! changes, with every expression as an [`Ex`]. Values that are only known now (an index out
 //! of range, a negative count) are diagnosed here, pointing at the generic source line.
+//! May import: foundation, front end, `ir`, `check`. Never a back-end's world: each
+//! back-end lowers its own (`backend/<name>/lower.rs`) with this module's [`Lowerer`].
 
 pub mod agents;
 mod plan;
