@@ -1,5 +1,5 @@
-//! The checker: merges the loaded units into one namespace ([`collect`]), then infers the type
-//! and unit of every expression in its context ([`infer`]). All problems are reported at once.
+//! The checker: merges the loaded units into one namespace (`collect`), then infers the type
+//! and unit of every expression in its context (`infer`). All problems are reported at once.
 //! May import: foundation, front end, `ir` (builtins, the back-end catalogue).
 
 mod behaviour;
