@@ -1,12 +1,15 @@
 //! What an agent back-end records of a run, step by step: the trailing averages
-//! (`average(x, W)`), the sampled observables, the stop condition and the outcome. Both
-//! agent back-ends (kilobot, points) call it after every step with the state counts.
+//! (`average(x, W)`), the sampled observables and tracked poses (on the step-tolerant
+//! time grids of [`crate::ir::time_grid`]), the stop condition, and at the end the
+//! [`RunResult`]. Both agent back-ends (kilobot, points) call it after every step with the
+//! state counts.
 //!
 //! A trailing average is the mean of x over the steps in the last W of the run (times in
 //! (t - W, t]); before W has passed, over the steps so far, starting with t = 0.
 
-use crate::ir::Plan;
 use crate::ir::ex::WithAverages;
+use crate::ir::time_grid::{Rounding, Series};
+use crate::ir::{Plan, RunEnd, RunResult, TrackedRobot};
 use std::collections::VecDeque;
 
 struct Window {
@@ -19,12 +22,13 @@ pub struct Recorder<'a> {
     plan: &'a Plan,
     windows: Vec<Window>,
     averages: Vec<f64>,
-    pub samples: Vec<(f64, Vec<f64>)>,
-    next_sample: u64,
+    samples: Series<Vec<f64>>,
+    tracks: Series<Vec<TrackedRobot>>,
 }
 
 impl<'a> Recorder<'a> {
-    pub fn new(plan: &'a Plan) -> Recorder<'a> {
+    /// `track_every`: the back-end's `track every` (no tracks when `None`).
+    pub fn new(plan: &'a Plan, track_every: Option<f64>) -> Recorder<'a> {
         Recorder {
             plan,
             windows: plan
@@ -37,8 +41,8 @@ impl<'a> Recorder<'a> {
                 })
                 .collect(),
             averages: vec![0.0; plan.averages.len()],
-            samples: vec![],
-            next_sample: 0,
+            samples: Series::new(plan.sample_every, plan.horizon, Rounding::StepTolerant),
+            tracks: Series::new(track_every, plan.horizon, Rounding::StepTolerant),
         }
     }
 
@@ -58,15 +62,15 @@ impl<'a> Recorder<'a> {
             }
             self.averages[k] = w.sum / w.values.len() as f64;
         }
-        let Some(dt) = self.plan.sample_every else {
-            return;
-        };
-        while (self.next_sample as f64) * dt <= t + 1e-9 * dt {
-            let time = (self.next_sample as f64 * dt).min(self.plan.horizon);
-            let values = self.observe(counts, t, &extra);
-            self.samples.push((time, values));
-            self.next_sample += 1;
-        }
+        let (plan, averages) = (self.plan, &self.averages);
+        let x = WithAverages { counts, averages };
+        self.samples.record(t, || observe(plan, &x, t, &extra));
+    }
+
+    /// The robots' poses at time t (call once per step, in time order), on the tracking
+    /// grid; `robots()` builds them and runs only when a point is due.
+    pub fn track(&mut self, t: f64, robots: impl FnMut() -> Vec<TrackedRobot>) {
+        self.tracks.record(t, robots);
     }
 
     fn view<'c>(&'c self, counts: &'c [i64]) -> WithAverages<'c> {
@@ -76,33 +80,46 @@ impl<'a> Recorder<'a> {
         }
     }
 
-    /// Every observable now.
-    pub fn observe(
-        &self,
-        counts: &[i64],
-        t: f64,
-        extra: impl Fn(usize) -> Option<f64>,
-    ) -> Vec<f64> {
-        let x = self.view(counts);
-        self.plan
-            .observables
-            .iter()
-            .enumerate()
-            .map(|(k, (_, e))| extra(k).unwrap_or_else(|| e.eval_averaged(&x, t)))
-            .collect()
-    }
-
     pub fn stopped(&self, counts: &[i64], t: f64) -> bool {
         t >= self.plan.horizon - 1e-9 || self.plan.stop.eval_averaged(&self.view(counts), t) != 0.0
     }
 
-    /// The first outcome whose condition holds (the count of outcomes if none does).
-    pub fn outcome(&self, counts: &[i64], t: f64) -> usize {
-        let x = self.view(counts);
-        let outcomes = &self.plan.outcomes;
-        outcomes
-            .iter()
-            .position(|(_, when)| when.as_ref().is_none_or(|w| w.eval_averaged(&x, t) != 0.0))
-            .unwrap_or(outcomes.len())
+    /// The run's result, ended at time t with these counts after `events` agent-steps;
+    /// `extra` as for [`Recorder::step`].
+    pub fn finish(
+        self,
+        counts: Vec<i64>,
+        t: f64,
+        events: u64,
+        extra: impl Fn(usize) -> Option<f64>,
+    ) -> RunResult {
+        let values = observe(self.plan, &self.view(&counts), t, extra);
+        let end = RunEnd {
+            time: t,
+            events,
+            state: counts,
+            averages: &self.averages,
+            values,
+        };
+        RunResult::new(
+            self.plan,
+            end,
+            self.samples.into_points(),
+            self.tracks.into_points(),
+        )
     }
+}
+
+/// Every observable now; `extra(k)` may supply observable k itself.
+fn observe(
+    plan: &Plan,
+    x: &WithAverages,
+    t: f64,
+    extra: impl Fn(usize) -> Option<f64>,
+) -> Vec<f64> {
+    plan.observables
+        .iter()
+        .enumerate()
+        .map(|(k, (_, e))| extra(k).unwrap_or_else(|| e.eval_averaged(x, t)))
+        .collect()
 }

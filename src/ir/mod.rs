@@ -1,7 +1,8 @@
 //! The intermediate representation: span-free, name-free data that lowering produces and
 //! back-ends run, and nothing that simulates. Expressions ([`Ex`]) with their evaluation
 //! and interval bounds, the builtins, the condition [`plan::Plan`], the agent
-//! [`program::Program`], option sites, run results, and the back-end catalogue.
+//! [`program::Program`], option sites, run results with the time grids they are recorded
+//! on ([`time_grid`]), and the back-end catalogue.
 //! May import: foundation, `ast` (operator enums only).
 
 pub mod builtin;
@@ -12,7 +13,8 @@ pub mod plan;
 pub mod program;
 pub mod result;
 pub mod sites;
+pub mod time_grid;
 
 pub use ex::Ex;
 pub use plan::{BackendPlan, Law, LoweredReaction, Plan, ReactionSet, TimedChange};
-pub use result::{RunError, RunResult, TrackedRobot};
+pub use result::{RunEnd, RunError, RunResult, TrackedRobot};

@@ -1,6 +1,10 @@
-//! What one replicate of any back-end produces, and how a run fails.
+//! What one replicate of any back-end produces, and how a run fails. Every back-end
+//! assembles its result through [`RunResult::new`], which classifies the outcome
+//! ([`classify`]), so results are built and classified one way.
 
 use super::Ex;
+use super::ex::WithAverages;
+use super::plan::Plan;
 use super::program::MAX_MEMORY;
 
 /// What one replicate produced.
@@ -19,6 +23,43 @@ pub struct RunResult {
     /// Robot poses on the tracking grid (kilobot back-end with `track every`): per time,
     /// per robot (x, y, heading, state, LED).
     pub tracks: Vec<(f64, Vec<TrackedRobot>)>,
+}
+
+/// How a replicate ended: what a back-end knows at its stop.
+#[derive(Clone, Debug)]
+pub struct RunEnd<'a> {
+    pub time: f64,
+    pub events: u64,
+    /// The state counts.
+    pub state: Vec<i64>,
+    /// The trailing averages (`average(x, W)`, agent back-ends; empty on the SSA).
+    pub averages: &'a [f64],
+    /// The observables.
+    pub values: Vec<f64>,
+}
+
+impl RunResult {
+    /// The result of a replicate that ended as `end`, with what it recorded on its grids.
+    pub fn new(
+        plan: &Plan,
+        end: RunEnd,
+        samples: Vec<(f64, Vec<f64>)>,
+        tracks: Vec<(f64, Vec<TrackedRobot>)>,
+    ) -> RunResult {
+        let state = WithAverages {
+            counts: &end.state,
+            averages: end.averages,
+        };
+        RunResult {
+            outcome: classify(&plan.outcomes, &state, end.time),
+            stop_time: end.time,
+            events: end.events,
+            final_values: end.values,
+            samples,
+            final_state: end.state,
+            tracks,
+        }
+    }
 }
 
 /// One robot's tracked pose and state.
@@ -48,10 +89,12 @@ pub struct RunError {
     pub message: String,
 }
 
-/// The first outcome whose condition holds; `otherwise` (None) always holds.
-pub fn classify(outcomes: &[(String, Option<Ex>)], x: &[i64], t: f64) -> usize {
+/// The first outcome whose condition holds (the count of outcomes if none does);
+/// `otherwise` (None) always holds. On the SSA `x` has no averages (checking rejects
+/// `average` there), which reads exactly as the bare counts.
+pub fn classify(outcomes: &[(String, Option<Ex>)], x: &WithAverages, t: f64) -> usize {
     outcomes
         .iter()
-        .position(|(_, when)| when.as_ref().is_none_or(|w| w.eval(x, t) != 0.0))
+        .position(|(_, when)| when.as_ref().is_none_or(|w| w.eval_averaged(x, t) != 0.0))
         .unwrap_or(outcomes.len())
 }

@@ -143,8 +143,6 @@ struct Sim<'a> {
     step: u64,
     t: f64,
     recorder: Recorder<'a>,
-    tracks: Vec<(f64, Vec<TrackedRobot>)>,
-    next_track: u64,
     msd_column: Option<usize>,
 }
 
@@ -197,9 +195,7 @@ impl<'a> Sim<'a> {
             counts,
             step: 0,
             t: 0.0,
-            recorder: Recorder::new(plan),
-            tracks: vec![],
-            next_track: 0,
+            recorder: Recorder::new(plan, setup.track_every),
             msd_column: plan.observables.iter().position(|(n, _)| n == MSD),
         }
     }
@@ -325,27 +321,8 @@ impl<'a> Sim<'a> {
     }
 
     fn record_tracks(&mut self) {
-        let Some(dt) = self.setup.track_every else {
-            return;
-        };
-        while (self.next_track as f64) * dt <= self.t + 1e-9 * dt {
-            let time = (self.next_track as f64 * dt).min(self.plan.horizon);
-            let robots = self
-                .poses
-                .iter()
-                .zip(&self.robots)
-                .map(|(p, r)| TrackedRobot {
-                    x: p.x,
-                    y: p.y,
-                    theta: p.theta,
-                    state: r.state,
-                    led: r.led,
-                    memory: TrackedRobot::memory_of(&r.memory),
-                })
-                .collect();
-            self.tracks.push((time, robots));
-            self.next_track += 1;
-        }
+        let (poses, robots) = (&self.poses, &self.robots);
+        self.recorder.track(self.t, || tracked(poses, robots));
     }
 
     fn msd(&self) -> f64 {
@@ -361,16 +338,25 @@ impl<'a> Sim<'a> {
     fn finish(self) -> RunResult {
         let msd = self.msd_column.map(|k| (k, self.msd()));
         let extra = |k: usize| msd.filter(|(c, _)| *c == k).map(|(_, v)| v);
-        RunResult {
-            outcome: self.recorder.outcome(&self.counts, self.t),
-            stop_time: self.t,
-            events: self.step * self.robots.len() as u64,
-            final_values: self.recorder.observe(&self.counts, self.t, extra),
-            samples: self.recorder.samples,
-            final_state: self.counts,
-            tracks: self.tracks,
-        }
+        let events = self.step * self.robots.len() as u64;
+        self.recorder.finish(self.counts, self.t, events, extra)
     }
+}
+
+/// The swarm as the tracks record it.
+fn tracked(poses: &[Pose], robots: &[Robot]) -> Vec<TrackedRobot> {
+    poses
+        .iter()
+        .zip(robots)
+        .map(|(p, r)| TrackedRobot {
+            x: p.x,
+            y: p.y,
+            theta: p.theta,
+            state: r.state,
+            led: r.led,
+            memory: TrackedRobot::memory_of(&r.memory),
+        })
+        .collect()
 }
 
 /// The sites of one run: as declared, or all turned about the rotation centre by a random

@@ -88,8 +88,6 @@ struct Sim<'a> {
     counts: Vec<i64>,
     step: u64,
     recorder: Recorder<'a>,
-    tracks: Vec<(f64, Vec<TrackedRobot>)>,
-    next_track: u64,
 }
 
 impl<'a> Sim<'a> {
@@ -150,9 +148,7 @@ impl<'a> Sim<'a> {
             next_messages: vec![None; n],
             counts,
             step: 0,
-            recorder: Recorder::new(plan),
-            tracks: vec![],
-            next_track: 0,
+            recorder: Recorder::new(plan, setup.track_every),
         };
         // Agents that start committed have a message out before the first step, heard in it.
         for i in 0..n {
@@ -415,41 +411,32 @@ impl<'a> Sim<'a> {
     fn record(&mut self) {
         let t = self.step as f64;
         self.recorder.step(&self.counts, t, |_| None);
-        let Some(dt) = self.setup.track_every else {
-            return;
-        };
-        while (self.next_track as f64) * dt <= t + 1e-9 * dt {
-            let time = (self.next_track as f64 * dt).min(self.plan.horizon);
-            let agents = (0..self.agents.len())
-                .map(|i| {
-                    let a = &self.agents[i];
-                    TrackedRobot {
-                        x: a.x,
-                        y: a.y,
-                        theta: a.hy.atan2(a.hx),
-                        state: a.state,
-                        led: [0, 0, 0],
-                        memory: TrackedRobot::memory_of(self.memory_of(i)),
-                    }
-                })
-                .collect();
-            self.tracks.push((time, agents));
-            self.next_track += 1;
-        }
+        let (agents, memory) = (&self.agents, &self.memory);
+        let m = self.program.memory.len();
+        self.recorder.track(t, || tracked(agents, memory, m));
     }
 
     fn finish(self) -> RunResult {
         let t = self.step as f64;
-        RunResult {
-            outcome: self.recorder.outcome(&self.counts, t),
-            stop_time: t,
-            events: self.step * self.agents.len() as u64,
-            final_values: self.recorder.observe(&self.counts, t, |_| None),
-            samples: self.recorder.samples,
-            final_state: self.counts,
-            tracks: self.tracks,
-        }
+        let events = self.step * self.agents.len() as u64;
+        self.recorder.finish(self.counts, t, events, |_| None)
     }
+}
+
+/// The agents as the tracks record them; agent i's memory is `memory[i * m..(i + 1) * m]`.
+fn tracked(agents: &[Agent], memory: &[f64], m: usize) -> Vec<TrackedRobot> {
+    agents
+        .iter()
+        .enumerate()
+        .map(|(i, a)| TrackedRobot {
+            x: a.x,
+            y: a.y,
+            theta: a.hy.atan2(a.hx),
+            state: a.state,
+            led: [0, 0, 0],
+            memory: TrackedRobot::memory_of(&memory[i * m..(i + 1) * m]),
+        })
+        .collect()
 }
 
 /// Is (x, y) within site k's radius (`<=`, wrapped on the torus)?

@@ -11,8 +11,8 @@
 
 use super::network::{Network, Rate};
 use crate::ir::interval::bounds;
-use crate::ir::result::classify;
-use crate::ir::{Plan, RunError, RunResult};
+use crate::ir::time_grid::{Rounding, Series};
+use crate::ir::{Plan, RunEnd, RunError, RunResult};
 use crate::rng::Stream;
 
 /// Counts stay exact as floats up to 2^53; a run that goes past it is stopped with an error.
@@ -43,8 +43,8 @@ pub struct Engine<'a> {
     total: f64,
     window_end: f64,
     events: u64,
-    next_sample: u64,
-    samples: Vec<(f64, Vec<f64>)>,
+    /// The observables on the sampling grid; its points are window boundaries.
+    samples: Series<Vec<f64>>,
 }
 
 impl<'a> Engine<'a> {
@@ -69,8 +69,7 @@ impl<'a> Engine<'a> {
             total: 0.0,
             window_end: 0.0,
             events: 0,
-            next_sample: 0,
-            samples: vec![],
+            samples: Series::new(plan.sample_every, plan.horizon, Rounding::Exact),
         }
     }
 
@@ -349,8 +348,8 @@ impl<'a> Engine<'a> {
             .get(i)
             .copied()
             .unwrap_or(self.plan.horizon);
-        match self.plan.sample_every {
-            Some(dt) => bp.min(self.sample_time(self.next_sample, dt)),
+        match self.samples.next_time() {
+            Some(sample) => bp.min(sample),
             None => bp,
         }
     }
@@ -454,48 +453,24 @@ impl<'a> Engine<'a> {
         Ok(())
     }
 
-    /// The k-th grid time. A grid time that rounding puts a hair past the horizon
-    /// (3 * 0.1 > 0.3) is the horizon, so the last sample is not lost.
-    fn sample_time(&self, k: u64, dt: f64) -> f64 {
-        let time = k as f64 * dt;
-        let h = self.plan.horizon;
-        if time > h && time - h <= 1e-9 * dt {
-            h
-        } else {
-            time
-        }
-    }
-
     fn record_samples(&mut self) {
-        let Some(dt) = self.plan.sample_every else {
-            return;
-        };
-        while self.sample_time(self.next_sample, dt) <= self.t.min(self.plan.horizon) {
-            let time = self.sample_time(self.next_sample, dt);
-            let values = self.observe();
-            self.samples.push((time, values));
-            self.next_sample += 1;
-        }
-    }
-
-    fn observe(&self) -> Vec<f64> {
-        self.plan
-            .observables
-            .iter()
-            .map(|(_, e)| e.eval(&self.x, self.t))
-            .collect()
+        let (plan, x, t) = (self.plan, &self.x, self.t);
+        self.samples.record(t, || observe(plan, x, t));
     }
 
     fn finish(self) -> RunResult {
-        let outcome = classify(&self.plan.outcomes, &self.x, self.t);
-        RunResult {
-            outcome,
-            stop_time: self.t,
+        let end = RunEnd {
+            time: self.t,
             events: self.events,
-            final_values: self.observe(),
-            samples: self.samples,
-            final_state: self.x,
-            tracks: Vec::new(),
-        }
+            values: observe(self.plan, &self.x, self.t),
+            state: self.x,
+            averages: &[],
+        };
+        RunResult::new(self.plan, end, self.samples.into_points(), Vec::new())
     }
+}
+
+/// Every observable in state x at time t.
+fn observe(plan: &Plan, x: &[i64], t: f64) -> Vec<f64> {
+    plan.observables.iter().map(|(_, e)| e.eval(x, t)).collect()
 }
