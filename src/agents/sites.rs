@@ -2,6 +2,7 @@
 //! run), their quality, and their timed changes (`at T: option[1] appears | disappears |
 //! quality q | swap option[2] and option[3]`), applied as time passes.
 
+use crate::ir::RunError;
 use crate::rng::Stream;
 
 pub use crate::ir::sites::{SiteEvent, SiteEventKind, SiteSpec};
@@ -89,9 +90,24 @@ impl Sites {
 
 /// Place the `random` sites uniformly in a `width` x `height` region, each at least its
 /// radius from the edges unless the region is periodic (`torus`), no two closer than the
-/// sum of their radii (on the torus: by the wrapped distance), by rejection. `None` when
-/// 10,000 tries do not fit them.
+/// sum of their radii (on the torus: by the wrapped distance), by rejection. An error when
+/// 10,000 tries do not fit them: lowering checks that each site fits the arena alone, not
+/// that they fit together, so a crowded arena fails here, in the run.
 pub fn place_random(
+    sites: &mut [SiteSpec],
+    width: f64,
+    height: f64,
+    torus: bool,
+    rng: &mut Stream,
+) -> Result<(), RunError> {
+    place_each(sites, width, height, torus, rng).ok_or_else(|| RunError {
+        message: "the sites placed `at random` do not fit in the arena without overlapping"
+            .to_string(),
+    })
+}
+
+/// [`place_random`]'s rejection sampling; `None` when a site does not fit.
+fn place_each(
     sites: &mut [SiteSpec],
     width: f64,
     height: f64,

@@ -381,7 +381,7 @@ fn sites_rotate_by_a_uniform_multiple_of_the_step() {
     let mut rng = Stream::new(3, 0, 0);
     let mut counts = [0usize; 4];
     for _ in 0..4000 {
-        let s = &swarmlang::backend::kilobot::sim::run_sites(setup, &mut rng)[0];
+        let s = &swarmlang::backend::kilobot::sim::run_sites(setup, &mut rng).unwrap()[0];
         assert!(((s.x - 0.5).hypot(s.y - 0.5) - 0.25).abs() < 1e-12);
         let k = ((s.y - 0.5)
             .atan2(s.x - 0.5)
@@ -394,4 +394,24 @@ fn sites_rotate_by_a_uniform_multiple_of_the_step() {
     for c in counts {
         assert!((c as f64 - 1000.0).abs() < 4.0 * 27.4, "{counts:?}");
     }
+}
+
+/// Lowering checks that each site placed `at random` fits the arena alone, not that they
+/// fit together: two sites of radius 45 cm in a 1 m arena pass it, but no placement keeps
+/// their centres 90 cm apart, so the run fails with an error (it used to leave the second
+/// site at NaN and run on).
+#[test]
+fn random_sites_that_cannot_fit_together_fail_the_run() {
+    let text = "let q = 1\nexperiment {\n  backend kilobot\n  arena 1 m by 1 m\n  robots 1\n\
+                site option[i in 1..2] at random radius 45 cm quality q\n\
+                stop when t >= 1 s\n  replicates 1\n}\n";
+    let x = common::prepare_text("crowded_sites_test.swarm", text);
+    let failure = experiment::run(&x, 1, false)
+        .err()
+        .expect("the sites cannot be placed");
+    assert!(
+        failure.error.message.contains("do not fit in the arena"),
+        "{}",
+        failure.error.message
+    );
 }

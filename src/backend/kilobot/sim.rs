@@ -35,7 +35,7 @@ pub fn run_replicate(plan: &Plan, rng: &mut Stream) -> Result<RunResult, RunErro
         .world::<Setup>()
         .ok_or_else(|| error("the plan has no kilobot world"))?;
     let poses = place(setup, rng)?;
-    let mut sim = Sim::new(plan, setup, poses, rng);
+    let mut sim = Sim::new(plan, setup, poses, rng)?;
     sim.run(rng);
     Ok(sim.finish())
 }
@@ -147,7 +147,12 @@ struct Sim<'a> {
 }
 
 impl<'a> Sim<'a> {
-    fn new(plan: &'a Plan, setup: &'a Setup, poses: Vec<Pose>, rng: &mut Stream) -> Sim<'a> {
+    fn new(
+        plan: &'a Plan,
+        setup: &'a Setup,
+        poses: Vec<Pose>,
+        rng: &mut Stream,
+    ) -> Result<Sim<'a>, RunError> {
         let program = setup.program.as_ref();
         let states = initial_states(setup, rng);
         let robots: Vec<Robot> = states
@@ -168,7 +173,7 @@ impl<'a> Sim<'a> {
                 counts[s as usize] += 1;
             }
         }
-        let sites = Sites::new(run_sites(setup, rng), &setup.site_events);
+        let sites = Sites::new(run_sites(setup, rng)?, &setup.site_events);
         let mut robots: Vec<Robot> = robots;
         initial_estimates(&mut robots, program, &sites, rng);
         let world = World::with_walls(
@@ -178,7 +183,7 @@ impl<'a> Sim<'a> {
             &poses,
             &setup.physics,
         );
-        Sim {
+        Ok(Sim {
             plan,
             setup,
             sites,
@@ -197,7 +202,7 @@ impl<'a> Sim<'a> {
             t: 0.0,
             recorder: Recorder::new(plan, setup.track_every),
             msd_column: plan.observables.iter().position(|(n, _)| n == MSD),
-        }
+        })
     }
 
     fn run(&mut self, rng: &mut Stream) {
@@ -361,11 +366,11 @@ fn tracked(poses: &[Pose], robots: &[Robot]) -> Vec<TrackedRobot> {
 
 /// The sites of one run: as declared, or all turned about the rotation centre by a random
 /// multiple of 2 pi / k (the thesis's loop function randomises where the best option sits).
-pub fn run_sites(setup: &Setup, rng: &mut Stream) -> Vec<SiteSpec> {
+/// An error when the sites placed at random do not fit together.
+pub fn run_sites(setup: &Setup, rng: &mut Stream) -> Result<Vec<SiteSpec>, RunError> {
     let mut sites = setup.sites.clone();
     if sites.iter().any(|s| s.random) {
-        // Checked at lowering to fit; a failure here would need an unlucky 10,000 draws.
-        let _ = sites::place_random(&mut sites, setup.width, setup.height, false, rng);
+        sites::place_random(&mut sites, setup.width, setup.height, false, rng)?;
     }
     if let Some((cx, cy, k)) = setup.rotate_sites {
         let turn = ((rng.uniform() * k as f64) as u32).min(k - 1);
@@ -377,7 +382,7 @@ pub fn run_sites(setup: &Setup, rng: &mut Stream) -> Vec<SiteSpec> {
             site.y = cy + s * dx + c * dy;
         }
     }
-    sites
+    Ok(sites)
 }
 
 /// Robots that start committed to a site start with an estimate of its quality.

@@ -94,12 +94,7 @@ impl<'a> Sim<'a> {
     fn new(plan: &'a Plan, setup: &'a PointsSetup, rng: &mut Stream) -> Result<Sim<'a>, RunError> {
         let program = &setup.program;
         let mut specs = setup.sites.clone();
-        if sites::place_random(&mut specs, setup.width, setup.height, setup.torus, rng).is_none() {
-            return Err(RunError {
-                message: "the sites placed `at random` do not fit in the arena without overlapping"
-                    .to_string(),
-            });
-        }
+        sites::place_random(&mut specs, setup.width, setup.height, setup.torus, rng)?;
         let sites = Sites::new(specs, &setup.site_events);
         let states = program.starting_states(setup.agents, rng);
         let mut counts = vec![0; plan.net.species.len()];
