@@ -35,7 +35,7 @@ pub fn run_replicate(plan: &Plan, rng: &mut Stream) -> Result<RunResult, RunErro
         .world::<Setup>()
         .ok_or_else(|| error("the plan has no kilobot world"))?;
     let poses = place(setup, rng)?;
-    let mut sim = Sim::new(plan, setup, poses, rng);
+    let mut sim = Sim::new(plan, setup, poses, rng)?;
     sim.run(rng);
     Ok(sim.finish())
 }
@@ -143,13 +143,16 @@ struct Sim<'a> {
     step: u64,
     t: f64,
     recorder: Recorder<'a>,
-    tracks: Vec<(f64, Vec<TrackedRobot>)>,
-    next_track: u64,
     msd_column: Option<usize>,
 }
 
 impl<'a> Sim<'a> {
-    fn new(plan: &'a Plan, setup: &'a Setup, poses: Vec<Pose>, rng: &mut Stream) -> Sim<'a> {
+    fn new(
+        plan: &'a Plan,
+        setup: &'a Setup,
+        poses: Vec<Pose>,
+        rng: &mut Stream,
+    ) -> Result<Sim<'a>, RunError> {
         let program = setup.program.as_ref();
         let states = initial_states(setup, rng);
         let robots: Vec<Robot> = states
@@ -170,7 +173,7 @@ impl<'a> Sim<'a> {
                 counts[s as usize] += 1;
             }
         }
-        let sites = Sites::new(run_sites(setup, rng), &setup.site_events);
+        let sites = Sites::new(run_sites(setup, rng)?, &setup.site_events);
         let mut robots: Vec<Robot> = robots;
         initial_estimates(&mut robots, program, &sites, rng);
         let world = World::with_walls(
@@ -180,7 +183,7 @@ impl<'a> Sim<'a> {
             &poses,
             &setup.physics,
         );
-        Sim {
+        Ok(Sim {
             plan,
             setup,
             sites,
@@ -197,11 +200,9 @@ impl<'a> Sim<'a> {
             counts,
             step: 0,
             t: 0.0,
-            recorder: Recorder::new(plan),
-            tracks: vec![],
-            next_track: 0,
+            recorder: Recorder::new(plan, setup.track_every),
             msd_column: plan.observables.iter().position(|(n, _)| n == MSD),
-        }
+        })
     }
 
     fn run(&mut self, rng: &mut Stream) {
@@ -325,27 +326,8 @@ impl<'a> Sim<'a> {
     }
 
     fn record_tracks(&mut self) {
-        let Some(dt) = self.setup.track_every else {
-            return;
-        };
-        while (self.next_track as f64) * dt <= self.t + 1e-9 * dt {
-            let time = (self.next_track as f64 * dt).min(self.plan.horizon);
-            let robots = self
-                .poses
-                .iter()
-                .zip(&self.robots)
-                .map(|(p, r)| TrackedRobot {
-                    x: p.x,
-                    y: p.y,
-                    theta: p.theta,
-                    state: r.state,
-                    led: r.led,
-                    memory: TrackedRobot::memory_of(&r.memory),
-                })
-                .collect();
-            self.tracks.push((time, robots));
-            self.next_track += 1;
-        }
+        let (poses, robots) = (&self.poses, &self.robots);
+        self.recorder.track(self.t, || tracked(poses, robots));
     }
 
     fn msd(&self) -> f64 {
@@ -361,25 +343,34 @@ impl<'a> Sim<'a> {
     fn finish(self) -> RunResult {
         let msd = self.msd_column.map(|k| (k, self.msd()));
         let extra = |k: usize| msd.filter(|(c, _)| *c == k).map(|(_, v)| v);
-        RunResult {
-            outcome: self.recorder.outcome(&self.counts, self.t),
-            stop_time: self.t,
-            events: self.step * self.robots.len() as u64,
-            final_values: self.recorder.observe(&self.counts, self.t, extra),
-            samples: self.recorder.samples,
-            final_state: self.counts,
-            tracks: self.tracks,
-        }
+        let events = self.step * self.robots.len() as u64;
+        self.recorder.finish(self.counts, self.t, events, extra)
     }
+}
+
+/// The swarm as the tracks record it.
+fn tracked(poses: &[Pose], robots: &[Robot]) -> Vec<TrackedRobot> {
+    poses
+        .iter()
+        .zip(robots)
+        .map(|(p, r)| TrackedRobot {
+            x: p.x,
+            y: p.y,
+            theta: p.theta,
+            state: r.state,
+            led: r.led,
+            memory: TrackedRobot::memory_of(&r.memory),
+        })
+        .collect()
 }
 
 /// The sites of one run: as declared, or all turned about the rotation centre by a random
 /// multiple of 2 pi / k (the thesis's loop function randomises where the best option sits).
-pub fn run_sites(setup: &Setup, rng: &mut Stream) -> Vec<SiteSpec> {
+/// An error when the sites placed at random do not fit together.
+pub fn run_sites(setup: &Setup, rng: &mut Stream) -> Result<Vec<SiteSpec>, RunError> {
     let mut sites = setup.sites.clone();
     if sites.iter().any(|s| s.random) {
-        // Checked at lowering to fit; a failure here would need an unlucky 10,000 draws.
-        let _ = sites::place_random(&mut sites, setup.width, setup.height, false, rng);
+        sites::place_random(&mut sites, setup.width, setup.height, false, rng)?;
     }
     if let Some((cx, cy, k)) = setup.rotate_sites {
         let turn = ((rng.uniform() * k as f64) as u32).min(k - 1);
@@ -391,7 +382,7 @@ pub fn run_sites(setup: &Setup, rng: &mut Stream) -> Vec<SiteSpec> {
             site.y = cy + s * dx + c * dy;
         }
     }
-    sites
+    Ok(sites)
 }
 
 /// Robots that start committed to a site start with an estimate of its quality.
