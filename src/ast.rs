@@ -171,12 +171,44 @@ pub struct Experiment {
     pub sample_every: Option<Expr>,
     /// `times from T`: outcome times are reported as t - T.
     pub times_from: Option<Expr>,
+    /// `expect ...`: results `swarm test` checks statistically.
+    pub expectations: Vec<Expectation>,
     pub world: World,
     pub span: Option<Span>,
 }
 
-/// The robot world of an experiment (kilobot back-end): arena, swarm, placement, motion,
-/// option sites and physical settings.
+/// `expect share(correct) >= 0.95 when n == 3`: a claim about the runs of every condition
+/// where `when` holds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Expectation {
+    pub stat: ExpectStat,
+    /// An outcome (for `share`), `decision_time` or an observable (for `mean`).
+    pub target: SpeciesRef,
+    /// `mean(x at T)`: the observable on the sampling grid at time T.
+    pub at: Option<Expr>,
+    pub claim: Claim,
+    pub when: Option<Expr>,
+    pub span: Span,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ExpectStat {
+    Share,
+    Mean,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Claim {
+    /// `>= v`, `> v`, `<= v`, `< v`: (at least?, strict?, v).
+    Compare {
+        above: bool,
+        strict: bool,
+        value: Expr,
+    },
+    /// `within v +- d`.
+    Within { centre: Expr, tolerance: Expr },
+}
+
 /// `NAME { key = value, ... }`: one back-end's settings block.
 #[derive(Clone, Debug, PartialEq)]
 pub struct SettingsBlock {
@@ -184,6 +216,8 @@ pub struct SettingsBlock {
     pub entries: Vec<Assign>,
 }
 
+/// The world of an experiment on an agent back-end: arena, swarm, placement, motion,
+/// option sites, walls and each back-end's settings.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct World {
     /// `arena W by H`

@@ -226,3 +226,14 @@ pub fn suggest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Opt
         .min()
         .map(|(_, c)| c.to_string())
 }
+
+/// Format a number compactly and stably (at most 4 decimals, no trailing zeros), as
+/// summaries, output files and messages show values.
+pub fn format_number(v: f64) -> String {
+    if v == v.trunc() && v.abs() < 1e12 {
+        format!("{}", v as i64)
+    } else {
+        let s = format!("{v:.4}");
+        s.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}

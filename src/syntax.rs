@@ -158,6 +158,7 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         | Rule::settings_block
         | Rule::change
         | Rule::times_from
+        | Rule::expect
         | Rule::track
         | Rule::wall
         | Rule::rotate => {
@@ -413,6 +414,48 @@ impl Cx {
         Spanned::new(ExprKind::Number(v, Dim::NONE), span)
     }
 
+    /// `expect STAT(target [at T]) claim [when c]`.
+    fn expectation(&mut self, mut ei: pest::iterators::Pairs<'_, Rule>, span: Span) -> Expectation {
+        let stat = match ei.next().unwrap().as_str() {
+            "share" => ExpectStat::Share,
+            _ => ExpectStat::Mean,
+        };
+        let target = self.species_ref(ei.next().unwrap());
+        let mut next = ei.next().unwrap();
+        let at = (next.as_rule() == Rule::expect_at).then(|| {
+            let t = self.expr(next.clone().into_inner().next().unwrap());
+            next = ei.next().unwrap();
+            t
+        });
+        let claim = self.claim(next);
+        let when = ei.next().map(|w| self.expr(w.into_inner().next().unwrap()));
+        Expectation {
+            stat,
+            target,
+            at,
+            claim,
+            when,
+            span,
+        }
+    }
+
+    fn claim(&mut self, p: P) -> Claim {
+        let rule = p.as_rule();
+        let mut inner = p.into_inner();
+        if rule == Rule::expect_within {
+            let centre = self.expr(inner.next().unwrap());
+            let tolerance = self.expr(inner.next().unwrap());
+            return Claim::Within { centre, tolerance };
+        }
+        let op = inner.next().unwrap().as_str();
+        let value = self.expr(inner.next().unwrap());
+        Claim::Compare {
+            above: op.starts_with('>'),
+            strict: !op.ends_with('='),
+            value,
+        }
+    }
+
     fn species_ref(&mut self, p: P) -> SpeciesRef {
         let span = self.span(&p);
         let mut inner = p.into_inner();
@@ -527,6 +570,10 @@ impl Cx {
                         name,
                         value: self.expr(ei.next().unwrap()),
                     });
+                }
+                Rule::expect => {
+                    let e = self.expectation(ei, espan);
+                    x.expectations.push(e);
                 }
                 Rule::outcome => {
                     let name = self.ident(ei.next().unwrap());

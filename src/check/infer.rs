@@ -2,6 +2,8 @@
 //! rate must be per-time or plain, an initial count constant and plain, a stop condition a
 //! truth value, ...). User functions are checked at each call with the argument types.
 
+mod expect;
+
 use super::model::*;
 use super::suggest;
 use crate::ast::{BinaryOp, Binders, Expr, ExprKind, RateLaw, SweepValues, UnaryOp};
@@ -185,6 +187,9 @@ impl<'a> Inferer<'a> {
             if let Some(w) = &o.when {
                 self.expect(w, Want::Bool, "an outcome condition");
             }
+        }
+        for e in &x.expectations {
+            self.expectation(e);
         }
         for (k, s) in x.sweeps.iter().enumerate() {
             if let Some(first) = x.sweeps[..k].iter().find(|f| f.name.node == s.name.node) {

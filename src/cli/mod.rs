@@ -6,6 +6,7 @@
 mod check;
 mod lint;
 mod run;
+mod test;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -29,6 +30,8 @@ pub enum Command {
     Lint(lint::LintArgs),
     /// Run the experiment a scenario declares and print a summary
     Run(run::RunArgs),
+    /// Run scenarios and test their `expect` entries statistically
+    Test(test::TestArgs),
 }
 
 pub const EXIT_OK: i32 = 0;
@@ -41,6 +44,7 @@ pub fn execute(args: Args) -> i32 {
         Command::Check(a) => check::execute(a),
         Command::Lint(a) => lint::execute(a),
         Command::Run(a) => run::execute(a),
+        Command::Test(a) => test::execute(a),
     }
 }
 

@@ -5,6 +5,7 @@
 //! registry, never a back-end by name.
 
 mod diagnose;
+pub mod expect;
 pub mod output;
 pub mod stats;
 pub mod summary;

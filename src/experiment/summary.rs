@@ -102,15 +102,7 @@ pub fn summarise_all(x: &Experiment, r: &Results) -> Vec<ConditionSummary> {
         .collect()
 }
 
-/// Format a number compactly and stably (at most 4 significant decimals).
-pub fn num(v: f64) -> String {
-    if v == v.trunc() && v.abs() < 1e12 {
-        format!("{}", v as i64)
-    } else {
-        let s = format!("{v:.4}");
-        s.trim_end_matches('0').trim_end_matches('.').to_string()
-    }
-}
+pub use crate::diagnostic::format_number as num;
 
 /// The text shown on stdout after `swarm run`.
 pub fn render(title: &str, x: &Experiment, summaries: &[ConditionSummary]) -> String {

@@ -9,6 +9,7 @@ pub mod bounds;
 pub mod builtin;
 pub mod catalogue;
 pub mod ex;
+pub mod expect;
 pub mod interval;
 pub mod plan;
 pub mod program;

@@ -68,6 +68,8 @@ pub struct Plan {
     /// The back-end's own world (arena, robots, compiled network...), lowered by the
     /// back-end the experiment runs on; `None` until then.
     pub backend: Option<Arc<dyn BackendPlan>>,
+    /// The experiment's expectations whose `when` holds in this condition.
+    pub expectations: Vec<super::expect::Expectation>,
     /// Trailing averages `average(x, W)` that stop, outcomes and observables read (agent
     /// back-ends): x over the last W seconds, read as the species after the real ones.
     pub averages: Vec<(Ex, f64)>,

@@ -6,6 +6,7 @@
 //! back-end lowers its own (`backend/<name>/lower.rs`) with this module's [`Lowerer`].
 
 pub mod agents;
+mod expect;
 mod plan;
 mod settings;
 
@@ -57,6 +58,7 @@ pub fn lower(
     lw.layout_species();
     let mut plan = plan::build(&mut lw, backend.agents);
     plan.averages = std::mem::take(&mut lw.averages);
+    plan.expectations = expect::expectations(&mut lw, &plan);
     if let Some(span) = average_without_agents(model, backend, &plan) {
         lw.error(
             Diagnostic::error("SW017", "`average(x, W)` needs an agent back-end")

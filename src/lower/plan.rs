@@ -75,6 +75,7 @@ pub(super) fn build(lw: &mut Lowerer, robots: bool) -> Plan {
         sample_every,
         times_from,
         backend: None,
+        expectations: vec![],
     }
 }
 

@@ -6,6 +6,7 @@ mod common;
 mod cli;
 mod determinism;
 mod diagnostics;
+mod expect;
 mod golden;
 mod invariants;
 mod kilobot;

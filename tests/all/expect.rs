@@ -1,0 +1,112 @@
+//! `expect` decided over runs: a true claim at its exact boundary fails no more often than
+//! the stated level over many seeds (false alarms), a false one is caught (power), and
+//! `swarm test` exits as documented.
+
+use crate::common;
+use std::process::Command;
+use swarmlang::experiment::expect::{Verdict, decide};
+use swarmlang::experiment::{self, Overrides};
+
+/// One molecule fires at rate 1 within 1 s: P(fired) = 1 - e^-1 exactly.
+fn scenario(claim: &str) -> String {
+    format!(
+        "species X = 1\nspecies Y = 0\nreaction fire: X -> Y rate 1\nexperiment {{\n\
+         replicates 200\n  stop when Y == 1 or t >= 1 s\n  outcome fired when Y == 1\n\
+         outcome waiting otherwise\n  {claim}\n}}\n"
+    )
+}
+
+fn verdicts(text: &str, seeds: std::ops::Range<u64>, alpha: f64) -> Vec<Verdict> {
+    let path = common::root().join("scenarios/expect_test.swarm");
+    let loaded = swarmlang::loader::load_source(&path, text.to_string()).unwrap();
+    let checked = swarmlang::check::check(&loaded);
+    assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+    seeds
+        .map(|seed| {
+            let over = Overrides {
+                seed: Some(seed),
+                ..Default::default()
+            };
+            let x = experiment::prepare(&checked.model, &over).unwrap();
+            let r = experiment::run(&x, 1, false).unwrap();
+            let d = decide(&x, &r, alpha);
+            assert_eq!(d.len(), 1);
+            d[0].verdict
+        })
+        .collect()
+}
+
+/// The claim is true, at its boundary: the exact test may reject it at most alpha of the
+/// time. 200 seeds at alpha = 0.05: at most 10 expected; more than 20 has probability
+/// about 0.1 % if the level holds.
+#[test]
+fn a_true_claim_fails_at_most_at_the_stated_level() {
+    let p = 1.0 - (-1.0f64).exp();
+    let text = scenario(&format!("expect share(fired) >= {p}"));
+    let v = verdicts(&text, 0..200, 0.05);
+    let fails = v.iter().filter(|v| **v == Verdict::Fail).count();
+    assert!(fails <= 20, "{fails} false alarms in 200");
+    // ... and, being on the boundary, it is never shown to hold either.
+    assert!(v.iter().filter(|v| **v == Verdict::Pass).count() <= 20);
+}
+
+/// 200 runs, share 0.632 (standard error 0.034): a claim of 0.82 is 5.5 standard errors
+/// away and one of 0.45 5.3 below, against a one-sided critical value of 2.33 at alpha =
+/// 0.01: power above 99.9 % each, so 18 of 20 seeds is a loose bound. The mean outcome
+/// time E[min(T, 1)] = 1 - e^-1 (sd 0.36, standard error 0.025) against +- 0.15 s: 5.9
+/// standard errors each side.
+#[test]
+fn a_false_claim_is_caught_and_a_clearly_true_one_passes() {
+    let v = verdicts(&scenario("expect share(fired) >= 0.82"), 0..20, 0.01);
+    let fails = v.iter().filter(|v| **v == Verdict::Fail).count();
+    assert!(fails >= 18, "{v:?}");
+    let v = verdicts(&scenario("expect share(fired) >= 0.45"), 0..20, 0.01);
+    assert!(
+        v.iter().filter(|v| **v == Verdict::Pass).count() >= 18,
+        "{v:?}"
+    );
+    // The mean outcome time, E[min(T, 1)] = 1 - e^-1 for T ~ Exp(1).
+    let v = verdicts(
+        &scenario("expect mean(decision_time) within 0.632 s +- 0.15 s"),
+        0..20,
+        0.01,
+    );
+    assert!(
+        v.iter().filter(|v| **v == Verdict::Pass).count() >= 18,
+        "{v:?}"
+    );
+}
+
+fn swarm_test(text: &str, args: &[&str]) -> (i32, String) {
+    let dir = std::env::temp_dir().join(format!("swarm-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join(format!("t{}.swarm", text.len()));
+    std::fs::write(&file, text).unwrap();
+    let out = Command::new(env!("CARGO_BIN_EXE_swarm"))
+        .arg("test")
+        .arg(&file)
+        .args(args)
+        .output()
+        .unwrap();
+    let _ = std::fs::remove_file(&file);
+    (
+        out.status.code().unwrap(),
+        String::from_utf8_lossy(&out.stdout).to_string(),
+    )
+}
+
+#[test]
+fn swarm_test_exits_by_the_verdicts() {
+    let (code, out) = swarm_test(&scenario("expect share(fired) >= 0.5"), &[]);
+    assert_eq!(code, 0, "{out}");
+    assert!(out.contains("pass"), "{out}");
+    let (code, out) = swarm_test(&scenario("expect share(fired) >= 0.9"), &[]);
+    assert_eq!(code, 1, "{out}");
+    assert!(out.contains("FAIL"), "{out}");
+    // Five runs decide nothing; `--strict` makes that a failure.
+    let few = scenario("expect share(fired) >= 0.5");
+    let (code, out) = swarm_test(&few, &["--replicates", "5"]);
+    assert!(code == 0 && out.contains("inconclusive"), "{code} {out}");
+    let (code, _) = swarm_test(&few, &["--replicates", "5", "--strict"]);
+    assert_eq!(code, 1);
+}
