@@ -6,6 +6,7 @@
 mod check;
 mod lint;
 mod run;
+mod snapshot;
 mod test;
 
 use clap::{Parser, Subcommand};
@@ -30,8 +31,11 @@ pub enum Command {
     Lint(lint::LintArgs),
     /// Run the experiment a scenario declares and print a summary
     Run(run::RunArgs),
-    /// Run scenarios and test their `expect` entries statistically
+    /// Run scenarios and test their `expect` entries (or, with --snapshot, compare with
+    /// their statistical snapshots) statistically
     Test(test::TestArgs),
+    /// Run scenarios and record their distributions as statistical snapshots (NAME.stats)
+    Snapshot(snapshot::SnapshotArgs),
 }
 
 pub const EXIT_OK: i32 = 0;
@@ -45,6 +49,7 @@ pub fn execute(args: Args) -> i32 {
         Command::Lint(a) => lint::execute(a),
         Command::Run(a) => run::execute(a),
         Command::Test(a) => test::execute(a),
+        Command::Snapshot(a) => snapshot::execute(a),
     }
 }
 

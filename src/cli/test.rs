@@ -31,6 +31,14 @@ pub struct TestArgs {
     /// Count an inconclusive expectation as a failure
     #[arg(long)]
     pub strict: bool,
+    /// Compare a new run with each file's statistical snapshot (`swarm snapshot`) by
+    /// two-sample tests instead of testing its `expect` entries; by default the new run
+    /// uses the snapshot's run count and its seed + 1
+    #[arg(long)]
+    pub snapshot: bool,
+    /// With --snapshot: rewrite the snapshots from the new run instead of comparing
+    #[arg(long, requires = "snapshot")]
+    pub update: bool,
 }
 
 pub fn execute(a: TestArgs) -> i32 {
@@ -44,6 +52,14 @@ pub fn execute(a: TestArgs) -> i32 {
     if a.replicates == Some(0) {
         eprintln!("error: --replicates must be at least 1");
         return EXIT_USAGE;
+    }
+    if a.snapshot {
+        return a
+            .files
+            .iter()
+            .map(|f| super::snapshot::compare_file(&a, f))
+            .max()
+            .unwrap_or(EXIT_OK);
     }
     let mut worst = EXIT_OK;
     let mut tested = 0;

@@ -7,6 +7,7 @@
 mod diagnose;
 pub mod expect;
 pub mod output;
+pub mod snapshot;
 pub mod stats;
 pub mod summary;
 
