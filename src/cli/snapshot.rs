@@ -19,6 +19,9 @@ pub struct SnapshotArgs {
     /// Master seed (overrides the file)
     #[arg(long)]
     pub seed: Option<u64>,
+    /// Pin a parameter, e.g. `--set kappa=0.9` (recorded: the comparison pins it too)
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
     /// Worker threads (0 = one per core); results do not depend on it
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
@@ -36,7 +39,18 @@ pub fn execute(a: SnapshotArgs) -> i32 {
     }
     let mut worst = EXIT_OK;
     for file in &a.files {
+        let params = match crate::check::load_and_check(file).1 {
+            Ok(c) => match super::run::parse_sets(&c.model, &a.set) {
+                Ok(p) => p,
+                Err(msg) => {
+                    eprintln!("error: {msg}");
+                    return EXIT_USAGE;
+                }
+            },
+            Err(_) => Default::default(), // reported by `take`
+        };
         let over = Overrides {
+            params,
             replicates: a.replicates,
             seed: a.seed,
             ..Default::default()
@@ -112,6 +126,14 @@ pub fn compare_file(a: &TestArgs, file: &Path) -> i32 {
         }
     };
     let params = match crate::check::load_and_check(file).1 {
+        Ok(c) if a.set.is_empty() => match old.as_ref().map(|s| pins(&c.model, s)) {
+            Some(Err(msg)) => {
+                eprintln!("error: {}: {msg}", path.display());
+                return EXIT_FAILURE;
+            }
+            Some(Ok(p)) => p,
+            None => Default::default(),
+        },
         Ok(c) => match super::run::parse_sets(&c.model, &a.set) {
             Ok(p) => p,
             Err(msg) => {
@@ -153,6 +175,22 @@ pub fn compare_file(a: &TestArgs, file: &Path) -> i32 {
     } else {
         EXIT_OK
     }
+}
+
+/// The snapshot's pinned parameters as overrides of `model`.
+fn pins(
+    model: &crate::check::Model,
+    s: &Snapshot,
+) -> Result<std::collections::BTreeMap<usize, f64>, String> {
+    s.pinned
+        .iter()
+        .map(|(name, v)| match model.param_index(name) {
+            Some(i) => Ok((i, *v)),
+            None => Err(format!(
+                "the snapshot pins `{name}`, which the scenario no longer has"
+            )),
+        })
+        .collect()
 }
 
 fn fail(sources: &crate::source::SourceMap, diagnostics: &[crate::diagnostic::Diagnostic]) -> i32 {

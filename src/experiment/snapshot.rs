@@ -43,6 +43,8 @@ pub struct Snapshot {
     pub scenario: String,
     pub version: String,
     pub seed: u64,
+    /// Parameters pinned with `--set` (name, value in base units): a rerun pins them too.
+    pub pinned: Vec<(String, f64)>,
     pub conditions: Vec<ConditionStats>,
 }
 
@@ -80,6 +82,7 @@ pub fn take(scenario: &str, x: &Experiment, r: &Results) -> Snapshot {
         scenario: scenario.to_string(),
         version: env!("CARGO_PKG_VERSION").to_string(),
         seed: x.settings.seed,
+        pinned: x.pinned.clone(),
         conditions,
     }
 }
@@ -123,6 +126,9 @@ impl Snapshot {
             "# swarmlang statistical snapshot of {}\n# compare a new run with `swarm test --snapshot`; rewrite with `--update`\nversion {}\nseed {}\n",
             self.scenario, self.version, self.seed
         );
+        for (name, v) in &self.pinned {
+            let _ = writeln!(out, "set {name} {}", exact(*v));
+        }
         for c in &self.conditions {
             let _ = writeln!(out, "\ncondition {}\nruns {}", c.label, c.runs);
             for (name, count) in &c.outcomes {
@@ -151,6 +157,7 @@ impl Snapshot {
             scenario: String::new(),
             version: String::new(),
             seed: 0,
+            pinned: vec![],
             conditions: vec![],
         };
         for (n, line) in text.lines().enumerate() {
@@ -168,6 +175,13 @@ impl Snapshot {
             match key {
                 "version" => s.version = rest.to_string(),
                 "seed" => s.seed = rest.parse().map_err(|_| bad("not a seed"))?,
+                "set" => {
+                    let (name, v) = rest
+                        .rsplit_once(' ')
+                        .ok_or_else(|| bad("expected `set NAME VALUE`"))?;
+                    let v = v.parse().map_err(|_| bad("not a number"))?;
+                    s.pinned.push((name.to_string(), v));
+                }
                 "condition" => s.conditions.push(ConditionStats {
                     label: rest.to_string(),
                     runs: 0,
@@ -416,6 +430,7 @@ mod tests {
             scenario: "a.swarm".into(),
             version: "0.1.0".into(),
             seed: 7,
+            pinned: vec![("tau0".into(), 0.1 + 0.2)],
             conditions: vec![ConditionStats {
                 label: "k = 0.1, n = 3".into(),
                 runs: 10,
