@@ -4,10 +4,11 @@
 
 use crate::common;
 
-use swarmlang::backend::kilobot::motion::{Motors, Pose, WheelBias, actual_speeds};
+use swarmlang::backend::kilobot::motion::{Drive, Motors, Pose, WheelBias, actual_speeds};
 use swarmlang::backend::kilobot::setup::RuleTrigger;
 use swarmlang::backend::kilobot::world::{BODY_RADIUS, Physics, World, disc_centre};
 use swarmlang::experiment;
+use swarmlang::ir::TrackedRobot;
 use swarmlang::rng::Stream;
 
 /// A small CDCI swarm on robots: 50 robots in 1 m x 1 m (the thesis's density), options
@@ -95,7 +96,10 @@ fn a_crowded_box_keeps_bodies_apart_and_inside() {
                     [(rng.uniform() * 3.0) as usize % 3];
             }
         }
-        let wheels: Vec<(f64, f64)> = motors.iter().map(|m| actual_speeds(*m, bias)).collect();
+        let wheels: Vec<(f64, f64)> = motors
+            .iter()
+            .map(|m| actual_speeds(*m, bias, Drive::default()))
+            .collect();
         world.step(&wheels);
         world.poses(&mut out);
         for (i, p) in out.iter().enumerate() {
@@ -394,4 +398,37 @@ fn sites_rotate_by_a_uniform_multiple_of_the_step() {
     for c in counts {
         assert!((c as f64 - 1000.0).abs() < 4.0 * 27.4, "{counts:?}");
     }
+}
+
+/// The pose track of one noise-free robot in the middle of a 1 m arena for 10 s, with
+/// these `motion` and extra `kilobot { ... }` settings.
+fn one_robot_track(motion: &str, settings: &str) -> Vec<(f64, Vec<TrackedRobot>)> {
+    let text = format!(
+        "experiment {{\n  backend kilobot\n  arena 1 m by 1 m\n  robots 1\n\
+         place rings [1] radius 1 cm\n  motion {motion}\n\
+         kilobot {{ bias_mean = 0 mm/s, bias_sd = 0 mm/s, {settings} }}\n\
+         track every 1 s\n  stop when t >= 10 s\n  replicates 1\n}}\n"
+    );
+    let x = common::prepare_text("drive_settings.swarm", &text);
+    let r = experiment::run(&x, 1, false).unwrap();
+    r.runs[0][0].tracks.clone()
+}
+
+/// `kilobot { speed, turn_rate }` set the motor mapping: once up to speed (t = 5 s to 6 s),
+/// a noise-free robot driving straight covers `speed` in a second, twice the default's 1 cm,
+/// and one turning on one wheel turns by `turn_rate` (1 rad, not the default's 0.785).
+/// The tolerance, 2 %, is far above the drive's settling error and far below the change.
+#[test]
+fn the_speed_and_turn_rate_settings_drive_the_wheels() {
+    let straight = one_robot_track("straight", "speed = 2 cm/s");
+    let (a, b) = (&straight[5].1[0], &straight[6].1[0]);
+    let (moved, want) = ((b.x - a.x).hypot(b.y - a.y), 0.02);
+    assert!((moved - want).abs() < 0.02 * want, "moved {moved} m in 1 s");
+    let spin = one_robot_track("{\n    spin: turn left\n  }", "turn_rate = 1 /s");
+    let (a, b) = (&spin[5].1[0], &spin[6].1[0]);
+    let turned = (b.theta - a.theta).rem_euclid(std::f64::consts::TAU);
+    assert!(
+        (turned - 1.0).abs() < 0.02 * 1.0,
+        "turned {turned} rad in 1 s"
+    );
 }

@@ -3,9 +3,15 @@
 //! matches its expectation computed from the noise model by quadrature.
 
 use swarmlang::backend::kilobot::motion::{
-    AXLE, BIAS_MEAN, BIAS_SD, LINEAR_SPEED, Motors, Pose, WheelBias, actual_speeds, advance,
+    AXLE, Drive, Motors, Pose, WheelBias, actual_speeds, advance,
 };
+use swarmlang::backend::kilobot::setup::Noise;
 use swarmlang::rng::Stream;
+
+/// The default forward speed, m/s.
+fn forward_speed() -> f64 {
+    Drive::default().speed
+}
 
 const ROBOTS: usize = 600;
 const STEPS: usize = 600; // 60 s of 0.1 s control steps
@@ -15,9 +21,12 @@ fn squared_displacements(noise: bool) -> Vec<f64> {
     (0..ROBOTS)
         .map(|k| {
             let bias = if noise {
+                let Noise {
+                    bias_mean, bias_sd, ..
+                } = Noise::default();
                 WheelBias {
-                    left: BIAS_MEAN + BIAS_SD * rng.normal(),
-                    right: BIAS_MEAN + BIAS_SD * rng.normal(),
+                    left: bias_mean + bias_sd * rng.normal(),
+                    right: bias_mean + bias_sd * rng.normal(),
                 }
             } else {
                 WheelBias::default()
@@ -29,7 +38,11 @@ fn squared_displacements(noise: bool) -> Vec<f64> {
             };
             let mut p = start;
             for _ in 0..STEPS {
-                p = advance(p, actual_speeds(Motors::Forward, bias), 0.1);
+                p = advance(
+                    p,
+                    actual_speeds(Motors::Forward, bias, Drive::default()),
+                    0.1,
+                );
             }
             (p.x - start.x).powi(2) + (p.y - start.y).powi(2)
         })
@@ -40,8 +53,11 @@ fn squared_displacements(noise: bool) -> Vec<f64> {
 /// independent, D^2 = (v + u)^2 * 2 (1 - cos(w t / L)) / (w / L)^2, so the expectation
 /// factorises; the w part is integrated numerically (Simpson, +-10 sd).
 fn expected_msd(t: f64) -> f64 {
-    let speed = (LINEAR_SPEED + BIAS_MEAN).powi(2) + BIAS_SD * BIAS_SD / 2.0;
-    let s = (2.0f64).sqrt() * BIAS_SD;
+    let Noise {
+        bias_mean, bias_sd, ..
+    } = Noise::default();
+    let speed = (forward_speed() + bias_mean).powi(2) + bias_sd * bias_sd / 2.0;
+    let s = (2.0f64).sqrt() * bias_sd;
     let g = |w: f64| {
         let omega = w / AXLE;
         if (omega * t).abs() < 1e-6 {
@@ -75,7 +91,7 @@ fn expected_msd(t: f64) -> f64 {
 #[test]
 fn noise_free_msd_is_v_t_squared() {
     let d2 = squared_displacements(false);
-    let want = (LINEAR_SPEED * 60.0).powi(2);
+    let want = (forward_speed() * 60.0).powi(2);
     assert!(
         d2.iter().all(|d| (d - want).abs() < 1e-9 * want),
         "{:?}",
@@ -96,7 +112,7 @@ fn biased_msd_at_60_s_matches_the_noise_model() {
         "MSD {mean:.6e} vs expected {expected:.6e} (z = {z:.2})"
     );
     // The noise bends the curve below (v t)^2, as in Fig 3.7b.
-    assert!(expected < (LINEAR_SPEED * 60.0).powi(2));
+    assert!(expected < (forward_speed() * 60.0).powi(2));
 }
 
 // ---- the same through the whole kilobot back-end (rapier2d world, controllers, runner) ----
@@ -124,8 +140,8 @@ fn scenario_msd_at_60_s(noise: f64) -> f64 {
 fn scenario_noise_free_msd_is_v_t_squared_after_the_start_delay() {
     let msd = scenario_msd_at_60_s(0.0);
     let (late, early) = (
-        (LINEAR_SPEED * (60.0 - 0.2)).powi(2),
-        (LINEAR_SPEED * (60.0 - 0.1)).powi(2),
+        (forward_speed() * (60.0 - 0.2)).powi(2),
+        (forward_speed() * (60.0 - 0.1)).powi(2),
     );
     // The odd collision of 600 robots in 80 m x 80 m costs at most 0.3 % of the mean.
     assert!(
@@ -149,7 +165,7 @@ fn scenario_biased_msd_at_60_s_matches_the_noise_model() {
         "MSD {msd:.6e} vs expected {expected:.6e} (z = {z:.2})"
     );
     assert!(
-        msd < 0.5 * (LINEAR_SPEED * 60.0).powi(2),
+        msd < 0.5 * (forward_speed() * 60.0).powi(2),
         "the bias bends the curve"
     );
 }

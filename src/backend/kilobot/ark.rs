@@ -20,6 +20,11 @@ use super::motion::Pose;
 use crate::agents::sites::Sites;
 use crate::rng::Stream;
 
+/// A GPS message gives the robot's heading in whole steps of 12 degrees ...
+pub const HEADING_STEP_DEGREES: f64 = 12.0;
+/// ... coded 0..=29: 30 steps make the circle.
+pub const HEADING_CODES: i32 = 30;
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ArkMessage {
     /// The robot is on this site.
@@ -96,7 +101,7 @@ impl Ark {
             return Some(ArkMessage::Gps {
                 cx: self.cell_of(pose.x),
                 cy: self.cell_of(pose.y),
-                heading: ((degrees / 12.0) as i32).min(29),
+                heading: ((degrees / HEADING_STEP_DEGREES) as i32).min(HEADING_CODES - 1),
             });
         }
         None

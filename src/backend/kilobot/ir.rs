@@ -9,8 +9,6 @@ use crate::rng::Stream;
 
 /// Packets a Kilobot can receive in one step (KILOBOT_MAX_RX).
 pub const MAX_RX: usize = 4;
-/// Default communication range, m.
-pub const RANGE: f64 = 0.1;
 
 pub struct Exchange {
     /// Whether each robot's transmission went out this step (it retries next step if not).
@@ -60,6 +58,9 @@ pub fn exchange(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The range the tests place robots against, m (the `ir_range` default, 10 cm).
+    const RANGE: f64 = 0.1;
 
     #[test]
     fn two_robots_in_range_each_get_through_half_the_time() {

@@ -3,8 +3,9 @@
 //! shared with the points back-end ([`crate::lower::agents`]).
 //! May import: foundation, front end, `ir`, `check`, `lower`, this back-end.
 
+use super::motion::Drive;
 use super::setup::*;
-use super::world::Physics;
+use super::world::{PACKING_RADIUS, Physics};
 use crate::ast::{self, MotionSpec, Placement as AstPlacement};
 use crate::diagnostic::Diagnostic;
 use crate::ir::Plan;
@@ -100,7 +101,7 @@ pub fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
     if let Placement::Uniform { margin } = placement {
         let usable = (width - 2.0 * margin) * (height - 2.0 * margin);
         // Random sequential packing of discs jams near 55 % of the area: ask for less.
-        let needed = robots as f64 * std::f64::consts::PI * 0.0175f64.powi(2);
+        let needed = robots as f64 * std::f64::consts::PI * PACKING_RADIUS.powi(2);
         if usable <= 0.0 || needed > 0.4 * usable {
             let d = Diagnostic::error(
                 "SW017",
@@ -118,17 +119,9 @@ pub fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
         robots,
         placement,
         motion,
-        physics: Physics {
-            robot_friction: get("friction"),
-            wall_friction: get("wall_friction"),
-            substeps: get("substeps") as u32,
-            solver_iterations: get("solver_iterations") as u32,
-        },
-        noise: Noise {
-            bias_mean: get("bias_mean"),
-            bias_sd: get("bias_sd"),
-            factor_sd: get("factor_sd"),
-        },
+        physics: Physics::from_settings(get),
+        drive: Drive::from_settings(get),
+        noise: Noise::from_settings(get),
         ir_range: get("ir_range"),
         ir_drop: get("ir_drop"),
         ark_message_time: get("ark_message_time"),
@@ -184,7 +177,9 @@ fn rings_fit(
         Some(format!(
             "the rings hold {total} robots but the swarm has {robots}"
         ))
-    } else if outer + 0.0175 >= width.min(height) / 2.0 {
+    } else if outer + PACKING_RADIUS >= width.min(height) / 2.0 {
+        // Conservative: ring robots face the centre, so their discs reach only
+        // outer - 9.2 mm + 16.5 mm from it.
         Some(format!(
             "the outer ring (radius {outer} m) does not fit in the arena"
         ))

@@ -1,24 +1,46 @@
 //! Kilobot differential-drive kinematics with the thesis's motor mapping (MODELS.md §1,
 //! the AK fork of the ARGoS plugin) and the wheel noise of eq 3.1.
 //!
-//! - both motors on: both wheels at the linear speed (1 cm/s);
-//! - one motor on: the opposite wheel at ω0·L (45 °/s times the axle length), the other
-//!   stopped, so the robot pivots about the stopped wheel and its origin translates;
+//! - both motors on: both wheels at the forward speed (`speed`, 1 cm/s);
+//! - one motor on: the opposite wheel at ω0·L (`turn_rate`, 45 °/s, times the axle
+//!   length), the other stopped, so the robot pivots about the stopped wheel and its origin
+//!   translates;
 //! - noise: each wheel's actual speed is f·(w + b), with b drawn once per wheel per robot
 //!   from N(μ_b, σ_b) and f = 1 (no thesis experiment enables the per-step factor); noise
 //!   applies whenever a motor is on, so a stopped wheel of a turning robot creeps at b.
 //!
 //! The pose is the tracked origin, the axle midpoint (9.2 mm behind the disc centre).
 
+use crate::ir::catalogue::kilobot::default_of;
+
 /// Axle length L (distance between the wheels), m.
 pub const AXLE: f64 = 0.025;
-/// Straight-line speed of both wheels, m/s.
-pub const LINEAR_SPEED: f64 = 0.01;
-/// One-wheel turning rate, rad/s (45 degrees per second).
-pub const TURN_RATE: f64 = std::f64::consts::FRAC_PI_4;
-/// Default per-wheel bias: mean and standard deviation, m/s (0.015 mm/s and 1.86 mm/s).
-pub const BIAS_MEAN: f64 = 0.000_015;
-pub const BIAS_SD: f64 = 0.001_86;
+
+/// The motor mapping a scenario may change (`kilobot { speed, turn_rate }`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Drive {
+    /// Straight-line speed of both wheels, m/s.
+    pub speed: f64,
+    /// One-wheel turning rate, rad/s.
+    pub turn_rate: f64,
+}
+
+impl Drive {
+    /// The drive from the `kilobot { ... }` values, looked up by setting name.
+    pub fn from_settings(value: impl Fn(&str) -> f64) -> Drive {
+        Drive {
+            speed: value("speed"),
+            turn_rate: value("turn_rate"),
+        }
+    }
+}
+
+impl Default for Drive {
+    /// The settings table's defaults: 1 cm/s and 45 degrees per second.
+    fn default() -> Self {
+        Drive::from_settings(default_of)
+    }
+}
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Motors {
@@ -46,19 +68,19 @@ pub struct WheelBias {
 }
 
 /// Commanded (left, right) wheel speeds for a motor state, m/s.
-pub fn wheel_speeds(m: Motors) -> (f64, f64) {
-    let turn = TURN_RATE * AXLE;
+pub fn wheel_speeds(m: Motors, drive: Drive) -> (f64, f64) {
+    let turn = drive.turn_rate * AXLE;
     match m {
         Motors::Stop => (0.0, 0.0),
-        Motors::Forward => (LINEAR_SPEED, LINEAR_SPEED),
+        Motors::Forward => (drive.speed, drive.speed),
         Motors::TurnLeft => (0.0, turn),
         Motors::TurnRight => (turn, 0.0),
     }
 }
 
 /// Actual wheel speeds: the bias is added to both wheels whenever a motor is on.
-pub fn actual_speeds(m: Motors, bias: WheelBias) -> (f64, f64) {
-    let (l, r) = wheel_speeds(m);
+pub fn actual_speeds(m: Motors, bias: WheelBias, drive: Drive) -> (f64, f64) {
+    let (l, r) = wheel_speeds(m, drive);
     if m == Motors::Stop {
         (0.0, 0.0)
     } else {
@@ -89,22 +111,6 @@ pub fn advance(p: Pose, (left, right): (f64, f64), dt: f64) -> Pose {
     }
 }
 
-/// Squared displacement after moving forward for `t` seconds with a given bias: the robot
-/// drives a circle arc of speed v + (b_l + b_r)/2 and rate (b_r - b_l)/L.
-pub fn straight_squared_displacement(bias: WheelBias, t: f64) -> f64 {
-    let (l, r) = actual_speeds(Motors::Forward, bias);
-    let end = advance(
-        Pose {
-            x: 0.0,
-            y: 0.0,
-            theta: 0.0,
-        },
-        (l, r),
-        t,
-    );
-    end.x * end.x + end.y * end.y
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -117,10 +123,12 @@ mod tests {
             theta: 0.3,
         };
         for _ in 0..600 {
-            p = advance(p, actual_speeds(Motors::Forward, WheelBias::default()), 0.1);
+            let speeds = actual_speeds(Motors::Forward, WheelBias::default(), Drive::default());
+            p = advance(p, speeds, 0.1);
         }
         let d2 = p.x * p.x + p.y * p.y;
-        assert!((d2 - (LINEAR_SPEED * 60.0).powi(2)).abs() < 1e-12, "{d2}");
+        let v = Drive::default().speed;
+        assert!((d2 - (v * 60.0).powi(2)).abs() < 1e-12, "{d2}");
     }
 
     #[test]
@@ -133,14 +141,14 @@ mod tests {
         for _ in 0..20 {
             p = advance(
                 p,
-                actual_speeds(Motors::TurnLeft, WheelBias::default()),
+                actual_speeds(Motors::TurnLeft, WheelBias::default(), Drive::default()),
                 0.1,
             );
         }
         // 2 s at 45 deg/s is a quarter turn about the left wheel at (0, L/2).
         assert!((p.theta - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
-        let (cx, cy) = (0.0, AXLE / 2.0);
-        let r = ((p.x - cx).powi(2) + (p.y - cy).powi(2)).sqrt();
+        let (pivot_x, pivot_y) = (0.0, AXLE / 2.0);
+        let r = ((p.x - pivot_x).powi(2) + (p.y - pivot_y).powi(2)).sqrt();
         assert!(
             (r - AXLE / 2.0).abs() < 1e-12,
             "the origin stays L/2 from the pivot"
@@ -155,6 +163,7 @@ mod tests {
                 left: 0.001,
                 right: -0.0005,
             },
+            Drive::default(),
         );
         let one = advance(
             Pose {
@@ -180,15 +189,26 @@ mod tests {
         );
     }
 
+    /// Opposite biases turn a forward drive into a circle arc (speed v, rate (b_r - b_l)/L),
+    /// which ends nearer the start than the straight v t.
     #[test]
     fn a_biased_robot_falls_short_of_v_t() {
-        let d2 = straight_squared_displacement(
-            WheelBias {
-                left: -BIAS_SD,
-                right: BIAS_SD,
-            },
+        let sd = default_of("bias_sd");
+        let bias = WheelBias {
+            left: -sd,
+            right: sd,
+        };
+        let start = Pose {
+            x: 0.0,
+            y: 0.0,
+            theta: 0.0,
+        };
+        let end = advance(
+            start,
+            actual_speeds(Motors::Forward, bias, Drive::default()),
             60.0,
         );
-        assert!(d2 < (LINEAR_SPEED * 60.0).powi(2));
+        let v = Drive::default().speed;
+        assert!(end.x.hypot(end.y) < v * 60.0);
     }
 }

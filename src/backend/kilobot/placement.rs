@@ -32,11 +32,7 @@ pub fn concentric_polygons(centre: (f64, f64), rings: &[(usize, f64)]) -> Vec<Po
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// Disc centre of a robot: 9.2 mm ahead of its tracked origin.
-    fn disc(p: &Pose) -> (f64, f64) {
-        (p.x + 0.0092 * p.theta.cos(), p.y + 0.0092 * p.theta.sin())
-    }
+    use crate::backend::kilobot::world::{BODY_RADIUS, disc_centre};
 
     #[test]
     fn the_fig_3_8_layout_has_fifty_robots_none_overlapping() {
@@ -45,13 +41,13 @@ mod tests {
         let mut closest = f64::INFINITY;
         for i in 0..poses.len() {
             for j in 0..i {
-                let (a, b) = (disc(&poses[i]), disc(&poses[j]));
+                let (a, b) = (disc_centre(poses[i]), disc_centre(poses[j]));
                 closest = closest.min(((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt());
             }
         }
-        // Bodies have radius 16.5 mm: inner and second-ring robots at the same angle touch.
+        // Inner and second-ring robots at the same angle touch.
         assert!(
-            (closest - 0.033).abs() < 1e-9,
+            (closest - 2.0 * BODY_RADIUS).abs() < 1e-9,
             "closest disc centres {closest}"
         );
     }

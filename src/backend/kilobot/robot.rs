@@ -8,7 +8,7 @@
 //! its motors and LED, which take effect at the next step. Timers compare Kilobot ticks
 //! with `>`, as the thesis's code does, so a 50-tick period lasts 51-53 ticks.
 
-use super::ark::ArkMessage;
+use super::ark::{ArkMessage, HEADING_STEP_DEGREES};
 use super::motion::{Motors, WheelBias};
 use super::setup::{AfterSpec, Motion, Program};
 use super::walk::{Walk, turn};
@@ -328,19 +328,26 @@ impl Robot {
             return;
         }
         let bearing = ((gy - y) as f64).atan2((gx - x) as f64).to_degrees();
-        let facing = heading as f64 * 12.0;
+        let facing = heading as f64 * HEADING_STEP_DEGREES;
         let off = (bearing - facing + 180.0).rem_euclid(360.0) - 180.0;
-        if off.abs() <= 20.0 {
+        if off.abs() <= NAV_STRAIGHT_ON_DEGREES {
             self.steer = Some((true, cx.ticks));
         } else {
             self.steer = Some((
                 off > 0.0,
-                cx.ticks + off.abs() / 45.0 * NAV_TICKS_PER_SECOND,
+                cx.ticks + off.abs() / NAV_DEGREES_PER_SECOND * NAV_TICKS_PER_SECOND,
             ));
         }
     }
 }
 
+/// The thesis's navigation code drives straight on when the goal's bearing is within this
+/// many degrees of the heading (a GPS heading is only good to 12 degrees).
+const NAV_STRAIGHT_ON_DEGREES: f64 = 20.0;
+/// The turn rate the navigation code assumes when it times a turn: the default `turn_rate`
+/// (45 degrees per second) as the code writes it; a robot set to turn at another rate
+/// mistimes its turns, as a real one would.
+const NAV_DEGREES_PER_SECOND: f64 = 45.0;
 /// The thesis's navigation code times a turn of |angle| at 45 degrees per second counting
 /// 30 ticks per second, not the clock's 31 (MODELS.md section 3): kept, since the turn
 /// lengths it produces are what the published runs did.
@@ -375,4 +382,20 @@ fn away_goal(cx: &Context, d: f64, from: Option<(i32, i32)>, rng: &mut Stream) -
         }
     }
     Goal::Away { cx: 0, cy: 0 }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::NAV_DEGREES_PER_SECOND;
+    use crate::backend::kilobot::motion::Drive;
+
+    /// Navigation times its turns right only for robots that turn at the default rate.
+    #[test]
+    fn navigation_assumes_the_default_turn_rate() {
+        let default = Drive::default().turn_rate.to_degrees();
+        assert!(
+            (default - NAV_DEGREES_PER_SECOND).abs() < 1e-12,
+            "{default}"
+        );
+    }
 }

@@ -2,6 +2,7 @@
 //! swarm, placement, motion, physics, noise, IR, ARK, option sites) and the compiled robot
 //! [`Program`] of the scenario's behaviour.
 
+use super::motion::Drive;
 use super::world::Physics;
 pub use crate::ir::program::*;
 pub use crate::ir::sites::{SiteEvent, SiteSpec};
@@ -14,6 +15,7 @@ pub struct Setup {
     pub placement: Placement,
     pub motion: Motion,
     pub physics: Physics,
+    pub drive: Drive,
     pub noise: Noise,
     pub ir_range: f64,
     pub ir_drop: f64,
@@ -102,11 +104,32 @@ pub struct MotionStep {
     pub then: Option<(f64, f64, usize)>,
 }
 
+/// The wheel noise of eq 3.1 ([`super::motion`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Noise {
+    /// Mean and standard deviation of each wheel's fixed speed bias, m/s.
     pub bias_mean: f64,
     pub bias_sd: f64,
+    /// Standard deviation of the per-step speed factor.
     pub factor_sd: f64,
+}
+
+impl Noise {
+    /// The noise from the `kilobot { ... }` values, looked up by setting name.
+    pub fn from_settings(value: impl Fn(&str) -> f64) -> Noise {
+        Noise {
+            bias_mean: value("bias_mean"),
+            bias_sd: value("bias_sd"),
+            factor_sd: value("factor_sd"),
+        }
+    }
+}
+
+impl Default for Noise {
+    /// The settings table's defaults (0.015 mm/s and 1.86 mm/s, no per-step factor).
+    fn default() -> Self {
+        Noise::from_settings(crate::ir::catalogue::kilobot::default_of)
+    }
 }
 
 #[cfg(test)]

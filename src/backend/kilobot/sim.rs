@@ -19,13 +19,16 @@ use super::motion::{Motors, Pose, WheelBias, actual_speeds};
 use super::placement::concentric_polygons;
 use super::robot::{Context, Message, Robot};
 use super::setup::{Placement, Setup, SiteSpec};
-use super::world::{BODY_RADIUS, CONTROL_STEP, ECCENTRICITY, World};
+use super::world::{
+    BODY_RADIUS, CLEARANCE, CONTROL_STEP, ECCENTRICITY, STEPS_PER_SECOND, WALL_THICKNESS, World,
+};
 use crate::agents::decide;
 use crate::agents::record::Recorder;
 use crate::agents::sites::{self, Sites};
 use crate::ir::Plan;
 use crate::ir::{RunError, RunResult, TrackedRobot};
 use crate::rng::Stream;
+use crate::units::TICKS_PER_SECOND;
 
 /// The observable column the back-end fills with the mean squared displacement (m^2).
 pub const MSD: &str = "msd";
@@ -91,7 +94,7 @@ fn uniform(setup: &Setup, margin: f64, rng: &mut Stream) -> Result<Vec<Pose>, Ru
         let on_wall = setup
             .walls
             .iter()
-            .any(|w| segment_distance((cx, cy), w) < BODY_RADIUS + 0.006);
+            .any(|w| segment_distance((cx, cy), w) < BODY_RADIUS + WALL_GAP);
         let (kx, ky) = cell(cx, cy);
         let overlaps = || {
             (kx - 1..=kx + 1).any(|gx| {
@@ -115,6 +118,11 @@ fn uniform(setup: &Setup, margin: f64, rng: &mut Stream) -> Result<Vec<Pose>, Ru
     }
     Ok(poses)
 }
+
+/// How far a placed disc keeps from an internal wall's centre line beyond its own radius:
+/// half the wall's thickness plus [`CLEARANCE`], 6 mm. (Kept as one sum: adding 5 mm and
+/// then 1 mm to the radius would round to a different last bit.)
+const WALL_GAP: f64 = WALL_THICKNESS / 2.0 + CLEARANCE;
 
 /// Distance from a point to a wall segment (x0, y0, x1, y1).
 fn segment_distance((px, py): (f64, f64), &(x0, y0, x1, y1): &(f64, f64, f64, f64)) -> f64 {
@@ -232,13 +240,13 @@ impl<'a> Sim<'a> {
 
     /// Kilobot ticks at the current step: 3.1 per step, accumulated fractionally.
     fn ticks(&self) -> f64 {
-        ((self.step * crate::units::TICKS_PER_SECOND as u64) / 10) as f64
+        ((self.step * u64::from(TICKS_PER_SECOND)) / u64::from(STEPS_PER_SECOND)) as f64
     }
 
     fn drive(&self, wheels: &mut [(f64, f64)], rng: &mut Stream) {
         let factor_sd = self.setup.noise.factor_sd;
         for (w, r) in wheels.iter_mut().zip(&self.robots) {
-            let (l, rt) = actual_speeds(r.motors, r.bias);
+            let (l, rt) = actual_speeds(r.motors, r.bias, self.setup.drive);
             *w = if factor_sd > 0.0 && r.motors != Motors::Stop {
                 let f = 1.0 + factor_sd * rng.normal();
                 (f * l, f * rt)

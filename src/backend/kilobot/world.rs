@@ -17,16 +17,25 @@
 //! - **Walls.** The arena [0, W] x [0, H] is closed by four 1 cm boxes outside it.
 
 use super::motion::{AXLE, Pose};
+use crate::ir::catalogue::kilobot::default_of;
 use rapier2d_f64::prelude::*;
 
+/// A Kilobot is 33 mm across.
 pub const BODY_RADIUS: f64 = 0.0165;
+/// The gap placement keeps beyond a body, m: 1 mm, so that no robot starts touching a wall
+/// and the fit checks leave a little room.
+pub const CLEARANCE: f64 = 0.001;
+/// The room one robot claims in lowering's fit checks (the uniform packing density and the
+/// outer ring's distance from the walls): its body plus [`CLEARANCE`], 17.5 mm.
+pub const PACKING_RADIUS: f64 = BODY_RADIUS + CLEARANCE;
 /// Distance from the body origin (axle midpoint) forward to the disc centre.
 pub const ECCENTRICITY: f64 = 0.0092;
 pub const MASS: f64 = 0.01;
 /// The force and torque caps of the ARGoS velocity-control joints.
 pub const MAX_FORCE: f64 = 0.001;
 pub const MAX_TORQUE: f64 = 0.001;
-const WALL_THICKNESS: f64 = 0.01;
+/// Walls are 1 cm boxes: the arena's lie outside it, internal ones centred on their segment.
+pub const WALL_THICKNESS: f64 = 0.01;
 
 /// The physical settings a scenario may change.
 #[derive(Clone, Debug, PartialEq)]
@@ -35,21 +44,29 @@ pub struct Physics {
     pub robot_friction: f64,
     /// Friction coefficient of a wall's shape.
     pub wall_friction: f64,
-    /// Physics sub-steps per 0.1 s control step (2: chosen by the Fig 3.8 MSD, see
-    /// BENCHMARKS.md; the `substeps` setting's default must agree).
+    /// Physics sub-steps per 0.1 s control step (default 2: chosen by the Fig 3.8 MSD, see
+    /// BENCHMARKS.md).
     pub substeps: u32,
     /// rapier's solver iterations per sub-step.
     pub solver_iterations: u32,
 }
 
-impl Default for Physics {
-    fn default() -> Self {
+impl Physics {
+    /// The physics from the `kilobot { ... }` values, looked up by setting name.
+    pub fn from_settings(value: impl Fn(&str) -> f64) -> Physics {
         Physics {
-            robot_friction: 0.7,
-            wall_friction: 0.1,
-            substeps: 2,
-            solver_iterations: 4,
+            robot_friction: value("friction"),
+            wall_friction: value("wall_friction"),
+            substeps: value("substeps") as u32,
+            solver_iterations: value("solver_iterations") as u32,
         }
+    }
+}
+
+impl Default for Physics {
+    /// The settings table's defaults.
+    fn default() -> Self {
+        Physics::from_settings(default_of)
     }
 }
 
@@ -75,8 +92,10 @@ pub struct World {
     substeps: u32,
 }
 
-/// The control step, s.
-pub const CONTROL_STEP: f64 = 0.1;
+/// Control steps per second, as in ARGoS.
+pub const STEPS_PER_SECOND: u32 = 10;
+/// The control step, s (0.1).
+pub const CONTROL_STEP: f64 = 1.0 / STEPS_PER_SECOND as f64;
 
 impl World {
     /// A world of `poses.len()` robots (poses of their origins) in a `width` x `height` arena.
@@ -275,26 +294,5 @@ fn add_walls(
             .restitution(0.0)
             .build();
         colliders.insert_with_parent(wall, body, bodies);
-    }
-}
-
-#[cfg(test)]
-mod settings_table {
-    use super::Physics;
-    use crate::ir::catalogue::kilobot::{SETTINGS, find};
-
-    #[test]
-    fn defaults_agree_with_the_world_and_lie_in_range() {
-        let p = Physics::default();
-        assert_eq!(find("substeps").unwrap().default, p.substeps as f64);
-        assert_eq!(
-            find("solver_iterations").unwrap().default,
-            p.solver_iterations as f64
-        );
-        assert_eq!(find("friction").unwrap().default, p.robot_friction);
-        assert_eq!(find("wall_friction").unwrap().default, p.wall_friction);
-        for s in SETTINGS {
-            assert!((s.min..=s.max).contains(&s.default), "{}", s.name);
-        }
     }
 }

@@ -1,7 +1,7 @@
 //! The `kilobot { name = value, ... }` settings of an experiment: every physical and ARK
 //! parameter a scenario may change, with its unit, default and valid range. The checker
-//! uses the table for unknown names and units, lowering for defaults and ranges; the
-//! back-end's world tests that the defaults agree with its own.
+//! uses the table for unknown names and units, lowering for defaults and ranges, and the
+//! back-end's `Default`s ([`default_of`]) for its physics, drive and noise.
 
 use super::Setting;
 use crate::units::Dim;
@@ -47,6 +47,24 @@ pub const SETTINGS: &[Setting] = &[
         max: 64.0,
         integer: true,
         what: "rapier solver iterations per physics sub-step",
+    },
+    Setting {
+        name: "speed",
+        dim: SPEED,
+        default: 0.01,
+        min: 0.0,
+        max: 0.1,
+        integer: false,
+        what: "forward speed of both wheels (1 cm/s, the thesis's calibration)",
+    },
+    Setting {
+        name: "turn_rate",
+        dim: Dim::RATE,
+        default: std::f64::consts::FRAC_PI_4,
+        min: 0.0,
+        max: 10.0,
+        integer: false,
+        what: "one-wheel turning rate, radians per second (0.785 /s = 45 degrees per second); navigation times its turns at 45 degrees per second whatever this is, as the thesis's code does",
     },
     Setting {
         name: "bias_mean",
@@ -133,4 +151,13 @@ pub const SETTINGS: &[Setting] = &[
 
 pub fn find(name: &str) -> Option<&'static Setting> {
     SETTINGS.iter().find(|s| s.name == name)
+}
+
+/// The default of the setting called `name`: the back-end's defaults are read from here, so
+/// each has this one home. Panics on a name the table does not have (a programming error).
+pub fn default_of(name: &str) -> f64 {
+    match find(name) {
+        Some(s) => s.default,
+        None => panic!("`{name}` is not a kilobot setting"),
+    }
 }

@@ -99,3 +99,25 @@ pub fn lookup(name: &str, span: Span) -> Result<&'static BackendInfo, Diagnostic
             .help(format!("{hint}available back-ends: {}", names()))
     })
 }
+
+#[cfg(test)]
+mod tests {
+    use super::CATALOGUE;
+
+    /// A default outside its own range, or a fractional default of a whole-number setting,
+    /// would make the back-end run a value no scenario could ask for.
+    #[test]
+    fn every_default_is_a_value_a_scenario_could_give() {
+        for b in CATALOGUE {
+            for (k, s) in b.settings.iter().enumerate() {
+                let at = format!("{} {}", b.name, s.name);
+                assert!((s.min..=s.max).contains(&s.default), "{at}");
+                assert!(!s.integer || s.default.fract() == 0.0, "{at}");
+                assert!(
+                    b.settings[..k].iter().all(|o| o.name != s.name),
+                    "{at} twice"
+                );
+            }
+        }
+    }
+}
