@@ -5,7 +5,7 @@
 
 use super::motion::Drive;
 use super::setup::*;
-use super::world::{PACKING_RADIUS, Physics};
+use super::world::{PACKING_RADIUS, Physics, Wall};
 use crate::ast::{self, MotionSpec, Placement as AstPlacement};
 use crate::diagnostic::Diagnostic;
 use crate::ir::Plan;
@@ -136,7 +136,7 @@ pub fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
     })
 }
 
-fn walls(lw: &mut Lowerer) -> Option<Vec<(f64, f64, f64, f64)>> {
+fn walls(lw: &mut Lowerer) -> Option<Vec<Wall>> {
     let specs = lw.model.experiment.world.walls.clone();
     let mut out = Vec::new();
     let mut ok = true;
@@ -144,7 +144,10 @@ fn walls(lw: &mut Lowerer) -> Option<Vec<(f64, f64, f64, f64)>> {
         let ends = [&w.from.0, &w.from.1, &w.to.0, &w.to.1].map(|e| lw.constant(e, "a wall end"));
         match ends {
             [Some(x0), Some(y0), Some(x1), Some(y1)] if (x1 - x0).hypot(y1 - y0) > 0.0 => {
-                out.push((x0, y0, x1, y1))
+                out.push(Wall {
+                    from: (x0, y0),
+                    to: (x1, y1),
+                })
             }
             [Some(_), Some(_), Some(_), Some(_)] => {
                 lw.error(

@@ -27,6 +27,15 @@ enum Goal {
     Resample { site: usize, cx: i32, cy: i32 },
 }
 
+/// Navigation's steering after a GPS fix: turn toward the goal until a tick, then forward.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Steer {
+    /// Turn counter-clockwise (left motor), else clockwise.
+    left: bool,
+    /// The Kilobot tick at which the turn ends and the robot drives forward.
+    turn_until: f64,
+}
+
 #[derive(Clone, Debug)]
 pub struct Robot {
     pub state: u32,
@@ -40,8 +49,8 @@ pub struct Robot {
     pub tx: Option<Message>,
     walk: Walk,
     goal: Option<Goal>,
-    /// Navigation: turning toward the goal until this tick, then forward.
-    steer: Option<(bool, f64)>,
+    /// Navigation's steering since the last GPS fix.
+    steer: Option<Steer>,
     last_update: f64,
     last_broadcast: f64,
     discovered: Option<(usize, f64)>,
@@ -287,8 +296,8 @@ impl Robot {
             }
             if self.goal.is_some() {
                 self.motors = match self.steer {
-                    Some((left, until)) if cx.ticks < until => turn(left),
-                    Some((_, _)) => Motors::Forward,
+                    Some(s) if cx.ticks < s.turn_until => turn(s.left),
+                    Some(_) => Motors::Forward,
                     None => self.motors,
                 };
                 return;
@@ -330,14 +339,18 @@ impl Robot {
         let bearing = ((gy - y) as f64).atan2((gx - x) as f64).to_degrees();
         let facing = heading as f64 * HEADING_STEP_DEGREES;
         let off = (bearing - facing + 180.0).rem_euclid(360.0) - 180.0;
-        if off.abs() <= NAV_STRAIGHT_ON_DEGREES {
-            self.steer = Some((true, cx.ticks));
+        self.steer = Some(if off.abs() <= NAV_STRAIGHT_ON_DEGREES {
+            // A turn that ends now: straight on.
+            Steer {
+                left: true,
+                turn_until: cx.ticks,
+            }
         } else {
-            self.steer = Some((
-                off > 0.0,
-                cx.ticks + off.abs() / NAV_DEGREES_PER_SECOND * NAV_TICKS_PER_SECOND,
-            ));
-        }
+            Steer {
+                left: off > 0.0,
+                turn_until: cx.ticks + off.abs() / NAV_DEGREES_PER_SECOND * NAV_TICKS_PER_SECOND,
+            }
+        });
     }
 }
 

@@ -3,7 +3,7 @@
 //! [`Program`] of the scenario's behaviour.
 
 use super::motion::Drive;
-use super::world::Physics;
+use super::world::{Physics, Wall};
 pub use crate::ir::program::*;
 pub use crate::ir::sites::{SiteEvent, SiteSpec};
 
@@ -30,8 +30,8 @@ pub struct Setup {
     pub program: Option<Program>,
     /// Record every robot's pose on this time grid (`track every`), s.
     pub track_every: Option<f64>,
-    /// Straight walls inside the arena: (x0, y0, x1, y1), m.
-    pub walls: Vec<(f64, f64, f64, f64)>,
+    /// Straight walls inside the arena.
+    pub walls: Vec<Wall>,
     /// Each run turns the sites about (x, y) by a random multiple of 2 pi / k.
     pub rotate_sites: Option<(f64, f64, u32)>,
 }

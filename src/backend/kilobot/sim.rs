@@ -94,7 +94,7 @@ fn uniform(setup: &Setup, margin: f64, rng: &mut Stream) -> Result<Vec<Pose>, Ru
         let on_wall = setup
             .walls
             .iter()
-            .any(|w| segment_distance((cx, cy), w) < BODY_RADIUS + WALL_GAP);
+            .any(|w| w.distance_to((cx, cy)) < BODY_RADIUS + WALL_GAP);
         let (kx, ky) = cell(cx, cy);
         let overlaps = || {
             (kx - 1..=kx + 1).any(|gx| {
@@ -123,18 +123,6 @@ fn uniform(setup: &Setup, margin: f64, rng: &mut Stream) -> Result<Vec<Pose>, Ru
 /// half the wall's thickness plus [`CLEARANCE`], 6 mm. (Kept as one sum: adding 5 mm and
 /// then 1 mm to the radius would round to a different last bit.)
 const WALL_GAP: f64 = WALL_THICKNESS / 2.0 + CLEARANCE;
-
-/// Distance from a point to a wall segment (x0, y0, x1, y1).
-fn segment_distance((px, py): (f64, f64), &(x0, y0, x1, y1): &(f64, f64, f64, f64)) -> f64 {
-    let (dx, dy) = (x1 - x0, y1 - y0);
-    let len2 = dx * dx + dy * dy;
-    let s = if len2 > 0.0 {
-        (((px - x0) * dx + (py - y0) * dy) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (px - x0 - s * dx).hypot(py - y0 - s * dy)
-}
 
 struct Sim<'a> {
     plan: &'a Plan,

@@ -37,6 +37,29 @@ pub const MAX_TORQUE: f64 = 0.001;
 /// Walls are 1 cm boxes: the arena's lie outside it, internal ones centred on their segment.
 pub const WALL_THICKNESS: f64 = 0.01;
 
+/// A straight wall inside the arena (`wall from (x, y) to (x, y)`), its ends in m: a box
+/// [`WALL_THICKNESS`] thick along the segment.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Wall {
+    pub from: (f64, f64),
+    pub to: (f64, f64),
+}
+
+impl Wall {
+    /// Distance from point `p` to the wall's centre line (the segment).
+    pub fn distance_to(&self, (px, py): (f64, f64)) -> f64 {
+        let ((x0, y0), (x1, y1)) = (self.from, self.to);
+        let (dx, dy) = (x1 - x0, y1 - y0);
+        let len2 = dx * dx + dy * dy;
+        let s = if len2 > 0.0 {
+            (((px - x0) * dx + (py - y0) * dy) / len2).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        (px - x0 - s * dx).hypot(py - y0 - s * dy)
+    }
+}
+
 /// The physical settings a scenario may change.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Physics {
@@ -103,20 +126,19 @@ impl World {
         World::with_walls(width, height, &[], poses, physics)
     }
 
-    /// As [`World::new`], with straight walls (x0, y0, x1, y1) inside the arena: 1 cm
-    /// thick boxes along the segments.
+    /// As [`World::new`], with straight walls inside the arena.
     pub fn with_walls(
         width: f64,
         height: f64,
-        walls: &[(f64, f64, f64, f64)],
+        walls: &[Wall],
         poses: &[Pose],
         physics: &Physics,
     ) -> World {
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
         add_walls(&mut bodies, &mut colliders, width, height, physics);
-        for &(x0, y0, x1, y1) in walls {
-            add_segment(&mut bodies, &mut colliders, (x0, y0), (x1, y1), physics);
+        for wall in walls {
+            add_wall(&mut bodies, &mut colliders, wall, physics);
         }
         let robots = poses
             .iter()
@@ -245,11 +267,10 @@ fn add_robot(
     handle
 }
 
-fn add_segment(
+fn add_wall(
     bodies: &mut RigidBodySet,
     colliders: &mut ColliderSet,
-    a: (f64, f64),
-    b: (f64, f64),
+    &Wall { from: a, to: b }: &Wall,
     physics: &Physics,
 ) {
     let (dx, dy) = (b.0 - a.0, b.1 - a.1);
