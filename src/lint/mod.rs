@@ -82,14 +82,14 @@ pub fn lint(checked: &Checked) -> Vec<Diagnostic> {
             .map_err(|e| out.extend(e))
             .ok()
     };
-    let cx = Context {
+    let linted = Context {
         checked,
         experiment: prepared.as_ref(),
     };
     for rule in REGISTRY {
         let allowed = checked.model.allowed.iter().any(|a| a.node == rule.code);
         if !allowed {
-            out.extend((rule.check)(&cx));
+            out.extend((rule.check)(&linted));
         }
     }
     diagnostic::normalise(&mut out);

@@ -17,8 +17,8 @@ use std::collections::BTreeSet;
 
 const SAMPLES: usize = 256;
 
-pub fn check(cx: &Context) -> Vec<Diagnostic> {
-    let Some(x) = cx.experiment else {
+pub fn check(linted: &Context) -> Vec<Diagnostic> {
+    let Some(x) = linted.experiment else {
         return vec![];
     };
     let mut reported = BTreeSet::new();

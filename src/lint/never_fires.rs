@@ -15,8 +15,8 @@ use crate::ir::{LoweredReaction, Plan};
 use crate::span::Span;
 use std::collections::BTreeMap;
 
-pub fn check(cx: &Context) -> Vec<Diagnostic> {
-    let Some(x) = cx.experiment else {
+pub fn check(linted: &Context) -> Vec<Diagnostic> {
+    let Some(x) = linted.experiment else {
         return vec![];
     };
     // For each source reaction: can any instance fire in any condition?

@@ -17,9 +17,9 @@
 use super::Context;
 use crate::diagnostic::Diagnostic;
 
-pub fn never_produced(cx: &Context) -> Vec<Diagnostic> {
+pub fn never_produced(linted: &Context) -> Vec<Diagnostic> {
     family_check(
-        cx,
+        linted,
         |d| d > 0,
         true,
         "SW105",
@@ -28,9 +28,9 @@ pub fn never_produced(cx: &Context) -> Vec<Diagnostic> {
     )
 }
 
-pub fn never_consumed(cx: &Context) -> Vec<Diagnostic> {
+pub fn never_consumed(linted: &Context) -> Vec<Diagnostic> {
     family_check(
-        cx,
+        linted,
         |d| d < 0,
         false,
         "SW106",
@@ -40,14 +40,14 @@ pub fn never_consumed(cx: &Context) -> Vec<Diagnostic> {
 }
 
 fn family_check(
-    cx: &Context,
+    linted: &Context,
     changes: fn(i64) -> bool,
     timed_counts: bool,
     code: &'static str,
     what: &str,
     label: &str,
 ) -> Vec<Diagnostic> {
-    let Some(x) = cx.experiment else {
+    let Some(x) = linted.experiment else {
         return vec![];
     };
     let Some(c) = x.conditions.first() else {
@@ -67,11 +67,11 @@ fn family_check(
             }
         }
     }
-    let model = &cx.checked.model;
+    let model = &linted.checked.model;
     model
         .species
         .iter()
-        .filter(|s| cx.checked.used.contains(&s.name.node))
+        .filter(|s| linted.checked.used.contains(&s.name.node))
         .filter(|s| {
             let prefix = format!("{}[", s.name.node);
             let members: Vec<usize> = (0..net.species.len())

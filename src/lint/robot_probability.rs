@@ -21,8 +21,8 @@ use crate::experiment::summary::num;
 const TIMES: usize = 64;
 const LEVELS: usize = 9;
 
-pub fn check(cx: &Context) -> Vec<Diagnostic> {
-    let Some(x) = cx.experiment else {
+pub fn check(linted: &Context) -> Vec<Diagnostic> {
+    let Some(x) = linted.experiment else {
         return vec![];
     };
     let mut out: Vec<Diagnostic> = Vec::new();

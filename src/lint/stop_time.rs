@@ -15,11 +15,18 @@ use crate::ast::BinaryOp;
 use crate::diagnostic::Diagnostic;
 use crate::ir::Ex;
 
-pub fn check(cx: &Context) -> Vec<Diagnostic> {
-    let Some(x) = cx.experiment else {
+pub fn check(linted: &Context) -> Vec<Diagnostic> {
+    let Some(x) = linted.experiment else {
         return vec![];
     };
-    let Some(span) = cx.checked.model.experiment.stop.as_ref().map(|e| e.span) else {
+    let Some(span) = linted
+        .checked
+        .model
+        .experiment
+        .stop
+        .as_ref()
+        .map(|e| e.span)
+    else {
         return vec![];
     };
     if !x

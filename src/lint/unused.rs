@@ -15,16 +15,16 @@ use super::Context;
 use crate::diagnostic::Diagnostic;
 
 /// Whether a definition at `span` is the scenario's own and unused.
-fn unused_here(cx: &Context, name: &crate::ast::Ident) -> bool {
-    let is_scenario = cx.checked.model.experiment.span.is_some();
-    is_scenario && name.span.file == 0 && !cx.checked.used.contains(&name.node)
+fn unused_here(linted: &Context, name: &crate::ast::Ident) -> bool {
+    let is_scenario = linted.checked.model.experiment.span.is_some();
+    is_scenario && name.span.file == 0 && !linted.checked.used.contains(&name.node)
 }
 
-pub fn parameters(cx: &Context) -> Vec<Diagnostic> {
-    let m = &cx.checked.model;
+pub fn parameters(linted: &Context) -> Vec<Diagnostic> {
+    let m = &linted.checked.model;
     m.params
         .iter()
-        .filter(|p| unused_here(cx, &p.name))
+        .filter(|p| unused_here(linted, &p.name))
         .map(|p| {
             Diagnostic::warning(
                 "SW101",
@@ -36,11 +36,11 @@ pub fn parameters(cx: &Context) -> Vec<Diagnostic> {
         .collect()
 }
 
-pub fn species(cx: &Context) -> Vec<Diagnostic> {
-    let m = &cx.checked.model;
+pub fn species(linted: &Context) -> Vec<Diagnostic> {
+    let m = &linted.checked.model;
     m.species
         .iter()
-        .filter(|s| !cx.checked.used.contains(&s.name.node))
+        .filter(|s| !linted.checked.used.contains(&s.name.node))
         .map(|s| {
             Diagnostic::warning(
                 "SW102",
@@ -54,12 +54,12 @@ pub fn species(cx: &Context) -> Vec<Diagnostic> {
         .collect()
 }
 
-pub fn definitions(cx: &Context) -> Vec<Diagnostic> {
-    let m = &cx.checked.model;
+pub fn definitions(linted: &Context) -> Vec<Diagnostic> {
+    let m = &linted.checked.model;
     let lets = m.lets.iter().map(|l| (&l.name, "value"));
     let fns = m.fns.iter().map(|f| (&f.name, "function"));
     lets.chain(fns)
-        .filter(|(n, _)| unused_here(cx, n))
+        .filter(|(n, _)| unused_here(linted, n))
         .map(|(n, kind)| {
             Diagnostic::warning("SW107", format!("{kind} `{}` is never used", n.node))
                 .at(n.span, format!("unused {kind}"))

@@ -29,8 +29,8 @@ pub const HEADING_CODES: i32 = 30;
 pub enum ArkMessage {
     /// The robot is on this site.
     Discovery(usize),
-    /// GPS cell (column, row from 0) and heading code (0..29, 12-degree steps).
-    Gps { cx: i32, cy: i32, heading: i32 },
+    /// GPS cell (column and row from 0) and heading code (0..29, 12-degree steps).
+    Gps { column: i32, row: i32, heading: i32 },
 }
 
 #[derive(Clone, Debug)]
@@ -99,8 +99,8 @@ impl Ark {
             self.last_gps[i] = t;
             let degrees = pose.theta.to_degrees().rem_euclid(360.0);
             return Some(ArkMessage::Gps {
-                cx: self.cell_of(pose.x),
-                cy: self.cell_of(pose.y),
+                column: self.cell_of(pose.x),
+                row: self.cell_of(pose.y),
                 heading: ((degrees / HEADING_STEP_DEGREES) as i32).min(HEADING_CODES - 1),
             });
         }

@@ -31,9 +31,9 @@ impl Grid {
         let nx = ((x1 - x0) / cell).floor() as i64 + 1;
         let ny = ((y1 - y0) / cell).floor() as i64 + 1;
         let cell_of = |(x, y): (f64, f64)| {
-            let cx = (((x - x0) / cell).floor() as i64).clamp(0, nx - 1);
-            let cy = (((y - y0) / cell).floor() as i64).clamp(0, ny - 1);
-            (cy * nx + cx) as u32
+            let cell_x = (((x - x0) / cell).floor() as i64).clamp(0, nx - 1);
+            let cell_y = (((y - y0) / cell).floor() as i64).clamp(0, ny - 1);
+            (cell_y * nx + cell_x) as u32
         };
         let cells: Vec<u32> = points.iter().map(|p| cell_of(*p)).collect();
         let mut starts = vec![0u32; (nx * ny) as usize + 1];
@@ -78,12 +78,12 @@ impl Grid {
         debug_assert!(radius <= self.cell);
         out.clear();
         let c = self.cells[i] as i64;
-        let (cx, cy) = (c % self.nx, c / self.nx);
+        let (cell_x, cell_y) = (c % self.nx, c / self.nx);
         let (px, py) = points[i];
-        for gy in (cy - 1).max(0)..=(cy + 1).min(self.ny - 1) {
+        for gy in (cell_y - 1).max(0)..=(cell_y + 1).min(self.ny - 1) {
             let row = gy * self.nx;
-            let a = self.starts[(row + (cx - 1).max(0)) as usize] as usize;
-            let b = self.starts[(row + (cx + 1).min(self.nx - 1)) as usize + 1] as usize;
+            let a = self.starts[(row + (cell_x - 1).max(0)) as usize] as usize;
+            let b = self.starts[(row + (cell_x + 1).min(self.nx - 1)) as usize + 1] as usize;
             for &j in &self.order[a..b] {
                 let (qx, qy) = points[j as usize];
                 if j as usize != i && (qx - px).powi(2) + (qy - py).powi(2) < radius * radius {

@@ -22,9 +22,9 @@ pub use crate::agents::decide::Message;
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum Goal {
     /// Go to this GPS cell, then resume exploring.
-    Away { cx: i32, cy: i32 },
+    Away { column: i32, row: i32 },
     /// Go to this site's cell and wait there for its discovery message.
-    Resample { site: usize, cx: i32, cy: i32 },
+    Resample { site: usize, column: i32, row: i32 },
 }
 
 /// Navigation's steering after a GPS fix: turn toward the goal until a tick, then forward.
@@ -114,36 +114,36 @@ impl Robot {
     /// One control step of the controller.
     pub fn step(
         &mut self,
-        cx: &Context,
+        ctx: &Context,
         ark: Option<ArkMessage>,
         inbox: impl Iterator<Item = Message>,
         rng: &mut Stream,
     ) {
-        let gps = self.receive(cx, ark, inbox, rng);
-        if let Some(p) = cx.program {
-            if cx.ticks > self.last_update + p.update_ticks {
+        let gps = self.receive(ctx, ark, inbox, rng);
+        if let Some(p) = ctx.program {
+            if ctx.ticks > self.last_update + p.update_ticks {
                 if !matches!(self.goal, Some(Goal::Resample { .. })) {
-                    self.last_update = cx.ticks;
-                    self.update(p, cx, rng);
+                    self.last_update = ctx.ticks;
+                    self.update(p, ctx, rng);
                 } else if p.listen_while_resampling {
-                    self.last_update = cx.ticks;
-                    self.update_social(p, cx, rng);
+                    self.last_update = ctx.ticks;
+                    self.update_social(p, ctx, rng);
                 }
             }
-            if cx.ticks > self.last_broadcast + p.broadcast_ticks {
-                self.last_broadcast = cx.ticks;
-                self.tx = decide::shares(p, self.state, self.estimate, &self.memory, cx.t, rng)
+            if ctx.ticks > self.last_broadcast + p.broadcast_ticks {
+                self.last_broadcast = ctx.ticks;
+                self.tx = decide::shares(p, self.state, self.estimate, &self.memory, ctx.t, rng)
                     .then(|| self.broadcast());
             }
         }
-        self.move_on(cx, gps, rng);
+        self.move_on(ctx, gps, rng);
     }
 
     /// Messages in: the ARK's first, then the neighbours' (the last one wins). Returns a GPS
     /// fix if one arrived.
     fn receive(
         &mut self,
-        cx: &Context,
+        ctx: &Context,
         ark: Option<ArkMessage>,
         inbox: impl Iterator<Item = Message>,
         rng: &mut Stream,
@@ -152,20 +152,20 @@ impl Robot {
         match ark {
             Some(ArkMessage::Discovery(site)) => {
                 // A robot at a site that has gone sees that it is not there: estimate 0.
-                let gone = cx.sites.gone(site);
+                let gone = ctx.sites.gone(site);
                 let q = if gone {
                     0.0
                 } else {
-                    decide::sense(cx.program, cx.sites.specs[site].quality, rng)
+                    decide::sense(ctx.program, ctx.sites.specs[site].quality, rng)
                 };
-                let own = cx.program.and_then(|p| p.state_site[self.state as usize]) == Some(site);
-                let reestimate = cx.program.is_some_and(|p| p.reestimate);
+                let own = ctx.program.and_then(|p| p.state_site[self.state as usize]) == Some(site);
+                let reestimate = ctx.program.is_some_and(|p| p.reestimate);
                 match self.goal {
                     Some(Goal::Resample { site: s, .. }) if s == site => {
                         self.estimate = q;
                         self.goal = None;
                         self.steer = None;
-                        self.go_away_after_resample(cx, site, rng);
+                        self.go_away_after_resample(ctx, site, rng);
                     }
                     _ if own && reestimate => self.estimate = q,
                     _ if !gone => self.discovered = Some((site, q)),
@@ -173,13 +173,13 @@ impl Robot {
                 }
             }
             Some(ArkMessage::Gps {
-                cx: x,
-                cy: y,
+                column: x,
+                row: y,
                 heading,
             }) => gps = Some((x, y, heading)),
             None => {}
         }
-        let listening = cx.program.is_some_and(|p| p.listen_while_resampling);
+        let listening = ctx.program.is_some_and(|p| p.listen_while_resampling);
         if matches!(self.goal, Some(Goal::Resample { .. })) && !listening {
             return gps;
         }
@@ -191,10 +191,10 @@ impl Robot {
 
     /// The decision update ([`decide`]); a rule taken on a message adopts the sender's
     /// estimate (second-hand), unless the robot goes to resample.
-    fn update(&mut self, p: &Program, cx: &Context, rng: &mut Stream) {
-        let view = self.view(cx, true);
+    fn update(&mut self, p: &Program, ctx: &Context, rng: &mut Stream) {
+        let view = self.view(ctx, true);
         if let Some(c) = decide::decide(p, &view, rng) {
-            self.take(p, &c, cx, rng);
+            self.take(p, &c, ctx, rng);
         }
         self.discovered = None;
         self.last_message = None;
@@ -202,17 +202,17 @@ impl Robot {
     }
 
     /// On the way to resample (`listen while resampling`): only the message rules.
-    fn update_social(&mut self, p: &Program, cx: &Context, rng: &mut Stream) {
-        let view = self.view(cx, false);
+    fn update_social(&mut self, p: &Program, ctx: &Context, rng: &mut Stream) {
+        let view = self.view(ctx, false);
         if let Some(c) = decide::decide_social(p, &view, rng) {
-            self.take(p, &c, cx, rng);
+            self.take(p, &c, ctx, rng);
         }
         self.discovered = None;
         self.last_message = None;
     }
 
     /// What the robot knows at an update (the site it found only when `with_found`).
-    fn view(&self, cx: &Context, with_found: bool) -> View<'_> {
+    fn view(&self, ctx: &Context, with_found: bool) -> View<'_> {
         View {
             state: self.state,
             estimate: self.estimate,
@@ -223,40 +223,40 @@ impl Robot {
                 .map(|(site, estimate)| Found { site, estimate }),
             heard: self.last_message,
             arrived: self.arrived,
-            t: cx.t,
-            quantum: cx.quantum,
+            t: ctx.t,
+            quantum: ctx.quantum,
         }
     }
 
-    fn take(&mut self, p: &Program, c: &Choice, cx: &Context, rng: &mut Stream) {
+    fn take(&mut self, p: &Program, c: &Choice, ctx: &Context, rng: &mut Stream) {
         let (r, estimate) = (&p.rules[c.rule], c.estimate);
-        decide::remember(p, c, &mut self.memory, cx.t);
+        decide::remember(p, c, &mut self.memory, ctx.t);
         self.state = r.to;
-        self.walk = self.walk.on_decision(cx.motion, r.to, cx.ticks, rng);
+        self.walk = self.walk.on_decision(ctx.motion, r.to, ctx.ticks, rng);
         let site = p.state_site[r.to as usize];
         self.estimate = decide::estimate_after(p, r.to, estimate);
         self.goal = None;
         self.steer = None;
         match r.after {
             Some(AfterSpec::GoAway(d)) => {
-                let from = site.map(|s| site_cell(cx, s));
-                self.goal = Some(away_goal(cx, d, from, rng));
+                let from = site.map(|s| site_cell(ctx, s));
+                self.goal = Some(away_goal(ctx, d, from, rng));
             }
             Some(AfterSpec::GoTo(x, y)) => {
-                let n = cx.gps_cells - 1;
+                let n = ctx.gps_cells - 1;
                 self.goal = Some(Goal::Away {
-                    cx: cell_of(x, cx.cell).clamp(0, n),
-                    cy: cell_of(y, cx.cell).clamp(0, n),
+                    column: cell_of(x, ctx.cell).clamp(0, n),
+                    row: cell_of(y, ctx.cell).clamp(0, n),
                 });
             }
             Some(AfterSpec::Resample) => {
                 if let Some(s) = site {
-                    let (x, y) = site_cell(cx, s);
+                    let (x, y) = site_cell(ctx, s);
                     self.estimate = 0.0;
                     self.goal = Some(Goal::Resample {
                         site: s,
-                        cx: x,
-                        cy: y,
+                        column: x,
+                        row: y,
                     });
                 }
             }
@@ -266,8 +266,8 @@ impl Robot {
 
     /// After resampling, a robot leaves the site as it does after a discovery, if the
     /// behaviour says how far.
-    fn go_away_after_resample(&mut self, cx: &Context, site: usize, rng: &mut Stream) {
-        let Some(p) = cx.program else {
+    fn go_away_after_resample(&mut self, ctx: &Context, site: usize, rng: &mut Stream) {
+        let Some(p) = ctx.program else {
             return;
         };
         let d = p.rules.iter().find_map(|r| match r.after {
@@ -275,7 +275,7 @@ impl Robot {
             _ => None,
         });
         if let Some(d) = d {
-            self.goal = Some(away_goal(cx, d, Some(site_cell(cx, site)), rng));
+            self.goal = Some(away_goal(ctx, d, Some(site_cell(ctx, site)), rng));
         }
     }
 
@@ -288,26 +288,26 @@ impl Robot {
 
     /// Motors and LED for the next step: navigation when the robot has a goal, the
     /// exploration walk otherwise.
-    fn move_on(&mut self, cx: &Context, gps: Option<(i32, i32, i32)>, rng: &mut Stream) {
+    fn move_on(&mut self, ctx: &Context, gps: Option<(i32, i32, i32)>, rng: &mut Stream) {
         if let Some(goal) = self.goal {
             self.led = RED;
             if let Some((x, y, heading)) = gps {
-                self.navigate(goal, (x, y, heading), cx, rng);
+                self.navigate(goal, (x, y, heading), ctx, rng);
             }
             if self.goal.is_some() {
                 self.motors = match self.steer {
-                    Some(s) if cx.ticks < s.turn_until => turn(s.left),
+                    Some(s) if ctx.ticks < s.turn_until => turn(s.left),
                     Some(_) => Motors::Forward,
                     None => self.motors,
                 };
                 return;
             }
         }
-        self.led = cx
+        self.led = ctx
             .program
             .and_then(|p| p.leds[self.state as usize])
             .unwrap_or([0, 0, 0]);
-        self.motors = self.walk.motors(cx.motion, cx.ticks, rng);
+        self.motors = self.walk.motors(ctx.motion, ctx.ticks, rng);
     }
 
     /// On a GPS fix: arrived, or head straight on, or turn toward the goal (MODELS.md §3).
@@ -315,11 +315,11 @@ impl Robot {
         &mut self,
         goal: Goal,
         (x, y, heading): (i32, i32, i32),
-        cx: &Context,
+        ctx: &Context,
         rng: &mut Stream,
     ) {
         let (gx, gy) = match goal {
-            Goal::Away { cx, cy } | Goal::Resample { cx, cy, .. } => (cx, cy),
+            Goal::Away { column, row } | Goal::Resample { column, row, .. } => (column, row),
         };
         if (x, y) == (gx, gy) {
             match goal {
@@ -327,7 +327,7 @@ impl Robot {
                     self.arrived = true;
                     self.goal = None;
                     self.steer = None;
-                    self.walk = self.walk.resume(cx.motion, cx.ticks, rng);
+                    self.walk = self.walk.resume(ctx.motion, ctx.ticks, rng);
                 }
                 Goal::Resample { .. } => {
                     self.steer = None;
@@ -343,12 +343,12 @@ impl Robot {
             // A turn that ends now: straight on.
             Steer {
                 left: true,
-                turn_until: cx.ticks,
+                turn_until: ctx.ticks,
             }
         } else {
             Steer {
                 left: off > 0.0,
-                turn_until: cx.ticks + off.abs() / NAV_DEGREES_PER_SECOND * NAV_TICKS_PER_SECOND,
+                turn_until: ctx.ticks + off.abs() / NAV_DEGREES_PER_SECOND * NAV_TICKS_PER_SECOND,
             }
         });
     }
@@ -370,16 +370,16 @@ fn cell_of(v: f64, cell: f64) -> i32 {
     (v / cell).ceil() as i32 - 1
 }
 
-fn site_cell(cx: &Context, site: usize) -> (i32, i32) {
-    let s = &cx.sites.specs[site];
-    (cell_of(s.x, cx.cell), cell_of(s.y, cx.cell))
+fn site_cell(ctx: &Context, site: usize) -> (i32, i32) {
+    let s = &ctx.sites.specs[site];
+    (cell_of(s.x, ctx.cell), cell_of(s.y, ctx.cell))
 }
 
 /// A random GPS cell more than `d` away from the cell `from` (the site the robot is at:
 /// it knows the site's position, not its own), drawn by rejection on the grid.
-fn away_goal(cx: &Context, d: f64, from: Option<(i32, i32)>, rng: &mut Stream) -> Goal {
-    let n = cx.gps_cells.max(1);
-    let min_cells = d / cx.cell;
+fn away_goal(ctx: &Context, d: f64, from: Option<(i32, i32)>, rng: &mut Stream) -> Goal {
+    let n = ctx.gps_cells.max(1);
+    let min_cells = d / ctx.cell;
     for _ in 0..1000 {
         let gx = (rng.uniform() * n as f64) as i32;
         let gy = (rng.uniform() * n as f64) as i32;
@@ -389,12 +389,12 @@ fn away_goal(cx: &Context, d: f64, from: Option<(i32, i32)>, rng: &mut Stream) -
         };
         if far {
             return Goal::Away {
-                cx: gx.min(n - 1),
-                cy: gy.min(n - 1),
+                column: gx.min(n - 1),
+                row: gy.min(n - 1),
             };
         }
     }
-    Goal::Away { cx: 0, cy: 0 }
+    Goal::Away { column: 0, row: 0 }
 }
 
 #[cfg(test)]

@@ -86,7 +86,7 @@ fn uniform(setup: &Setup, margin: f64, rng: &mut Stream) -> Result<Vec<Pose>, Ru
         if attempts > 1_000_000 + 1000 * setup.robots as u64 {
             return Err(error("could not place the swarm without overlaps"));
         }
-        let (cx, cy) = (
+        let (disc_x, disc_y) = (
             lo + rng.uniform() * (hx - lo),
             lo + rng.uniform() * (hy - lo),
         );
@@ -94,14 +94,14 @@ fn uniform(setup: &Setup, margin: f64, rng: &mut Stream) -> Result<Vec<Pose>, Ru
         let on_wall = setup
             .walls
             .iter()
-            .any(|w| w.distance_to((cx, cy)) < BODY_RADIUS + WALL_GAP);
-        let (kx, ky) = cell(cx, cy);
+            .any(|w| w.distance_to((disc_x, disc_y)) < BODY_RADIUS + WALL_GAP);
+        let (kx, ky) = cell(disc_x, disc_y);
         let overlaps = || {
             (kx - 1..=kx + 1).any(|gx| {
                 (ky - 1..=ky + 1).any(|gy| {
                     discs.get(&(gx, gy)).is_some_and(|v| {
                         v.iter()
-                            .any(|(x, y)| (x - cx).powi(2) + (y - cy).powi(2) < gap * gap)
+                            .any(|(x, y)| (x - disc_x).powi(2) + (y - disc_y).powi(2) < gap * gap)
                     })
                 })
             })
@@ -109,10 +109,10 @@ fn uniform(setup: &Setup, margin: f64, rng: &mut Stream) -> Result<Vec<Pose>, Ru
         if on_wall || overlaps() {
             continue;
         }
-        discs.entry((kx, ky)).or_default().push((cx, cy));
+        discs.entry((kx, ky)).or_default().push((disc_x, disc_y));
         poses.push(Pose {
-            x: cx - ECCENTRICITY * theta.cos(),
-            y: cy - ECCENTRICITY * theta.sin(),
+            x: disc_x - ECCENTRICITY * theta.cos(),
+            y: disc_y - ECCENTRICITY * theta.sin(),
             theta,
         });
     }
@@ -279,7 +279,7 @@ impl<'a> Sim<'a> {
     /// The ARK and every controller.
     fn control(&mut self, inbox: &[Vec<Message>], rng: &mut Stream) {
         let setup = self.setup;
-        let cx = Context {
+        let ctx = Context {
             program: setup.program.as_ref(),
             motion: &setup.motion,
             sites: &self.sites,
@@ -301,7 +301,7 @@ impl<'a> Sim<'a> {
             let before = robot.state;
             // At most 4 packets per step, the ARK's first.
             let room = ir::MAX_RX - usize::from(message.is_some());
-            robot.step(&cx, message, inbox[i].iter().take(room).copied(), rng);
+            robot.step(&ctx, message, inbox[i].iter().take(room).copied(), rng);
             if robot.state != before {
                 self.counts[before as usize] -= 1;
                 self.counts[robot.state as usize] += 1;
@@ -377,14 +377,14 @@ pub fn run_sites(setup: &Setup, rng: &mut Stream) -> Vec<SiteSpec> {
         // Checked at lowering to fit; a failure here would need an unlucky 10,000 draws.
         let _ = sites::place_random(&mut sites, setup.width, setup.height, false, rng);
     }
-    if let Some((cx, cy, k)) = setup.rotate_sites {
+    if let Some((centre_x, centre_y, k)) = setup.rotate_sites {
         let turn = ((rng.uniform() * k as f64) as u32).min(k - 1);
         let angle = turn as f64 * std::f64::consts::TAU / k as f64;
         let (s, c) = angle.sin_cos();
         for site in &mut sites {
-            let (dx, dy) = (site.x - cx, site.y - cy);
-            site.x = cx + c * dx - s * dy;
-            site.y = cy + s * dx + c * dy;
+            let (dx, dy) = (site.x - centre_x, site.y - centre_y);
+            site.x = centre_x + c * dx - s * dy;
+            site.y = centre_y + s * dx + c * dy;
         }
     }
     sites

@@ -112,9 +112,9 @@ impl Grid {
     }
 
     fn cell(&self, x: f64, y: f64) -> (usize, usize) {
-        let cx = ((x * self.per_x) as usize).min(self.nx - 1);
-        let cy = ((y * self.per_y) as usize).min(self.ny - 1);
-        (cx, cy)
+        let cell_x = ((x * self.per_x) as usize).min(self.nx - 1);
+        let cell_y = ((y * self.per_y) as usize).min(self.ny - 1);
+        (cell_x, cell_y)
     }
 
     /// Takes the points 0, 1, ... (position, and whether it is one of the points that
@@ -126,8 +126,8 @@ impl Grid {
         self.positions.clear();
         self.findable.clear();
         for (x, y, findable) in points {
-            let (cx, cy) = self.cell(x, y);
-            let c = cy * self.nx + cx;
+            let (cell_x, cell_y) = self.cell(x, y);
+            let c = cell_y * self.nx + cell_x;
             self.cells.push(c as u32);
             self.positions.push((x, y));
             self.findable.push(findable);
