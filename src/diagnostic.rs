@@ -201,20 +201,6 @@ pub fn render(sources: &SourceMap, diagnostics: &[Diagnostic], color: bool) -> S
     out
 }
 
-/// The one-line `file:line: severity[code]: message` form, used by tests and `--format short`.
-pub fn render_short(sources: &SourceMap, diagnostics: &[Diagnostic]) -> String {
-    let mut out = String::new();
-    for d in diagnostics {
-        let place = match d.primary_span() {
-            Some(s) => format!("{}:{}", sources.file(s.file).name, sources.line_of(s)),
-            None => "<scenario>".to_string(),
-        };
-        let sev = if d.is_error() { "error" } else { "warning" };
-        out.push_str(&format!("{place}: {sev}[{}]: {}\n", d.code, d.message));
-    }
-    out
-}
-
 /// "did you mean" for a misspelt name, among `candidates`.
 pub fn suggest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Option<String> {
     let limit = (name.chars().count() / 3).max(1);

@@ -1,6 +1,6 @@
 //! The standard library shipped inside the binary, so `import stdlib/...` works for an
 //! installed `swarm` with no source tree. Files on disk (`$SWARMLANG_STDLIB`, a `stdlib/`
-//! folder above the scenario, the crate's own) take precedence; `tests/stdlib.rs` checks
+//! folder above the scenario, the crate's own) take precedence; `tests/all/stdlib.rs` checks
 //! this table lists every file of `stdlib/` with its current text.
 
 /// (path under `stdlib/`, text)

@@ -7,7 +7,6 @@ mod lint;
 mod run;
 
 use clap::{Parser, Subcommand};
-use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -58,10 +57,4 @@ fn report(
         crate::diagnostic::render(sources, diagnostics, use_color())
     );
     crate::diagnostic::has_errors(diagnostics)
-}
-
-#[derive(clap::Args, Debug)]
-pub struct FileArg {
-    /// The scenario file
-    pub file: PathBuf,
 }

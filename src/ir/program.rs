@@ -1,7 +1,7 @@
 //! A behaviour compiled for agents (robots on the kilobot back-end, point agents on the
 //! points back-end): states, rules with compiled rate expressions, and how the agent
 //! shares, estimates and moves after a rule. Built by [`crate::lower`], run by
-//! [`super::decide`] and the back-ends.
+//! [`crate::agents::decide`] and the back-ends.
 
 use crate::ir::Ex;
 use crate::rng::Stream;
