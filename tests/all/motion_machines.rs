@@ -103,9 +103,13 @@ fn robots_stop_when_they_commit_and_show_their_state_colour() {
 
 /// `transition home: Away -> There on arrival rate 1` fires once a robot has reached the
 /// point it was sent to (`after leave go to`), and not before: on the kilobot back-end 8
-/// robots all end in `There` near the goal, and at every tracked time a robot in `There`
-/// is within 15 cm of it; on the points back-end (20 agents, walled 1 m arena) the same
-/// behaviour file sends every agent there too. A transition on arrival cannot run on ssa.
+/// robots all end in `There` near the goal, at every tracked second a robot in `There` is
+/// within 15 cm of it, and no
+/// robot is in `There` sooner than it could have driven from its start to the goal (with
+/// the seed's robots first there 2-4 times later than that bound, as they drive at about
+/// 1 cm/s and turn on the way); on the points back-end (20 agents, walled 1 m arena) the
+/// same behaviour file sends every agent there too. A transition on arrival cannot run on
+/// ssa.
 #[test]
 fn on_arrival_fires_when_the_goal_is_reached() {
     let behaviour = "behaviour b {\n  states Home = N, Away, There\n\
@@ -114,14 +118,13 @@ fn on_arrival_fires_when_the_goal_is_reached() {
                      robot {\n    update every 10 ticks\n    after leave go to (0.8 m, 0.8 m)\n  }\n}\n";
     let kilobot = format!(
         "param N = 8\n{behaviour}experiment {{\n  backend kilobot\n  arena 1 m by 1 m\n\
-         place uniform margin 5 cm\n  track every 10 s\n  stop when t >= 4 min\n\
+         place uniform margin 5 cm\n  track every 1 s\n  stop when t >= 4 min\n\
          replicates 1\n  seed 5\n}}\n"
     );
     let x = common::prepare_text("arrival_kilobot.swarm", &kilobot);
     let r = experiment::run(&x, 1, false).unwrap();
     let run = &r.runs[0][0];
     assert_eq!(run.final_state, vec![0, 0, 8], "every robot arrived");
-    let mut there_early = 0;
     for (t, robots) in &run.tracks {
         for (k, p) in robots.iter().enumerate() {
             if p.state == 2 {
@@ -130,11 +133,18 @@ fn on_arrival_fires_when_the_goal_is_reached() {
                     d < 0.15,
                     "robot {k} is There at t = {t} but {d:.3} m from the goal"
                 );
-                there_early += usize::from(*t < 120.0);
             }
         }
     }
-    assert!(there_early < 8 * 12, "robots arrived implausibly early");
+    for (k, start) in run.tracks[0].1.iter().enumerate() {
+        let arrived = run.tracks.iter().find(|(_, robots)| robots[k].state == 2);
+        let (t, _) = arrived.expect("every robot arrived");
+        let soonest = soonest_arrival((start.x, start.y), (0.8, 0.8));
+        assert!(
+            *t >= soonest,
+            "robot {k} is There at t = {t} s, before it could have driven there ({soonest:.1} s)"
+        );
+    }
     let points = format!(
         "param N = 20\n{behaviour}experiment {{\n  backend points\n  arena 1 m by 1 m\n\
          points {{ torus = 0 }}\n  stop when t >= 400 steps\n  replicates 1\n  seed 5\n}}\n"
@@ -158,4 +168,20 @@ fn on_arrival_fires_when_the_goal_is_reached() {
             .any(|d| d.message.contains("`on arrival` needs a robot back-end")),
         "{errors:?}"
     );
+}
+
+/// The earliest time a robot starting at `start` can have arrived at `goal` in a 1 m
+/// kilobot arena with the default settings. Arrival means the robot's GPS cell is the
+/// goal's, so it is then within a cell diagonal of the goal. And no robot's origin moves
+/// faster than the forward speed plus five standard deviations of a wheel's bias, 1.93 cm/s
+/// (faster takes a wheel 5 sd fast: probability 5e-6 for 16 wheels): a one-wheel turn moves
+/// it at half the turning wheel's 2 cm/s, and a pushed robot moves at most as fast as its
+/// pusher.
+fn soonest_arrival(start: (f64, f64), goal: (f64, f64)) -> f64 {
+    use swarmlang::backend::kilobot::{motion::Drive, setup::Noise};
+    use swarmlang::ir::catalogue::kilobot::default_of;
+    let cell = 1.0 / default_of("gps_cells");
+    let v_max = Drive::default().speed + 5.0 * Noise::default().bias_sd;
+    let d = (start.0 - goal.0).hypot(start.1 - goal.1);
+    (d - cell * 2f64.sqrt()).max(0.0) / v_max
 }
