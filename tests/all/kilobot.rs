@@ -432,3 +432,41 @@ fn the_speed_and_turn_rate_settings_drive_the_wheels() {
         "turned {turned} rad in 1 s"
     );
 }
+
+/// The lowering errors of a kilobot experiment in a 1 m arena with these entries.
+fn placement_errors(entries: &str) -> Vec<String> {
+    let text = format!(
+        "experiment {{\n  backend kilobot\n  arena 1 m by 1 m\n  {entries}\n\
+         stop when t >= 1 s\n}}\n"
+    );
+    let path = common::root().join("scenarios").join("fit_test.swarm");
+    let loaded = swarmlang::loader::load_source(&path, text).unwrap();
+    let checked = swarmlang::check::check(&loaded);
+    experiment::check_errors(&checked)
+        .into_iter()
+        .map(|d| d.message)
+        .collect()
+}
+
+/// The fit checks count each robot as `PACKING_RADIUS` (17.5 mm: body plus 1 mm), not the
+/// bare 16.5 mm body. Uniform placement takes at most 40 % of the arena: 0.4 / (pi 17.5^2
+/// mm^2) = 415.8 robots per square metre (467.7 with the body alone). Rings must keep the
+/// outer ring one packing radius inside the arena: rings [4, 8] radius r reach 2r, so r
+/// must be below (0.5 - 0.0175) / 2 = 24.125 cm (24.175 cm with the body alone).
+#[test]
+fn placement_fit_checks_count_robots_at_the_packing_radius() {
+    let crowded = |n: u32| placement_errors(&format!("robots {n}"));
+    assert_eq!(crowded(415), Vec::<String>::new());
+    assert!(
+        crowded(416)[0].contains("416 robots do not fit"),
+        "{:?}",
+        crowded(416)
+    );
+    let rings = |r: &str| placement_errors(&format!("robots 12\n  place rings [4, 8] radius {r}"));
+    assert_eq!(rings("24.1 cm"), Vec::<String>::new());
+    let outside = rings("24.15 cm");
+    assert!(
+        outside[0].contains("does not fit in the arena"),
+        "{outside:?}"
+    );
+}
