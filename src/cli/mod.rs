@@ -10,7 +10,6 @@ mod snapshot;
 mod test;
 
 use clap::{Parser, Subcommand};
-use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -68,10 +67,4 @@ fn report(
         crate::diagnostic::render(sources, diagnostics, use_color())
     );
     crate::diagnostic::has_errors(diagnostics)
-}
-
-#[derive(clap::Args, Debug)]
-pub struct FileArg {
-    /// The scenario file
-    pub file: PathBuf,
 }

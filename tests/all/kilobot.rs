@@ -4,10 +4,11 @@
 
 use crate::common;
 
-use swarmlang::backend::kilobot::motion::{Motors, Pose, WheelBias, actual_speeds};
+use swarmlang::backend::kilobot::motion::{Drive, Motors, Pose, WheelBias, actual_speeds};
 use swarmlang::backend::kilobot::setup::RuleTrigger;
 use swarmlang::backend::kilobot::world::{BODY_RADIUS, Physics, World, disc_centre};
 use swarmlang::experiment;
+use swarmlang::ir::TrackedRobot;
 use swarmlang::rng::Stream;
 
 /// A small CDCI swarm on robots: 50 robots in 1 m x 1 m (the thesis's density), options
@@ -95,7 +96,10 @@ fn a_crowded_box_keeps_bodies_apart_and_inside() {
                     [(rng.uniform() * 3.0) as usize % 3];
             }
         }
-        let wheels: Vec<(f64, f64)> = motors.iter().map(|m| actual_speeds(*m, bias)).collect();
+        let wheels: Vec<(f64, f64)> = motors
+            .iter()
+            .map(|m| actual_speeds(*m, bias, Drive::default()))
+            .collect();
         world.step(&wheels);
         world.poses(&mut out);
         for (i, p) in out.iter().enumerate() {
@@ -413,5 +417,76 @@ fn random_sites_that_cannot_fit_together_fail_the_run() {
         failure.error.message.contains("do not fit in the arena"),
         "{}",
         failure.error.message
+    );
+}
+
+/// The pose track of one noise-free robot in the middle of a 1 m arena for 10 s, with
+/// these `motion` and extra `kilobot { ... }` settings.
+fn one_robot_track(motion: &str, settings: &str) -> Vec<(f64, Vec<TrackedRobot>)> {
+    let text = format!(
+        "experiment {{\n  backend kilobot\n  arena 1 m by 1 m\n  robots 1\n\
+         place rings [1] radius 1 cm\n  motion {motion}\n\
+         kilobot {{ bias_mean = 0 mm/s, bias_sd = 0 mm/s, {settings} }}\n\
+         track every 1 s\n  stop when t >= 10 s\n  replicates 1\n}}\n"
+    );
+    let x = common::prepare_text("drive_settings.swarm", &text);
+    let r = experiment::run(&x, 1, false).unwrap();
+    r.runs[0][0].tracks.clone()
+}
+
+/// `kilobot { speed, turn_rate }` set the motor mapping: once up to speed (t = 5 s to 6 s),
+/// a noise-free robot driving straight covers `speed` in a second, twice the default's 1 cm,
+/// and one turning on one wheel turns by `turn_rate` (1 rad, not the default's 0.785).
+/// The tolerance, 2 %, is far above the drive's settling error and far below the change.
+#[test]
+fn the_speed_and_turn_rate_settings_drive_the_wheels() {
+    let straight = one_robot_track("straight", "speed = 2 cm/s");
+    let (a, b) = (&straight[5].1[0], &straight[6].1[0]);
+    let (moved, want) = ((b.x - a.x).hypot(b.y - a.y), 0.02);
+    assert!((moved - want).abs() < 0.02 * want, "moved {moved} m in 1 s");
+    let spin = one_robot_track("{\n    spin: turn left\n  }", "turn_rate = 1 /s");
+    let (a, b) = (&spin[5].1[0], &spin[6].1[0]);
+    let turned = (b.theta - a.theta).rem_euclid(std::f64::consts::TAU);
+    assert!(
+        (turned - 1.0).abs() < 0.02 * 1.0,
+        "turned {turned} rad in 1 s"
+    );
+}
+
+/// The lowering errors of a kilobot experiment in a 1 m arena with these entries.
+fn placement_errors(entries: &str) -> Vec<String> {
+    let text = format!(
+        "experiment {{\n  backend kilobot\n  arena 1 m by 1 m\n  {entries}\n\
+         stop when t >= 1 s\n}}\n"
+    );
+    let path = common::root().join("scenarios").join("fit_test.swarm");
+    let loaded = swarmlang::loader::load_source(&path, text).unwrap();
+    let checked = swarmlang::check::check(&loaded);
+    experiment::check_errors(&checked)
+        .into_iter()
+        .map(|d| d.message)
+        .collect()
+}
+
+/// The fit checks count each robot as `PACKING_RADIUS` (17.5 mm: body plus 1 mm), not the
+/// bare 16.5 mm body. Uniform placement takes at most 40 % of the arena: 0.4 / (pi 17.5^2
+/// mm^2) = 415.8 robots per square metre (467.7 with the body alone). Rings must keep the
+/// outer ring one packing radius inside the arena: rings [4, 8] radius r reach 2r, so r
+/// must be below (0.5 - 0.0175) / 2 = 24.125 cm (24.175 cm with the body alone).
+#[test]
+fn placement_fit_checks_count_robots_at_the_packing_radius() {
+    let crowded = |n: u32| placement_errors(&format!("robots {n}"));
+    assert_eq!(crowded(415), Vec::<String>::new());
+    assert!(
+        crowded(416)[0].contains("416 robots do not fit"),
+        "{:?}",
+        crowded(416)
+    );
+    let rings = |r: &str| placement_errors(&format!("robots 12\n  place rings [4, 8] radius {r}"));
+    assert_eq!(rings("24.1 cm"), Vec::<String>::new());
+    let outside = rings("24.15 cm");
+    assert!(
+        outside[0].contains("does not fit in the arena"),
+        "{outside:?}"
     );
 }

@@ -20,12 +20,17 @@ use super::motion::Pose;
 use crate::agents::sites::Sites;
 use crate::rng::Stream;
 
+/// A GPS message gives the robot's heading in whole steps of 12 degrees ...
+pub const HEADING_STEP_DEGREES: f64 = 12.0;
+/// ... coded 0..=29: 30 steps make the circle.
+pub const HEADING_CODES: i32 = 30;
+
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum ArkMessage {
     /// The robot is on this site.
     Discovery(usize),
-    /// GPS cell (column, row from 0) and heading code (0..29, 12-degree steps).
-    Gps { cx: i32, cy: i32, heading: i32 },
+    /// GPS cell (column and row from 0) and heading code (0..29, 12-degree steps).
+    Gps { column: i32, row: i32, heading: i32 },
 }
 
 #[derive(Clone, Debug)]
@@ -94,9 +99,9 @@ impl Ark {
             self.last_gps[i] = t;
             let degrees = pose.theta.to_degrees().rem_euclid(360.0);
             return Some(ArkMessage::Gps {
-                cx: self.cell_of(pose.x),
-                cy: self.cell_of(pose.y),
-                heading: ((degrees / 12.0) as i32).min(29),
+                column: self.cell_of(pose.x),
+                row: self.cell_of(pose.y),
+                heading: ((degrees / HEADING_STEP_DEGREES) as i32).min(HEADING_CODES - 1),
             });
         }
         None

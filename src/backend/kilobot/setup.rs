@@ -2,7 +2,8 @@
 //! swarm, placement, motion, physics, noise, IR, ARK, option sites) and the compiled robot
 //! [`Program`] of the scenario's behaviour.
 
-use super::world::Physics;
+use super::motion::Drive;
+use super::world::{Physics, Wall};
 pub use crate::ir::program::*;
 pub use crate::ir::sites::{SiteEvent, SiteSpec};
 
@@ -14,6 +15,7 @@ pub struct Setup {
     pub placement: Placement,
     pub motion: Motion,
     pub physics: Physics,
+    pub drive: Drive,
     pub noise: Noise,
     pub ir_range: f64,
     pub ir_drop: f64,
@@ -28,8 +30,8 @@ pub struct Setup {
     pub program: Option<Program>,
     /// Record every robot's pose on this time grid (`track every`), s.
     pub track_every: Option<f64>,
-    /// Straight walls inside the arena: (x0, y0, x1, y1), m.
-    pub walls: Vec<(f64, f64, f64, f64)>,
+    /// Straight walls inside the arena.
+    pub walls: Vec<Wall>,
     /// Each run turns the sites about (x, y) by a random multiple of 2 pi / k.
     pub rotate_sites: Option<(f64, f64, u32)>,
 }
@@ -102,11 +104,32 @@ pub struct MotionStep {
     pub then: Option<(f64, f64, usize)>,
 }
 
+/// The wheel noise of eq 3.1 ([`super::motion`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Noise {
+    /// Mean and standard deviation of each wheel's fixed speed bias, m/s.
     pub bias_mean: f64,
     pub bias_sd: f64,
+    /// Standard deviation of the per-step speed factor.
     pub factor_sd: f64,
+}
+
+impl Noise {
+    /// The noise from the `kilobot { ... }` values, looked up by setting name.
+    pub fn from_settings(value: impl Fn(&str) -> f64) -> Noise {
+        Noise {
+            bias_mean: value("bias_mean"),
+            bias_sd: value("bias_sd"),
+            factor_sd: value("factor_sd"),
+        }
+    }
+}
+
+impl Default for Noise {
+    /// The settings table's defaults (0.015 mm/s and 1.86 mm/s, no per-step factor).
+    fn default() -> Self {
+        Noise::from_settings(crate::ir::catalogue::kilobot::default_of)
+    }
 }
 
 #[cfg(test)]

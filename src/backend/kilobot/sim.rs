@@ -19,13 +19,16 @@ use super::motion::{Motors, Pose, WheelBias, actual_speeds};
 use super::placement::concentric_polygons;
 use super::robot::{Context, Message, Robot};
 use super::setup::{Placement, Setup, SiteSpec};
-use super::world::{BODY_RADIUS, CONTROL_STEP, ECCENTRICITY, World};
+use super::world::{
+    BODY_RADIUS, CLEARANCE, CONTROL_STEP, ECCENTRICITY, STEPS_PER_SECOND, WALL_THICKNESS, World,
+};
 use crate::agents::decide;
 use crate::agents::record::Recorder;
 use crate::agents::sites::{self, Sites};
 use crate::ir::Plan;
 use crate::ir::{RunError, RunResult, TrackedRobot};
 use crate::rng::Stream;
+use crate::units::TICKS_PER_SECOND;
 
 /// The observable column the back-end fills with the mean squared displacement (m^2).
 pub const MSD: &str = "msd";
@@ -83,7 +86,7 @@ fn uniform(setup: &Setup, margin: f64, rng: &mut Stream) -> Result<Vec<Pose>, Ru
         if attempts > 1_000_000 + 1000 * setup.robots as u64 {
             return Err(error("could not place the swarm without overlaps"));
         }
-        let (cx, cy) = (
+        let (disc_x, disc_y) = (
             lo + rng.uniform() * (hx - lo),
             lo + rng.uniform() * (hy - lo),
         );
@@ -91,14 +94,14 @@ fn uniform(setup: &Setup, margin: f64, rng: &mut Stream) -> Result<Vec<Pose>, Ru
         let on_wall = setup
             .walls
             .iter()
-            .any(|w| segment_distance((cx, cy), w) < BODY_RADIUS + 0.006);
-        let (kx, ky) = cell(cx, cy);
+            .any(|w| w.distance_to((disc_x, disc_y)) < BODY_RADIUS + WALL_GAP);
+        let (kx, ky) = cell(disc_x, disc_y);
         let overlaps = || {
             (kx - 1..=kx + 1).any(|gx| {
                 (ky - 1..=ky + 1).any(|gy| {
                     discs.get(&(gx, gy)).is_some_and(|v| {
                         v.iter()
-                            .any(|(x, y)| (x - cx).powi(2) + (y - cy).powi(2) < gap * gap)
+                            .any(|(x, y)| (x - disc_x).powi(2) + (y - disc_y).powi(2) < gap * gap)
                     })
                 })
             })
@@ -106,27 +109,20 @@ fn uniform(setup: &Setup, margin: f64, rng: &mut Stream) -> Result<Vec<Pose>, Ru
         if on_wall || overlaps() {
             continue;
         }
-        discs.entry((kx, ky)).or_default().push((cx, cy));
+        discs.entry((kx, ky)).or_default().push((disc_x, disc_y));
         poses.push(Pose {
-            x: cx - ECCENTRICITY * theta.cos(),
-            y: cy - ECCENTRICITY * theta.sin(),
+            x: disc_x - ECCENTRICITY * theta.cos(),
+            y: disc_y - ECCENTRICITY * theta.sin(),
             theta,
         });
     }
     Ok(poses)
 }
 
-/// Distance from a point to a wall segment (x0, y0, x1, y1).
-fn segment_distance((px, py): (f64, f64), &(x0, y0, x1, y1): &(f64, f64, f64, f64)) -> f64 {
-    let (dx, dy) = (x1 - x0, y1 - y0);
-    let len2 = dx * dx + dy * dy;
-    let s = if len2 > 0.0 {
-        (((px - x0) * dx + (py - y0) * dy) / len2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (px - x0 - s * dx).hypot(py - y0 - s * dy)
-}
+/// How far a placed disc keeps from an internal wall's centre line beyond its own radius:
+/// half the wall's thickness plus [`CLEARANCE`], 6 mm. (Kept as one sum: adding 5 mm and
+/// then 1 mm to the radius would round to a different last bit.)
+const WALL_GAP: f64 = WALL_THICKNESS / 2.0 + CLEARANCE;
 
 struct Sim<'a> {
     plan: &'a Plan,
@@ -233,13 +229,13 @@ impl<'a> Sim<'a> {
 
     /// Kilobot ticks at the current step: 3.1 per step, accumulated fractionally.
     fn ticks(&self) -> f64 {
-        ((self.step * crate::units::TICKS_PER_SECOND as u64) / 10) as f64
+        ((self.step * u64::from(TICKS_PER_SECOND)) / u64::from(STEPS_PER_SECOND)) as f64
     }
 
     fn drive(&self, wheels: &mut [(f64, f64)], rng: &mut Stream) {
         let factor_sd = self.setup.noise.factor_sd;
         for (w, r) in wheels.iter_mut().zip(&self.robots) {
-            let (l, rt) = actual_speeds(r.motors, r.bias);
+            let (l, rt) = actual_speeds(r.motors, r.bias, self.setup.drive);
             *w = if factor_sd > 0.0 && r.motors != Motors::Stop {
                 let f = 1.0 + factor_sd * rng.normal();
                 (f * l, f * rt)
@@ -284,7 +280,7 @@ impl<'a> Sim<'a> {
     /// The ARK and every controller.
     fn control(&mut self, inbox: &[Vec<Message>], rng: &mut Stream) {
         let setup = self.setup;
-        let cx = Context {
+        let ctx = Context {
             program: setup.program.as_ref(),
             motion: &setup.motion,
             sites: &self.sites,
@@ -306,7 +302,7 @@ impl<'a> Sim<'a> {
             let before = robot.state;
             // At most 4 packets per step, the ARK's first.
             let room = ir::MAX_RX - usize::from(message.is_some());
-            robot.step(&cx, message, inbox[i].iter().take(room).copied(), rng);
+            robot.step(&ctx, message, inbox[i].iter().take(room).copied(), rng);
             if robot.state != before {
                 self.counts[before as usize] -= 1;
                 self.counts[robot.state as usize] += 1;
@@ -372,14 +368,14 @@ pub fn run_sites(setup: &Setup, rng: &mut Stream) -> Result<Vec<SiteSpec>, RunEr
     if sites.iter().any(|s| s.random) {
         sites::place_random(&mut sites, setup.width, setup.height, false, rng)?;
     }
-    if let Some((cx, cy, k)) = setup.rotate_sites {
+    if let Some((centre_x, centre_y, k)) = setup.rotate_sites {
         let turn = ((rng.uniform() * k as f64) as u32).min(k - 1);
         let angle = turn as f64 * std::f64::consts::TAU / k as f64;
         let (s, c) = angle.sin_cos();
         for site in &mut sites {
-            let (dx, dy) = (site.x - cx, site.y - cy);
-            site.x = cx + c * dx - s * dy;
-            site.y = cy + s * dx + c * dy;
+            let (dx, dy) = (site.x - centre_x, site.y - centre_y);
+            site.x = centre_x + c * dx - s * dy;
+            site.y = centre_y + s * dx + c * dy;
         }
     }
     Ok(sites)
