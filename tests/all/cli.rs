@@ -135,3 +135,27 @@ fn out_refuses_the_current_directory() {
         "nothing was removed"
     );
 }
+
+/// `--force` replaces an earlier output directory, never one holding anything else: the
+/// user's file survives, and the refusal comes before any run.
+#[test]
+fn force_replaces_only_an_earlier_output_directory() {
+    let dir = std::env::temp_dir().join(format!("swarm-cli-force-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    std::fs::write(dir.join("thesis.tex"), "precious").unwrap();
+    let d = dir.to_str().unwrap();
+    let run = |extra: &[&str]| {
+        let mut args = vec!["run", "scenarios/ch4/fig4_7.swarm", "--replicates", "2", "--set", "strategy=3", "--set", "n=3", "--out", d];
+        args.extend_from_slice(extra);
+        swarm(&args)
+    };
+    let (code, _, err) = run(&["--force"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(err.contains("thesis.tex"), "{err}");
+    assert_eq!(std::fs::read_to_string(dir.join("thesis.tex")).unwrap(), "precious");
+    std::fs::remove_file(dir.join("thesis.tex")).unwrap();
+    assert_eq!(run(&[]).0, 0);
+    let (code, _, err) = run(&["--force"]);
+    assert_eq!(code, 0, "an earlier output is replaced: {err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -92,7 +92,9 @@ pub struct Provenance {
 }
 
 /// Check before running that `dir` can receive the results: it must not be (or contain)
-/// the current directory, must not be a file, and must be empty unless `force`.
+/// the current directory, must not be a file, and must be empty, or with `force` hold an
+/// earlier `swarm run --out` and nothing else (so `--force` never deletes a user's files);
+/// its parent must accept a new directory (found now, not after hours of runs).
 pub fn check_destination(dir: &Path, force: bool) -> Result<PathBuf, String> {
     let abs =
         std::path::absolute(dir).map_err(|e| format!("cannot resolve `{}`: {e}", dir.display()))?;
@@ -119,7 +121,37 @@ pub fn check_destination(dir: &Path, force: bool) -> Result<PathBuf, String> {
             dir.display()
         ));
     }
+    if non_empty && let Some(foreign) = not_written_by_swarm(&abs) {
+        return Err(format!(
+            "refusing to replace `{}`: `{foreign}` is not a file `swarm run --out` writes; --force only replaces an earlier output directory",
+            dir.display()
+        ));
+    }
+    probe_parent(&abs)?;
     Ok(abs)
+}
+
+/// The first entry of `dir` that is not one of swarm's output files, if any (a directory
+/// without a swarmlang manifest counts as foreign too).
+fn not_written_by_swarm(dir: &Path) -> Option<String> {
+    let entries = std::fs::read_dir(dir).ok()?;
+    for entry in entries.flatten() {
+        let name = entry.file_name().to_string_lossy().to_string();
+        let ours = FILES.iter().any(|f| f.name == name) && entry.path().is_file();
+        if !ours {
+            return Some(name);
+        }
+    }
+    let manifest = std::fs::read_to_string(dir.join("manifest.json")).unwrap_or_default();
+    (!manifest.contains("\"tool\": \"swarmlang\"")).then(|| "manifest.json".to_string())
+}
+
+/// Create and remove the temporary sibling the results will be written into.
+fn probe_parent(abs: &Path) -> Result<(), String> {
+    let tmp = temp_sibling(abs);
+    std::fs::create_dir_all(&tmp)
+        .and_then(|_| std::fs::remove_dir(&tmp))
+        .map_err(|e| format!("cannot write results beside `{}`: {e}", abs.display()))
 }
 
 /// `a/./b/../c` -> `a/c`, without touching the file system.
