@@ -145,14 +145,28 @@ fn force_replaces_only_an_earlier_output_directory() {
     std::fs::write(dir.join("thesis.tex"), "precious").unwrap();
     let d = dir.to_str().unwrap();
     let run = |extra: &[&str]| {
-        let mut args = vec!["run", "scenarios/ch4/fig4_7.swarm", "--replicates", "2", "--set", "strategy=3", "--set", "n=3", "--out", d];
+        let mut args = vec![
+            "run",
+            "scenarios/ch4/fig4_7.swarm",
+            "--replicates",
+            "2",
+            "--set",
+            "strategy=3",
+            "--set",
+            "n=3",
+            "--out",
+            d,
+        ];
         args.extend_from_slice(extra);
         swarm(&args)
     };
     let (code, _, err) = run(&["--force"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("thesis.tex"), "{err}");
-    assert_eq!(std::fs::read_to_string(dir.join("thesis.tex")).unwrap(), "precious");
+    assert_eq!(
+        std::fs::read_to_string(dir.join("thesis.tex")).unwrap(),
+        "precious"
+    );
     std::fs::remove_file(dir.join("thesis.tex")).unwrap();
     assert_eq!(run(&[]).0, 0);
     let (code, _, err) = run(&["--force"]);

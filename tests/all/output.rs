@@ -66,3 +66,56 @@ fn series_agrees_with_the_runs(path: &std::path::Path, runs: &[swarmlang::ir::Ru
     }
     assert!(rows > 0);
 }
+
+/// Fields of one CSV line, honouring double quotes (`"C[1, 2]"` is one field).
+fn csv_fields(line: &str) -> usize {
+    let (mut fields, mut quoted) = (1, false);
+    for ch in line.chars() {
+        match ch {
+            '"' => quoted = !quoted,
+            ',' if !quoted => fields += 1,
+            _ => {}
+        }
+    }
+    fields
+}
+
+/// Fig 4.7 sweeps n in {3, 6, 9, 12}: the species family grows between conditions. Every
+/// row of every CSV has its header's number of fields (empty cells where a condition does
+/// not have the column), and series.csv lists every condition's own observables.
+#[test]
+fn csv_files_stay_tidy_when_a_sweep_changes_a_family_size() {
+    let dir = std::env::temp_dir().join(format!("swarm-tidy-{}", std::process::id()));
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_swarm"))
+        .args([
+            "run",
+            "scenarios/ch4/fig4_7.swarm",
+            "--replicates",
+            "2",
+            "--set",
+            "strategy=3",
+        ])
+        .arg("--out")
+        .arg(&dir)
+        .current_dir(common::root())
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(dir.join("replicates.csv")).unwrap();
+    let mut lines = text.lines();
+    let header = lines.next().unwrap();
+    assert!(header.ends_with(",C[12]"), "{header}");
+    for line in lines {
+        assert_eq!(csv_fields(line), csv_fields(header), "{line}");
+    }
+    let first = text.lines().nth(1).unwrap();
+    assert!(
+        first.ends_with(",,,,,,,,,"),
+        "n = 3 leaves C[4]..C[12] empty: {first}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

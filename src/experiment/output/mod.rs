@@ -146,11 +146,11 @@ fn not_written_by_swarm(dir: &Path) -> Option<String> {
     (!manifest.contains("\"tool\": \"swarmlang\"")).then(|| "manifest.json".to_string())
 }
 
-/// Create and remove the temporary sibling the results will be written into.
+/// Create and remove a directory beside `abs`, as the results' temporary directory will be.
 fn probe_parent(abs: &Path) -> Result<(), String> {
-    let tmp = temp_sibling(abs);
-    std::fs::create_dir_all(&tmp)
-        .and_then(|_| std::fs::remove_dir(&tmp))
+    let probe = temp_sibling(abs).with_extension("probe");
+    std::fs::create_dir_all(&probe)
+        .and_then(|_| std::fs::remove_dir(&probe))
         .map_err(|e| format!("cannot write results beside `{}`: {e}", abs.display()))
 }
 
@@ -250,10 +250,31 @@ pub(super) fn swept_values(c: &super::Condition) -> String {
         .collect()
 }
 
-/// The observables' names (every condition has the same).
+/// The observables' names over every condition, in order of first appearance: a sweep
+/// may change a family's size (`n in [3, 6]` records `C[1]`..`C[6]` only where n = 6), so
+/// the header is the union and a condition leaves the columns it lacks empty.
 pub(super) fn observable_names(x: &Experiment) -> Vec<&str> {
-    x.conditions
-        .first()
-        .map(|c| c.plan.observables.iter().map(|(n, _)| n.as_str()).collect())
-        .unwrap_or_default()
+    let mut names: Vec<&str> = vec![];
+    for c in &x.conditions {
+        for (n, _) in &c.plan.observables {
+            if !names.contains(&n.as_str()) {
+                names.push(n);
+            }
+        }
+    }
+    names
+}
+
+/// A row's observable cells under the union header `names`: `,value` where the condition
+/// records the column, `,` where it does not.
+pub(super) fn cells(c: &super::Condition, names: &[&str], values: &[f64]) -> String {
+    names
+        .iter()
+        .map(
+            |name| match c.plan.observables.iter().position(|(n, _)| n == name) {
+                Some(j) => format!(",{}", values[j]),
+                None => ",".to_string(),
+            },
+        )
+        .collect()
 }

@@ -2,7 +2,7 @@
 //! final observables.
 
 use super::Inputs;
-use super::{field, observable_names, swept_header, swept_values};
+use super::{cells, field, observable_names, swept_header, swept_values};
 use crate::experiment::Experiment;
 use crate::experiment::Results;
 use crate::experiment::summary::outcome_names;
@@ -25,7 +25,7 @@ fn replicates_csv(x: &Experiment, r: &Results) -> String {
     for (c, runs) in x.conditions.iter().zip(&r.runs) {
         let names = outcome_names(c);
         for (k, run) in runs.iter().enumerate() {
-            let vals: String = run.final_values.iter().map(|v| format!(",{v}")).collect();
+            let vals = cells(c, &obs, &run.final_values);
             let _ = writeln!(
                 out,
                 "{}{},{k},{},{},{}{vals}",

@@ -2,7 +2,7 @@
 //! standard deviation and 95 % interval (when the experiment samples).
 
 use super::Inputs;
-use super::{field, observable_names, swept_header, swept_values};
+use super::{field, swept_header, swept_values};
 use crate::experiment::Experiment;
 use crate::experiment::Results;
 use std::fmt::Write as _;
@@ -16,7 +16,6 @@ pub fn write(o: &Inputs) -> String {
 /// standard deviation and a 95 % interval for the mean (normal approximation; the
 /// thesis's bands), and the number of runs.
 fn series_csv(x: &Experiment, r: &Results) -> String {
-    let obs = observable_names(x);
     let mut out = format!(
         "condition{},time,observable,runs,mean,sd,ci_low,ci_high\n",
         swept_header(x)
@@ -27,7 +26,8 @@ fn series_csv(x: &Experiment, r: &Results) -> String {
             let rows: Vec<&(f64, Vec<f64>)> =
                 runs.iter().filter_map(|run| run.samples.get(k)).collect();
             let time = rows[0].0;
-            for (j, name) in obs.iter().enumerate() {
+            // Long format: each condition lists its own observables.
+            for (j, (name, _)) in c.plan.observables.iter().enumerate() {
                 let values: Vec<f64> = rows.iter().map(|(_, v)| v[j]).collect();
                 let Some(m) = crate::experiment::stats::moments(&values) else {
                     continue;

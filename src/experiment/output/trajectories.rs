@@ -2,7 +2,7 @@
 //! samples).
 
 use super::Inputs;
-use super::{field, observable_names, swept_header, swept_values};
+use super::{cells, field, observable_names, swept_header, swept_values};
 use crate::experiment::Experiment;
 use crate::experiment::Results;
 use std::fmt::Write as _;
@@ -24,7 +24,7 @@ fn trajectories_csv(x: &Experiment, r: &Results) -> String {
     for (c, runs) in x.conditions.iter().zip(&r.runs) {
         for (k, run) in runs.iter().enumerate() {
             for (t, vals) in &run.samples {
-                let vals: String = vals.iter().map(|v| format!(",{v}")).collect();
+                let vals = cells(c, &obs, vals);
                 let _ = writeln!(out, "{}{},{k},{t}{vals}", c.index + 1, swept_values(c));
             }
         }
