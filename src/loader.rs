@@ -26,20 +26,15 @@ pub struct Loaded {
     pub units: Vec<Unit>,
 }
 
-/// Where `stdlib/...` imports are looked up on disk: `$SWARMLANG_STDLIB`, then a `stdlib/`
-/// folder in an ancestor of the importing file. Failing both, the copy embedded in the
-/// binary ([`crate::stdlib`]) is used.
-fn stdlib_roots(importer: &Path) -> Vec<PathBuf> {
-    let mut roots = Vec::new();
-    if let Ok(dir) = std::env::var("SWARMLANG_STDLIB") {
-        roots.push(PathBuf::from(dir));
-    }
-    let mut dir = importer.parent().map(Path::to_path_buf);
-    while let Some(d) = dir {
-        roots.push(d.join("stdlib"));
-        dir = d.parent().map(Path::to_path_buf);
-    }
-    roots
+/// Where `stdlib/...` imports are looked up on disk: only in `$SWARMLANG_STDLIB`, when the
+/// user sets it. Otherwise the copy embedded in the binary ([`crate::stdlib`]) is used, so a
+/// library module means the same wherever the scenario or the working directory is (a
+/// `stdlib/` folder that happens to lie above them is not consulted).
+fn stdlib_roots() -> Vec<PathBuf> {
+    std::env::var_os("SWARMLANG_STDLIB")
+        .map(PathBuf::from)
+        .into_iter()
+        .collect()
 }
 
 fn resolve(importer: &Path, module: &str) -> Vec<PathBuf> {
@@ -49,10 +44,7 @@ fn resolve(importer: &Path, module: &str) -> Vec<PathBuf> {
         format!("{module}.swarm")
     };
     if let Some(rest) = with_ext.strip_prefix("stdlib/") {
-        stdlib_roots(importer)
-            .into_iter()
-            .map(|r| r.join(rest))
-            .collect()
+        stdlib_roots().into_iter().map(|r| r.join(rest)).collect()
     } else {
         vec![importer.parent().unwrap_or(Path::new(".")).join(with_ext)]
     }

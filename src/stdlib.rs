@@ -1,7 +1,7 @@
 //! The standard library shipped inside the binary, so `import stdlib/...` works for an
-//! installed `swarm` with no source tree. Files on disk (`$SWARMLANG_STDLIB`, a `stdlib/`
-//! folder above the scenario, the crate's own) take precedence; `tests/all/stdlib.rs` checks
-//! this table lists every file of `stdlib/` with its current text.
+//! installed `swarm` with no source tree, and means the same from any folder. Only
+//! `$SWARMLANG_STDLIB`, when set, takes precedence; `tests/all/stdlib.rs` checks this table
+//! lists every file of `stdlib/` with its current text.
 //! Front end: may import the foundation.
 
 /// (path under `stdlib/`, text)

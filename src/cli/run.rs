@@ -109,6 +109,11 @@ pub fn execute(a: RunArgs) -> i32 {
         let prov = output::Provenance {
             scenario: a.file.display().to_string(),
             scenario_hash: hash_sources(&sources),
+            sources: sources
+                .files()
+                .iter()
+                .map(|f| (f.path.display().to_string(), sha256(&f.text)))
+                .collect(),
             command: std::env::args().collect(),
             threads: if a.threads == 0 {
                 rayon::current_num_threads()
@@ -129,6 +134,15 @@ pub fn execute(a: RunArgs) -> i32 {
 fn fail(sources: &crate::source::SourceMap, diagnostics: &[crate::diagnostic::Diagnostic]) -> i32 {
     report(sources, diagnostics);
     EXIT_FAILURE
+}
+
+/// The SHA-256 of a file's text, in hex (what `sha256sum` prints for it).
+fn sha256(text: &str) -> String {
+    use sha2::{Digest, Sha256};
+    Sha256::digest(text.as_bytes())
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
 }
 
 fn hash_sources(sources: &crate::source::SourceMap) -> String {

@@ -77,6 +77,22 @@ fn run_writes_csv_and_a_manifest_and_refuses_to_overwrite() {
         serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
     assert_eq!(manifest["seed"], 2019);
     assert_eq!(manifest["scenario_sha256"].as_str().unwrap().len(), 64);
+    // Each source with where it resolved and its own SHA-256 (the built-in library's too).
+    let sources = manifest["sources"].as_array().unwrap();
+    assert!(sources.len() >= 2, "{sources:?}");
+    assert!(
+        sources[1]["path"]
+            .as_str()
+            .unwrap()
+            .starts_with("<swarmlang>/stdlib/")
+    );
+    let text = std::fs::read_to_string(common::root().join("scenarios/ch4/fig4_7.swarm")).unwrap();
+    use sha2::Digest;
+    let own: String = sha2::Sha256::digest(text.as_bytes())
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect();
+    assert_eq!(sources[0]["sha256"], own.as_str());
     assert_eq!(manifest["conditions"][0]["parameters"]["strategy"], 3.0);
     let (code, _, err) = swarm(&args);
     assert_eq!(code, 2, "refused before running");

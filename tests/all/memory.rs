@@ -149,6 +149,7 @@ fn tracked_memory_is_written_to_positions_csv() {
     let prov = experiment::output::Provenance {
         scenario: "memory_csv.swarm".into(),
         scenario_hash: "h".into(),
+        sources: vec![],
         command: vec![],
         threads: 1,
     };

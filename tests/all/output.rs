@@ -20,6 +20,7 @@ fn a_failure_while_writing_removes_the_partial_output() {
     let prov = output::Provenance {
         scenario: "s".into(),
         scenario_hash: "h".into(),
+        sources: vec![],
         command: vec![],
         threads: 1,
     };

@@ -43,3 +43,34 @@ fn a_scenario_outside_the_tree_imports_the_embedded_stdlib() {
     assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A `stdlib/` folder that happens to lie beside a scenario (or in the working directory)
+/// does not change what `import stdlib/...` means: the built-in library is used, for the
+/// scenario's imports and for the library's own.
+#[test]
+fn a_stray_stdlib_folder_does_not_shadow_the_built_in_library() {
+    let dir = std::env::temp_dir().join(format!("swarm-stray-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("stdlib/decision")).unwrap();
+    std::fs::write(
+        dir.join("stdlib/decision/cdci_model.swarm"),
+        "param kappa = \"not a model\"\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("stdlib/decision/cdci.swarm"), "param broken = \n").unwrap();
+    let path = dir.join("scenario.swarm");
+    let text = "import stdlib/decision/cdci with { n = 3 }\nexperiment {\n stop when t >= 1 s\n}\n";
+    let loaded =
+        swarmlang::loader::load_source(&path, text.into()).unwrap_or_else(|(_, e)| panic!("{e:?}"));
+    let names: Vec<String> = loaded
+        .sources
+        .files()
+        .iter()
+        .skip(1)
+        .map(|f| f.path.display().to_string())
+        .collect();
+    assert!(
+        !names.is_empty() && names.iter().all(|n| n.starts_with("<swarmlang>/stdlib/")),
+        "{names:?}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

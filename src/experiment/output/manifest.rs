@@ -25,6 +25,7 @@ fn manifest(x: &Experiment, prov: &Provenance) -> String {
         "version": env!("CARGO_PKG_VERSION"),
         "scenario": prov.scenario,
         "scenario_sha256": prov.scenario_hash,
+        "sources": prov.sources.iter().map(|(path, sha)| json!({"path": path, "sha256": sha})).collect::<Vec<_>>(),
         "command": prov.command,
         "backend": x.settings.backend.name,
         "seed": x.settings.seed,

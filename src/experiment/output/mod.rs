@@ -87,6 +87,9 @@ pub struct Provenance {
     pub scenario: String,
     /// SHA-256 of every source file (root and imports), in load order.
     pub scenario_hash: String,
+    /// Every source file as loaded (root first, then imports): where it resolved to
+    /// (a path, or `<swarmlang>/stdlib/...` for the built-in library) and its own SHA-256.
+    pub sources: Vec<(String, String)>,
     pub command: Vec<String>,
     pub threads: usize,
 }
