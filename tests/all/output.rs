@@ -120,3 +120,24 @@ fn csv_files_stay_tidy_when_a_sweep_changes_a_family_size() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// One run has no spread: series.csv leaves its sd and interval empty.
+#[test]
+fn a_single_run_has_an_empty_spread_in_series_csv() {
+    let path = common::root().join("tests/validation/immigration_death.swarm");
+    let (x, r) = common::run(&path, &[], Some(1), 1);
+    let summaries = summary::summarise_all(&x, &r);
+    let dest = std::env::temp_dir().join(format!("swarm-single-{}", std::process::id()));
+    let prov = output::Provenance {
+        scenario: "s".into(),
+        scenario_hash: "h".into(),
+        sources: vec![],
+        command: vec![],
+        threads: 1,
+    };
+    output::write_all(&dest, false, &x, &r, &summaries, &prov).unwrap();
+    let series = std::fs::read_to_string(dest.join("series.csv")).unwrap();
+    let row = series.lines().nth(2).unwrap();
+    assert!(row.ends_with(",,,"), "no sd, ci_low or ci_high: {row}");
+    std::fs::remove_dir_all(&dest).unwrap();
+}

@@ -268,6 +268,24 @@ pub(super) fn observable_names(x: &Experiment) -> Vec<&str> {
     names
 }
 
+/// A time as written: the grid's decimal value. Grid times are k * every in binary floating
+/// point (3 * 0.1 = 0.30000000000000004); 13 significant digits give back the decimal.
+pub(super) fn time_cell(t: f64) -> String {
+    format!("{t:.12e}")
+        .parse::<f64>()
+        .map_or_else(|_| t.to_string(), |v| v.to_string())
+}
+
+/// A value as written: empty when it is not a finite number (NaN, infinity), so CSV
+/// readers see a missing value rather than a string.
+pub(super) fn value_cell(v: f64) -> String {
+    if v.is_finite() {
+        v.to_string()
+    } else {
+        String::new()
+    }
+}
+
 /// A row's observable cells under the union header `names`: `,value` where the condition
 /// records the column, `,` where it does not.
 pub(super) fn cells(c: &super::Condition, names: &[&str], values: &[f64]) -> String {
@@ -275,9 +293,29 @@ pub(super) fn cells(c: &super::Condition, names: &[&str], values: &[f64]) -> Str
         .iter()
         .map(
             |name| match c.plan.observables.iter().position(|(n, _)| n == name) {
-                Some(j) => format!(",{}", values[j]),
+                Some(j) => format!(",{}", value_cell(values[j])),
                 None => ",".to_string(),
             },
         )
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{time_cell, value_cell};
+
+    #[test]
+    fn grid_times_are_written_as_their_decimal_values() {
+        assert_eq!(time_cell(3.0 * 0.1), "0.3");
+        assert_eq!(time_cell(7.0 * 0.1), "0.7");
+        assert_eq!(time_cell(12000.5), "12000.5");
+        assert_eq!(time_cell(1e-10 * 3.0), "0.0000000003");
+    }
+
+    #[test]
+    fn values_that_are_not_numbers_are_empty_cells() {
+        assert_eq!(value_cell(f64::NAN), "");
+        assert_eq!(value_cell(f64::INFINITY), "");
+        assert_eq!(value_cell(2.5), "2.5");
+    }
 }

@@ -2,7 +2,7 @@
 //! standard deviation and 95 % interval (when the experiment samples).
 
 use super::Inputs;
-use super::{field, swept_header, swept_values};
+use super::{field, swept_header, swept_values, time_cell, value_cell};
 use crate::experiment::Experiment;
 use crate::experiment::Results;
 use std::fmt::Write as _;
@@ -14,7 +14,8 @@ pub fn write(o: &Inputs) -> String {
 
 /// Per condition, sampling time and observable: the mean over the runs still going, its
 /// standard deviation and a 95 % interval for the mean (normal approximation; the
-/// thesis's bands), and the number of runs.
+/// thesis's bands), and the number of runs. One run has no spread: its sd and interval
+/// are empty, not a zero-width band; non-finite values are left out of the statistics.
 fn series_csv(x: &Experiment, r: &Results) -> String {
     let mut out = format!(
         "condition{},time,observable,runs,mean,sd,ci_low,ci_high\n",
@@ -28,25 +29,40 @@ fn series_csv(x: &Experiment, r: &Results) -> String {
             let time = rows[0].0;
             // Long format: each condition lists its own observables.
             for (j, (name, _)) in c.plan.observables.iter().enumerate() {
-                let values: Vec<f64> = rows.iter().map(|(_, v)| v[j]).collect();
+                let values: Vec<f64> = rows
+                    .iter()
+                    .map(|(_, v)| v[j])
+                    .filter(|v| v.is_finite())
+                    .collect();
                 let Some(m) = crate::experiment::stats::moments(&values) else {
                     continue;
                 };
-                let half = 1.96 * m.sd / (values.len() as f64).sqrt();
+                let spread = match values.len() {
+                    1 => ",,,".to_string(),
+                    n => {
+                        let half = 1.96 * m.sd / (n as f64).sqrt();
+                        let end = |v: f64| value_cell(exact_zero(v, m.mean.abs() + half));
+                        format!(",{},{},{}", m.sd, end(m.mean - half), end(m.mean + half))
+                    }
+                };
                 let _ = writeln!(
                     out,
-                    "{}{},{time},{},{},{},{},{},{}",
+                    "{}{},{},{},{},{}{spread}",
                     c.index + 1,
                     swept_values(c),
+                    time_cell(time),
                     field(name),
                     values.len(),
                     m.mean,
-                    m.sd,
-                    m.mean - half,
-                    m.mean + half
                 );
             }
         }
     }
     out
+}
+
+/// A difference of nearly equal numbers (mean - half-width when every run agrees) is
+/// rounding noise below 1e-12 of the numbers' scale: write it as 0.
+fn exact_zero(v: f64, scale: f64) -> f64 {
+    if v.abs() <= 1e-12 * scale { 0.0 } else { v }
 }

@@ -2,7 +2,7 @@
 //! samples).
 
 use super::Inputs;
-use super::{cells, field, observable_names, swept_header, swept_values};
+use super::{cells, field, observable_names, swept_header, swept_values, time_cell};
 use crate::experiment::Experiment;
 use crate::experiment::Results;
 use std::fmt::Write as _;
@@ -25,6 +25,7 @@ fn trajectories_csv(x: &Experiment, r: &Results) -> String {
         for (k, run) in runs.iter().enumerate() {
             for (t, vals) in &run.samples {
                 let vals = cells(c, &obs, vals);
+                let t = time_cell(*t);
                 let _ = writeln!(out, "{}{},{k},{t}{vals}", c.index + 1, swept_values(c));
             }
         }
