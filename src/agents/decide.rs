@@ -10,7 +10,7 @@
 //!
 //! - Default order (the thesis's CDCI code): the spontaneous and individual rules share
 //!   the first draw; if none fires, the social rules draw.
-//! - `combine by coin` (the weighted voter model, MODELS.md section 5.1): the individual
+//! - `combine by coin` (the weighted voter model, thesis ch. 5): the individual
 //!   rules draw; a message heard is a social candidate; when there are both, a fair coin
 //!   picks which one the agent considers (the social one may leave it unchanged, when the
 //!   sender shares its opinion). Only if nothing changed do the spontaneous rules draw

@@ -1,5 +1,5 @@
 //! The simulated ARK (augmented reality for Kilobots), as the thesis's ch. 4 loop function
-//! runs it (MODELS.md §2.1): each control step, after physics, it reads every robot's
+//! runs it (thesis ch. 3): each control step, after physics, it reads every robot's
 //! tracked origin and LED and may send the robot one message.
 //!
 //! - **Encounters.** A robot whose origin is strictly inside one or more option sites has

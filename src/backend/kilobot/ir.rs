@@ -1,4 +1,4 @@
-//! Kilobot infrared messaging for one control step (MODELS.md §1, the ARGoS medium): every
+//! Kilobot infrared messaging for one control step (thesis ch. 3, the ARGoS medium): every
 //! robot that attempts to transmit succeeds with probability 1/(k+1), k being the number of
 //! other attempting robots within range; a successful message reaches every robot strictly
 //! within range with probability 1 - drop; a receiver keeps at most [`MAX_RX`] packets per

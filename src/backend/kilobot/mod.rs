@@ -1,4 +1,4 @@
-//! The Kilobot back-end (MODELS.md sections 1-3): simulated Kilobots in a rapier2d world
+//! The Kilobot back-end (thesis ch. 3-4): simulated Kilobots in a rapier2d world
 //! with a simulated ARK, running behaviours compiled to controllers.
 //! May import: foundation, front end, `ir`, `check`, `lower`, `agents`; not a sibling.
 //!

@@ -1,4 +1,4 @@
-//! Kilobot differential-drive kinematics with the thesis's motor mapping (MODELS.md §1,
+//! Kilobot differential-drive kinematics with the thesis's motor mapping (thesis ch. 3,
 //! the AK fork of the ARGoS plugin) and the wheel noise of eq 3.1.
 //!
 //! - both motors on: both wheels at the forward speed (`speed`, 1 cm/s);

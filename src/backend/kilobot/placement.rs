@@ -1,5 +1,5 @@
 //! Initial placements of robots. [`concentric_polygons`] is the Fig 3.8 dense-swarm layout
-//! as MODELS.md §8 fixes it: 4 + 8 + 16 + 22 robots on radii 0.033, 0.066, 0.132 and
+//! as thesis Fig 3.8 fixes it: 4 + 8 + 16 + 22 robots on radii 0.033, 0.066, 0.132 and
 //! 0.264 m, one vertex of every ring on the +x axis, robots evenly spaced and facing the
 //! centre. Poses are tracked origins (axle midpoints); the disc centre is 9.2 mm ahead.
 

@@ -1,5 +1,5 @@
 //! One robot's controller: the compiled behaviour [`Program`] run as the thesis's Kilobot
-//! code runs CDCI (MODELS.md §3), plus the exploration and navigation motion of Fig 4.4.
+//! code runs CDCI (thesis ch. 4), plus the exploration and navigation motion of Fig 4.4.
 //!
 //! Each control step a robot (1) reads its ARK message, then its infrared messages (the
 //! last one wins; none while it goes to resample), (2) steers if it navigates and a GPS
@@ -310,7 +310,7 @@ impl Robot {
         self.motors = self.walk.motors(ctx.motion, ctx.ticks, rng);
     }
 
-    /// On a GPS fix: arrived, or head straight on, or turn toward the goal (MODELS.md §3).
+    /// On a GPS fix: arrived, or head straight on, or turn toward the goal (thesis ch. 4).
     fn navigate(
         &mut self,
         goal: Goal,
@@ -362,7 +362,7 @@ const NAV_STRAIGHT_ON_DEGREES: f64 = 20.0;
 /// mistimes its turns, as a real one would.
 const NAV_DEGREES_PER_SECOND: f64 = 45.0;
 /// The thesis's navigation code times a turn of |angle| at 45 degrees per second counting
-/// 30 ticks per second, not the clock's 31 (MODELS.md section 3): kept, since the turn
+/// 30 ticks per second, not the clock's 31 (thesis ch. 4): kept, since the turn
 /// lengths it produces are what the published runs did.
 const NAV_TICKS_PER_SECOND: f64 = 30.0;
 

@@ -137,7 +137,7 @@ mod tests {
     use super::DurationDraw;
     use crate::rng::Stream;
 
-    /// `rand_soft() % 150 + 1` with an 8-bit rand_soft (MODELS.md section 3): whole ticks
+    /// `rand_soft() % 150 + 1` with an 8-bit rand_soft (thesis ch. 4): whole ticks
     /// in 1..=150, 1-106 each with probability 2/256 and 107-150 with 1/256, so P(<= 106)
     /// = 212/256 = 0.828 where a uniform draw gives 105/149 = 0.705. Both proportions are
     /// checked within 4 standard errors (n = 40,000: about 0.008), and the per-tick

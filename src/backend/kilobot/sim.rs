@@ -1,5 +1,5 @@
 //! One replicate on the kilobot back-end: place the swarm, then repeat the ARGoS control
-//! step (MODELS.md §1) until the stop condition holds or the horizon is reached:
+//! step (thesis ch. 3) until the stop condition holds or the horizon is reached:
 //!
 //! 1. the clock advances 0.1 s and 3.1 Kilobot ticks (3, 3, 3, ..., 4: accumulated
 //!    fractionally);

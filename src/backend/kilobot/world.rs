@@ -1,4 +1,4 @@
-//! The Kilobot rigid-body world on rapier2d (MODELS.md §1): one dynamic disc per robot, the
+//! The Kilobot rigid-body world on rapier2d (thesis ch. 3): one dynamic disc per robot, the
 //! arena's static walls, and the ARGoS way of driving a body.
 //!
 //! - **Body.** A disc of radius 16.5 mm whose centre sits 9.2 mm ahead of the body origin;

@@ -1,7 +1,7 @@
 //! The points back-end: point agents on a periodic (or walled) arena, moving a fixed
 //! distance per step with random headings, sensing option sites within their radius and
 //! hearing neighbours within the communication radius, running the scenario's behaviour
-//! compiled to an agent program (MODELS.md section 5.1, DeMaMAS).
+//! compiled to an agent program (thesis ch. 5, DeMaMAS).
 //! May import: foundation, front end, `ir`, `check`, `lower`, `agents`; not a sibling.
 //!
 //! - [`lower`]: the experiment's world and `points { ... }` settings become a

@@ -1,11 +1,11 @@
-//! One replicate on the points back-end, in DeMaMAS's step order (MODELS.md section 5.1).
+//! One replicate on the points back-end, in DeMaMAS's step order (thesis ch. 5).
 //! At the start of each step the sites' timed changes due apply, the agents' positions
 //! are taken and the messages of the previous step are what can be heard. Then each agent,
 //! in index order:
 //!
 //! 1. hears one message chosen uniformly among its neighbours' (within `comm_radius`).
 //!    DeMaMAS's pair loop checks only the higher-index agent of a pair for being latent,
-//!    so a latent agent hears only neighbours of higher index (MODELS.md 5.1);
+//!    so a latent agent hears only neighbours of higher index (thesis ch. 5);
 //!    `points { latent_hears_higher_index = 1 }` reproduces this, which the thesis's
 //!    adaptation times and its communication-range result depend on;
 //! 2. senses the sites it has just entered (first entry only: a site is reported again

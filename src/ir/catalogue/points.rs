@@ -1,5 +1,5 @@
 //! The `points { name = value, ... }` settings of an experiment on the points back-end
-//! (DeMaMAS defaults, MODELS.md section 5.1), with units, defaults and valid ranges; the
+//! (DeMaMAS defaults, thesis ch. 5), with units, defaults and valid ranges; the
 //! same table shape as the kilobot one.
 
 use super::Setting;
