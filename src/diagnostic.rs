@@ -2,10 +2,13 @@
 //! them (users see every problem at once); [`render`] turns them into miette reports at the edge.
 //! Foundation: may import `span`, `codes`, `source`.
 
+mod view;
+
 use crate::source::SourceMap;
 use crate::span::Span;
 use miette::{GraphicalReportHandler, GraphicalTheme, LabeledSpan, NamedSource};
 use std::fmt;
+use view::{View, ViewSource};
 
 pub use crate::codes::Severity;
 
@@ -89,10 +92,16 @@ pub fn normalise(diagnostics: &mut Vec<Diagnostic>) {
     diagnostics.dedup();
 }
 
+/// The text a report shows: the file, or a view of it with long lines clipped.
+enum Text {
+    Whole(NamedSource<String>),
+    Clipped(NamedSource<ViewSource>),
+}
+
 /// The miette view of one diagnostic: its labels in the file of its primary span.
 struct Report {
     diagnostic: Diagnostic,
-    source: Option<NamedSource<String>>,
+    source: Option<Text>,
     labels: Vec<LabeledSpan>,
     help: Option<String>,
 }
@@ -127,7 +136,10 @@ impl miette::Diagnostic for Report {
             .map(|h| Box::new(h) as Box<dyn fmt::Display>)
     }
     fn source_code(&self) -> Option<&dyn miette::SourceCode> {
-        self.source.as_ref().map(|s| s as &dyn miette::SourceCode)
+        self.source.as_ref().map(|s| match s {
+            Text::Whole(s) => s as &dyn miette::SourceCode,
+            Text::Clipped(s) => s as &dyn miette::SourceCode,
+        })
     }
     fn labels(&self) -> Option<Box<dyn Iterator<Item = LabeledSpan> + '_>> {
         if self.labels.is_empty() {
@@ -140,16 +152,13 @@ impl miette::Diagnostic for Report {
 
 fn report(sources: &SourceMap, diagnostic: &Diagnostic) -> Report {
     let primary = diagnostic.primary_span();
-    let mut labels = Vec::new();
+    let mut spans = Vec::new();
+    let mut texts = Vec::new();
     let mut notes = Vec::new();
     for label in &diagnostic.labels {
         if Some(label.span.file) == primary.map(|p| p.file) {
-            let len = label.span.end - label.span.start;
-            labels.push(LabeledSpan::new(
-                Some(label.text.clone()),
-                label.span.start,
-                len,
-            ));
+            spans.push((label.span.start, label.span.end - label.span.start));
+            texts.push(label.text.clone());
         } else {
             let file = &sources.file(label.span.file).name;
             notes.push(format!(
@@ -162,8 +171,19 @@ fn report(sources: &SourceMap, diagnostic: &Diagnostic) -> Report {
     }
     let source = primary.map(|p| {
         let file = sources.file(p.file);
-        NamedSource::new(file.name.clone(), file.text.clone())
+        match View::of(&file.text, &spans) {
+            None => Text::Whole(NamedSource::new(file.name.clone(), file.text.clone())),
+            Some((view, moved)) => {
+                spans = moved;
+                Text::Clipped(NamedSource::new(file.name.clone(), ViewSource(view)))
+            }
+        }
     });
+    let labels = spans
+        .into_iter()
+        .zip(texts)
+        .map(|((start, len), text)| LabeledSpan::new(Some(text), start, len))
+        .collect();
     let help = match (&diagnostic.help, notes.is_empty()) {
         (Some(h), true) => Some(h.clone()),
         (h, false) => Some(
@@ -191,13 +211,41 @@ pub fn render(sources: &SourceMap, diagnostics: &[Diagnostic], color: bool) -> S
     } else {
         GraphicalTheme::unicode_nocolor()
     };
-    let handler = GraphicalReportHandler::new_themed(theme).with_width(100);
+    let handler = GraphicalReportHandler::new_themed(theme)
+        .with_width(100)
+        .with_context_lines(view::CONTEXT_LINES);
     let mut out = String::new();
     for d in diagnostics {
         let r = report(sources, d);
-        handler
-            .render_report(&mut out, &r)
-            .expect("writing to a String cannot fail");
+        let mut one = String::new();
+        // Long lines are clipped (see `view`), so miette should not panic; should it all
+        // the same, or fail, the diagnostic is still shown, plainly.
+        let drawn = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
+            handler.render_report(&mut one, &r)
+        }));
+        match drawn {
+            Ok(Ok(())) => out.push_str(&one),
+            _ => out.push_str(&render_plain(sources, d)),
+        }
+    }
+    out
+}
+
+/// A diagnostic without the source drawing: `severity[code]: message`, each label as
+/// `file:line: text`, and the help.
+fn render_plain(sources: &SourceMap, d: &Diagnostic) -> String {
+    let sev = if d.is_error() { "error" } else { "warning" };
+    let mut out = format!("{sev}[{}]: {}\n", d.code, d.message);
+    for l in &d.labels {
+        let file = &sources.file(l.span.file).name;
+        out.push_str(&format!(
+            "  at {file}:{}: {}\n",
+            sources.line_of(l.span),
+            l.text
+        ));
+    }
+    if let Some(h) = &d.help {
+        out.push_str(&format!("  help: {h}\n"));
     }
     out
 }

@@ -1,7 +1,7 @@
 //! `swarm lint FILE...`: errors and warnings for each file; `--rules` lists the registry.
 
 use super::{EXIT_FAILURE, EXIT_OK, report};
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 #[derive(clap::Args, Debug)]
 pub struct LintArgs {
@@ -34,20 +34,33 @@ pub fn execute(a: LintArgs) -> i32 {
     }
     let mut failed = false;
     for file in &a.files {
-        let (sources, checked) = crate::check::load_and_check(file);
-        let diagnostics = match checked {
-            Ok(c) => crate::lint::lint(&c),
-            Err(e) => e,
-        };
-        let errors = report(&sources, &diagnostics);
-        let warnings = diagnostics.iter().filter(|d| !d.is_error()).count();
-        failed |= errors || (a.deny_warnings && warnings > 0);
-        if diagnostics.is_empty() {
-            println!("{}: clean", file.display());
-        } else {
-            let e = diagnostics.len() - warnings;
-            println!("{}: {e} error(s), {warnings} warning(s)", file.display());
-        }
+        // One file's failure, whatever it is, must not keep the others from being linted.
+        let linted = std::panic::catch_unwind(|| lint_file(file, a.deny_warnings));
+        failed |= linted.unwrap_or_else(|_| {
+            println!(
+                "{}: internal error while linting (please report it)",
+                file.display()
+            );
+            true
+        });
     }
     if failed { EXIT_FAILURE } else { EXIT_OK }
+}
+
+/// Lint one file and print its diagnostics and summary line; returns whether it failed.
+fn lint_file(file: &Path, deny_warnings: bool) -> bool {
+    let (sources, checked) = crate::check::load_and_check(file);
+    let diagnostics = match checked {
+        Ok(c) => crate::lint::lint(&c),
+        Err(e) => e,
+    };
+    let errors = report(&sources, &diagnostics);
+    let warnings = diagnostics.iter().filter(|d| !d.is_error()).count();
+    if diagnostics.is_empty() {
+        println!("{}: clean", file.display());
+    } else {
+        let e = diagnostics.len() - warnings;
+        println!("{}: {e} error(s), {warnings} warning(s)", file.display());
+    }
+    errors || (deny_warnings && warnings > 0)
 }

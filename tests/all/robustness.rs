@@ -162,3 +162,72 @@ fn mutated_scenarios_never_panic() {
     }
     assert!(cases > 2000);
 }
+
+/// Load and lint a scenario given as text; the diagnostics and their rendering.
+fn lint_text(name: &str, text: String) -> (Vec<swarmlang::diagnostic::Diagnostic>, String) {
+    let path = common::root().join("scenarios").join(name);
+    let (sources, diagnostics) = match swarmlang::loader::load_source(&path, text) {
+        Ok(l) => {
+            let d = swarmlang::lint::lint(&swarmlang::check::check(&l));
+            (l.sources, d)
+        }
+        Err((l, e)) => (l.sources, e),
+    };
+    let rendered = swarmlang::diagnostic::render(&sources, &diagnostics, false);
+    (diagnostics, rendered)
+}
+
+/// A label past column 65,535 (miette pads to it with a formatting width, which panics
+/// there) is drawn on a clipped line, on the right text, under the original column.
+#[test]
+fn a_label_past_column_65535_is_drawn_on_a_clipped_line() {
+    let text = format!("param a = {}zz\n", " ".repeat(70_000));
+    let (d, rendered) = lint_text("far.swarm", text);
+    assert!(d.iter().any(|d| d.code == "SW001"), "{d:?}");
+    assert!(rendered.contains("far.swarm:1:70011]"), "{rendered}");
+    let line = rendered
+        .lines()
+        .find(|l| l.contains("│ …") && l.contains("zz"))
+        .unwrap_or_else(|| panic!("no clipped line:\n{rendered}"));
+    assert!(line.len() < 200, "{line}");
+    let under = rendered.lines().find(|l| l.contains('┬')).unwrap();
+    assert_eq!(
+        under.chars().position(|c| c == '─'),
+        line.chars().position(|c| c == 'z'),
+        "the label is not under `zz`:\n{rendered}"
+    );
+}
+
+/// 10^5 nested parentheses on one line end in a diagnostic drawn on a short line.
+#[test]
+fn deep_nesting_on_one_line_is_a_drawn_diagnostic() {
+    let n = 100_000;
+    let text = format!("param a = {}1{} + zz\n", "(".repeat(n), ")".repeat(n));
+    let (d, rendered) = lint_text("deep.swarm", text);
+    assert!(d.iter().any(|d| d.is_error()), "{d:?}");
+    assert!(rendered.lines().all(|l| l.len() < 1_000), "{rendered}");
+}
+
+/// `swarm lint a b c` lints every file, whatever happens in one.
+#[test]
+fn lint_goes_on_to_the_next_file() {
+    let dir = std::env::temp_dir().join(format!("swarm-robust-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let far = dir.join("far.swarm");
+    std::fs::write(&far, format!("param a = {}zz\n", " ".repeat(70_000))).unwrap();
+    let ok = common::root().join("scenarios/ch3/fig3_7b.swarm");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_swarm"))
+        .arg("lint")
+        .args([&far, &ok, &far])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{stdout}");
+    assert_eq!(
+        stdout.matches("far.swarm: 1 error(s)").count(),
+        2,
+        "{stdout}"
+    );
+    assert!(stdout.contains("fig3_7b.swarm: clean"), "{stdout}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
