@@ -264,11 +264,24 @@ pub fn render_short(sources: &SourceMap, diagnostics: &[Diagnostic]) -> String {
     out
 }
 
-/// "did you mean" for a misspelt name, among `candidates`.
+/// Names longer than this get no "did you mean": the edit distance costs the product of
+/// the two lengths (two 100,000-character names took 30 s), and nobody misspells a name
+/// that long by a few letters.
+pub const MAX_SUGGESTED_NAME: usize = 64;
+
+/// "did you mean" for a misspelt name, among `candidates`: the closest within a third of
+/// its length (at least 1) in Damerau-Levenshtein distance.
 pub fn suggest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Option<String> {
-    let limit = (name.chars().count() / 3).max(1);
+    let len = name.chars().count();
+    if len > MAX_SUGGESTED_NAME {
+        return None;
+    }
+    let limit = (len / 3).max(1);
     candidates
         .filter(|c| *c != name)
+        // The distance is at least the difference in length: skip those too far apart
+        // without computing it (and never a long candidate).
+        .filter(|c| c.len() <= 4 * (len + limit) && c.chars().count().abs_diff(len) <= limit)
         .map(|c| (strsim::damerau_levenshtein(name, c), c))
         .filter(|(d, _)| *d <= limit)
         .min()
@@ -283,5 +296,40 @@ pub fn format_number(v: f64) -> String {
     } else {
         let s = format!("{v:.4}");
         s.trim_end_matches('0').trim_end_matches('.').to_string()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::suggest;
+
+    #[test]
+    fn suggestions_are_the_closest_within_a_third_of_the_length() {
+        let names = ["kappa", "k", "kappa_long_name", "sigma"];
+        assert_eq!(
+            suggest("kapa", names.iter().copied()).as_deref(),
+            Some("kappa")
+        );
+        assert_eq!(suggest("xyz", names.iter().copied()), None);
+        assert_eq!(suggest("kappa", names.iter().copied()), None);
+    }
+
+    /// Long names and candidates far apart in length are not compared: a quadratic
+    /// distance over these would take minutes.
+    #[test]
+    fn long_names_get_no_suggestion_and_cost_nothing() {
+        let long = "a".repeat(100_000);
+        let near = format!("{long}b");
+        assert_eq!(suggest(&near, [long.as_str()].into_iter()), None);
+        assert_eq!(
+            suggest("aaaa", [long.as_str(), "aaab"].into_iter()).as_deref(),
+            Some("aaab")
+        );
+        let name = "a".repeat(64);
+        let close = format!("{}b", "a".repeat(63));
+        assert_eq!(
+            suggest(&name, [long.as_str(), close.as_str()].into_iter()).as_deref(),
+            Some(close.as_str())
+        );
     }
 }

@@ -231,3 +231,16 @@ fn lint_goes_on_to_the_next_file() {
     assert!(stdout.contains("fig3_7b.swarm: clean"), "{stdout}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// An unknown 100,000-character name, beside a defined one a letter away, gets its
+/// diagnostic (without a "did you mean": the distance would cost 10^10 steps).
+#[test]
+fn an_unknown_long_name_is_diagnosed_without_a_suggestion() {
+    let long = "n".repeat(100_000);
+    let text = format!("param {long}a = 1\nparam b = {long}b\n");
+    let (d, _) = lint_text("long_name.swarm", text);
+    let unknown: Vec<_> = d.iter().filter(|d| d.code == "SW001").collect();
+    assert_eq!(unknown.len(), 1, "{d:?}");
+    assert!(unknown[0].message.contains(&format!("{long}b")));
+    assert_eq!(unknown[0].help, None);
+}
