@@ -244,3 +244,17 @@ fn an_unknown_long_name_is_diagnosed_without_a_suggestion() {
     assert!(unknown[0].message.contains(&format!("{long}b")));
     assert_eq!(unknown[0].help, None);
 }
+
+/// A family of 10^5 reactions compiles for the ssa back-end (channels and dependencies
+/// are found through maps: scanning every channel per reaction took 10^10 steps).
+#[test]
+fn a_large_reaction_family_compiles() {
+    let n = 100_000;
+    let text = format!(
+        "species X[i in 1..{n}] = 1\nreaction decay[i in 1..{n}]: X[i] -> 0 rate 1\n\
+         reaction grow[i in 1..{n}]: X[i] -> 2 X[i] rate 0.5\n\
+         experiment {{\n  stop when t >= 1 s\n  replicates 1\n}}\n"
+    );
+    let x = common::prepare_text("large_family.swarm", &text);
+    assert_eq!(x.conditions[0].plan.net.reactions.len(), 2 * n);
+}

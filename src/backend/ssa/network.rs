@@ -257,14 +257,18 @@ fn channel_key(r: &CompiledReaction) -> Option<(u8, u32, u32, u32)> {
 fn channels(
     compiled: Vec<CompiledReaction>,
 ) -> (Vec<CompiledReaction>, Vec<Vec<(usize, CompiledReaction)>>) {
-    let mut keys: Vec<Option<(u8, u32, u32, u32)>> = Vec::new();
+    // Each key's channel, looked up in a map: a scan of the channels so far would make a
+    // family of 10^5 reactions take 10^10 steps.
+    let mut channel_of: std::collections::HashMap<(u8, u32, u32, u32), usize> = Default::default();
     let mut groups: Vec<Vec<(usize, CompiledReaction)>> = Vec::new();
     for (i, r) in compiled.into_iter().enumerate() {
         let key = channel_key(&r);
-        match key.and_then(|k| keys.iter().position(|q| *q == Some(k))) {
+        match key.and_then(|k| channel_of.get(&k).copied()) {
             Some(g) => groups[g].push((i, r)),
             None => {
-                keys.push(key);
+                if let Some(k) = key {
+                    channel_of.insert(k, groups.len());
+                }
                 groups.push(vec![(i, r)]);
             }
         }
@@ -312,13 +316,29 @@ impl Network {
             .iter()
             .map(|&g| reads_of(&net.reactions[groups[g][0].0], &heads[g]))
             .collect();
+        // The channels reading each species, so that a member's dependents (the channels
+        // reading a species it changes, in increasing order) cost its own reads, not a scan
+        // of every channel.
+        let mut readers: Vec<Vec<u32>> = vec![Vec::new(); net.species.len()];
+        for (k, r) in reads.iter().enumerate() {
+            for s in r {
+                if let Some(list) = readers.get_mut(*s as usize) {
+                    list.push(k as u32);
+                }
+            }
+        }
         let dependents: Vec<Vec<u32>> = members
             .iter()
             .map(|m| {
-                let changed: Vec<u32> = m.delta.iter().map(|(s, _)| *s).collect();
-                (0..reactions.len() as u32)
-                    .filter(|k| reads[*k as usize].iter().any(|s| changed.contains(s)))
-                    .collect()
+                let mut ks: Vec<u32> = m
+                    .delta
+                    .iter()
+                    .flat_map(|(s, _)| readers.get(*s as usize).into_iter().flatten())
+                    .copied()
+                    .collect();
+                ks.sort_unstable();
+                ks.dedup();
+                ks
             })
             .collect();
         let time_varying = (0..reactions.len() as u32)
@@ -354,13 +374,18 @@ impl Network {
                     .collect()
             })
             .collect();
-        let coefficient_owner = (0..coefficients.len())
-            .map(|c| {
-                reactions
-                    .iter()
-                    .position(|r| matches!(r.rate, Rate::TimeCoefficient(q) if q == c))
-                    .unwrap_or(0)
-            })
+        // The first channel using each rate constant.
+        let mut coefficient_owner = vec![None; coefficients.len()];
+        for (k, r) in reactions.iter().enumerate() {
+            if let Rate::TimeCoefficient(c) = r.rate
+                && let Some(owner) = coefficient_owner.get_mut(c)
+            {
+                owner.get_or_insert(k);
+            }
+        }
+        let coefficient_owner = coefficient_owner
+            .into_iter()
+            .map(|k| k.unwrap_or(0))
             .collect();
         Network {
             species: net.species.len(),
