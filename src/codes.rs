@@ -137,6 +137,12 @@ pub const CODES: &[Code] = &[
         summary: "world problem (no arena, bad placement, unknown settings block or setting)",
     },
     Code {
+        code: "SW018",
+        name: None,
+        severity: Severity::Error,
+        summary: "too many diagnostics: the rest of the file's are counted, not shown (a warning when all of those are warnings)",
+    },
+    Code {
         code: "SW020",
         name: None,
         severity: Severity::Error,

@@ -7,18 +7,20 @@ mod view;
 use crate::source::SourceMap;
 use crate::span::Span;
 use miette::{GraphicalReportHandler, GraphicalTheme, LabeledSpan, NamedSource};
+use std::collections::{HashMap, HashSet};
 use std::fmt;
+use std::hash::{Hash, Hasher};
 use view::{View, ViewSource};
 
 pub use crate::codes::Severity;
 
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct Label {
     pub span: Span,
     pub text: String,
 }
 
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Eq, Hash)]
 pub struct Diagnostic {
     /// Stable code, e.g. `SW001`; see [`crate::codes`] for the list.
     pub code: &'static str,
@@ -26,7 +28,20 @@ pub struct Diagnostic {
     pub message: String,
     pub labels: Vec<Label>,
     pub help: Option<String>,
+    /// How many more diagnostics this one stands for: those of the same code at the same
+    /// labels merged into it (one per element of an index family, one per condition of a
+    /// sweep; see [`Merger`]), told in its help. For a closing note ([`TOO_MANY`]), how
+    /// many diagnostics it stands for.
+    pub more: usize,
 }
+
+/// The code of the closing notes of a list cut at [`MAX_DIAGNOSTICS`].
+pub const TOO_MANY: &str = "SW018";
+
+/// A file's diagnostics beyond this many (after merging) are not shown but counted in
+/// closing notes: a five-line file could otherwise print a million (368 MB), which
+/// nobody reads; a hundred is more than any shipped fixture has.
+pub const MAX_DIAGNOSTICS: usize = 100;
 
 impl Diagnostic {
     pub fn error(code: &'static str, message: impl Into<String>) -> Self {
@@ -36,6 +51,7 @@ impl Diagnostic {
             message: message.into(),
             labels: vec![],
             help: None,
+            more: 0,
         }
     }
 
@@ -79,17 +95,161 @@ impl Diagnostic {
     pub fn primary_span(&self) -> Option<Span> {
         self.labels.first().map(|l| l.span)
     }
+
+    /// How many diagnostics this one counts for: itself and those merged into it, or for a
+    /// closing note, those it stands for.
+    pub fn count(&self) -> usize {
+        if self.code == TOO_MANY {
+            self.more
+        } else {
+            1 + self.more
+        }
+    }
+
+    /// The help as shown: the diagnostic's own, and how many more it stands for.
+    pub fn shown_help(&self) -> Option<String> {
+        let more = (self.more > 0 && self.code != TOO_MANY)
+            .then(|| format!("and {} more like this at the same place", self.more));
+        match (&self.help, more) {
+            (Some(h), Some(m)) => Some(format!("{h}\n{m}")),
+            (h, m) => h.clone().or(m),
+        }
+    }
+}
+
+/// Where a diagnostic is: its code, severity and labels. Diagnostics at the same place
+/// are one problem met many times (each element of a family, each condition of a sweep).
+type Place = (&'static str, Severity, Vec<Label>);
+
+fn hash_of(d: &Diagnostic) -> u64 {
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    d.hash(&mut h);
+    h.finish()
+}
+
+/// Collects diagnostics, merging those at the same place (same code, severity and labels)
+/// into the first one met, which counts them in [`Diagnostic::more`]; exact duplicates
+/// are dropped (a user function checked at two call sites reports its mistake once).
+/// Diagnostics without a label are never merged. Memory grows with the places, not with
+/// the diagnostics: a family of a million bad elements keeps one.
+#[derive(Debug, Default)]
+pub struct Merger {
+    /// Each place's diagnostic (an index into the list) and the hashes of those met there.
+    places: HashMap<Place, (usize, HashSet<u64>)>,
+    /// The hashes of the diagnostics without a label.
+    unplaced: HashSet<u64>,
+}
+
+impl Merger {
+    /// Add `d` to `list` (which only this merger may have filled).
+    pub fn push(&mut self, list: &mut Vec<Diagnostic>, d: Diagnostic) {
+        let hash = hash_of(&d);
+        if d.labels.is_empty() || d.code == TOO_MANY {
+            if self.unplaced.insert(hash) {
+                list.push(d);
+            }
+            return;
+        }
+        let place = (d.code, d.severity, d.labels.clone());
+        match self.places.get_mut(&place) {
+            Some((at, seen)) => {
+                if seen.insert(hash) {
+                    list[*at].more += d.count();
+                }
+            }
+            None => {
+                self.places
+                    .insert(place, (list.len(), HashSet::from([hash])));
+                list.push(d);
+            }
+        }
+    }
 }
 
 pub fn has_errors(diagnostics: &[Diagnostic]) -> bool {
     diagnostics.iter().any(Diagnostic::is_error)
 }
 
-/// Sort by file and position and drop exact duplicates (a user function checked at two call
-/// sites reports its own mistake once).
+/// Put a file's diagnostics in order for users: sorted by file and position, merged by
+/// place ([`Merger`]: one diagnostic per problem, with the count of its repeats), and cut
+/// at [`MAX_DIAGNOSTICS`], the rest counted in closing notes ([`TOO_MANY`], one for the
+/// errors, one for the warnings, at the first one not shown). Normalising again (a list
+/// gathered from normalised ones) keeps the counts.
 pub fn normalise(diagnostics: &mut Vec<Diagnostic>) {
+    // Notes of an earlier cut: what they stand for is still hidden.
+    let mut hidden = Hidden::default();
+    diagnostics.retain(|d| {
+        let note = d.code == TOO_MANY;
+        if note {
+            hidden.add(d);
+        }
+        !note
+    });
     diagnostics.sort_by_key(|d| (d.primary_span().map(|s| (s.file, s.start, s.end)), d.code));
-    diagnostics.dedup();
+    let mut merger = Merger::default();
+    let mut merged = Vec::new();
+    for d in diagnostics.drain(..) {
+        merger.push(&mut merged, d);
+    }
+    if merged.len() > MAX_DIAGNOSTICS {
+        for d in merged.drain(MAX_DIAGNOSTICS..) {
+            hidden.add(&d);
+        }
+    }
+    *diagnostics = merged;
+    diagnostics.extend(hidden.notes());
+}
+
+/// The diagnostics a cut list does not show: how many of each severity, and where the
+/// first of each is.
+#[derive(Default)]
+struct Hidden {
+    errors: (usize, Option<Span>),
+    warnings: (usize, Option<Span>),
+}
+
+impl Hidden {
+    fn add(&mut self, d: &Diagnostic) {
+        let slot = if d.is_error() {
+            &mut self.errors
+        } else {
+            &mut self.warnings
+        };
+        slot.0 += d.count();
+        slot.1 = match (slot.1, d.primary_span()) {
+            (Some(a), Some(b)) => Some(std::cmp::min_by_key(a, b, |s| (s.file, s.start, s.end))),
+            (a, b) => a.or(b),
+        };
+    }
+
+    fn notes(self) -> Vec<Diagnostic> {
+        let note = |(n, at): (usize, Option<Span>), d: Diagnostic| {
+            (n > 0).then(|| {
+                let d = Diagnostic { more: n, ..d }.help(format!(
+                    "a file's list stops after {MAX_DIAGNOSTICS} diagnostics; fix those shown (one mistake often causes many) and check again"
+                ));
+                match at {
+                    Some(span) => d.at(span, "the first one not shown"),
+                    None => d,
+                }
+            })
+        };
+        let errors = note(
+            self.errors,
+            Diagnostic::error(
+                TOO_MANY,
+                format!("... and {} more errors, not shown", self.errors.0),
+            ),
+        );
+        let warnings = note(
+            self.warnings,
+            Diagnostic::warning(
+                TOO_MANY,
+                format!("... and {} more warnings, not shown", self.warnings.0),
+            ),
+        );
+        errors.into_iter().chain(warnings).collect()
+    }
 }
 
 /// The text a report shows: the file, or a view of it with long lines clipped.
@@ -184,7 +344,7 @@ fn report(sources: &SourceMap, diagnostic: &Diagnostic) -> Report {
         .zip(texts)
         .map(|((start, len), text)| LabeledSpan::new(Some(text), start, len))
         .collect();
-    let help = match (&diagnostic.help, notes.is_empty()) {
+    let help = match (&diagnostic.shown_help(), notes.is_empty()) {
         (Some(h), true) => Some(h.clone()),
         (h, false) => Some(
             h.iter()
@@ -244,7 +404,7 @@ fn render_plain(sources: &SourceMap, d: &Diagnostic) -> String {
             l.text
         ));
     }
-    if let Some(h) = &d.help {
+    if let Some(h) = &d.shown_help() {
         out.push_str(&format!("  help: {h}\n"));
     }
     out
@@ -301,7 +461,66 @@ pub fn format_number(v: f64) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::suggest;
+    use super::{Diagnostic, MAX_DIAGNOSTICS, TOO_MANY, normalise, suggest};
+    use crate::span::Span;
+
+    fn at(start: usize, message: &str) -> Diagnostic {
+        Diagnostic::error("SW008", message).at(Span::new(0, start, start + 1), "here")
+    }
+
+    /// Diagnostics at one place merge into the first, counting the others; exact
+    /// duplicates are dropped, and those without a label are kept apart.
+    #[test]
+    fn diagnostics_at_one_place_merge_into_the_first() {
+        let mut list: Vec<Diagnostic> = (0..1000).map(|i| at(5, &format!("X[{i}]"))).collect();
+        list.push(at(5, "X[3]"));
+        list.push(at(2, "elsewhere"));
+        list.push(
+            Diagnostic::warning("SW008", "the same place, a warning")
+                .at(Span::new(0, 5, 6), "here"),
+        );
+        list.push(Diagnostic::error("SW009", "no span"));
+        list.push(Diagnostic::error("SW009", "no span either"));
+        normalise(&mut list);
+        let shown: Vec<(&str, usize)> = list.iter().map(|d| (d.message.as_str(), d.more)).collect();
+        assert_eq!(
+            shown,
+            [
+                ("no span", 0),
+                ("no span either", 0),
+                ("elsewhere", 0),
+                ("X[0]", 999),
+                ("the same place, a warning", 0)
+            ]
+        );
+        assert_eq!(
+            list[3].shown_help().as_deref(),
+            Some("and 999 more like this at the same place")
+        );
+        assert_eq!(list.iter().map(Diagnostic::count).sum::<usize>(), 1004);
+    }
+
+    /// A long list is cut, the rest counted in a closing note per severity, and cutting
+    /// again (a list gathered from cut lists) keeps the counts.
+    #[test]
+    fn long_lists_are_cut_with_notes_that_count_the_rest() {
+        let mut list: Vec<Diagnostic> = (0..250).map(|i| at(i, "bad")).collect();
+        list.push(Diagnostic::warning("SW101", "w").at(Span::new(0, 900, 901), "w"));
+        normalise(&mut list);
+        assert_eq!(list.len(), MAX_DIAGNOSTICS + 2);
+        let notes: Vec<_> = list.iter().filter(|d| d.code == TOO_MANY).collect();
+        assert_eq!(notes[0].message, "... and 150 more errors, not shown");
+        assert!(notes[0].is_error() && !notes[1].is_error());
+        assert_eq!(notes[0].primary_span(), Some(Span::new(0, 100, 101)));
+        assert_eq!((notes[0].count(), notes[1].count()), (150, 1));
+        let mut again = list.clone();
+        again.extend((1000..1100).map(|i| at(i, "more")));
+        normalise(&mut again);
+        let total: usize = again.iter().map(Diagnostic::count).sum();
+        assert_eq!((again.len(), total), (MAX_DIAGNOSTICS + 2, 351));
+        let notes: Vec<_> = again.iter().filter(|d| d.code == TOO_MANY).collect();
+        assert_eq!(notes[0].message, "... and 250 more errors, not shown");
+    }
 
     #[test]
     fn suggestions_are_the_closest_within_a_third_of_the_length() {

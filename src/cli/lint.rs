@@ -55,11 +55,18 @@ fn lint_file(file: &Path, deny_warnings: bool) -> bool {
         Err(e) => e,
     };
     let errors = report(&sources, &diagnostics);
-    let warnings = diagnostics.iter().filter(|d| !d.is_error()).count();
+    // Merged and hidden diagnostics count too.
+    let count = |error: bool| -> usize {
+        diagnostics
+            .iter()
+            .filter(|d| d.is_error() == error)
+            .map(|d| d.count())
+            .sum()
+    };
+    let (e, warnings) = (count(true), count(false));
     if diagnostics.is_empty() {
         println!("{}: clean", file.display());
     } else {
-        let e = diagnostics.len() - warnings;
         println!("{}: {e} error(s), {warnings} warning(s)", file.display());
     }
     errors || (deny_warnings && warnings > 0)

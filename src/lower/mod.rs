@@ -14,7 +14,7 @@ pub use settings::{Settings, SweepAxis, settings};
 
 use crate::ast::{Binders, Expr, ExprKind, UnaryOp};
 use crate::check::{Model, Symbol};
-use crate::diagnostic::Diagnostic;
+use crate::diagnostic::{Diagnostic, Merger};
 use crate::ir::builtin::{self, Builtin};
 use crate::ir::catalogue::BackendInfo;
 use crate::ir::{BackendPlan, Ex, Plan};
@@ -139,6 +139,9 @@ pub struct Lowerer<'a> {
     pub species_names: Vec<String>,
     pub locals: Vec<(String, Ex)>,
     pub errors: Vec<Diagnostic>,
+    /// Merges the errors met at one place (a family's elements), so a million bad elements
+    /// keep one diagnostic, not a million.
+    merger: Merger,
     depth: usize,
     /// While lowering a robot's rate: the `let` family that reads estimates, and which
     /// index tuple reads which slot of the robot's context (its own estimate, the
@@ -169,6 +172,7 @@ impl<'a> Lowerer<'a> {
             species_names: vec![],
             locals: vec![],
             errors: vec![],
+            merger: Merger::default(),
             depth: 0,
             estimate: None,
             memory: false,
@@ -177,7 +181,7 @@ impl<'a> Lowerer<'a> {
     }
 
     pub fn error(&mut self, d: Diagnostic) {
-        self.errors.push(d);
+        self.merger.push(&mut self.errors, d);
     }
 
     fn param(&mut self, i: usize) -> Option<f64> {

@@ -258,3 +258,44 @@ fn a_large_reaction_family_compiles() {
     let x = common::prepare_text("large_family.swarm", &text);
     assert_eq!(x.conditions[0].plan.net.reactions.len(), 2 * n);
 }
+
+/// Check a scenario given as text as `swarm check` does: its errors and their rendering.
+fn check_text(name: &str, text: String) -> (Vec<swarmlang::diagnostic::Diagnostic>, String) {
+    let path = common::root().join("scenarios").join(name);
+    let loaded =
+        swarmlang::loader::load_source(&path, text).unwrap_or_else(|(_, e)| panic!("{e:?}"));
+    let errors = swarmlang::experiment::check_errors(&swarmlang::check::check(&loaded));
+    let rendered = swarmlang::diagnostic::render(&loaded.sources, &errors, false);
+    (errors, rendered)
+}
+
+/// A five-line file with a million bad family elements reports one diagnostic that counts
+/// the others (it printed a million, 368 MB).
+#[test]
+fn a_million_bad_elements_are_one_diagnostic() {
+    let text = "species X[i in 1..1000000] = -1\n\
+                reaction decay[i in 1..1000000]: X[i] -> 0 rate 1\n\
+                experiment {\n  stop when t >= 1 s\n}\n";
+    let (errors, rendered) = check_text("million.swarm", text.to_string());
+    assert_eq!(errors.len(), 1, "{rendered}");
+    assert_eq!(errors[0].count(), 1_000_000);
+    assert!(rendered.contains("and 999999 more like this at the same place"));
+    assert!(rendered.len() < 2_000, "{rendered}");
+}
+
+/// Many distinct mistakes: the list stops at MAX_DIAGNOSTICS with a note counting the rest.
+#[test]
+fn a_file_with_thousands_of_mistakes_shows_the_first_hundred() {
+    let text: String = (0..5000).map(|i| format!("param p{i} = q{i}\n")).collect();
+    let (errors, rendered) = check_text("mistakes.swarm", text);
+    let max = swarmlang::diagnostic::MAX_DIAGNOSTICS;
+    assert_eq!(errors.len(), max + 1);
+    let note = errors.last().unwrap();
+    assert_eq!(note.code, swarmlang::diagnostic::TOO_MANY);
+    assert_eq!(
+        note.message,
+        format!("... and {} more errors, not shown", 5000 - max)
+    );
+    assert_eq!(errors.iter().map(|d| d.count()).sum::<usize>(), 5000);
+    assert!(rendered.len() < 100 * max * 4, "{} bytes", rendered.len());
+}
