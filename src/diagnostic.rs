@@ -448,6 +448,16 @@ pub fn suggest<'a>(name: &str, candidates: impl Iterator<Item = &'a str>) -> Opt
         .map(|(_, c)| c.to_string())
 }
 
+/// A count for a message, which hostile input can make astronomically large: whole digits
+/// up to 10^15, then scientific notation (`3.2e20`).
+pub fn format_count(v: f64) -> String {
+    if v.is_finite() && v.abs() < 1e15 {
+        format!("{}", v as i64)
+    } else {
+        format!("{v:.1e}")
+    }
+}
+
 /// Format a number compactly and stably (at most 4 decimals, no trailing zeros), as
 /// summaries, output files and messages show values.
 pub fn format_number(v: f64) -> String {

@@ -92,6 +92,7 @@ pub fn prepare(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<D
     check_size(model, &settings)?;
     let mut conditions = Vec::new();
     let mut errors = Vec::new();
+    let mut elements = 0;
     for (index, swept) in grid(&settings).into_iter().enumerate() {
         let mut fixed = overrides.params.clone();
         for (axis, v) in settings.sweeps.iter().zip(&swept) {
@@ -101,6 +102,10 @@ pub fn prepare(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<D
             .and_then(|params| Ok((backend::lower(model, &params, settings.backend)?, params)));
         match result {
             Ok((plan, params)) => {
+                elements += plan.net.species.len() + plan.net.reactions.len();
+                if elements > MAX_PREPARED_ELEMENTS {
+                    return Err(vec![too_many_elements(model, index + 1, elements)]);
+                }
                 let swept = settings
                     .sweeps
                     .iter()
@@ -126,6 +131,7 @@ pub fn prepare(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<D
     if !errors.is_empty() {
         return Err(errors);
     }
+    check_results(model, &settings, &conditions)?;
     let param_names = model.params.iter().map(|p| p.name.node.clone()).collect();
     let pinned = overrides
         .params
@@ -143,11 +149,54 @@ pub fn prepare(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<D
 /// Runs are kept in memory until they are summarised: refuse sizes that cannot fit.
 pub const MAX_RUNS: u64 = 50_000_000;
 
+/// The conditions a sweep may have. Each is lowered to its own plan (a few KB for the
+/// smallest scenario) before any runs, all of them held: the largest shipped sweep has 77;
+/// 3.2 x 10^7 conditions exhausted memory while the grid was listed.
+pub const MAX_CONDITIONS: u64 = 100_000;
+
+/// The species and reactions the plans of all conditions may hold together: about 700
+/// bytes each once compiled (2 x 10^6 took 1.5 GB), so this is about 3 GB, where a sweep
+/// of `n` up to 10^5 over `species C[i in 1..n]` would hold 5 x 10^9. It admits one
+/// condition at the limit of its families (`lower::MAX_INDEX_TUPLES`) and a little more.
+/// Shipped sweeps hold at most 6,237.
+pub const MAX_PREPARED_ELEMENTS: usize = 4_000_000;
+
+/// The memory the results of all runs may take (the samples and tracks every run keeps
+/// until the summary, and the runs themselves), estimated before running. Past a few GB
+/// the system kills the process (an abort, not a diagnostic) on ordinary machines; the
+/// largest shipped experiment keeps about 0.04 GB.
+pub const MAX_RESULT_BYTES: f64 = 4e9;
+
 fn check_size(model: &Model, settings: &Settings) -> Result<(), Vec<Diagnostic>> {
     let conditions = settings
         .sweeps
         .iter()
         .fold(1u64, |n, a| n.saturating_mul(a.values.len() as u64));
+    if conditions > MAX_CONDITIONS {
+        let sizes: Vec<String> = settings
+            .sweeps
+            .iter()
+            .map(|a| format!("{} values of `{}`", a.values.len(), a.name))
+            .collect();
+        let mut d = Diagnostic::error(
+            "SW008",
+            format!(
+                "the sweep has {conditions} conditions ({}); the limit is {MAX_CONDITIONS}",
+                sizes.join(" x ")
+            ),
+        );
+        for s in &model.experiment.sweeps {
+            d = d.at(s.span, "swept here");
+        }
+        if d.labels.is_empty()
+            && let Some(span) = model.experiment.span
+        {
+            d = d.at(span, "too many conditions");
+        }
+        return Err(vec![d.help(
+            "sweep fewer values, pin some parameters with `--set`, or split the sweep over several files",
+        )]);
+    }
     let runs = conditions.saturating_mul(settings.replicates);
     if runs <= MAX_RUNS {
         return Ok(());
@@ -164,6 +213,87 @@ fn check_size(model: &Model, settings: &Settings) -> Result<(), Vec<Diagnostic>>
     }
     Err(vec![d.help(
         "reduce the replicates or the sweep, or split the sweep over several files",
+    )])
+}
+
+fn too_many_elements(model: &Model, done: usize, elements: usize) -> Diagnostic {
+    let mut d = Diagnostic::error(
+        "SW008",
+        format!(
+            "the plans of the sweep's first {done} conditions already hold {elements} species and reactions; the limit for all conditions together is {MAX_PREPARED_ELEMENTS}"
+        ),
+    );
+    for s in &model.experiment.sweeps {
+        d = d.at(s.span, "swept here");
+    }
+    if d.labels.is_empty()
+        && let Some(span) = model.experiment.span
+    {
+        d = d.at(span, "too large");
+    }
+    d.help("sweep fewer values or smaller families, or split the sweep over several files")
+}
+
+/// What the runs of one condition keep, estimated in bytes: each run's result, its
+/// samples (a time and every observable) and its tracked poses.
+fn result_bytes(plan: &Plan, replicates: u64) -> f64 {
+    use crate::ir::TrackedRobot;
+    use std::mem::size_of;
+    let samples = crate::ir::time_grid::most_points(plan.sample_every, plan.horizon);
+    let observables = plan.observables.len() as f64;
+    let per_sample = (size_of::<(f64, Vec<f64>)>() + 16) as f64 + 8.0 * observables;
+    let poses = plan
+        .backend
+        .as_ref()
+        .map_or(0.0, |b| b.tracked_per_run(plan.horizon));
+    let tracks = poses * size_of::<TrackedRobot>() as f64;
+    let run = (size_of::<RunResult>() + size_of::<(usize, u64)>()) as f64
+        + 8.0 * (observables + plan.net.species.len() as f64);
+    replicates as f64 * (run + samples * per_sample + tracks)
+}
+
+/// Refuse an experiment whose results could not be held (see [`MAX_RESULT_BYTES`]).
+fn check_results(
+    model: &Model,
+    settings: &Settings,
+    conditions: &[Condition],
+) -> Result<(), Vec<Diagnostic>> {
+    let bytes: f64 = conditions
+        .iter()
+        .map(|c| result_bytes(&c.plan, settings.replicates))
+        .sum();
+    if bytes <= MAX_RESULT_BYTES {
+        return Ok(());
+    }
+    let x = &model.experiment;
+    let at = x
+        .replicates
+        .as_ref()
+        .map(|e| (e.span, "replicates"))
+        .or_else(|| x.sample_every.as_ref().map(|e| (e.span, "sampling")))
+        .or_else(|| x.span.map(|s| (s, "this experiment")));
+    let mut d = Diagnostic::error(
+        "SW008",
+        format!(
+            "the results of {} runs ({} x {} replicates) would take about {:.1} GB of memory; the limit is {:.0} GB",
+            conditions.len() as u64 * settings.replicates,
+            match conditions.len() {
+                1 => "1 condition".to_string(),
+                n => format!("{n} conditions"),
+            },
+            settings.replicates,
+            bytes / 1e9,
+            MAX_RESULT_BYTES / 1e9
+        ),
+    );
+    if let Some((span, what)) = at {
+        d = d.at(
+            span,
+            format!("{what}: every run's samples and tracks are kept"),
+        );
+    }
+    Err(vec![d.help(
+        "use fewer replicates or conditions (`--replicates`, `--set`), sample or track less often, or stop earlier",
     )])
 }
 

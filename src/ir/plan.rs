@@ -101,6 +101,12 @@ pub trait BackendPlan: std::fmt::Debug + Send + Sync + Any {
     fn program(&self) -> Option<&Program> {
         None
     }
+    /// How many robot poses a run ending by `horizon` keeps at most (`track every`
+    /// points x robots), for the estimate of what results take (0: it tracks nothing).
+    fn tracked_per_run(&self, horizon: f64) -> f64 {
+        let _ = horizon;
+        0.0
+    }
     /// For [`Plan::world`]'s downcast.
     fn as_any(&self) -> &dyn Any;
 }

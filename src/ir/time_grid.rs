@@ -25,6 +25,13 @@ pub enum Rounding {
     Exact,
 }
 
+/// At most how many points a run ending by `horizon` records on the grid of spacing
+/// `every` (point 0 and one a step-tolerant run stamps at the horizon included; none
+/// without a grid). A float: for hostile input it is astronomically large.
+pub fn most_points(every: Option<f64>, horizon: f64) -> f64 {
+    every.map_or(0.0, |every| (horizon / every).floor() + 2.0)
+}
+
 /// One time grid and the index of its next point.
 #[derive(Clone, Debug)]
 struct TimeGrid {

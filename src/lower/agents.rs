@@ -40,6 +40,58 @@ pub fn positive(lw: &mut Lowerer, e: &ast::Expr, what: &str) -> Option<f64> {
     None
 }
 
+/// The robot poses one run may track (`track every` points x robots). A run keeps every
+/// pose (about 100 bytes) until it ends: ten million is 1 GB. Shipped scenarios track
+/// at most 9,100 (182 points of 50 robots).
+pub const MAX_TRACKED_PER_RUN: u64 = 10_000_000;
+
+/// The tracking interval `e`, checked to be positive and to track at most
+/// [`MAX_TRACKED_PER_RUN`] poses of `robots` robots in a run ending by `horizon`.
+pub fn track_every(lw: &mut Lowerer, e: &ast::Expr, horizon: f64, robots: usize) -> Option<f64> {
+    let every = positive(lw, e, "the tracking interval")?;
+    let points = crate::ir::time_grid::most_points(Some(every), horizon);
+    let poses = points * robots as f64;
+    if poses > MAX_TRACKED_PER_RUN as f64 {
+        lw.error(
+            Diagnostic::error(
+                "SW008",
+                format!(
+                    "tracking {robots} robots every {every} s up to t = {horizon} s keeps {} poses per run; the limit is {MAX_TRACKED_PER_RUN}",
+                    crate::diagnostic::format_count(poses)
+                ),
+            )
+            .at(e.span, "too many poses")
+            .help("track less often (a larger `track every`), fewer robots, or stop earlier"),
+        );
+        return None;
+    }
+    Some(every)
+}
+
+/// The longest arena side the agent back-ends accept, in metres. Robots move millimetres
+/// per step; far from the origin the coordinates' rounding eats such steps (at 10^17 m a
+/// step of a double is 16 m), and the neighbour grids are sized by the arena. A thousand
+/// kilometres is absurd for Kilobots and still moves them exactly to a nanometre. Shipped
+/// scenarios use at most 80 m.
+pub const MAX_ARENA_SIDE: f64 = 1e6;
+
+/// The arena's width and height: positive and at most [`MAX_ARENA_SIDE`].
+pub fn arena_side(lw: &mut Lowerer, e: &ast::Expr, what: &str) -> Option<f64> {
+    let v = positive(lw, e, what)?;
+    if v > MAX_ARENA_SIDE {
+        lw.error(
+            Diagnostic::error(
+                "SW008",
+                format!("{what} is {v} m; the limit is {MAX_ARENA_SIDE} m"),
+            )
+            .at(e.span, "too large an arena")
+            .help("robots move millimetres per step: an arena of more than 1000 km loses their steps to rounding"),
+        );
+        return None;
+    }
+    Some(v)
+}
+
 pub fn at_least(lw: &mut Lowerer, e: &ast::Expr, what: &str, min: f64) -> Option<f64> {
     let v = lw.constant(e, what)?;
     if v >= min {

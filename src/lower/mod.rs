@@ -127,6 +127,9 @@ fn average_call(e: &Expr) -> Option<Span> {
 pub struct Layout {
     pub flat: BTreeMap<Vec<i64>, u32>,
     pub ids: Vec<u32>,
+    /// Its index tuples could not be listed (reported): reading an element of it is not
+    /// reported again.
+    pub failed: bool,
 }
 
 /// The state of lowering one condition: the model, the parameter values, the species
@@ -142,6 +145,8 @@ pub struct Lowerer<'a> {
     /// Merges the errors met at one place (a family's elements), so a million bad elements
     /// keep one diagnostic, not a million.
     merger: Merger,
+    /// Index tuples visited so far (see [`MAX_INDEX_TUPLES`]).
+    tuples: usize,
     depth: usize,
     /// While lowering a robot's rate: the `let` family that reads estimates, and which
     /// index tuple reads which slot of the robot's context (its own estimate, the
@@ -163,6 +168,14 @@ pub(crate) type EstimateView = (usize, Vec<(Vec<i64>, u32)>);
 /// Function and `let` substitution deeper than this is reported rather than overflowing.
 const MAX_DEPTH: usize = 64;
 
+/// The index tuples all the families of one condition may have together (species,
+/// reactions, states, transitions; guarded-out tuples count, as they are visited). Each
+/// becomes a species, reaction or state of a few hundred bytes, and the sweep keeps every
+/// condition's: two million is a species family and a reaction family of 10^6 elements
+/// (about a second to lower), where `[i in 1..1e6, j in 1..1e6]` would exhaust memory.
+/// Shipped scenarios use fewer than a hundred.
+pub const MAX_INDEX_TUPLES: usize = 2_000_000;
+
 impl<'a> Lowerer<'a> {
     fn new(model: &'a Model, params: Vec<Option<f64>>) -> Self {
         Lowerer {
@@ -173,6 +186,7 @@ impl<'a> Lowerer<'a> {
             locals: vec![],
             errors: vec![],
             merger: Merger::default(),
+            tuples: 0,
             depth: 0,
             estimate: None,
             memory: false,
@@ -202,8 +216,12 @@ impl<'a> Lowerer<'a> {
 
     fn layout_species(&mut self) {
         for s in &self.model.species {
-            let tuples = self.enumerate(&s.binders).unwrap_or_default();
-            let mut layout = Layout::default();
+            let tuples = self.enumerate(&s.binders);
+            let mut layout = Layout {
+                failed: tuples.is_none(),
+                ..Layout::default()
+            };
+            let tuples = tuples.unwrap_or_default();
             for tuple in tuples {
                 let id = self.species_names.len() as u32;
                 self.species_names.push(display_name(&s.name.node, &tuple));
@@ -215,21 +233,80 @@ impl<'a> Lowerer<'a> {
     }
 
     /// Every index tuple of a binder list that passes its guard, in lexicographic order.
-    /// Later bounds may use earlier variables (`j in i+1..n`).
+    /// Later bounds may use earlier variables (`j in i+1..n`). The tuples of every family
+    /// of a condition count against [`MAX_INDEX_TUPLES`], checked before they are listed.
     pub fn enumerate(&mut self, b: &Binders) -> Option<Vec<Vec<i64>>> {
+        let left = MAX_INDEX_TUPLES.saturating_sub(self.tuples);
+        // The ranges' product, each with the earlier variables at their first value: the
+        // exact count when the bounds do not depend on each other, as in `[i in 1..n, j in
+        // 1..n]`. Bounds that do are caught while listing.
+        // (Listing starts with the same evaluations, so a failing one fails it too.)
+        let mut sizes = Vec::new();
+        let mut prefix = Vec::new();
+        for k in 0..b.vars.len() {
+            let (lo, hi) = self.range(b, k, &prefix)?;
+            if hi < lo {
+                break;
+            }
+            sizes.push((hi - lo + 1) as u64);
+            prefix.push(lo);
+        }
+        let product = sizes.iter().fold(1u64, |n, s| n.saturating_mul(*s));
+        if sizes.len() == b.vars.len() && product > left as u64 {
+            let shape = if sizes.len() > 1 {
+                let factors: Vec<String> = sizes.iter().map(u64::to_string).collect();
+                format!(" ({})", factors.join(" x "))
+            } else {
+                String::new()
+            };
+            self.too_many_tuples(b, format!("{product}{shape}"));
+            return None;
+        }
         let mut out = Vec::new();
-        self.enumerate_from(b, 0, &mut vec![], &mut out)?;
+        let mut visited = 0;
+        self.enumerate_from(b, 0, &mut vec![], &mut out, (&mut visited, left))?;
+        self.tuples += visited;
         Some(out)
     }
 
+    fn too_many_tuples(&mut self, b: &Binders, count: String) {
+        let span = match (b.vars.first(), b.vars.last()) {
+            (Some(first), Some(last)) => first.name.span.to(last.hi.span),
+            _ => return,
+        };
+        let before = if self.tuples > 0 {
+            format!(" ({} taken by the families before it)", self.tuples)
+        } else {
+            String::new()
+        };
+        self.error(
+            Diagnostic::error(
+                "SW008",
+                format!(
+                    "this index family has {count} index tuples; the limit is {MAX_INDEX_TUPLES} for all the families of a condition together{before}"
+                ),
+            )
+            .at(span, "too many index tuples")
+            .help("use smaller ranges: every tuple becomes a species, reaction or state to lower and run"),
+        );
+    }
+
+    /// `visit`: the tuples visited so far (guard or not) and how many may be.
     fn enumerate_from(
         &mut self,
         b: &Binders,
         k: usize,
         prefix: &mut Vec<i64>,
         out: &mut Vec<Vec<i64>>,
+        visit: (&mut usize, usize),
     ) -> Option<()> {
+        let (visited, left) = visit;
         if k == b.vars.len() {
+            *visited += 1;
+            if *visited > left {
+                self.too_many_tuples(b, format!("more than {left}"));
+                return None;
+            }
             let keep = match &b.guard {
                 Some(g) => {
                     self.with_indices(b, prefix, |lw| lw.constant(g, "an index guard"))? != 0.0
@@ -241,6 +318,17 @@ impl<'a> Lowerer<'a> {
             }
             return Some(());
         }
+        let (lo, hi) = self.range(b, k, prefix)?;
+        for i in lo..=hi {
+            prefix.push(i);
+            self.enumerate_from(b, k + 1, prefix, out, (&mut *visited, left))?;
+            prefix.pop();
+        }
+        Some(())
+    }
+
+    /// The range of binder variable k, with the earlier ones at `prefix`.
+    fn range(&mut self, b: &Binders, k: usize, prefix: &[i64]) -> Option<(i64, i64)> {
         let v = &b.vars[k];
         let (lo, hi) =
             self.with_indices(b, prefix, |lw| Some((lw.index(&v.lo)?, lw.index(&v.hi)?)))?;
@@ -251,12 +339,28 @@ impl<'a> Lowerer<'a> {
             );
             return None;
         }
-        for i in lo..=hi {
-            prefix.push(i);
-            self.enumerate_from(b, k + 1, prefix, out)?;
-            prefix.pop();
+        Some((lo, hi))
+    }
+
+    /// Whether `tuple` is one of the index tuples of `b` (as [`Lowerer::enumerate`] would
+    /// list it), found without listing them: a family element read from a family costs
+    /// its own bounds, not the family's size.
+    fn is_tuple_of(&mut self, b: &Binders, tuple: &[i64]) -> Option<bool> {
+        if tuple.len() != b.vars.len() {
+            return Some(false);
         }
-        Some(())
+        for k in 0..b.vars.len() {
+            let (lo, hi) = self.range(b, k, &tuple[..k])?;
+            if !(lo..=hi).contains(&tuple[k]) {
+                return Some(false);
+            }
+        }
+        match &b.guard {
+            Some(g) => {
+                Some(self.with_indices(b, tuple, |lw| lw.constant(g, "an index guard"))? != 0.0)
+            }
+            None => Some(true),
+        }
     }
 
     /// Run `f` with the first `values.len()` binder variables bound.
@@ -412,7 +516,7 @@ impl<'a> Lowerer<'a> {
             Symbol::Species(i) => self.species_at(i, &tuple, span).map(Ex::Species),
             Symbol::Let(i) => {
                 let def = &self.model.lets[i];
-                if !self.enumerate(&def.binders)?.contains(&tuple) {
+                if !self.is_tuple_of(&def.binders, &tuple)? {
                     let d = Diagnostic::error(
                         "SW007",
                         format!("index {} is outside the range of `{n}`", show_tuple(&tuple)),
@@ -445,8 +549,9 @@ impl<'a> Lowerer<'a> {
     }
 
     pub fn species_at(&mut self, i: usize, tuple: &[i64], span: Span) -> Option<u32> {
-        let found = self.layouts.get(i).and_then(|l| l.flat.get(tuple).copied());
-        if found.is_none() {
+        let layout = self.layouts.get(i);
+        let found = layout.and_then(|l| l.flat.get(tuple).copied());
+        if found.is_none() && !layout.is_some_and(|l| l.failed) {
             let def = &self.model.species[i];
             let (name, def_span) = (def.name.node.clone(), def.name.span);
             let context = self

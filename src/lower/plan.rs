@@ -6,6 +6,7 @@ use crate::ast::{self, BinaryOp, RateLaw};
 use crate::diagnostic::Diagnostic;
 use crate::ir::Ex;
 use crate::ir::plan::{Law, LoweredReaction, Plan, ReactionSet, TimedChange};
+use crate::ir::time_grid::most_points;
 
 /// The plan of one condition; `robots`: for an agent back-end, where transitions may
 /// read robot memory (their reactions are then not run, only the robots' rules).
@@ -56,10 +57,25 @@ pub(super) fn build(lw: &mut Lowerer, robots: bool) -> Plan {
             .map(|(k, n)| (n.clone(), Ex::Species(k as u32)))
             .collect();
     }
-    let sample_every = x
-        .sample_every
-        .as_ref()
-        .and_then(|e| positive(lw, e, "the sampling interval"));
+    let sample_every = x.sample_every.as_ref().and_then(|e| {
+        let every = positive(lw, e, "the sampling interval")?;
+        let points = most_points(Some(every), horizon);
+        if points > MAX_SAMPLES_PER_RUN as f64 {
+            lw.error(
+                Diagnostic::error(
+                    "SW008",
+                    format!(
+                        "sampling every {every} s up to t = {horizon} s records {} samples per run; the limit is {MAX_SAMPLES_PER_RUN}",
+                        crate::diagnostic::format_count(points)
+                    ),
+                )
+                .at(e.span, "too many samples")
+                .help("sample less often (a larger `sample every`) or stop earlier: every sample of every run is kept in memory"),
+            );
+            return None;
+        }
+        Some(every)
+    });
     let times_from = x
         .times_from
         .as_ref()
@@ -78,6 +94,11 @@ pub(super) fn build(lw: &mut Lowerer, robots: bool) -> Plan {
         expectations: vec![],
     }
 }
+
+/// The samples one run may record (`sample every` up to the time limit). Every sample of
+/// every run is held until the summary, at 50 bytes or more each; a million is past any
+/// plot (an hour at 4 ms) and a few dozen MB a run. Shipped scenarios take at most 182.
+pub const MAX_SAMPLES_PER_RUN: u64 = 1_000_000;
 
 fn positive(lw: &mut Lowerer, e: &ast::Expr, what: &str) -> Option<f64> {
     let v = lw.constant(e, what)?;
@@ -275,7 +296,19 @@ fn horizon(lw: &mut Lowerer, x: &ast::Experiment, stop: Option<&Ex>) -> f64 {
     let mut limits = Vec::new();
     time_limits(stop, &mut limits);
     match limits.into_iter().reduce(f64::min) {
-        Some(h) if h >= 0.0 => h,
+        Some(h) if h >= 0.0 && h.is_finite() => h,
+        Some(h) if h > 0.0 => {
+            let span = x.stop.as_ref().map_or_else(Default::default, |e| e.span);
+            lw.error(
+                Diagnostic::error(
+                    "SW008",
+                    format!("the time limit of the stop condition is {h}"),
+                )
+                .at(span, "runs would never end")
+                .help("give a finite limit, e.g. `... or t >= 10 s`"),
+            );
+            0.0
+        }
         _ => {
             let span = x.stop.as_ref().map(|e| e.span).expect("a stop rule exists");
             lw.error(

@@ -299,3 +299,153 @@ fn a_file_with_thousands_of_mistakes_shows_the_first_hundred() {
     assert_eq!(errors.iter().map(|d| d.count()).sum::<usize>(), 5000);
     assert!(rendered.len() < 100 * max * 4, "{} bytes", rendered.len());
 }
+
+/// The one error `swarm check` reports for a scenario that asks for too much: SW008 with
+/// a span and a help, before anything big is allocated.
+fn limit_error(name: &str, text: &str) -> swarmlang::diagnostic::Diagnostic {
+    let (errors, rendered) = check_text(name, text.to_string());
+    assert_eq!(errors.len(), 1, "{rendered}");
+    let d = errors.into_iter().next().unwrap();
+    assert_eq!(d.code, "SW008", "{rendered}");
+    assert!(d.primary_span().is_some() && d.help.is_some(), "{rendered}");
+    d
+}
+
+const DECAY: &str = "species X = 1\nreaction r: X -> 0 rate 1\n";
+
+#[test]
+fn a_family_of_a_million_by_a_million_is_refused() {
+    let d = limit_error(
+        "square.swarm",
+        "species X[i in 1..1e6, j in 1..1e6] = 0\nreaction r[i in 1..10]: X[i, 1] -> 0 rate 1\n\
+         experiment {\n  stop when t >= 1 s\n}\n",
+    );
+    assert!(
+        d.message
+            .contains("1000000000000 (1000000 x 1000000) index tuples; the limit is 2000000"),
+        "{}",
+        d.message
+    );
+}
+
+/// Bounds that grow with an earlier index are caught while listing.
+#[test]
+fn a_family_with_growing_bounds_is_refused() {
+    let d = limit_error(
+        "triangle.swarm",
+        "species X[i in 1..1e6, j in 1..i] = 0\nexperiment {\n  stop when t >= 1 s\n}\n",
+    );
+    assert!(
+        d.message.contains("more than 2000000 index tuples"),
+        "{}",
+        d.message
+    );
+}
+
+#[test]
+fn a_sweep_of_32_million_conditions_is_refused() {
+    let text = format!(
+        "param a = 1\nparam b = 1\n{DECAY}experiment {{\n  sweep a in 1 to 100000 step 1\n\
+         sweep b in 1 to 320 step 1\n  stop when t >= 1 s\n}}\n"
+    );
+    let d = limit_error("sweep.swarm", &text);
+    assert!(
+        d.message.contains(
+            "32000000 conditions (100000 values of `a` x 320 values of `b`); the limit is 100000"
+        ),
+        "{}",
+        d.message
+    );
+}
+
+/// Families that grow with the swept parameter fill the conditions' plans.
+#[test]
+fn a_sweep_of_growing_families_is_refused() {
+    let text = "param n = 1\nspecies C[i in 1..100000 * n] = 0\n\
+                reaction r[i in 1..100000 * n]: C[i] -> 0 rate 1\n\
+                experiment {\n  sweep n in 1 to 1000 step 1\n  stop when t >= 1 s\n}\n";
+    let d = limit_error("growing.swarm", text);
+    assert!(
+        d.message
+            .contains("the limit for all conditions together is 4000000"),
+        "{}",
+        d.message
+    );
+}
+
+#[test]
+fn sampling_every_nanosecond_is_refused() {
+    let text = format!("{DECAY}experiment {{\n  stop when t >= 10 s\n  sample every 1e-9 s\n}}\n");
+    let d = limit_error("nano.swarm", &text);
+    assert!(
+        d.message
+            .contains("records 10000000002 samples per run; the limit is 1000000"),
+        "{}",
+        d.message
+    );
+}
+
+#[test]
+fn sampling_a_run_of_a_trillion_seconds_is_refused() {
+    let text = format!("{DECAY}experiment {{\n  stop when t >= 1e12 s\n  sample every 1 s\n}}\n");
+    let d = limit_error("long_run.swarm", &text);
+    assert!(
+        d.message.contains("1000000000002 samples per run"),
+        "{}",
+        d.message
+    );
+}
+
+#[test]
+fn ten_million_sampled_replicates_are_refused() {
+    let text = format!(
+        "{DECAY}experiment {{\n  stop when t >= 50 s\n  sample every 1 s\n  replicates 10000000\n}}\n"
+    );
+    let d = limit_error("replicates.swarm", &text);
+    assert!(
+        d.message
+            .contains("10000000 runs (1 condition x 10000000 replicates)")
+            && d.message.contains("the limit is 4 GB"),
+        "{}",
+        d.message
+    );
+}
+
+#[test]
+fn tracking_a_big_swarm_every_millisecond_is_refused() {
+    let text = "behaviour b {\n  states U = 1000, C\n  transition go: U -> C rate 0.1\n}\n\
+                experiment {\n  backend points\n  track every 1 ms\n  stop when t >= 100 s\n}\n";
+    let d = limit_error("tracks.swarm", text);
+    assert!(
+        d.message
+            .contains("keeps 100002000 poses per run; the limit is 10000000"),
+        "{}",
+        d.message
+    );
+}
+
+/// An arena of 10^17 m asked the kilobot back-end for a 215 GB neighbour grid.
+#[test]
+fn an_arena_of_1e17_metres_is_refused() {
+    for backend in ["kilobot", "points"] {
+        let text = format!(
+            "behaviour b {{\n  states U = 10, C\n  transition go: U -> C rate 0.1\n}}\n\
+             experiment {{\n  backend {backend}\n  arena 1e17 m by 0.2 m\n  stop when t >= 10 s\n}}\n"
+        );
+        let d = limit_error("arena.swarm", &text);
+        assert!(
+            d.message
+                .contains("the arena width is 100000000000000000 m; the limit is 1000000 m"),
+            "{backend}: {}",
+            d.message
+        );
+    }
+}
+
+/// A time limit that folds to infinity would let runs go on for ever.
+#[test]
+fn an_infinite_time_limit_is_refused() {
+    let text = format!("{DECAY}experiment {{\n  stop when t >= 1e300 s * 1e300\n}}\n");
+    let d = limit_error("forever.swarm", &text);
+    assert_eq!(d.message, "the time limit of the stop condition is inf");
+}

@@ -27,7 +27,13 @@ impl Grid {
         }
         let max_cells = (4 * points.len() + 64) as f64;
         let area = ((x1 - x0) * (y1 - y0)).max(0.0);
-        let cell = radius.max((area / max_cells).sqrt());
+        // At least sqrt(area / max_cells) wide, and at least 1 / max_cells of the longer
+        // side: then nx * ny <= 3 max_cells + 1 however the points spread (robots along a
+        // line 10^17 m long asked for 10^10 cells). Wider cells give the same answers.
+        let longer = (x1 - x0).max(y1 - y0);
+        let cell = radius
+            .max((area / max_cells).sqrt())
+            .max(longer / max_cells);
         let nx = ((x1 - x0) / cell).floor() as i64 + 1;
         let ny = ((y1 - y0) / cell).floor() as i64 + 1;
         let cell_of = |(x, y): (f64, f64)| {
@@ -135,5 +141,17 @@ mod tests {
         assert_eq!(grid.neighbours(&points, 50, 0.1), vec![51]);
         assert_eq!(grid.neighbours(&points, 51, 0.1), vec![50]);
         assert_eq!(Grid::new(&[], 0.1).order.len(), 0);
+    }
+
+    /// Points along a very long thin strip get a grid of a few cells per point, not one
+    /// cell per radius of its length (10^10 cells), and the same answers.
+    #[test]
+    fn points_on_a_long_line_get_a_small_grid() {
+        let mut points: Vec<(f64, f64)> = (0..50).map(|k| (k as f64 * 2e15, 0.01)).collect();
+        points.push((1e12, 0.0));
+        points.push((1e12 + 0.05, 0.0));
+        let grid = Grid::new(&points, 0.1);
+        assert!(grid.starts.len() <= 3 * (4 * points.len() + 64) + 2);
+        assert_eq!(grid.neighbours(&points, 50, 0.1), vec![51]);
     }
 }

@@ -11,7 +11,8 @@ use crate::ir::Plan;
 use crate::ir::catalogue::{self, kilobot::SETTINGS};
 use crate::lower::Lowerer;
 use crate::lower::agents::{
-    at_least, positive, program, random_sites_fit, robot_count, settings_table, site_events, sites,
+    arena_side, at_least, positive, program, random_sites_fit, robot_count, settings_table,
+    site_events, sites, track_every,
 };
 use crate::span::Span;
 use crate::units::TICK_RATE;
@@ -28,8 +29,8 @@ pub fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
         );
         return None;
     };
-    let width = positive(lw, width, "the arena width");
-    let height = positive(lw, height, "the arena height");
+    let width = arena_side(lw, width, "the arena width");
+    let height = arena_side(lw, height, "the arena height");
     let settings = settings(lw);
     let sites = sites(lw);
     let site_events = site_events(lw, &sites);
@@ -51,10 +52,6 @@ pub fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
             Some(Some((x, y, k as u32)))
         })(),
     };
-    let track_every = w
-        .track
-        .clone()
-        .map(|e| positive(lw, &e, "the tracking interval"));
     let site_events = site_events?;
     if let (Some(w), Some(h)) = (width, height)
         && random_sites_fit(lw, &sites, (w, h), false, exp_span).is_some()
@@ -82,8 +79,8 @@ pub fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
     if let Placement::Rings(rings) = &placement {
         rings_fit(lw, rings, robots, width, height)?;
     }
-    let track_every = match track_every {
-        Some(t) => Some(t?),
+    let track_every = match w.track.clone() {
+        Some(e) => Some(track_every(lw, &e, plan.horizon, robots)?),
         None => None,
     };
     let get = |name: &str| settings[SETTINGS.iter().position(|s| s.name == name).unwrap()];

@@ -45,6 +45,9 @@ impl BackendPlan for setup::Setup {
     fn program(&self) -> Option<&Program> {
         self.program.as_ref()
     }
+    fn tracked_per_run(&self, horizon: f64) -> f64 {
+        crate::ir::time_grid::most_points(self.track_every, horizon) * self.robots as f64
+    }
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }

@@ -9,7 +9,8 @@ use crate::ir::Plan;
 use crate::ir::catalogue::{self, points::SETTINGS};
 use crate::lower::Lowerer;
 use crate::lower::agents::{
-    positive, program, random_sites_fit, robot_count, settings_table, site_events, sites,
+    arena_side, program, random_sites_fit, robot_count, settings_table, site_events, sites,
+    track_every,
 };
 
 pub fn build(lw: &mut Lowerer, plan: &Plan) -> Option<PointsSetup> {
@@ -19,8 +20,8 @@ pub fn build(lw: &mut Lowerer, plan: &Plan) -> Option<PointsSetup> {
     kilobot_only_entries(lw, &w, exp_span);
     let (width, height) = match &w.arena {
         Some((wd, ht, _)) => (
-            positive(lw, wd, "the arena width"),
-            positive(lw, ht, "the arena height"),
+            arena_side(lw, wd, "the arena width"),
+            arena_side(lw, ht, "the arena height"),
         ),
         // DeMaMAS's unit square.
         None => (Some(1.0), Some(1.0)),
@@ -42,12 +43,12 @@ pub fn build(lw: &mut Lowerer, plan: &Plan) -> Option<PointsSetup> {
     let from_states =
         (!lw.model.behaviours.is_empty()).then(|| plan.net.initial.iter().sum::<i64>() as f64);
     let agents = robot_count(lw, from_states);
-    let track_every = match &w.track {
-        Some(e) => Some(positive(lw, e, "the tracking interval")?),
-        None => None,
-    };
     let (width, height, settings, site_events, program, agents) =
         (width?, height?, settings?, site_events?, program?, agents?);
+    let track_every = match &w.track {
+        Some(e) => Some(track_every(lw, e, plan.horizon, agents)?),
+        None => None,
+    };
     let get = |name: &str| settings[SETTINGS.iter().position(|s| s.name == name).unwrap()];
     let torus = get("torus") == 1.0;
     if random_sites_fit(lw, &sites, (width, height), torus, exp_span).is_some() {

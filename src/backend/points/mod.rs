@@ -32,6 +32,9 @@ impl BackendPlan for setup::PointsSetup {
     fn program(&self) -> Option<&Program> {
         Some(&self.program)
     }
+    fn tracked_per_run(&self, horizon: f64) -> f64 {
+        crate::ir::time_grid::most_points(self.track_every, horizon) * self.agents as f64
+    }
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }
