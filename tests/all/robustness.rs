@@ -449,3 +449,29 @@ fn an_infinite_time_limit_is_refused() {
     let d = limit_error("forever.swarm", &text);
     assert_eq!(d.message, "the time limit of the stop condition is inf");
 }
+
+/// The ssa back-end's event cap is its `max_events` setting, and the run that reaches it
+/// fails with a message naming the setting; a larger cap lets the same run finish.
+#[test]
+fn the_ssa_event_cap_is_a_setting_named_by_its_error() {
+    let scenario = |cap: &str| {
+        format!(
+            "species X = 100\nreaction flip: X -> X rate 1\nexperiment {{\n  ssa {{ max_events = {cap} }}\n\
+             stop when t >= 10 s\n  replicates 1\n}}\n"
+        )
+    };
+    let x = common::prepare_text("capped.swarm", &scenario("500"));
+    let failure = swarmlang::experiment::run(&x, 1, false)
+        .err()
+        .expect("the cap stops the run");
+    let message = failure.error.message;
+    assert!(
+        message.contains("reached 500 events") && message.contains("`max_events`"),
+        "{message}"
+    );
+    let x = common::prepare_text("uncapped.swarm", &scenario("1e10"));
+    let r = swarmlang::experiment::run(&x, 1, false).unwrap();
+    assert!(r.runs[0][0].events > 500);
+    let d = limit_error("zero_cap.swarm", &scenario("0"));
+    assert!(d.message.contains("`max_events` is 0"), "{}", d.message);
+}

@@ -17,8 +17,6 @@ use crate::rng::Stream;
 
 /// Counts stay exact as floats up to 2^53; a run that goes past it is stopped with an error.
 const MAX_COUNT: i64 = 1 << 53;
-/// A run that needs more events than this is almost surely a runaway model.
-const MAX_EVENTS: u64 = 2_000_000_000;
 /// Recompute the running total from scratch this often, so rounding cannot accumulate.
 const RESUM_EVERY: u64 = 512;
 /// Target number of bounding events per thinning window: longer windows bound less often,
@@ -249,10 +247,10 @@ impl<'a> Engine<'a> {
                 return Err(self.bad_count(j, s));
             }
         }
-        if self.events >= MAX_EVENTS {
+        if self.events >= net.max_events {
             let message = format!(
-                "the run exceeded {MAX_EVENTS} events by t = {}; is a species growing without bound?",
-                self.t
+                "the run reached {} events at t = {} s, the cap set by the ssa setting `max_events`; if it is meant to take that many (a long run near a steady state), raise it: `ssa {{ max_events = 1e10 }}` in the experiment; if a species grows without bound, the run would never end",
+                net.max_events, self.t
             );
             return Err(RunError { message });
         }

@@ -11,9 +11,10 @@ pub use engine::Engine;
 pub use network::Network;
 
 use super::Backend;
-use crate::ir::catalogue;
+use crate::ir::catalogue::{self, ssa::SETTINGS};
 use crate::ir::{BackendPlan, Plan, RunError, RunResult};
 use crate::lower::Lowerer;
+use crate::lower::agents::settings_table;
 use crate::rng::Stream;
 use std::sync::Arc;
 
@@ -29,8 +30,14 @@ impl BackendPlan for Network {
     }
 }
 
-fn lower(_: &mut Lowerer, plan: &mut Plan) -> Option<Arc<dyn BackendPlan>> {
-    Some(Arc::new(Network::new(plan)))
+/// The world of the ssa back-end: the compiled network, carrying the `ssa { ... }`
+/// settings (`max_events`).
+fn lower(lw: &mut Lowerer, plan: &mut Plan) -> Option<Arc<dyn BackendPlan>> {
+    let settings = settings_table(lw, &catalogue::SSA)?;
+    let get = |name: &str| settings[SETTINGS.iter().position(|s| s.name == name).unwrap()];
+    let mut net = Network::new(plan);
+    net.max_events = get("max_events") as u64;
+    Some(Arc::new(net))
 }
 
 /// Run one replicate of a condition lowered for this back-end.

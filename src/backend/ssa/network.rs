@@ -147,6 +147,9 @@ pub struct Network {
     pub(crate) breakpoints: Vec<f64>,
     /// The stop condition, compiled for evaluation after every event.
     pub(crate) stop: super::program::EventStop,
+    /// A run taking more events than this stops with an error (the `max_events` setting;
+    /// its default unless the back-end's lowering sets it).
+    pub(crate) max_events: u64,
 }
 
 fn factorial(m: u32) -> f64 {
@@ -403,6 +406,7 @@ impl Network {
             coefficients,
             time_varying,
             breakpoints,
+            max_events: crate::ir::catalogue::ssa::DEFAULT_MAX_EVENTS as u64,
         }
     }
 

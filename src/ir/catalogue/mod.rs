@@ -6,6 +6,7 @@
 
 pub mod kilobot;
 pub mod points;
+pub mod ssa;
 
 use crate::diagnostic::{Diagnostic, suggest};
 use crate::span::Span;
@@ -53,7 +54,7 @@ pub const SSA: BackendInfo = BackendInfo {
     name: "ssa",
     summary: "exact stochastic simulation (Gillespie) of the reaction network",
     agents: false,
-    settings: &[],
+    settings: ssa::SETTINGS,
 };
 
 pub const KILOBOT: BackendInfo = BackendInfo {
