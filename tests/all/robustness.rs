@@ -162,3 +162,316 @@ fn mutated_scenarios_never_panic() {
     }
     assert!(cases > 2000);
 }
+
+/// Load and lint a scenario given as text; the diagnostics and their rendering.
+fn lint_text(name: &str, text: String) -> (Vec<swarmlang::diagnostic::Diagnostic>, String) {
+    let path = common::root().join("scenarios").join(name);
+    let (sources, diagnostics) = match swarmlang::loader::load_source(&path, text) {
+        Ok(l) => {
+            let d = swarmlang::lint::lint(&swarmlang::check::check(&l));
+            (l.sources, d)
+        }
+        Err((l, e)) => (l.sources, e),
+    };
+    let rendered = swarmlang::diagnostic::render(&sources, &diagnostics, false);
+    (diagnostics, rendered)
+}
+
+/// A label past column 65,535 (miette pads to it with a formatting width, which panics
+/// there) is drawn on a clipped line, on the right text, under the original column.
+#[test]
+fn a_label_past_column_65535_is_drawn_on_a_clipped_line() {
+    let text = format!("param a = {}zz\n", " ".repeat(70_000));
+    let (d, rendered) = lint_text("far.swarm", text);
+    assert!(d.iter().any(|d| d.code == "SW001"), "{d:?}");
+    assert!(rendered.contains("far.swarm:1:70011]"), "{rendered}");
+    let line = rendered
+        .lines()
+        .find(|l| l.contains("│ …") && l.contains("zz"))
+        .unwrap_or_else(|| panic!("no clipped line:\n{rendered}"));
+    assert!(line.len() < 200, "{line}");
+    let under = rendered.lines().find(|l| l.contains('┬')).unwrap();
+    assert_eq!(
+        under.chars().position(|c| c == '─'),
+        line.chars().position(|c| c == 'z'),
+        "the label is not under `zz`:\n{rendered}"
+    );
+}
+
+/// 10^5 nested parentheses on one line end in a diagnostic drawn on a short line.
+#[test]
+fn deep_nesting_on_one_line_is_a_drawn_diagnostic() {
+    let n = 100_000;
+    let text = format!("param a = {}1{} + zz\n", "(".repeat(n), ")".repeat(n));
+    let (d, rendered) = lint_text("deep.swarm", text);
+    assert!(d.iter().any(|d| d.is_error()), "{d:?}");
+    assert!(rendered.lines().all(|l| l.len() < 1_000), "{rendered}");
+}
+
+/// `swarm lint a b c` lints every file, whatever happens in one.
+#[test]
+fn lint_goes_on_to_the_next_file() {
+    let dir = std::env::temp_dir().join(format!("swarm-robust-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let far = dir.join("far.swarm");
+    std::fs::write(&far, format!("param a = {}zz\n", " ".repeat(70_000))).unwrap();
+    let ok = common::root().join("scenarios/ch3/fig3_7b.swarm");
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_swarm"))
+        .arg("lint")
+        .args([&far, &ok, &far])
+        .output()
+        .unwrap();
+    let stdout = String::from_utf8_lossy(&out.stdout);
+    assert_eq!(out.status.code(), Some(1), "{stdout}");
+    assert_eq!(
+        stdout.matches("far.swarm: 1 error(s)").count(),
+        2,
+        "{stdout}"
+    );
+    assert!(stdout.contains("fig3_7b.swarm: clean"), "{stdout}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// An unknown 100,000-character name, beside a defined one a letter away, gets its
+/// diagnostic (without a "did you mean": the distance would cost 10^10 steps).
+#[test]
+fn an_unknown_long_name_is_diagnosed_without_a_suggestion() {
+    let long = "n".repeat(100_000);
+    let text = format!("param {long}a = 1\nparam b = {long}b\n");
+    let (d, _) = lint_text("long_name.swarm", text);
+    let unknown: Vec<_> = d.iter().filter(|d| d.code == "SW001").collect();
+    assert_eq!(unknown.len(), 1, "{d:?}");
+    assert!(unknown[0].message.contains(&format!("{long}b")));
+    assert_eq!(unknown[0].help, None);
+}
+
+/// A family of 10^5 reactions compiles for the ssa back-end (channels and dependencies
+/// are found through maps: scanning every channel per reaction took 10^10 steps).
+#[test]
+fn a_large_reaction_family_compiles() {
+    let n = 100_000;
+    let text = format!(
+        "species X[i in 1..{n}] = 1\nreaction decay[i in 1..{n}]: X[i] -> 0 rate 1\n\
+         reaction grow[i in 1..{n}]: X[i] -> 2 X[i] rate 0.5\n\
+         experiment {{\n  stop when t >= 1 s\n  replicates 1\n}}\n"
+    );
+    let x = common::prepare_text("large_family.swarm", &text);
+    assert_eq!(x.conditions[0].plan.net.reactions.len(), 2 * n);
+}
+
+/// Check a scenario given as text as `swarm check` does: its errors and their rendering.
+fn check_text(name: &str, text: String) -> (Vec<swarmlang::diagnostic::Diagnostic>, String) {
+    let path = common::root().join("scenarios").join(name);
+    let loaded =
+        swarmlang::loader::load_source(&path, text).unwrap_or_else(|(_, e)| panic!("{e:?}"));
+    let errors = swarmlang::experiment::check_errors(&swarmlang::check::check(&loaded));
+    let rendered = swarmlang::diagnostic::render(&loaded.sources, &errors, false);
+    (errors, rendered)
+}
+
+/// A five-line file with a million bad family elements reports one diagnostic that counts
+/// the others (it printed a million, 368 MB).
+#[test]
+fn a_million_bad_elements_are_one_diagnostic() {
+    let text = "species X[i in 1..1000000] = -1\n\
+                reaction decay[i in 1..1000000]: X[i] -> 0 rate 1\n\
+                experiment {\n  stop when t >= 1 s\n}\n";
+    let (errors, rendered) = check_text("million.swarm", text.to_string());
+    assert_eq!(errors.len(), 1, "{rendered}");
+    assert_eq!(errors[0].count(), 1_000_000);
+    assert!(rendered.contains("and 999999 more like this at the same place"));
+    assert!(rendered.len() < 2_000, "{rendered}");
+}
+
+/// Many distinct mistakes: the list stops at MAX_DIAGNOSTICS with a note counting the rest.
+#[test]
+fn a_file_with_thousands_of_mistakes_shows_the_first_hundred() {
+    let text: String = (0..5000).map(|i| format!("param p{i} = q{i}\n")).collect();
+    let (errors, rendered) = check_text("mistakes.swarm", text);
+    let max = swarmlang::diagnostic::MAX_DIAGNOSTICS;
+    assert_eq!(errors.len(), max + 1);
+    let note = errors.last().unwrap();
+    assert_eq!(note.code, swarmlang::diagnostic::TOO_MANY);
+    assert_eq!(
+        note.message,
+        format!("... and {} more errors, not shown", 5000 - max)
+    );
+    assert_eq!(errors.iter().map(|d| d.count()).sum::<usize>(), 5000);
+    assert!(rendered.len() < 100 * max * 4, "{} bytes", rendered.len());
+}
+
+/// The one error `swarm check` reports for a scenario that asks for too much: SW008 with
+/// a span and a help, before anything big is allocated.
+fn limit_error(name: &str, text: &str) -> swarmlang::diagnostic::Diagnostic {
+    let (errors, rendered) = check_text(name, text.to_string());
+    assert_eq!(errors.len(), 1, "{rendered}");
+    let d = errors.into_iter().next().unwrap();
+    assert_eq!(d.code, "SW008", "{rendered}");
+    assert!(d.primary_span().is_some() && d.help.is_some(), "{rendered}");
+    d
+}
+
+const DECAY: &str = "species X = 1\nreaction r: X -> 0 rate 1\n";
+
+#[test]
+fn a_family_of_a_million_by_a_million_is_refused() {
+    let d = limit_error(
+        "square.swarm",
+        "species X[i in 1..1e6, j in 1..1e6] = 0\nreaction r[i in 1..10]: X[i, 1] -> 0 rate 1\n\
+         experiment {\n  stop when t >= 1 s\n}\n",
+    );
+    assert!(
+        d.message
+            .contains("1000000000000 (1000000 x 1000000) index tuples; the limit is 2000000"),
+        "{}",
+        d.message
+    );
+}
+
+/// Bounds that grow with an earlier index are caught while listing.
+#[test]
+fn a_family_with_growing_bounds_is_refused() {
+    let d = limit_error(
+        "triangle.swarm",
+        "species X[i in 1..1e6, j in 1..i] = 0\nexperiment {\n  stop when t >= 1 s\n}\n",
+    );
+    assert!(
+        d.message.contains("more than 2000000 index tuples"),
+        "{}",
+        d.message
+    );
+}
+
+#[test]
+fn a_sweep_of_32_million_conditions_is_refused() {
+    let text = format!(
+        "param a = 1\nparam b = 1\n{DECAY}experiment {{\n  sweep a in 1 to 100000 step 1\n\
+         sweep b in 1 to 320 step 1\n  stop when t >= 1 s\n}}\n"
+    );
+    let d = limit_error("sweep.swarm", &text);
+    assert!(
+        d.message.contains(
+            "32000000 conditions (100000 values of `a` x 320 values of `b`); the limit is 100000"
+        ),
+        "{}",
+        d.message
+    );
+}
+
+/// Families that grow with the swept parameter fill the conditions' plans.
+#[test]
+fn a_sweep_of_growing_families_is_refused() {
+    let text = "param n = 1\nspecies C[i in 1..100000 * n] = 0\n\
+                reaction r[i in 1..100000 * n]: C[i] -> 0 rate 1\n\
+                experiment {\n  sweep n in 1 to 1000 step 1\n  stop when t >= 1 s\n}\n";
+    let d = limit_error("growing.swarm", text);
+    assert!(
+        d.message
+            .contains("the limit for all conditions together is 4000000"),
+        "{}",
+        d.message
+    );
+}
+
+#[test]
+fn sampling_every_nanosecond_is_refused() {
+    let text = format!("{DECAY}experiment {{\n  stop when t >= 10 s\n  sample every 1e-9 s\n}}\n");
+    let d = limit_error("nano.swarm", &text);
+    assert!(
+        d.message
+            .contains("records 10000000002 samples per run; the limit is 1000000"),
+        "{}",
+        d.message
+    );
+}
+
+#[test]
+fn sampling_a_run_of_a_trillion_seconds_is_refused() {
+    let text = format!("{DECAY}experiment {{\n  stop when t >= 1e12 s\n  sample every 1 s\n}}\n");
+    let d = limit_error("long_run.swarm", &text);
+    assert!(
+        d.message.contains("1000000000002 samples per run"),
+        "{}",
+        d.message
+    );
+}
+
+#[test]
+fn ten_million_sampled_replicates_are_refused() {
+    let text = format!(
+        "{DECAY}experiment {{\n  stop when t >= 50 s\n  sample every 1 s\n  replicates 10000000\n}}\n"
+    );
+    let d = limit_error("replicates.swarm", &text);
+    assert!(
+        d.message
+            .contains("10000000 runs (1 condition x 10000000 replicates)")
+            && d.message.contains("the limit is 4 GB"),
+        "{}",
+        d.message
+    );
+}
+
+#[test]
+fn tracking_a_big_swarm_every_millisecond_is_refused() {
+    let text = "behaviour b {\n  states U = 1000, C\n  transition go: U -> C rate 0.1\n}\n\
+                experiment {\n  backend points\n  track every 1 ms\n  stop when t >= 100 s\n}\n";
+    let d = limit_error("tracks.swarm", text);
+    assert!(
+        d.message
+            .contains("keeps 100002000 poses per run; the limit is 10000000"),
+        "{}",
+        d.message
+    );
+}
+
+/// An arena of 10^17 m asked the kilobot back-end for a 215 GB neighbour grid.
+#[test]
+fn an_arena_of_1e17_metres_is_refused() {
+    for backend in ["kilobot", "points"] {
+        let text = format!(
+            "behaviour b {{\n  states U = 10, C\n  transition go: U -> C rate 0.1\n}}\n\
+             experiment {{\n  backend {backend}\n  arena 1e17 m by 0.2 m\n  stop when t >= 10 s\n}}\n"
+        );
+        let d = limit_error("arena.swarm", &text);
+        assert!(
+            d.message
+                .contains("the arena width is 100000000000000000 m; the limit is 1000000 m"),
+            "{backend}: {}",
+            d.message
+        );
+    }
+}
+
+/// A time limit that folds to infinity would let runs go on for ever.
+#[test]
+fn an_infinite_time_limit_is_refused() {
+    let text = format!("{DECAY}experiment {{\n  stop when t >= 1e300 s * 1e300\n}}\n");
+    let d = limit_error("forever.swarm", &text);
+    assert_eq!(d.message, "the time limit of the stop condition is inf");
+}
+
+/// The ssa back-end's event cap is its `max_events` setting, and the run that reaches it
+/// fails with a message naming the setting; a larger cap lets the same run finish.
+#[test]
+fn the_ssa_event_cap_is_a_setting_named_by_its_error() {
+    let scenario = |cap: &str| {
+        format!(
+            "species X = 100\nreaction flip: X -> X rate 1\nexperiment {{\n  ssa {{ max_events = {cap} }}\n\
+             stop when t >= 10 s\n  replicates 1\n}}\n"
+        )
+    };
+    let x = common::prepare_text("capped.swarm", &scenario("500"));
+    let failure = swarmlang::experiment::run(&x, 1, false)
+        .err()
+        .expect("the cap stops the run");
+    let message = failure.error.message;
+    assert!(
+        message.contains("reached 500 events") && message.contains("`max_events`"),
+        "{message}"
+    );
+    let x = common::prepare_text("uncapped.swarm", &scenario("1e10"));
+    let r = swarmlang::experiment::run(&x, 1, false).unwrap();
+    assert!(r.runs[0][0].events > 500);
+    let d = limit_error("zero_cap.swarm", &scenario("0"));
+    assert!(d.message.contains("`max_events` is 0"), "{}", d.message);
+}
