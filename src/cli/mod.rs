@@ -68,3 +68,21 @@ fn report(
     );
     crate::diagnostic::has_errors(diagnostics)
 }
+
+/// Report diagnostics that stopped a command; the exit code for them.
+fn fail(sources: &crate::source::SourceMap, diagnostics: &[crate::diagnostic::Diagnostic]) -> i32 {
+    report(sources, diagnostics);
+    EXIT_FAILURE
+}
+
+/// Report a replicate that failed at run time; the exit code for it.
+fn run_failed(file: &std::path::Path, f: &crate::experiment::RunFailure) -> i32 {
+    eprintln!(
+        "error: {}: run failed in condition {} replicate {}: {}",
+        file.display(),
+        f.condition + 1,
+        f.replicate,
+        f.error.message
+    );
+    EXIT_FAILURE
+}

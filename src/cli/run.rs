@@ -1,7 +1,7 @@
 //! `swarm run FILE`: runs the declared experiment (its sweep and replicates), prints the
 //! summary, and with `--out DIR` writes CSV files and a manifest.
 
-use super::{EXIT_FAILURE, EXIT_OK, EXIT_USAGE, report};
+use super::{EXIT_FAILURE, EXIT_OK, EXIT_USAGE, fail};
 use crate::ast::{ExprKind, UnaryOp};
 use crate::check::Model;
 use crate::experiment::{self, Overrides, output, summary};
@@ -128,12 +128,6 @@ pub fn execute(a: RunArgs) -> i32 {
         println!("\nwrote {}", dir.display());
     }
     EXIT_OK
-}
-
-/// Report diagnostics that stopped the run.
-fn fail(sources: &crate::source::SourceMap, diagnostics: &[crate::diagnostic::Diagnostic]) -> i32 {
-    report(sources, diagnostics);
-    EXIT_FAILURE
 }
 
 /// The SHA-256 of a file's text, in hex (what `sha256sum` prints for it).

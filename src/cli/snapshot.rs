@@ -3,7 +3,7 @@
 //! compares a new run with it.
 
 use super::test::TestArgs;
-use super::{EXIT_FAILURE, EXIT_OK, EXIT_USAGE, report};
+use super::{EXIT_FAILURE, EXIT_OK, EXIT_USAGE, fail, run_failed};
 use crate::experiment::snapshot::{self, Snapshot};
 use crate::experiment::{self, Overrides};
 use std::path::{Path, PathBuf};
@@ -73,16 +73,7 @@ fn take(file: &Path, over: &Overrides, threads: usize) -> Result<Snapshot, i32> 
         Err(e) => return Err(fail(&sources, &e)),
     };
     let x = experiment::prepare(&checked.model, over).map_err(|e| fail(&sources, &e))?;
-    let r = experiment::run(&x, threads, false).map_err(|f| {
-        eprintln!(
-            "error: {}: run failed in condition {} replicate {}: {}",
-            file.display(),
-            f.condition + 1,
-            f.replicate,
-            f.error.message
-        );
-        EXIT_FAILURE
-    })?;
+    let r = experiment::run(&x, threads, false).map_err(|f| run_failed(file, &f))?;
     Ok(snapshot::take(&file.display().to_string(), &x, &r))
 }
 
@@ -191,9 +182,4 @@ fn pins(
             )),
         })
         .collect()
-}
-
-fn fail(sources: &crate::source::SourceMap, diagnostics: &[crate::diagnostic::Diagnostic]) -> i32 {
-    report(sources, diagnostics);
-    EXIT_FAILURE
 }

@@ -3,7 +3,7 @@
 //! over all expectations of a file. Exits 1 if any fails (with `--strict`, or is
 //! inconclusive), 2 on usage errors.
 
-use super::{EXIT_FAILURE, EXIT_OK, EXIT_USAGE, report};
+use super::{EXIT_FAILURE, EXIT_OK, EXIT_USAGE, fail, run_failed};
 use crate::experiment::expect::{self, Verdict};
 use crate::experiment::{self, Overrides};
 use std::path::PathBuf;
@@ -100,16 +100,7 @@ fn test_file(a: &TestArgs, file: &std::path::Path) -> Result<usize, i32> {
         backend: None,
     };
     let x = experiment::prepare(&checked.model, &overrides).map_err(|e| fail(&sources, &e))?;
-    let results = experiment::run(&x, a.threads, false).map_err(|f| {
-        eprintln!(
-            "error: {}: run failed in condition {} replicate {}: {}",
-            file.display(),
-            f.condition + 1,
-            f.replicate,
-            f.error.message
-        );
-        EXIT_FAILURE
-    })?;
+    let results = experiment::run(&x, a.threads, false).map_err(|f| run_failed(file, &f))?;
     let decisions = expect::decide(&x, &results, a.alpha);
     println!(
         "{}: {} expectations over {} conditions, {} runs each (alpha = {}, Holm)",
@@ -129,9 +120,4 @@ fn test_file(a: &TestArgs, file: &std::path::Path) -> Result<usize, i32> {
     } else {
         Ok(decisions.len())
     }
-}
-
-fn fail(sources: &crate::source::SourceMap, diagnostics: &[crate::diagnostic::Diagnostic]) -> i32 {
-    report(sources, diagnostics);
-    EXIT_FAILURE
 }
