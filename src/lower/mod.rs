@@ -58,7 +58,6 @@ pub fn lower(
     lw.layout_species();
     let mut plan = plan::build(&mut lw, backend.agents);
     plan.averages = std::mem::take(&mut lw.averages);
-    plan.expectations = expect::expectations(&mut lw, &plan);
     if let Some(span) = average_without_agents(model, backend, &plan) {
         lw.error(
             Diagnostic::error("SW017", "`average(x, W)` needs an agent back-end")
@@ -76,6 +75,8 @@ pub fn lower(
         );
     }
     plan.backend = world(&mut lw, &mut plan);
+    // After the world: a back-end adds the columns it always records (kilobot: `msd`).
+    plan.expectations = expect::expectations(&mut lw, &plan);
     if lw.errors.is_empty() {
         Ok(plan)
     } else {

@@ -110,3 +110,36 @@ fn swarm_test_exits_by_the_verdicts() {
     let (code, _) = swarm_test(&few, &["--replicates", "5", "--strict"]);
     assert_eq!(code, 1);
 }
+
+/// `msd`, the column the kilobot back-end always records, is a target of `mean(...)`
+/// (in m^2): 20 robots far apart drive straight for 10 s without noise, so the MSD at
+/// 10 s is (v t)^2 = 0.01 m^2 less the start delay (0.1-0.2 s: 2-4 % short). On a
+/// back-end that does not record it, the checker says it is not recorded.
+#[test]
+fn a_claim_on_the_kilobot_msd_is_checked_and_decided() {
+    let text = |backend: &str| {
+        format!(
+            "let free = (1 cm/s * 10 s) * (1 cm/s * 10 s)\nexperiment {{\n  backend {backend}\n\
+             arena 20 m by 20 m\n  robots 20\n  place uniform margin 1 m\n  motion straight\n\
+             kilobot {{ bias_sd = 0 mm/s, bias_mean = 0 mm/s }}\n  stop when t >= 10 s\n\
+             sample every 5 s\n  replicates 3\n  seed 4\n\
+             expect mean(msd at 10 s) within 0.975 * free +- 0.015 * free\n}}\n"
+        )
+    };
+    let x = common::prepare_text("msd_claim.swarm", &text("kilobot"));
+    let r = experiment::run(&x, 1, false).unwrap();
+    let d = decide(&x, &r, 0.01);
+    assert_eq!(d.len(), 1);
+    assert_eq!(d[0].verdict, Verdict::Pass, "{d:?}");
+    let path = common::root().join("scenarios/msd_claim_ssa.swarm");
+    let loaded = swarmlang::loader::load_source(&path, text("ssa")).unwrap();
+    let checked = swarmlang::check::check(&loaded);
+    assert!(
+        checked
+            .diagnostics
+            .iter()
+            .any(|d| d.message.contains("`msd` is not recorded")),
+        "{:?}",
+        checked.diagnostics
+    );
+}

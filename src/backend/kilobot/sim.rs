@@ -27,8 +27,9 @@ use crate::ir::Plan;
 use crate::ir::{RunError, RunResult, TrackedRobot};
 use crate::rng::Stream;
 
-/// The observable column the back-end fills with the mean squared displacement (m^2).
-pub const MSD: &str = "msd";
+/// The observable column the back-end fills with the mean squared displacement (m^2), as
+/// the catalogue declares it (`expect mean(msd ...)` is checked against that).
+pub const MSD: &str = crate::ir::catalogue::kilobot::RECORDS[0].0;
 
 pub fn run_replicate(plan: &Plan, rng: &mut Stream) -> Result<RunResult, RunError> {
     let setup = plan

@@ -88,8 +88,22 @@ impl Inferer<'_> {
             self.used.insert(name.clone());
             return Some(Dim::NONE);
         }
+        if let Some(d) = self.backend().and_then(|b| b.recorded(name))
+            && e.target.indices.is_empty()
+        {
+            return Some(d);
+        }
         self.errors.push(self.not_recorded(e));
         None
+    }
+
+    /// The back-end the experiment declares (the default without `backend`); `None` if
+    /// the name is unknown (reported elsewhere).
+    fn backend(&self) -> Option<&'static crate::ir::catalogue::BackendInfo> {
+        match &self.m.experiment.backend {
+            Some(b) => crate::ir::catalogue::find(&b.node),
+            None => crate::ir::catalogue::CATALOGUE.first().copied(),
+        }
     }
 
     fn not_recorded(&self, e: &Expectation) -> Diagnostic {
@@ -97,6 +111,11 @@ impl Inferer<'_> {
         let name = &e.target.name;
         let mut names: Vec<&str> = x.observables.iter().map(|o| o.name.node.as_str()).collect();
         names.push(DECISION_TIME);
+        names.extend(
+            self.backend()
+                .into_iter()
+                .flat_map(|b| b.records.iter().map(|r| r.0)),
+        );
         let d = Diagnostic::error(
             "SW001",
             format!("`{}` is not recorded by the run", name.node),

@@ -11,6 +11,9 @@ const SPEED: Dim = Dim {
     length: 1,
 };
 
+/// `msd`: the robots' mean squared displacement from t = 0 (m^2), always recorded.
+pub const RECORDS: &[(&str, Dim)] = &[("msd", Dim { time: 0, length: 2 })];
+
 pub const SETTINGS: &[Setting] = &[
     Setting {
         name: "friction",

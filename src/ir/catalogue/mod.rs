@@ -34,6 +34,9 @@ pub struct BackendInfo {
     pub agents: bool,
     /// The keys of its `NAME { ... }` block (empty: the back-end has no block).
     pub settings: &'static [Setting],
+    /// Columns it always records beside the observables, with their units (kilobot:
+    /// `msd`); `mean(...)` in an `expect` may read them.
+    pub records: &'static [(&'static str, Dim)],
 }
 
 impl PartialEq for BackendInfo {
@@ -47,6 +50,14 @@ impl BackendInfo {
     pub fn setting(&self, name: &str) -> Option<&'static Setting> {
         self.settings.iter().find(|s| s.name == name)
     }
+
+    /// The unit of the column `name` it always records, if it records one.
+    pub fn recorded(&self, name: &str) -> Option<Dim> {
+        self.records
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map(|(_, d)| *d)
+    }
 }
 
 pub const SSA: BackendInfo = BackendInfo {
@@ -54,6 +65,7 @@ pub const SSA: BackendInfo = BackendInfo {
     summary: "exact stochastic simulation (Gillespie) of the reaction network",
     agents: false,
     settings: &[],
+    records: &[],
 };
 
 pub const KILOBOT: BackendInfo = BackendInfo {
@@ -61,6 +73,7 @@ pub const KILOBOT: BackendInfo = BackendInfo {
     summary: "simulated Kilobots: rigid-body physics, infrared messages and the ARK",
     agents: true,
     settings: kilobot::SETTINGS,
+    records: kilobot::RECORDS,
 };
 
 pub const POINTS: BackendInfo = BackendInfo {
@@ -68,6 +81,7 @@ pub const POINTS: BackendInfo = BackendInfo {
     summary: "fast point agents on a periodic or walled arena, as DeMaMAS",
     agents: true,
     settings: points::SETTINGS,
+    records: &[],
 };
 
 /// Every back-end, in the order `swarm` lists them; the first is the default.
