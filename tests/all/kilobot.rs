@@ -138,6 +138,13 @@ fn fig3_8_msd(substeps: u32) -> Vec<Vec<f64>> {
         )
         .replace("replicates 20", "replicates 24")
         .replace("sample every 1 s", "sample every 30 s");
+    // The scenario's expectations read the 1 s grid this coarser one lacks; this test
+    // compares sub-stepping, not the claims.
+    let text: String = text
+        .lines()
+        .filter(|l| !l.trim_start().starts_with("expect "))
+        .map(|l| format!("{l}\n"))
+        .collect();
     let x = common::prepare_text("fig3_8_substeps.swarm", &text);
     let r = experiment::run(&x, 0, false).unwrap();
     r.runs[0]
