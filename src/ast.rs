@@ -173,8 +173,19 @@ pub struct Experiment {
     pub times_from: Option<Expr>,
     /// `expect ...`: results `swarm test` checks statistically.
     pub expectations: Vec<Expectation>,
+    /// `test replicates N with p = v, ...`: the runs `swarm test` makes instead.
+    pub test_runs: Vec<TestRun>,
     pub world: World,
     pub span: Option<Span>,
+}
+
+/// `test replicates 12 with sigma2 = 0`: a reduced run that decides the expectations
+/// (its pins work like `--set`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct TestRun {
+    pub replicates: Expr,
+    pub pins: Vec<Assign>,
+    pub span: Span,
 }
 
 /// `expect share(correct) >= 0.95 when n == 3`: a claim about the runs of every condition

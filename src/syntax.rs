@@ -159,10 +159,11 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         | Rule::change
         | Rule::times_from
         | Rule::expect
+        | Rule::test_run
         | Rule::track
         | Rule::wall
         | Rule::rotate => {
-            "an experiment entry (backend, replicates, seed, sweep, stop, outcome, observe, sample, arena, robots, place, motion, site, track, wall, rotate, at, times from, or a back-end's settings such as kilobot { ... })"
+            "an experiment entry (backend, replicates, seed, sweep, stop, outcome, observe, sample, arena, robots, place, motion, site, track, wall, rotate, at, times from, expect, test, or a back-end's settings such as kilobot { ... })"
         }
         Rule::robot_block => "`robot`",
         Rule::r_update
@@ -574,6 +575,15 @@ impl Cx {
                 Rule::expect => {
                     let e = self.expectation(ei, espan);
                     x.expectations.push(e);
+                }
+                Rule::test_run => {
+                    let replicates = self.expr(ei.next().unwrap());
+                    let pins = ei.map(|a| self.assign(a)).collect();
+                    x.test_runs.push(TestRun {
+                        replicates,
+                        pins,
+                        span: espan,
+                    });
                 }
                 Rule::outcome => {
                     let name = self.ident(ei.next().unwrap());

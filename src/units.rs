@@ -49,6 +49,36 @@ impl Dim {
     }
 }
 
+/// The base unit of a dimension as written after a value (`s`, `m`, `/s`, `m/s`,
+/// `m^2/s`); empty for a plain number.
+pub fn base_symbol(d: Dim) -> String {
+    let power = |name: &str, e: i8| match e {
+        1 => name.to_string(),
+        e => format!("{name}^{e}"),
+    };
+    let mut up = vec![];
+    let mut down = vec![];
+    for (name, e) in [("m", d.length), ("s", d.time)] {
+        match e {
+            0 => {}
+            e if e > 0 => up.push(power(name, e)),
+            e => down.push(power(name, -e)),
+        }
+    }
+    match down.is_empty() {
+        true => up.join(" "),
+        false => format!("{}/{}", up.join(" "), down.join(" ")),
+    }
+}
+
+/// A value in base units with its unit symbol, e.g. `600 s`, `0.5 /s`, `3`.
+pub fn with_symbol(value: String, d: Dim) -> String {
+    match base_symbol(d) {
+        s if s.is_empty() => value,
+        s => format!("{value} {s}"),
+    }
+}
+
 impl fmt::Display for Dim {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         if self.is_none() {
@@ -104,6 +134,16 @@ pub fn unit(text: &str) -> Option<(f64, Dim)> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn base_symbols_read_as_units() {
+        assert_eq!(base_symbol(Dim::NONE), "");
+        assert_eq!(base_symbol(Dim::TIME), "s");
+        assert_eq!(base_symbol(Dim::RATE), "/s");
+        assert_eq!(base_symbol(Dim::LENGTH.per(Dim::TIME)), "m/s");
+        assert_eq!(base_symbol(Dim::LENGTH.powi(2)), "m^2");
+        assert_eq!(with_symbol("5".into(), Dim::TIME), "5 s");
+    }
 
     #[test]
     fn minutes_are_sixty_seconds_and_per_second_is_a_rate() {

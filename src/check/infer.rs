@@ -191,6 +191,9 @@ impl<'a> Inferer<'a> {
         for e in &x.expectations {
             self.expectation(e);
         }
+        for r in &x.test_runs {
+            self.test_run(r);
+        }
         for (k, s) in x.sweeps.iter().enumerate() {
             if let Some(first) = x.sweeps[..k].iter().find(|f| f.name.node == s.name.node) {
                 self.errors.push(
@@ -469,6 +472,44 @@ impl<'a> Inferer<'a> {
                     .at(stop.span, "runs might never end")
                     .help("add a limit to the condition, e.g. `... or t >= 10 s`"),
             );
+        }
+    }
+
+    /// `test replicates N with p = v, ...`: a whole number of runs and constant pins of
+    /// parameters, each pinned once, in the parameter's unit.
+    fn test_run(&mut self, r: &crate::ast::TestRun) {
+        self.constant(
+            &r.replicates,
+            Want::Num(Dim::NONE),
+            "the number of test replicates",
+        );
+        for (k, pin) in r.pins.iter().enumerate() {
+            if let Some(first) = r.pins[..k].iter().find(|p| p.name.node == pin.name.node) {
+                self.errors.push(Diagnostic::defined_twice(
+                    "SW002",
+                    format!("`{}` is pinned twice in one test run", pin.name.node),
+                    pin.name.span,
+                    first.name.span,
+                ));
+            }
+            let Some(i) = self.m.param_index(&pin.name.node) else {
+                let names = self.m.params.iter().map(|p| p.name.node.as_str());
+                let mut d = Diagnostic::error(
+                    "SW001",
+                    format!(
+                        "cannot pin `{}` in a test run: it is not a parameter",
+                        pin.name.node
+                    ),
+                )
+                .at(pin.name.span, "not a parameter");
+                if let Some(sug) = suggest(&pin.name.node, names) {
+                    d = d.help(format!("did you mean `{sug}`?"));
+                }
+                self.errors.push(d);
+                continue;
+            };
+            let dim = self.param_dim(i);
+            self.constant(&pin.value, Want::Num(dim), "a pinned value");
         }
     }
 

@@ -46,8 +46,15 @@ pub struct Decision {
 
 /// Decide every expectation of every condition at family level `alpha`.
 pub fn decide(x: &Experiment, results: &Results, alpha: f64) -> Vec<Decision> {
-    let mut rows: Vec<Decision> = x
-        .conditions
+    let mut rows = measure(x, results);
+    conclude(&mut rows, alpha);
+    rows
+}
+
+/// Every (condition, expectation) pair's estimate and p-values, still undecided: several
+/// runs of one file (its `test` entries) are measured apart and concluded together.
+pub fn measure(x: &Experiment, results: &Results) -> Vec<Decision> {
+    x.conditions
         .iter()
         .zip(&results.runs)
         .flat_map(|(c, runs)| {
@@ -57,9 +64,13 @@ pub fn decide(x: &Experiment, results: &Results, alpha: f64) -> Vec<Decision> {
                 .iter()
                 .map(move |e| test(c.index, e, runs, times_from))
         })
-        .collect();
-    holm(&mut rows, alpha, |d| d.p_false, Verdict::Fail);
-    holm(&mut rows, alpha, |d| d.p_true, Verdict::Pass);
+        .collect()
+}
+
+/// Decide measured rows as one family at level `alpha` (Holm: failures first, then passes).
+pub fn conclude(rows: &mut [Decision], alpha: f64) {
+    holm(rows, alpha, |d| d.p_false, Verdict::Fail);
+    holm(rows, alpha, |d| d.p_true, Verdict::Pass);
     let m = rows.len().max(1) as f64;
     for d in rows
         .iter_mut()
@@ -67,7 +78,6 @@ pub fn decide(x: &Experiment, results: &Results, alpha: f64) -> Vec<Decision> {
     {
         d.runs_needed = runs_needed(d, alpha / m);
     }
-    rows
 }
 
 /// Holm's step-down over the rows still inconclusive: sorted by `p`, the i-th smallest is
@@ -189,16 +199,19 @@ fn mean(xs: &[f64], bound: Bound) -> Decision {
     let t = StudentsT::new(0.0, 1.0, (n - 1) as f64).expect("n >= 2 gives a valid t");
     let half = t.inverse_cdf(0.975) * se;
     let mut d = blank(n, m, (m - half, m + half));
-    // P(T <= (m - v) / se) and its complement; with no spread the data are exact.
+    // P(T <= (m - v) / se) and its complement. With no spread (every run gave the same
+    // value) t is undefined: the sign test's 2^-n takes its place, so two identical runs
+    // decide nothing while seven decide at 0.01.
+    let sign = 0.5f64.powi(n.min(2000) as i32);
     let below = |v: f64| match se > 0.0 {
         true => t.cdf((m - v) / se),
-        false if m < v => 0.0,
-        false if m > v => 1.0,
-        false => 0.5,
+        false if m < v => sign,
+        false => 1.0,
     };
     let above = |v: f64| match se > 0.0 {
         true => t.sf((m - v) / se),
-        false => 1.0 - below(v),
+        false if m > v => sign,
+        false => 1.0,
     };
     // `below(v)` is the p-value for "the mean is >= v" against "it is < v".
     (d.p_false, d.p_true) = match bound {
@@ -234,10 +247,8 @@ fn runs_needed(d: &Decision, level: f64) -> Option<u64> {
     )
 }
 
-/// The `swarm test` table of one file: a row per (condition, expectation), then the
-/// entries that hold in no condition (a failure, likely a mistaken `when`, unless `--set`
-/// pinned the conditions away).
-pub fn render(x: &Experiment, decisions: &[Decision], entries: usize) -> String {
+/// One row per decided (condition, expectation) of one run.
+pub fn render_rows(x: &Experiment, decisions: &[Decision]) -> String {
     use crate::diagnostic::format_number as num;
     use std::fmt::Write as _;
     let mut out = String::new();
@@ -266,34 +277,53 @@ pub fn render(x: &Experiment, decisions: &[Decision], entries: usize) -> String 
             Verdict::Pass => "pass".to_string(),
             Verdict::Fail => "FAIL".to_string(),
             Verdict::Inconclusive => match d.runs_needed {
+                _ if d.runs < 2 && !matches!(d.expectation.quantity, Quantity::Share(_)) => {
+                    "inconclusive (a mean needs at least 2 runs)".to_string()
+                }
                 Some(n) => format!("inconclusive (about {n} runs would decide)"),
                 None => "inconclusive (the estimate is on the claimed bound)".to_string(),
             },
         };
+        let interval = match d.interval.0.is_finite() && d.interval.1.is_finite() {
+            true => format!("[{}, {}]", num(d.interval.0), num(d.interval.1)),
+            false => "[no interval]".to_string(),
+        };
+        let estimate = match d.estimate.is_finite() {
+            true => num(d.estimate),
+            false => "-".to_string(),
+        };
         let _ = writeln!(
             out,
-            "  {:<claim_width$}  {label:<label_width$}  {:>8} [{}, {}] of {} runs, p {}  {verdict}",
+            "  {:<claim_width$}  {label:<label_width$}  {estimate:>8} {interval} of {} runs, p {}  {verdict}",
             d.expectation.text,
-            num(d.estimate),
-            num(d.interval.0),
-            num(d.interval.1),
             d.runs,
             p_value(d),
         );
     }
-    for entry in unmatched(x, entries) {
-        let _ = match x.pinned.is_empty() {
-            true => writeln!(
-                out,
-                "  expectation {} holds in no condition of the sweep  FAIL",
+    out
+}
+
+/// The `expect` entries (numbered from 1) that no condition of the runs made tested:
+/// skipped where `--set` pinned their conditions away, else a failure (a mistaken `when`,
+/// or a `test` entry missing for them).
+pub fn render_uncovered(entries: &[usize], pinned: bool, test_runs: bool) -> String {
+    let mut out = String::new();
+    for entry in entries {
+        let line = match (pinned, test_runs) {
+            (true, _) => format!(
+                "  expectation {} holds in no condition left by --set  skipped\n",
                 entry + 1
             ),
-            false => writeln!(
-                out,
-                "  expectation {} holds in no condition left by --set  skipped",
+            (false, true) => format!(
+                "  expectation {} holds in no condition of the file's test runs  FAIL\n",
+                entry + 1
+            ),
+            (false, false) => format!(
+                "  expectation {} holds in no condition of the sweep  FAIL\n",
                 entry + 1
             ),
         };
+        out += &line;
     }
     out
 }
@@ -310,17 +340,6 @@ fn p_value(d: &Decision) -> String {
     } else {
         format!("= {p:.4}")
     }
-}
-
-/// The `expect` entries (by index) whose `when` holds in no condition.
-pub fn unmatched(x: &Experiment, entries: usize) -> Vec<usize> {
-    (0..entries)
-        .filter(|k| {
-            !x.conditions
-                .iter()
-                .any(|c| c.plan.expectations.iter().any(|e| e.entry == *k))
-        })
-        .collect()
 }
 
 #[cfg(test)]
@@ -385,6 +404,22 @@ mod tests {
             outside.p_false < 1e-6 && outside.p_true > 0.99,
             "{outside:?}"
         );
+    }
+
+    /// Identical runs: the sign test, not an exact verdict from two runs.
+    #[test]
+    fn a_mean_without_spread_needs_enough_runs() {
+        let claim = Bound::Above {
+            value: 1.0,
+            strict: false,
+        };
+        let two = mean(&[2.0, 2.0], claim);
+        assert_eq!(two.p_true, 0.25, "{two:?}");
+        let ten = mean(&[2.0; 10], claim);
+        assert_eq!(ten.p_true, 0.5f64.powi(10));
+        assert_eq!(ten.p_false, 1.0);
+        let below = mean(&[0.5; 10], claim);
+        assert_eq!(below.p_false, 0.5f64.powi(10));
     }
 
     #[test]

@@ -48,7 +48,11 @@ fn expectation(
         );
         return None;
     }
-    let text = format!("{}({target}) {}", stat_name(e.stat), bound_text(bound));
+    let dim = match quantity {
+        Quantity::DecisionTime => crate::units::Dim::TIME,
+        _ => crate::units::Dim::NONE,
+    };
+    let text = format!("{}({target}) {}", stat_name(e.stat), bound_text(bound, dim));
     Some(Expectation {
         entry,
         text,
@@ -65,8 +69,9 @@ fn stat_name(s: ExpectStat) -> &'static str {
     }
 }
 
-fn bound_text(b: Bound) -> String {
-    let num = crate::diagnostic::format_number;
+/// The claim in base units, with the unit's symbol (`< 1 s`, `within [4.9 s, 5.1 s]`).
+fn bound_text(b: Bound, dim: crate::units::Dim) -> String {
+    let num = |v: f64| crate::units::with_symbol(crate::diagnostic::format_number(v), dim);
     match b {
         Bound::Above { value, strict } => {
             format!("{} {}", if strict { ">" } else { ">=" }, num(value))

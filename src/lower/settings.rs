@@ -20,6 +20,18 @@ pub struct Settings {
     pub replicates: u64,
     pub seed: u64,
     pub sweeps: Vec<SweepAxis>,
+    /// The `test` entries: the runs `swarm test` makes instead of the full experiment.
+    pub test_runs: Vec<TestRunSettings>,
+}
+
+/// `test replicates 12 with sigma2 = 0`, resolved: the replicates and the pinned
+/// parameters (index to value in base units), as `--replicates` and `--set` would give.
+#[derive(Clone, Debug, PartialEq)]
+pub struct TestRunSettings {
+    pub replicates: u64,
+    pub params: std::collections::BTreeMap<usize, f64>,
+    /// As written, for the `swarm test` header (`replicates 12, sigma2 = 0`).
+    pub text: String,
 }
 
 pub const DEFAULT_REPLICATES: u64 = 100;
@@ -51,16 +63,41 @@ pub fn settings(model: &Model) -> Result<Settings, Vec<Diagnostic>> {
         .iter()
         .filter_map(|s| axis(&mut lw, model, s))
         .collect();
+    let test_runs = x
+        .test_runs
+        .iter()
+        .filter_map(|r| test_run(&mut lw, model, r))
+        .collect();
     if lw.errors.is_empty() {
         Ok(Settings {
             backend,
             replicates,
             seed,
             sweeps,
+            test_runs,
         })
     } else {
         Err(lw.errors)
     }
+}
+
+fn test_run(lw: &mut Lowerer, model: &Model, r: &crate::ast::TestRun) -> Option<TestRunSettings> {
+    let replicates = whole(lw, &r.replicates, "the number of test replicates", 1);
+    let mut params = std::collections::BTreeMap::new();
+    let mut text = format!("replicates {replicates}");
+    for pin in &r.pins {
+        let param = model.param_index(&pin.name.node)?;
+        let value = lw.constant(&pin.value, "a pinned value")?;
+        params.insert(param, value);
+        let shown = crate::diagnostic::format_number(value);
+        let shown = crate::units::with_symbol(shown, model.params[param].dim);
+        text += &format!(", {} = {shown}", pin.name.node);
+    }
+    (replicates > 0).then_some(TestRunSettings {
+        replicates,
+        params,
+        text,
+    })
 }
 
 fn whole(lw: &mut Lowerer, e: &crate::ast::Expr, what: &str, min: i64) -> u64 {

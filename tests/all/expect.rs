@@ -143,3 +143,34 @@ fn a_claim_on_the_kilobot_msd_is_checked_and_decided() {
         checked.diagnostics
     );
 }
+
+/// `test replicates N with p = v`: `swarm test` makes those runs instead of the declared
+/// sweep (here 5 runs, too few to decide), Holm over all of them together; `--full` runs
+/// the sweep as declared; an expectation no test run covers fails, naming it.
+#[test]
+fn swarm_test_makes_the_files_test_runs() {
+    let text = |claims: &str| {
+        format!(
+            "param r = 1\nspecies X = 1\nspecies Y = 0\nreaction fire: X -> Y rate r\n\
+             experiment {{\n  sweep r in [1, 3]\n  replicates 5\n  stop when Y == 1 or t >= 1 s\n\
+             outcome fired when Y == 1\n  outcome waiting otherwise\n\
+             expect share(fired) >= 0.5 when r == 1\n{claims}\n  test replicates 300 with r = 1\n}}\n"
+        )
+    };
+    let (code, out) = swarm_test(&text(""), &[]);
+    assert_eq!(code, 0, "{out}");
+    assert!(out.contains("test run `replicates 300, r = 1`"), "{out}");
+    assert!(out.contains("of 300 runs") && out.contains("pass"), "{out}");
+    let (code, out) = swarm_test(&text(""), &["--full"]);
+    assert_eq!(code, 0, "{out}");
+    assert!(
+        out.contains("of 5 runs") && out.contains("inconclusive"),
+        "{out}"
+    );
+    let (code, out) = swarm_test(&text("expect share(fired) >= 0.9 when r == 3"), &[]);
+    assert_eq!(code, 1, "{out}");
+    assert!(
+        out.contains("expectation 2 holds in no condition of the file's test runs  FAIL"),
+        "{out}"
+    );
+}
