@@ -3,6 +3,7 @@
 use clap::Parser;
 
 fn main() {
+    die_quietly_on_a_closed_pipe();
     let args = match swarmlang::cli::Args::try_parse() {
         Ok(a) => a,
         Err(e) => {
@@ -25,4 +26,15 @@ fn main() {
         _ => swarmlang::cli::EXIT_FAILURE,
     };
     std::process::exit(code);
+}
+
+/// `swarm run ... | head` closes the pipe early: end as Unix tools do (by SIGPIPE, no
+/// message) instead of Rust's default of ignoring the signal and panicking in `println!`.
+fn die_quietly_on_a_closed_pipe() {
+    #[cfg(unix)]
+    // SAFETY: called first thing in `main`, before any thread starts; restoring a signal's
+    // default disposition has no other effect on the process.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
 }

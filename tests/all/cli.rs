@@ -189,3 +189,22 @@ fn force_replaces_only_an_earlier_output_directory() {
     assert_eq!(code, 0, "an earlier output is replaced: {err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// Output into a pipe nobody reads (`swarm ... | head` after head has quit) ends the
+/// process by SIGPIPE, as Unix tools do, not by a panic message.
+#[cfg(unix)]
+#[test]
+fn a_closed_pipe_ends_the_output_without_a_panic() {
+    use std::os::unix::process::ExitStatusExt;
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader);
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_swarm"))
+        .args(["lint", "--rules"])
+        .stdout(writer)
+        .stderr(std::process::Stdio::piped())
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(out.status.signal(), Some(libc::SIGPIPE), "{:?}", out.status);
+}

@@ -475,3 +475,41 @@ fn the_ssa_event_cap_is_a_setting_named_by_its_error() {
     let d = limit_error("zero_cap.swarm", &scenario("0"));
     assert!(d.message.contains("`max_events` is 0"), "{}", d.message);
 }
+
+/// A death rate of 1e16 beside an immigration rate of 1: each arrival leaves at once, and
+/// a running propensity sum that cancelled (1e16 + 1 - 1e16 = 0 in floats) would stop the
+/// run after the first departure. The arrivals N to t = 100 are Poisson(100): over 20
+/// runs their sum is Poisson(2000), sd 44.7; 5 sd either side is a false alarm of 6e-7.
+#[test]
+fn a_huge_propensity_leaving_the_sum_does_not_stop_the_run() {
+    let text = "species X = 0\nspecies N = 0\nreaction arrive: 0 -> X + N rate 1 /s\n\
+                reaction leave: X -> 0 rate 1e16 /s\nexperiment {\n  replicates 20\n  seed 3\n\
+                stop when t >= 100 s\n}\n";
+    let x = common::prepare_text("cancellation.swarm", text);
+    let r = swarmlang::experiment::run(&x, 1, false).unwrap();
+    let n_index = x.conditions[0]
+        .plan
+        .observables
+        .iter()
+        .position(|(name, _)| name == "N")
+        .unwrap();
+    let arrivals: f64 = r.runs[0].iter().map(|run| run.final_values[n_index]).sum();
+    assert!(
+        (arrivals - 2000.0).abs() < 5.0 * 2000f64.sqrt(),
+        "{arrivals}"
+    );
+}
+
+/// Propensities whose sum passes the largest float end the run with an error naming the
+/// cause, not a run of one event that exits 0.
+#[test]
+fn propensities_past_the_largest_float_are_an_error() {
+    let text = "species X = 10\nreaction r: X -> 0 propensity 1e308 * X / 1 s\n\
+                experiment {\n  replicates 1\n  stop when t >= 1 s\n}\n";
+    let x = common::prepare_text("overflow.swarm", text);
+    let err = match swarmlang::experiment::run(&x, 1, false) {
+        Ok(_) => panic!("an infinite propensity ran"),
+        Err(e) => format!("{e:?}"),
+    };
+    assert!(err.contains("propensit"), "{err}");
+}

@@ -19,6 +19,9 @@ use crate::rng::Stream;
 const MAX_COUNT: i64 = 1 << 53;
 /// Recompute the running total from scratch this often, so rounding cannot accumulate.
 const RESUM_EVERY: u64 = 512;
+/// A running total that falls below this share of its last value is summed afresh
+/// (see `Engine::add_to_total`).
+const CANCELLATION: f64 = 1.0 / 1024.0;
 /// Target number of bounding events per thinning window: longer windows bound less often,
 /// shorter ones reject fewer candidates.
 const EVENTS_PER_WINDOW: f64 = 256.0;
@@ -112,6 +115,9 @@ impl<'a> Engine<'a> {
             if self.total <= 0.0 {
                 return Ok(false);
             }
+            if self.total == f64::INFINITY {
+                return Err(self.overflowed());
+            }
             let t_next = self.t + rng.exponential() / self.total;
             if t_next >= self.window_end {
                 return Ok(false);
@@ -170,8 +176,23 @@ impl<'a> Engine<'a> {
 
     #[inline]
     fn set_bound(&mut self, k: usize, new: f64) {
-        self.total += new - self.a[k];
+        let change = new - self.a[k];
         self.a[k] = new;
+        self.add_to_total(change);
+    }
+
+    /// Update the running total by `change`. A running sum cancels when a large propensity
+    /// leaves it (1e16 + 1 - 1e16 is 0 in floats, and the run would stop firing): when
+    /// the total falls below 1/1024 of what it was, more than 10 bits may be lost, so it is
+    /// summed afresh. This is rare (a propensity dominating the sum drops), and a
+    /// compare per update elsewhere.
+    #[inline]
+    fn add_to_total(&mut self, change: f64) {
+        let before = self.total;
+        self.total += change;
+        if self.total < before * CANCELLATION || !self.total.is_finite() {
+            self.resum();
+        }
     }
 
     /// Thinning: the ratio of channel j's propensity now to its window bound. For a
@@ -197,6 +218,16 @@ impl<'a> Engine<'a> {
             return Ok(v);
         }
         Err(self.bad_value(j, v))
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn overflowed(&self) -> RunError {
+        let message = format!(
+            "the propensities sum past the largest number a float holds (about 1.8e308) at t = {}; a rate constant or count is too large to simulate",
+            self.t
+        );
+        RunError { message }
     }
 
     #[cold]
@@ -274,7 +305,7 @@ impl<'a> Engine<'a> {
         for &k in &net.refresh_after_general[j] {
             self.refresh(k as usize)?;
         }
-        self.total += change;
+        self.add_to_total(change);
         if self.events.is_multiple_of(RESUM_EVERY) {
             self.resum();
         }
