@@ -178,8 +178,7 @@ fn rings_fit(
             "the rings hold {total} robots but the swarm has {robots}"
         ))
     } else if outer + PACKING_RADIUS >= width.min(height) / 2.0 {
-        // Conservative: ring robots face the centre, so their discs reach only
-        // outer - 9.2 mm + 16.5 mm from it.
+        // The disc centres lie on the radii, so the discs reach outer + 16.5 mm.
         Some(format!(
             "the outer ring (radius {outer} m) does not fit in the arena"
         ))

@@ -1,23 +1,28 @@
 //! Initial placements of robots. [`concentric_polygons`] is the Fig 3.8 dense-swarm layout
 //! as thesis Fig 3.8 fixes it: 4 + 8 + 16 + 22 robots on radii 0.033, 0.066, 0.132 and
 //! 0.264 m, one vertex of every ring on the +x axis, robots evenly spaced and facing the
-//! centre. Poses are tracked origins (axle midpoints); the disc centre is 9.2 mm ahead.
+//! centre. The **disc centres** lie on the radii; the poses returned are the tracked
+//! origins (axle midpoints), 9.2 mm further out, behind each disc centre.
 
 use super::motion::Pose;
+use super::world::ECCENTRICITY;
 
 /// (robots, radius in m) per ring, inner to outer.
 pub const FIG_3_8_RINGS: [(usize, f64); 4] = [(4, 0.033), (8, 0.066), (16, 0.132), (22, 0.264)];
 
-/// Robots on concentric regular polygons around `centre`, each facing the centre.
+/// Robots on concentric regular polygons around `centre`, disc centres on the radii, each
+/// facing the centre.
 pub fn concentric_polygons(centre: (f64, f64), rings: &[(usize, f64)]) -> Vec<Pose> {
     rings
         .iter()
         .flat_map(|&(count, radius)| {
             (0..count).map(move |k| {
                 let angle = k as f64 * std::f64::consts::TAU / count as f64;
+                // Facing the centre, the origin sits behind the disc centre: further out.
+                let origin_radius = radius + ECCENTRICITY;
                 let (x, y) = (
-                    centre.0 + radius * angle.cos(),
-                    centre.1 + radius * angle.sin(),
+                    centre.0 + origin_radius * angle.cos(),
+                    centre.1 + origin_radius * angle.sin(),
                 );
                 Pose {
                     x,
@@ -50,6 +55,23 @@ mod tests {
             (closest - 2.0 * BODY_RADIUS).abs() < 1e-9,
             "closest disc centres {closest}"
         );
+    }
+
+    #[test]
+    fn disc_centres_lie_on_the_ring_radii() {
+        let poses = concentric_polygons((0.5, -0.25), &FIG_3_8_RINGS);
+        let mut k = 0;
+        for &(count, radius) in &FIG_3_8_RINGS {
+            for p in &poses[k..k + count] {
+                let (cx, cy) = disc_centre(*p);
+                let r = ((cx - 0.5).powi(2) + (cy + 0.25).powi(2)).sqrt();
+                assert!(
+                    (r - radius).abs() < 1e-12,
+                    "disc centre at {r}, ring {radius}"
+                );
+            }
+            k += count;
+        }
     }
 
     #[test]
