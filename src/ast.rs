@@ -392,6 +392,8 @@ pub enum Trigger {
     Discovery(Expr),
     /// `on arrival`: the robot has reached its navigation goal (robot back-ends only).
     Arrival(Span),
+    /// `on ark message`: the robot has received an ARK message at this control step.
+    Ark(Span),
 }
 
 /// `transition name[binders]: A -> B on ... rate r`
@@ -404,6 +406,50 @@ pub struct Transition {
     pub trigger: Option<Trigger>,
     pub law: RateLaw,
     pub span: Span,
+    /// The robot-only parts (`any`, `return`, `when`, `probability`, no law at all).
+    pub robot: RobotForm,
+}
+
+/// The parts of a transition that only a robot back-end runs. A transition with none of
+/// them is also a reaction (the micro-macro link); one with any is not.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct RobotForm {
+    /// `any -> B`: from every state, remembering the one it interrupts (`from` is then a
+    /// placeholder naming `any`).
+    pub from_any: Option<Span>,
+    /// `A -> return`: back to the state the last `any` transition interrupted (`to` is a
+    /// placeholder naming `return`).
+    pub to_return: Option<Span>,
+    /// `when COND`: checked at every control step.
+    pub when: Option<Expr>,
+    /// `probability p`: the chance it fires each time it is considered (clipped to [0, 1]).
+    pub probability: Option<Expr>,
+    /// No `rate`, `propensity` or `probability` was written (`law` is then `rate 1`).
+    pub no_law: Option<Span>,
+}
+
+impl RobotForm {
+    /// Has no reaction-network meaning.
+    pub fn is_robot_only(&self) -> bool {
+        self.from_any.is_some()
+            || self.to_return.is_some()
+            || self.when.is_some()
+            || self.probability.is_some()
+            || self.no_law.is_some()
+    }
+}
+
+impl Transition {
+    /// Runs only on robots (a robot form, or `on ark message`).
+    pub fn is_robot_only(&self) -> bool {
+        self.robot.is_robot_only() || matches!(self.trigger, Some(Trigger::Ark(_)))
+    }
+
+    /// Checked at every control step rather than at decision updates (`when`, `on ark
+    /// message`).
+    pub fn is_step_rule(&self) -> bool {
+        self.robot.when.is_some() || matches!(self.trigger, Some(Trigger::Ark(_)))
+    }
 }
 
 /// A probabilistic finite state machine.
@@ -438,7 +484,59 @@ pub struct RobotBlock {
     pub listen_while_resampling: bool,
     /// `led[i in 1..n]: C[i] cyan`: the LED colour shown in a state.
     pub leds: Vec<Led>,
+    /// `quantise percent`: probabilities drawn as `P * 100 > rand() % 100`.
+    pub quantise_percent: bool,
+    /// `entry S: ...` and `while S: ...`: a state's actions.
+    pub actions: Vec<StateActions>,
     pub span: Span,
+}
+
+/// `entry S: a, b, c` (once, on entering S) or `while S: a, b` (repeated while in S).
+#[derive(Clone, Debug, PartialEq)]
+pub struct StateActions {
+    pub repeat: bool,
+    pub binders: Binders,
+    pub state: SpeciesRef,
+    pub actions: Vec<Action>,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Action {
+    /// `led red`: the LED shows this colour until the robot changes state.
+    Led(LedColour, Span),
+    /// `set x = value`: a memory change.
+    Set(Ident, Expr),
+    /// `go S`: the robot enters state S.
+    Go(SpeciesRef),
+    /// A motion primitive, and how long it lasts.
+    Motion(MotionAction),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct MotionAction {
+    pub motion: Move,
+    pub end: ActionEnd,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Move {
+    Forward,
+    Stop,
+    /// One-wheel pivot (the origin translates); `None` = a fair coin each time.
+    Pivot(Option<TurnSide>),
+    /// Pivot toward an angle (radians, counter-clockwise, robot frame): the side by its
+    /// sign, for as long as turning that far takes (`pivot toward direction(k, 8)`).
+    Toward(Expr),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum ActionEnd {
+    /// No `for` or `until`: for ever (a `pivot toward` ends when it faces the angle).
+    Open,
+    For(Duration),
+    Until(Expr),
 }
 
 /// `led[i in 1..n]: C[i] rgb(r, g, b)` or a named colour.

@@ -132,10 +132,14 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         Rule::states => "`states`",
         Rule::transition => "`transition`",
         Rule::trigger => "`on`",
-        Rule::on_message | Rule::on_discovery => "`message from ...` or `discovery(...)`",
+        Rule::on_message | Rule::on_discovery => {
+            "`message from ...`, `discovery(...)`, `arrival` or `ark message`"
+        }
         Rule::EOI => "end of file",
         Rule::binders => "`[`",
-        Rule::rate_law | Rule::mass_action | Rule::propensity => "`rate` or `propensity`",
+        Rule::rate_law | Rule::mass_action | Rule::propensity => {
+            "`rate`, `propensity` or `probability`"
+        }
         Rule::side | Rule::term | Rule::species_ref | Rule::empty_side => "a species or `0`",
         Rule::op_or | Rule::op_and | Rule::op_cmp | Rule::op_add | Rule::op_mul | Rule::op_pow => {
             "an operator"
@@ -175,9 +179,21 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         | Rule::r_combine
         | Rule::r_reestimate
         | Rule::r_listen
-        | Rule::r_led => {
-            "a robot entry (update, broadcast, probability, estimate, memory, after, share, combine, reestimate, listen, led)"
+        | Rule::r_led
+        | Rule::r_quantise
+        | Rule::r_entry
+        | Rule::r_while => {
+            "a robot entry (update, broadcast, probability, estimate, memory, after, share, combine, reestimate, listen, led, quantise, entry, while)"
         }
+        Rule::a_led | Rule::a_set | Rule::a_go | Rule::a_motion | Rule::a_pivot => {
+            "an action (led, set, go, forward, stop or pivot)"
+        }
+        Rule::a_for | Rule::a_until => "`for` or `until`",
+        Rule::a_toward => "`left`, `right`, `either` or `toward`",
+        Rule::t_when => "`when`",
+        Rule::t_probability => "`probability`",
+        Rule::t_from | Rule::t_to | Rule::t_any | Rule::t_return => "a state, `any` or `return`",
+        Rule::on_ark => "`ark message`",
         Rule::led_rgb => {
             "a colour (off, red, green, blue, yellow, magenta, cyan, white or rgb(r, g, b))"
         }
@@ -515,28 +531,38 @@ impl Cx {
         d
     }
 
-    fn transition(&mut self, mut inner: pest::iterators::Pairs<Rule>, span: Span) -> Transition {
+    fn transition(&mut self, inner: pest::iterators::Pairs<Rule>, span: Span) -> Transition {
+        let mut inner = inner.peekable();
         let name = self.ident(inner.next().unwrap());
-        let (binders, next) = self.optional_binders(&mut inner);
-        let from = self.species_ref(next);
-        let to = self.species_ref(inner.next().unwrap());
-        let mut next = inner.next().unwrap();
-        let trigger = if next.as_rule() == Rule::trigger {
-            let t = next.into_inner().next().unwrap();
-            next = inner.next().unwrap();
-            let rule = t.as_rule();
-            let tspan = self.span(&t);
-            Some(match rule {
-                Rule::on_arrival => Trigger::Arrival(tspan),
-                Rule::on_message => {
-                    Trigger::Message(self.species_ref(t.into_inner().next().unwrap()))
-                }
-                _ => Trigger::Discovery(self.expr(t.into_inner().next().unwrap())),
-            })
-        } else {
-            None
+        let binders = match inner.peek() {
+            Some(p) if p.as_rule() == Rule::binders => self.binders(inner.next().unwrap()),
+            _ => Binders::default(),
         };
-        let law = self.rate_law(next);
+        let mut robot = RobotForm::default();
+        let from = self.transition_end(inner.next().unwrap(), &mut robot.from_any);
+        let to = self.transition_end(inner.next().unwrap(), &mut robot.to_return);
+        let mut trigger = None;
+        let mut law = None;
+        for part in inner {
+            let pspan = self.span(&part);
+            match part.as_rule() {
+                Rule::trigger => trigger = Some(self.trigger(part.into_inner().next().unwrap())),
+                Rule::t_when => robot.when = Some(self.expr(part.into_inner().next().unwrap())),
+                Rule::t_probability => {
+                    let e = self.expr(part.into_inner().next().unwrap());
+                    law = Some(RateLaw::MassAction(Spanned::new(
+                        ExprKind::Number(1.0, Dim::NONE),
+                        pspan,
+                    )));
+                    robot.probability = Some(e);
+                }
+                _ => law = Some(self.rate_law(part)),
+            }
+        }
+        let law = law.unwrap_or_else(|| {
+            robot.no_law = Some(span);
+            RateLaw::MassAction(Spanned::new(ExprKind::Number(1.0, Dim::NONE), span))
+        });
         Transition {
             name,
             binders,
@@ -545,6 +571,33 @@ impl Cx {
             trigger,
             law,
             span,
+            robot,
+        }
+    }
+
+    /// A transition's source or target: a state, or `any` / `return` (a placeholder
+    /// reference named after the word, its span kept in `mark`).
+    fn transition_end(&mut self, p: P, mark: &mut Option<Span>) -> SpeciesRef {
+        let inner = p.into_inner().next().unwrap();
+        if matches!(inner.as_rule(), Rule::t_any | Rule::t_return) {
+            let span = self.span(&inner);
+            *mark = Some(span);
+            return SpeciesRef {
+                name: self.ident(inner),
+                indices: vec![],
+                span,
+            };
+        }
+        self.species_ref(inner)
+    }
+
+    fn trigger(&mut self, t: P) -> Trigger {
+        let tspan = self.span(&t);
+        match t.as_rule() {
+            Rule::on_arrival => Trigger::Arrival(tspan),
+            Rule::on_ark => Trigger::Ark(tspan),
+            Rule::on_message => Trigger::Message(self.species_ref(t.into_inner().next().unwrap())),
+            _ => Trigger::Discovery(self.expr(t.into_inner().next().unwrap())),
         }
     }
 
@@ -894,18 +947,29 @@ impl Cx {
                 Rule::r_led => {
                     let (binders, next) = self.optional_binders(&mut ei);
                     let state = self.species_ref(next);
-                    let c = ei.next().unwrap();
-                    let colour = if c.as_rule() == Rule::led_rgb {
-                        let mut ch = c.into_inner().map(|e| self.expr(e));
-                        let (r0, g0, b0) = (ch.next(), ch.next(), ch.next());
-                        LedColour::Rgb(Box::new([r0.unwrap(), g0.unwrap(), b0.unwrap()]))
-                    } else {
-                        LedColour::Named(self.ident(c))
-                    };
+                    let colour = self.led_colour(ei.next().unwrap());
                     r.leds.push(Led {
                         binders,
                         state,
                         colour,
+                        span: espan,
+                    });
+                }
+                Rule::r_quantise => {
+                    if r.quantise_percent {
+                        self.duplicate(espan, "`quantise percent`");
+                    }
+                    r.quantise_percent = true;
+                }
+                Rule::r_entry | Rule::r_while => {
+                    let (binders, next) = self.optional_binders(&mut ei);
+                    let state = self.species_ref(next);
+                    let actions = ei.map(|a| self.action(a)).collect();
+                    r.actions.push(StateActions {
+                        repeat: rule == Rule::r_while,
+                        binders,
+                        state,
+                        actions,
                         span: espan,
                     });
                 }
@@ -919,6 +983,68 @@ impl Cx {
             }
         }
         r
+    }
+
+    /// One action of an `entry` or `while` list.
+    fn action(&mut self, p: P) -> Action {
+        let span = self.span(&p);
+        let rule = p.as_rule();
+        let mut inner = p.into_inner();
+        let first = inner.next().unwrap();
+        match rule {
+            Rule::a_led => Action::Led(self.led_colour(first), span),
+            Rule::a_set => {
+                let mut ai = first.into_inner();
+                let name = self.ident(ai.next().unwrap());
+                Action::Set(name, self.expr(ai.next().unwrap()))
+            }
+            Rule::a_go => Action::Go(self.species_ref(first)),
+            _ => {
+                let motion = match first.as_rule() {
+                    Rule::m_forward => Move::Forward,
+                    Rule::m_stop => Move::Stop,
+                    _ => {
+                        let side = first.into_inner().next().unwrap();
+                        match side.as_rule() {
+                            Rule::m_left => Move::Pivot(Some(TurnSide::Left)),
+                            Rule::m_right => Move::Pivot(Some(TurnSide::Right)),
+                            Rule::m_either => Move::Pivot(None),
+                            _ => Move::Toward(self.expr(side.into_inner().next().unwrap())),
+                        }
+                    }
+                };
+                let end = match inner.next() {
+                    None => ActionEnd::Open,
+                    Some(e) if e.as_rule() == Rule::a_until => {
+                        ActionEnd::Until(self.expr(e.into_inner().next().unwrap()))
+                    }
+                    Some(e) => ActionEnd::For(self.duration(e.into_inner().next().unwrap())),
+                };
+                Action::Motion(MotionAction { motion, end, span })
+            }
+        }
+    }
+
+    /// `uniform(lo, hi)` or a fixed duration.
+    fn duration(&mut self, d: P) -> Duration {
+        if d.as_rule() == Rule::m_uniform {
+            let mut lh = d.into_inner();
+            let lo = self.expr(lh.next().unwrap());
+            Duration::Uniform(lo, self.expr(lh.next().unwrap()))
+        } else {
+            Duration::Fixed(self.expr(d))
+        }
+    }
+
+    /// A named colour or `rgb(r, g, b)`.
+    fn led_colour(&mut self, c: P) -> LedColour {
+        if c.as_rule() == Rule::led_rgb {
+            let mut ch = c.into_inner().map(|e| self.expr(e));
+            let (r0, g0, b0) = (ch.next(), ch.next(), ch.next());
+            LedColour::Rgb(Box::new([r0.unwrap(), g0.unwrap(), b0.unwrap()]))
+        } else {
+            LedColour::Named(self.ident(c))
+        }
     }
 
     /// `set a = x, b = y` after a transition.

@@ -17,7 +17,7 @@
 //!   (Forget applies to an agent that did not just change its mind).
 
 use crate::ir::Ex;
-use crate::ir::program::{CONTEXT, MAX_MEMORY, Program, RuleTrigger};
+use crate::ir::program::{CONTEXT, INPUT_SLOTS_FROM, MAX_MEMORY, Program, Rule, RuleTrigger};
 use crate::rng::Stream;
 
 /// A message between agents: the sender's state and its quality estimate.
@@ -41,6 +41,8 @@ pub struct View<'a> {
     pub estimate: f64,
     /// Its memory (`memory x = ...`), in the program's order.
     pub memory: &'a [f64],
+    /// Its inputs (`Program::inputs`), as the back-end wrote them.
+    pub inputs: &'a [f64],
     pub found: Option<Found>,
     pub heard: Option<Message>,
     /// The agent has reached its navigation goal since its last update.
@@ -48,6 +50,20 @@ pub struct View<'a> {
     pub t: f64,
     /// Probability grid of the thesis's C code (0 = exact); see [`probability`].
     pub quantum: f64,
+}
+
+impl View<'_> {
+    /// A rule's chance at this consideration: `probability p` clipped to [0, 1], or
+    /// min(1, scale r) for a rate; then on the behaviour's grid (`quantise percent`) or
+    /// the back-end's (`probability_quantum`).
+    fn chance(&self, p: &Program, r: &Rule, value: f64) -> f64 {
+        let scale = if r.probability { 1.0 } else { p.scale };
+        if p.percent {
+            percent(probability(scale, value, 0.0))
+        } else {
+            probability(scale, value, self.quantum)
+        }
+    }
 }
 
 /// The rule an agent takes and the estimate it takes with it (of the site found, or the
@@ -136,14 +152,54 @@ fn applies(t: RuleTrigger, v: &View) -> bool {
         RuleTrigger::Arrival => v.arrived,
         RuleTrigger::Discovery(s) => v.found.is_some_and(|f| f.site == s),
         RuleTrigger::Message(s) => v.heard.is_some_and(|m| m.sender_state == s),
+        // Considered at control steps ([`decide_step`]), never at updates.
+        RuleTrigger::Step | RuleTrigger::Ark => false,
     }
+}
+
+/// The rule a robot takes at a control step from its `when` rules (and, when an ARK
+/// message arrived, its `on ark message` rules): those of its state whose condition holds
+/// share one draw, in rule order; no draw when none can fire or the first is certain.
+pub fn decide_step(p: &Program, v: &View, ark: bool, rng: &mut Stream) -> Option<Choice> {
+    let mut context = [0.0; CONTEXT];
+    let len = fill(&mut context, v.memory, v.inputs);
+    context[0] = v.estimate;
+    let (context, estimates) = (&context[..len], [v.estimate, 0.0]);
+    let mut candidates = p.rules_from[v.state as usize].iter().filter_map(|&k| {
+        let r = &p.rules[k as usize];
+        let considered = r.trigger == RuleTrigger::Step || (ark && r.trigger == RuleTrigger::Ark);
+        let holds = r.condition.as_ref().is_none_or(|c| c.eval_f(context, v.t) != 0.0);
+        let chance = (considered && holds).then(|| v.chance(p, r, r.rate.eval_f(context, v.t)));
+        chance.filter(|c| *c > 0.0).map(|c| (k as usize, c))
+    });
+    let choice = |rule| Choice {
+        rule,
+        estimate: v.estimate,
+        estimates,
+    };
+    let (first, c0) = candidates.next()?;
+    if c0 >= 1.0 {
+        return Some(choice(first));
+    }
+    let u = rng.uniform();
+    let mut cumulative = c0;
+    if u < cumulative {
+        return Some(choice(first));
+    }
+    for (k, c) in candidates {
+        cumulative += c;
+        if u < cumulative {
+            return Some(choice(k));
+        }
+    }
+    None
 }
 
 /// [`draw`] with the uniform draw `u`.
 fn draw_at(p: &Program, v: &View, u: f64, select: impl Fn(RuleTrigger) -> bool) -> Option<Choice> {
     let mut cumulative = 0.0;
     let mut context = [0.0; CONTEXT];
-    let len = with_memory(&mut context, v.memory);
+    let len = fill(&mut context, v.memory, v.inputs);
     for &k in &p.rules_from[v.state as usize] {
         let (k, r) = (k as usize, &p.rules[k as usize]);
         if !select(r.trigger) {
@@ -162,7 +218,7 @@ fn draw_at(p: &Program, v: &View, u: f64, select: impl Fn(RuleTrigger) -> bool) 
         };
         context[..2].copy_from_slice(&estimates);
         let rate = r.rate.eval_f(&context[..len], v.t);
-        cumulative += probability(p.scale, rate, v.quantum);
+        cumulative += v.chance(p, r, rate);
         if u < cumulative {
             return Some(Choice {
                 rule: k,
@@ -174,10 +230,16 @@ fn draw_at(p: &Program, v: &View, u: f64, select: impl Fn(RuleTrigger) -> bool) 
     None
 }
 
-/// Copies the memory into its context slots; returns the context's length.
-fn with_memory(context: &mut [f64; CONTEXT], memory: &[f64]) -> usize {
+/// Copies the memory and the inputs into their context slots; returns the context's
+/// length (without inputs, just past the memory, as before inputs existed).
+pub fn fill(context: &mut [f64; CONTEXT], memory: &[f64], inputs: &[f64]) -> usize {
     context[2..2 + memory.len()].copy_from_slice(memory);
-    2 + memory.len()
+    if inputs.is_empty() {
+        return 2 + memory.len();
+    }
+    let from = INPUT_SLOTS_FROM as usize;
+    context[from..from + inputs.len()].copy_from_slice(inputs);
+    from + inputs.len()
 }
 
 /// Does an agent in `state` send its message at this broadcast? (`share` entries; without
@@ -186,7 +248,7 @@ pub fn shares(
     p: &Program,
     state: u32,
     estimate: f64,
-    memory: &[f64],
+    (memory, inputs): (&[f64], &[f64]),
     t: f64,
     rng: &mut Stream,
 ) -> bool {
@@ -196,7 +258,7 @@ pub fn shares(
         Some(e) => {
             let mut context = [0.0; CONTEXT];
             context[0] = estimate;
-            let len = with_memory(&mut context, memory);
+            let len = fill(&mut context, memory, inputs);
             let q = e.eval_f(&context[..len], t).clamp(0.0, 1.0);
             q >= 1.0 || (q > 0.0 && rng.uniform() < q)
         }
@@ -205,14 +267,14 @@ pub fn shares(
 
 /// The memory changes of the rule chosen (`after ... set`): every new value is computed
 /// over the rule's context (its estimates, the memory as it was), then all are stored.
-pub fn remember(p: &Program, c: &Choice, memory: &mut [f64], t: f64) {
+pub fn remember(p: &Program, c: &Choice, memory: &mut [f64], inputs: &[f64], t: f64) {
     let sets = &p.rules[c.rule].sets;
     if sets.is_empty() {
         return;
     }
     let mut context = [0.0; CONTEXT];
     context[..2].copy_from_slice(&c.estimates);
-    let len = with_memory(&mut context, memory);
+    let len = fill(&mut context, memory, inputs);
     let mut new = [0.0; MAX_MEMORY];
     for (slot, (_, value)) in new.iter_mut().zip(sets) {
         *slot = value.eval_f(&context[..len], t);
@@ -264,8 +326,34 @@ pub fn probability(scale: f64, rate: f64, quantum: f64) -> f64 {
     }
 }
 
+/// The chance the thesis's Kilobot code gives P when it draws `P * 100 > rand() % 100`
+/// (`quantise percent`): min(1, ceil(100 P) / 100), so any P > 0 fires at least 1 % of
+/// the time.
+pub fn percent(p: f64) -> f64 {
+    if p > 0.0 {
+        ((100.0 * p).ceil() / 100.0).min(1.0)
+    } else {
+        0.0
+    }
+}
+
 #[cfg(test)]
 mod tests {
+    /// `P * 100 > U` with U uniform in 0..=99 fires for ceil(100 P) of the 100 values.
+    #[test]
+    fn percent_quantisation_counts_the_draws_the_thesis_code_accepts() {
+        for k in 0..=1000 {
+            let p = k as f64 / 1000.0 * 1.2 - 0.1;
+            let accepted = (0..100).filter(|&u| p * 100.0 > f64::from(u)).count();
+            assert!(
+                (super::percent(p) - accepted as f64 / 100.0).abs() < 1e-12,
+                "P = {p}"
+            );
+        }
+        assert_eq!(super::percent(3.06e-7), 0.01);
+        assert_eq!(super::percent(0.0), 0.0);
+    }
+
     /// `estimate v noise s within 0.1 to 10 step 0.1`: the thesis's (uint8)(10 v), clipped
     /// first (so a negative draw gives the lower bound, not undefined behaviour).
     #[test]

@@ -24,13 +24,19 @@ pub fn reactions(b: &Behaviour, errors: &mut Vec<Diagnostic>) -> Vec<Reaction> {
 }
 
 fn reaction(b: &Behaviour, t: &Transition, errors: &mut Vec<Diagnostic>) -> Option<Reaction> {
+    if t.is_robot_only() {
+        // No reaction-network meaning: checked on its own (`check::infer`), run only by
+        // robots, rejected by `backend ssa`.
+        robot_only_states(b, t, errors);
+        return None;
+    }
     let mut ok = is_state(b, &t.from, errors) & is_state(b, &t.to, errors);
     let term = |r: &SpeciesRef| Term {
         coefficient: None,
         species: r.clone(),
     };
     let (reactants, products) = match &t.trigger {
-        None | Some(Trigger::Discovery(_)) | Some(Trigger::Arrival(_)) => {
+        None | Some(Trigger::Discovery(_)) | Some(Trigger::Arrival(_)) | Some(Trigger::Ark(_)) => {
             (vec![term(&t.from)], vec![term(&t.to)])
         }
         Some(Trigger::Message(sender)) => {
@@ -50,6 +56,49 @@ fn reaction(b: &Behaviour, t: &Transition, errors: &mut Vec<Diagnostic>) -> Opti
         span: t.span,
         transition: Some(Box::new(t.clone())),
     })
+}
+
+/// The states a robot-only transition names (not `any` or `return`) are the behaviour's;
+/// `any -> return` goes nowhere, and a `when` goes with no trigger but `on ark message`.
+fn robot_only_states(b: &Behaviour, t: &Transition, errors: &mut Vec<Diagnostic>) {
+    if t.robot.from_any.is_none() {
+        is_state(b, &t.from, errors);
+    }
+    if t.robot.to_return.is_none() {
+        is_state(b, &t.to, errors);
+    }
+    if let Some(Trigger::Message(sender)) = &t.trigger {
+        is_state(b, sender, errors);
+    }
+    if let (Some(any), Some(_)) = (t.robot.from_any, t.robot.to_return) {
+        errors.push(
+            Diagnostic::error("SW016", "`any -> return` goes nowhere")
+                .at(any, "from every state")
+                .help("an interrupt goes from `any` state into a named one; `return` leaves that state"),
+        );
+    }
+    if let (Some(w), Some(trigger)) = (&t.robot.when, &t.trigger)
+        && !matches!(trigger, Trigger::Ark(_))
+    {
+        errors.push(
+            Diagnostic::error("SW016", "a `when` condition goes with no trigger or with `on ark message`")
+                .at(w.span, "condition")
+                .help("fold the condition into the rate instead: `rate if COND then r else 0`"),
+        );
+    }
+    if t.is_step_rule()
+        && t.robot.probability.is_none()
+        && t.robot.no_law.is_none()
+    {
+        let span = match &t.law {
+            crate::ast::RateLaw::MassAction(e) | crate::ast::RateLaw::Propensity(e) => e.span,
+        };
+        errors.push(
+            Diagnostic::error("SW016", "a transition checked at every control step takes a probability, not a rate")
+                .at(span, "a rate")
+                .help("write `probability p` (or nothing, for certainty): `when` and `on ark message` transitions are not decision updates"),
+        );
+    }
 }
 
 fn is_state(b: &Behaviour, r: &SpeciesRef, errors: &mut Vec<Diagnostic>) -> bool {

@@ -22,6 +22,8 @@ pub struct Info {
     pub time: bool,
     /// Reads a robot's memory (`memory x = ...`).
     pub memory: bool,
+    /// Reads a robot's input (a back-end's per-robot value, e.g. `site`).
+    pub input: bool,
     zero: bool,
 }
 
@@ -32,6 +34,7 @@ impl Info {
             species: false,
             time: false,
             memory: false,
+            input: false,
             zero: false,
         }
     }
@@ -41,6 +44,7 @@ impl Info {
             species: self.species || other.species,
             time: self.time || other.time,
             memory: self.memory || other.memory,
+            input: self.input || other.input,
             zero: false,
         }
     }
@@ -113,6 +117,11 @@ impl<'a> Inferer<'a> {
         for r in &m.reactions {
             self.reaction(r);
         }
+        for b in &m.behaviours {
+            for t in b.transitions.iter().filter(|t| t.is_robot_only()) {
+                self.robot_transition(t);
+            }
+        }
         for ev in &m.events {
             self.constant(&ev.time, Want::Num(Dim::TIME), "the time of a timed change");
             for (target, value) in &ev.assignments {
@@ -148,6 +157,81 @@ impl<'a> Inferer<'a> {
                 RateLaw::MassAction(e) => inferer.expect(e, Want::Rate, "a rate constant"),
                 RateLaw::Propensity(e) => inferer.expect(e, Want::Rate, "a propensity"),
             };
+        });
+    }
+
+    /// A transition only robots run (not a reaction): its trigger, condition and
+    /// probability (or rate) over the robot's values.
+    fn robot_transition(&mut self, t: &crate::ast::Transition) {
+        use crate::ast::Trigger;
+        self.with_binders(&t.binders, |inferer| {
+            for end in [&t.from, &t.to] {
+                for ix in &end.indices {
+                    inferer.index_expr(ix);
+                }
+            }
+            match &t.trigger {
+                Some(Trigger::Discovery(e)) => {
+                    inferer.constant(e, Want::Num(Dim::NONE), "a discovered option's index");
+                }
+                Some(Trigger::Message(sender)) => {
+                    sender.indices.iter().for_each(|ix| inferer.index_expr(ix));
+                }
+                _ => {}
+            }
+            if let Some(w) = &t.robot.when {
+                inferer.expect(w, Want::Bool, "a transition's condition");
+            }
+            match (&t.robot.probability, &t.law) {
+                (Some(p), _) => {
+                    inferer.expect(p, Want::Num(Dim::NONE), "a transition's probability");
+                }
+                (None, RateLaw::MassAction(e)) => {
+                    inferer.expect(e, Want::Rate, "a rate constant");
+                }
+                (None, RateLaw::Propensity(e)) => {
+                    inferer.expect(e, Want::Rate, "a propensity");
+                }
+            }
+        });
+    }
+
+    /// `entry S: ...` / `while S: ...`: the state, and each action's values over the
+    /// robot's context (durations are times, conditions truth values, angles plain).
+    fn state_actions(&mut self, sa: &crate::ast::StateActions) {
+        use crate::ast::{Action, ActionEnd, Duration, Move};
+        self.with_binders(&sa.binders, |inferer| {
+            inferer.species_target(&sa.state);
+            for a in &sa.actions {
+                match a {
+                    Action::Led(crate::ast::LedColour::Rgb(ch), _) => {
+                        for c in ch.iter() {
+                            inferer.constant(c, Want::Num(Dim::NONE), "an LED channel");
+                        }
+                    }
+                    Action::Led(..) => {}
+                    Action::Set(name, value) => inferer.memory_set(name, value),
+                    Action::Go(state) => inferer.species_target(state),
+                    Action::Motion(m) => {
+                        if let Move::Toward(angle) = &m.motion {
+                            inferer.expect(angle, Want::Num(Dim::NONE), "an angle (radians)");
+                        }
+                        match &m.end {
+                            ActionEnd::Open => {}
+                            ActionEnd::Until(c) => {
+                                inferer.expect(c, Want::Bool, "an action's end condition");
+                            }
+                            ActionEnd::For(Duration::Fixed(d)) => {
+                                inferer.expect(d, Want::Num(Dim::TIME), "an action's duration");
+                            }
+                            ActionEnd::For(Duration::Uniform(lo, hi)) => {
+                                inferer.constant(lo, Want::Num(Dim::TIME), "an action's shortest duration");
+                                inferer.constant(hi, Want::Num(Dim::TIME), "an action's longest duration");
+                            }
+                        }
+                    }
+                }
+            }
         });
     }
 
@@ -439,6 +523,9 @@ impl<'a> Inferer<'a> {
                 inferer.expect(&sh.probability, Want::Num(Dim::NONE), "a share probability");
             });
         }
+        for sa in &r.actions {
+            self.state_actions(sa);
+        }
         for led in &r.leds {
             self.with_binders(&led.binders, |inferer| {
                 inferer.species_target(&led.state);
@@ -657,11 +744,13 @@ impl<'a> Inferer<'a> {
     /// As [`Self::expect`], for contexts evaluated once per condition (no species, no `t`).
     fn constant(&mut self, e: &Expr, want: Want, what: &str) -> Option<Info> {
         let info = self.expect(e, want, what)?;
-        if info.species || info.time || info.memory {
+        if info.species || info.time || info.memory || info.input {
             let reads = if info.species {
                 "species counts"
             } else if info.memory {
                 "a robot's memory"
+            } else if info.input {
+                "a robot's input"
             } else {
                 "the time `t`"
             };
@@ -762,6 +851,12 @@ impl<'a> Inferer<'a> {
             .map(|(n, _)| n.as_str())
             .chain(self.locals.iter().map(|(n, _)| n.as_str()))
             .collect();
+        let mut globals = globals;
+        if !species_only {
+            for n in crate::ir::catalogue::input_names() {
+                globals.push(n);
+            }
+        }
         let mut d =
             Diagnostic::error("SW001", format!("`{name}` is not defined")).at(span, "unknown name");
         if let Some(s) = suggest(name, globals.into_iter()) {
@@ -800,6 +895,13 @@ impl<'a> Inferer<'a> {
             return Some(*info);
         }
         let Some(sym) = self.m.symbols.get(n).copied() else {
+            // The scenario's own names win; then a back-end's per-robot input.
+            if let Some(input) = crate::ir::catalogue::any_input(n) {
+                return Some(Info {
+                    input: true,
+                    ..Info::num(input.dim)
+                });
+            }
             self.undefined(n, span, false);
             return None;
         };

@@ -32,6 +32,12 @@ pub enum Builtin {
     /// `average(x, W)`: the mean of x over the last W of the run (agent back-ends; lowered
     /// to a trailing average the back-end keeps, never evaluated as a call).
     Average,
+    /// `bit(x, k)`: bit k (from 0, the lowest) of the whole number floor(x), 0 or 1 (a
+    /// sensor's sector bitmask: `bit(pheromone, 2)`); 0 for negative x or k outside 0..52.
+    Bit,
+    /// `direction(k, n)`: the angle of direction k of n equal sectors counter-clockwise,
+    /// 2 pi k / n, wrapped into [-pi, pi) radians (`pivot toward direction(depot, 8)`).
+    Direction,
 }
 
 pub const NAMES: &[(&str, Builtin)] = &[
@@ -52,6 +58,8 @@ pub const NAMES: &[(&str, Builtin)] = &[
     ("argmax", Builtin::ArgMax),
     ("argmin", Builtin::ArgMin),
     ("average", Builtin::Average),
+    ("bit", Builtin::Bit),
+    ("direction", Builtin::Direction),
 ];
 
 pub fn lookup(name: &str) -> Option<Builtin> {
@@ -83,6 +91,7 @@ impl Builtin {
         match self {
             Builtin::Min | Builtin::Max => n >= 2,
             Builtin::Clamp => n == 3,
+            Builtin::Bit | Builtin::Direction => n == 2,
             Builtin::Sum | Builtin::ArgMax | Builtin::ArgMin => false,
             Builtin::Average => n == 2,
             _ => n == 1,
@@ -94,6 +103,8 @@ impl Builtin {
         match self {
             Builtin::Min | Builtin::Max => "two or more arguments (or one species family)",
             Builtin::Clamp => "three arguments: clamp(x, low, high)",
+            Builtin::Bit => "two arguments: bit(x, k)",
+            Builtin::Direction => "two arguments: direction(k, n)",
             _ => "one argument",
         }
     }
@@ -114,7 +125,9 @@ impl Builtin {
             | Builtin::Sin
             | Builtin::Cos
             | Builtin::Floor
-            | Builtin::Round => UnitRule::Plain,
+            | Builtin::Round
+            | Builtin::Bit
+            | Builtin::Direction => UnitRule::Plain,
             Builtin::Step => UnitRule::PlainResult,
             Builtin::Abs => UnitRule::Same,
             Builtin::Sqrt => UnitRule::Root,
@@ -142,6 +155,8 @@ impl Builtin {
             Builtin::Ramp => x.clamp(0.0, 1.0),
             Builtin::Floor => x.floor(),
             Builtin::Round => x.round(),
+            Builtin::Bit => bit(x, args[1]),
+            Builtin::Direction => direction(x, args[1]),
             Builtin::Sum | Builtin::ArgMax | Builtin::ArgMin => {
                 unreachable!("aggregates are Ex::Agg")
             }
@@ -164,6 +179,8 @@ impl Builtin {
             Builtin::Abs if a.hi <= 0.0 => Interval::new(-a.hi, -a.lo),
             Builtin::Abs => Interval::new(0.0, a.lo.abs().max(a.hi.abs())),
             Builtin::Sin | Builtin::Cos => Interval::new(-1.0, 1.0),
+            Builtin::Bit => Interval::new(0.0, 1.0),
+            Builtin::Direction => Interval::new(-std::f64::consts::PI, std::f64::consts::PI),
             Builtin::Step | Builtin::Ramp | Builtin::Floor | Builtin::Round => {
                 a.monotone(|v| self.apply(&[v]))
             }
@@ -203,6 +220,20 @@ fn truth(b: bool) -> f64 {
     if b { 1.0 } else { 0.0 }
 }
 
+/// Bit `k` of floor(x) (0 where it is not defined: x < 0, k not a whole number in 0..52).
+fn bit(x: f64, k: f64) -> f64 {
+    if !(x >= 0.0 && x < 2f64.powi(53)) || !(0.0..=52.0).contains(&k) || k.fract() != 0.0 {
+        return 0.0;
+    }
+    truth((x.floor() as u64 >> k as u32) & 1 == 1)
+}
+
+/// 2 pi k / n wrapped into [-pi, pi).
+fn direction(k: f64, n: f64) -> f64 {
+    let pi = std::f64::consts::PI;
+    (std::f64::consts::TAU * k / n + pi).rem_euclid(std::f64::consts::TAU) - pi
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -235,6 +266,21 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn bits_read_a_sector_mask_and_directions_wrap() {
+        // 0b1010: sectors 1 and 3.
+        let bits: Vec<f64> = (0..5).map(|k| Builtin::Bit.apply(&[10.0, k as f64])).collect();
+        assert_eq!(bits, [0.0, 1.0, 0.0, 1.0, 0.0]);
+        assert_eq!(Builtin::Bit.apply(&[-1.0, 0.0]), 0.0);
+        assert_eq!(Builtin::Bit.apply(&[3.0, 0.5]), 0.0);
+        let d = |k: f64| Builtin::Direction.apply(&[k, 8.0]);
+        let pi = std::f64::consts::PI;
+        assert!((d(1.0) - pi / 4.0).abs() < 1e-12);
+        assert!((d(7.0) + pi / 4.0).abs() < 1e-12);
+        assert!((d(4.0) + pi).abs() < 1e-12, "behind is -pi");
+        assert_eq!(d(0.0), 0.0);
     }
 
     #[test]

@@ -40,6 +40,17 @@ pub struct Program {
     /// The robot's memory (`memory visits = 0`): names and starting values. Memory k is
     /// slot `2 + k` of a rule's context.
     pub memory: Vec<(String, f64)>,
+    /// The back-end inputs the behaviour reads (catalogue names, e.g. `site`), in the
+    /// order of their slots: input k is `Ex::Context(INPUT_SLOTS_FROM + k)`. The back-end
+    /// writes them into every robot's context before its controller runs.
+    pub inputs: Vec<String>,
+    /// `quantise percent`: probabilities are drawn as `P * 100 > rand() % 100` (see
+    /// `agents::decide::probability`).
+    pub percent: bool,
+    /// Per state, what a robot does on entering it (`entry S: ...`), in order.
+    pub entry: Vec<Vec<Action>>,
+    /// Per state, what it repeats while it stays (`while S: ...`), after its entry actions.
+    pub during: Vec<Vec<Action>>,
 }
 
 /// The most memory entries a behaviour may declare.
@@ -47,9 +58,52 @@ pub const MAX_MEMORY: usize = 8;
 /// The context slot of memory entry 0 (slots 0 and 1 are the two estimates, see
 /// [`Rule::rate`]); memory m is `Ex::Context(MEMORY_SLOTS_FROM + m)`.
 pub const MEMORY_SLOTS_FROM: u32 = 2;
-/// The length of the context a robot evaluates its expressions over: two estimates and
-/// its memory.
-pub const CONTEXT: usize = MEMORY_SLOTS_FROM as usize + MAX_MEMORY;
+/// The most back-end inputs one behaviour may read.
+pub const MAX_INPUTS: usize = 16;
+/// The context slot of input 0: after every memory slot, so that a behaviour without
+/// inputs evaluates over the same (short) context as before inputs existed.
+pub const INPUT_SLOTS_FROM: u32 = MEMORY_SLOTS_FROM + MAX_MEMORY as u32;
+/// The length of the context a robot evaluates its expressions over: two estimates, its
+/// memory and its inputs.
+pub const CONTEXT: usize = INPUT_SLOTS_FROM as usize + MAX_INPUTS;
+/// `Rule::to` of an `A -> return` rule: the state the last interrupt left.
+pub const RETURN: u32 = u32::MAX;
+
+/// One action of a state's `entry` or `while` list.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Action {
+    /// Show this colour until the robot changes state.
+    Led(Rgb),
+    /// Memory k becomes the value (over the robot's context).
+    Set(u32, Ex),
+    /// Enter this state (its entry actions start).
+    Go(u32),
+    /// Drive the motors until the end.
+    Move { motion: Move, end: End },
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum Move {
+    Forward,
+    Stop,
+    /// One-wheel pivot: left (counter-clockwise) if true; `None`: a fair coin each time.
+    Pivot(Option<bool>),
+    /// Pivot toward this angle (radians, counter-clockwise, robot frame, over the robot's
+    /// context): its sign gives the side (a fair coin at exactly pi), its size the time.
+    Toward(Ex),
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum End {
+    /// For ever (a `Toward` pivot: until it faces the angle).
+    Open,
+    /// For this many seconds (over the robot's context, evaluated when the action starts).
+    For(Ex),
+    /// For a time uniform in [lo, hi] seconds, drawn when the action starts.
+    Uniform(f64, f64),
+    /// Until the condition holds (checked at every control step).
+    Until(Ex),
+}
 
 /// An LED colour, 2 bits per channel (0..3), as a Kilobot's `RGB(r, g, b)`.
 pub type Rgb = [u8; 3];
@@ -98,6 +152,13 @@ pub struct Rule {
     pub after: Option<AfterSpec>,
     /// `after ... set`: memory k becomes the value (over the context, memory as it was).
     pub sets: Vec<(u32, Ex)>,
+    /// `when COND`: the rule applies only where this holds.
+    pub condition: Option<Ex>,
+    /// `rate` is a probability (`probability p`, or 1 without a law): clipped to [0, 1],
+    /// never scaled.
+    pub probability: bool,
+    /// Taken from another state (`any -> S`), it remembers that state for `return`.
+    pub interrupt: bool,
     /// The transition in the source (for diagnostics).
     pub span: crate::span::Span,
 }
@@ -111,6 +172,17 @@ pub enum RuleTrigger {
     Message(u32),
     /// The robot has reached its navigation goal since its last update (`on arrival`).
     Arrival,
+    /// `when COND` alone: considered at every control step.
+    Step,
+    /// `on ark message`: considered at a control step where an ARK message arrived.
+    Ark,
+}
+
+impl RuleTrigger {
+    /// Considered at every control step (not at decision updates).
+    pub fn is_step(self) -> bool {
+        matches!(self, RuleTrigger::Step | RuleTrigger::Ark)
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -124,6 +196,24 @@ pub enum AfterSpec {
 }
 
 impl Program {
+    /// The first thing a back-end without motors, inputs or step rules cannot run, named
+    /// for its diagnostic, with the transition's span when one is to blame.
+    pub fn controller_feature(&self) -> Option<(&'static str, Option<crate::span::Span>)> {
+        if let Some(r) = self.rules.iter().find(|r| r.trigger.is_step()) {
+            return Some(("a `when` or `on ark message` transition", Some(r.span)));
+        }
+        if let Some(r) = self.rules.iter().find(|r| r.interrupt || r.to == RETURN) {
+            return Some(("an `any` or `return` transition", Some(r.span)));
+        }
+        if !self.inputs.is_empty() {
+            return Some(("a robot input", None));
+        }
+        if self.entry.iter().chain(&self.during).any(|a| !a.is_empty()) {
+            return Some(("`entry` or `while` actions", None));
+        }
+        None
+    }
+
     /// Each agent's starting state: the initial counts (state 0 for any agents beyond
     /// them), in a uniformly random agent order.
     pub fn starting_states(&self, agents: usize, rng: &mut Stream) -> Vec<u32> {

@@ -60,6 +60,11 @@ fn family_check(
             touched[*s as usize] |= changes(*d);
         }
     }
+    if let Some(p) = c.plan.program() {
+        for s in robot_moves(p, timed_counts) {
+            touched[s as usize] = true;
+        }
+    }
     if timed_counts {
         for ch in &net.changes {
             for (s, _) in &ch.sets {
@@ -105,4 +110,30 @@ fn is_behaviour_state(model: &crate::check::Model, name: &str) -> bool {
         .behaviours
         .iter()
         .any(|b| b.states.iter().any(|st| st.name.node == name))
+}
+
+/// The states robots enter (`entered`) or leave by what is not a reaction: robot-only rules
+/// (`when`, `any`, `return`, ...) and `go` actions. A `return` may enter any state an
+/// interrupt leaves, which is every state.
+fn robot_moves(p: &crate::ir::program::Program, entered: bool) -> Vec<u32> {
+    use crate::ir::program::{Action, RETURN};
+    let mut out = Vec::new();
+    let interrupts = p.rules.iter().any(|r| r.interrupt);
+    for r in &p.rules {
+        match (entered, r.to) {
+            (true, RETURN) if interrupts => out.extend(0..p.states.len() as u32),
+            (true, RETURN) => {}
+            (true, to) => out.push(to),
+            (false, _) => out.push(r.from),
+        }
+    }
+    for (state, list) in p.entry.iter().chain(&p.during).enumerate() {
+        for a in list {
+            if let Action::Go(to) = a {
+                let state = (state % p.states.len()) as u32;
+                out.push(if entered { *to } else { state });
+            }
+        }
+    }
+    out
 }

@@ -396,63 +396,12 @@ pub fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Option<Prog
         None => 1.0,
     };
     let memory = memory(lw, &robot);
-    let mut shapes = Vec::new();
-    let mut ok = true;
-    let reactions = lw.model.reactions.clone();
-    for r in &reactions {
-        let t = r.transition.as_deref().expect("checked above");
-        // Keep going after a failure: every problem is reported at once.
-        let (Some(after), Some(tuples)) = (after_action(lw, &robot, t), lw.enumerate(&t.binders))
-        else {
-            ok = false;
-            continue;
-        };
-        for tuple in tuples {
-            match lw.with_indices(&t.binders, &tuple, |lw| shape(lw, t, sites)) {
-                Some(s) => shapes.push((t, tuple, s, after)),
-                None => {
-                    ok = false;
-                    break;
-                }
-            }
-        }
-    }
-    if !ok {
-        return None;
-    }
     let states = plan.net.species.clone();
-    let mut state_site = vec![None; states.len()];
-    for (_, _, (_, to, trigger), _) in &shapes {
-        if let RuleTrigger::Discovery(s) = trigger {
-            state_site[*to as usize] = Some(*s);
-        }
-    }
-    let mut rules = Vec::new();
-    for (t, tuple, (from, to, trigger), after) in shapes {
-        let slots = estimate_slots(from, trigger, &state_site, sites);
-        let view = estimate_let.map(|f| (f, slots));
-        let rate = lw.with_indices(&t.binders, &tuple, |lw| robot_rate(lw, t, view.clone()));
-        let sets = lw.with_indices(&t.binders, &tuple, |lw| memory_sets(lw, &robot, t, view));
-        match (rate, sets) {
-            (Some(rate), Some(sets)) => rules.push(Rule {
-                name: display_name(&t.name.node, &tuple),
-                from,
-                to,
-                trigger,
-                rate,
-                after,
-                sets,
-                span: t.span,
-            }),
-            _ => ok = false,
-        }
-    }
-    if !ok {
-        return None;
-    }
+    let (rules, state_site) = rules(lw, b, &robot, sites, estimate_let, states.len())?;
     let memory = memory?;
     let share = share(lw, &robot, &state_site, sites, estimate_let)?;
     let leds = leds(lw, &robot, states.len())?;
+    let (entry, during) = super::actions::state_actions(lw, &robot, states.len())?;
     let mut rules_from = vec![Vec::new(); states.len()];
     for (k, r) in rules.iter().enumerate() {
         // A rule whose rate is a constant <= 0 never fires: leaving it out changes no
@@ -461,6 +410,7 @@ pub fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Option<Prog
             rules_from[r.from as usize].push(k as u32);
         }
     }
+    let inputs = lw.inputs.iter().map(|(n, _)| n.clone()).collect();
     Some(Program {
         rules_from,
         initial: plan.net.initial.clone(),
@@ -477,7 +427,108 @@ pub fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Option<Prog
         listen_while_resampling: robot.listen_while_resampling,
         leds,
         memory,
+        inputs,
+        percent: robot.quantise_percent,
+        entry,
+        during,
     })
+}
+
+/// A transition's rule shapes: one per index tuple and source state (`any` has one per
+/// state), with the `after` action.
+type Shape<'t> = (&'t ast::Transition, Vec<i64>, (u32, u32, RuleTrigger), Option<AfterSpec>);
+
+/// Every transition as robot rules, in declaration order (a state's rules keep that order,
+/// which fixes their slices of a shared draw), and the site each state stands for.
+fn rules(
+    lw: &mut Lowerer,
+    b: &ast::Behaviour,
+    robot: &ast::RobotBlock,
+    sites: &[SiteSpec],
+    estimate_let: Option<usize>,
+    states: usize,
+) -> Option<(Vec<Rule>, Vec<Option<usize>>)> {
+    let mut shapes: Vec<Shape> = Vec::new();
+    let mut ok = true;
+    for t in &b.transitions {
+        // Keep going after a failure: every problem is reported at once.
+        let (Some(after), Some(tuples)) = (after_action(lw, robot, t), lw.enumerate(&t.binders))
+        else {
+            ok = false;
+            continue;
+        };
+        for tuple in tuples {
+            match lw.with_indices(&t.binders, &tuple, |lw| shape(lw, t, sites)) {
+                Some(s) => shapes.extend(
+                    sources(t, s.0, states).map(|from| (t, tuple.clone(), (from, s.1, s.2), after)),
+                ),
+                None => {
+                    ok = false;
+                    break;
+                }
+            }
+        }
+    }
+    if !ok {
+        return None;
+    }
+    let mut state_site = vec![None; states];
+    for (_, _, (_, to, trigger), _) in &shapes {
+        if let RuleTrigger::Discovery(s) = trigger {
+            state_site[*to as usize] = Some(*s);
+        }
+    }
+    let mut rules = Vec::new();
+    for (t, tuple, (from, to, trigger), after) in shapes {
+        let slots = estimate_slots(from, trigger, &state_site, sites);
+        let view = estimate_let.map(|f| (f, slots));
+        let rule = lw.with_indices(&t.binders, &tuple, |lw| {
+            let rate = robot_rate(lw, t, view.clone());
+            let condition = match &t.robot.when {
+                Some(c) => Some(robot_ex(lw, c, view.clone())?),
+                None => None,
+            };
+            let sets = memory_sets(lw, robot, t, view);
+            Some(Rule {
+                name: display_name(&t.name.node, &tuple),
+                from,
+                to,
+                trigger,
+                rate: rate?,
+                after,
+                sets: sets?,
+                span: t.span,
+                condition,
+                probability: t.robot.probability.is_some() || t.robot.no_law.is_some(),
+                interrupt: t.robot.from_any.is_some(),
+            })
+        });
+        match rule {
+            Some(r) => rules.push(r),
+            None => ok = false,
+        }
+    }
+    ok.then_some((rules, state_site))
+}
+
+/// The states a rule leaves: its own, or every state for `any -> S`.
+fn sources(t: &ast::Transition, from: u32, states: usize) -> impl Iterator<Item = u32> {
+    let all = t.robot.from_any.is_some();
+    (0..states as u32).filter(move |&s| if all { true } else { s == from })
+}
+
+/// An expression a robot evaluates: over its estimates (`view`), memory and inputs.
+pub fn robot_ex(
+    lw: &mut Lowerer,
+    e: &ast::Expr,
+    view: Option<super::EstimateView>,
+) -> Option<Ex> {
+    lw.estimate = view;
+    lw.memory = true;
+    let ex = lw.ex(e);
+    lw.estimate = None;
+    lw.memory = false;
+    finish_rate(lw, ex?, e.span)
 }
 
 /// The robot's memory: names and starting values, at most [`MAX_MEMORY`] of them.
@@ -614,7 +665,7 @@ fn estimate_slots(
                 slots.push((sites[site].index.clone(), 1));
             }
         }
-        RuleTrigger::Spontaneous | RuleTrigger::Arrival => {}
+        RuleTrigger::Spontaneous | RuleTrigger::Arrival | RuleTrigger::Step | RuleTrigger::Ark => {}
     }
     if let Some(site) = state_site[from as usize]
         && !slots.iter().any(|(t, _)| *t == sites[site].index)
@@ -678,10 +729,18 @@ fn shape(
     t: &ast::Transition,
     sites: &[SiteSpec],
 ) -> Option<(u32, u32, RuleTrigger)> {
-    let from = species_ref(lw, &t.from)?;
-    let to = species_ref(lw, &t.to)?;
+    let from = match t.robot.from_any {
+        Some(_) => 0,
+        None => species_ref(lw, &t.from)?,
+    };
+    let to = match t.robot.to_return {
+        Some(_) => RETURN,
+        None => species_ref(lw, &t.to)?,
+    };
     let trigger = match &t.trigger {
+        None if t.robot.when.is_some() => RuleTrigger::Step,
         None => RuleTrigger::Spontaneous,
+        Some(Trigger::Ark(_)) => RuleTrigger::Ark,
         Some(Trigger::Message(sender)) => RuleTrigger::Message(species_ref(lw, sender)?),
         Some(Trigger::Arrival(_)) => RuleTrigger::Arrival,
         Some(Trigger::Discovery(e)) => {
@@ -709,6 +768,9 @@ fn robot_rate(
     t: &ast::Transition,
     estimate: Option<super::EstimateView>,
 ) -> Option<Ex> {
+    if let Some(p) = &t.robot.probability {
+        return robot_ex(lw, p, estimate);
+    }
     let e = match &t.law {
         RateLaw::MassAction(e) => e,
         RateLaw::Propensity(e) => {
@@ -723,12 +785,7 @@ fn robot_rate(
             return None;
         }
     };
-    lw.estimate = estimate;
-    lw.memory = true;
-    let ex = lw.ex(e);
-    lw.estimate = None;
-    lw.memory = false;
-    finish_rate(lw, ex?, e.span)
+    robot_ex(lw, e, estimate)
 }
 
 fn finish_rate(lw: &mut Lowerer, ex: Ex, span: Span) -> Option<Ex> {
@@ -772,7 +829,7 @@ fn leds(lw: &mut Lowerer, robot: &ast::RobotBlock, states: usize) -> Option<Vec<
     ok.then_some(out)
 }
 
-fn colour(lw: &mut Lowerer, c: &LedColour) -> Option<Rgb> {
+pub(super) fn colour(lw: &mut Lowerer, c: &LedColour) -> Option<Rgb> {
     match c {
         LedColour::Named(name) => {
             if let Some((_, rgb)) = COLOURS.iter().find(|(n, _)| *n == name.node) {

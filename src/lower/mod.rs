@@ -5,6 +5,7 @@
 //! May import: foundation, front end, `ir`, `check`. Never a back-end's world: each
 //! back-end lowers its own (`backend/<name>/lower.rs`) with this module's [`Lowerer`].
 
+mod actions;
 pub mod agents;
 mod expect;
 mod plan;
@@ -74,6 +75,15 @@ pub fn lower(
                 .help("arrival is an event of a navigating robot: use `backend kilobot` or `backend points`"),
         );
     }
+    if !backend.agents
+        && let Some((t, what)) = robot_only_transition(model)
+    {
+        lw.error(
+            Diagnostic::error("SW016", format!("{what} needs a robot back-end"))
+                .at(t.span, "runs only on robots")
+                .help("it has no reaction-network meaning: use `backend kilobot`"),
+        );
+    }
     plan.backend = world(&mut lw, &mut plan);
     // After the world: a back-end adds the columns it always records (kilobot: `msd`).
     plan.expectations = expect::expectations(&mut lw, &plan);
@@ -82,6 +92,30 @@ pub fn lower(
     } else {
         Err(lw.errors)
     }
+}
+
+/// The first transition only robots can run, and what makes it so.
+fn robot_only_transition(model: &Model) -> Option<(&crate::ast::Transition, &'static str)> {
+    let t = model
+        .behaviours
+        .iter()
+        .flat_map(|b| &b.transitions)
+        .find(|t| t.is_robot_only())?;
+    let f = &t.robot;
+    let what = if f.from_any.is_some() {
+        "a transition from `any` state"
+    } else if f.to_return.is_some() {
+        "a transition to `return`"
+    } else if f.when.is_some() {
+        "a `when` transition"
+    } else if f.probability.is_some() {
+        "a transition with a `probability`"
+    } else if matches!(t.trigger, Some(crate::ast::Trigger::Ark(_))) {
+        "an `on ark message` transition"
+    } else {
+        "a transition without a rate"
+    };
+    Some((t, what))
 }
 
 /// The first transition triggered `on arrival`, if any.
@@ -160,6 +194,9 @@ pub struct Lowerer<'a> {
     /// The trailing averages `average(x, W)` met so far: (x, W in s). The k-th reads as
     /// `Ex::Average(k)`.
     pub averages: Vec<(Ex, f64)>,
+    /// The back-end inputs robots read (`site`, ...), in order of first use, with where:
+    /// input k reads as `Ex::Context(INPUT_SLOTS_FROM + k)` (only while `memory` is set).
+    pub inputs: Vec<(String, Span)>,
 }
 
 /// While lowering a robot's rate: the estimated `let` family, and the context slot each of
@@ -192,6 +229,7 @@ impl<'a> Lowerer<'a> {
             estimate: None,
             memory: false,
             averages: vec![],
+            inputs: vec![],
         }
     }
 
@@ -480,7 +518,10 @@ impl<'a> Lowerer<'a> {
         if let Some((_, v)) = self.locals.iter().rev().find(|(l, _)| l == n) {
             return Some(v.clone());
         }
-        match self.model.symbols.get(n).copied()? {
+        let Some(symbol) = self.model.symbols.get(n).copied() else {
+            return self.input(n, span);
+        };
+        match symbol {
             Symbol::Param(i) => self.param_over_time(i),
             Symbol::Let(i) => {
                 let value = &self.model.lets[i].value;
@@ -504,6 +545,38 @@ impl<'a> Lowerer<'a> {
             }
             Symbol::Fn(_) => None,
         }
+    }
+
+    /// A back-end input (`site`): a context slot of what a robot evaluates, an error
+    /// elsewhere. `None` without a diagnostic for a name that is not an input (the
+    /// checker reported it).
+    fn input(&mut self, n: &str, span: Span) -> Option<Ex> {
+        use crate::ir::program::{INPUT_SLOTS_FROM, MAX_INPUTS};
+        crate::ir::catalogue::any_input(n)?;
+        if !self.memory {
+            self.error(
+                Diagnostic::error("SW016", format!("`{n}` is a robot's input, which only a robot back-end provides"))
+                    .at(span, "robot input")
+                    .help("inputs are read by what a robot evaluates (conditions, probabilities, rates, memory changes, actions) on `backend kilobot`"),
+            );
+            return None;
+        }
+        let k = match self.inputs.iter().position(|(i, _)| i == n) {
+            Some(k) => k,
+            None if self.inputs.len() < MAX_INPUTS => {
+                self.inputs.push((n.to_string(), span));
+                self.inputs.len() - 1
+            }
+            None => {
+                self.error(
+                    Diagnostic::error("SW008", format!("a behaviour reads at most {MAX_INPUTS} inputs"))
+                        .at(span, "one too many")
+                        .help("the inputs sit in a fixed-size context every robot evaluates over"),
+                );
+                return None;
+            }
+        };
+        Some(Ex::Context(INPUT_SLOTS_FROM + k as u32))
     }
 
     fn indices(&mut self, ix: &[Expr]) -> Option<Vec<i64>> {

@@ -36,6 +36,7 @@ pub fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
     let sites = sites(lw);
     let site_events = site_events(lw, &sites);
     let program = program(lw, plan, &sites);
+    let sensors = program.as_ref().map_or(Some(vec![]), |_| sensors(lw));
     let from_states =
         (!lw.model.behaviours.is_empty()).then(|| plan.net.initial.iter().sum::<i64>() as f64);
     let robots = robot_count(lw, from_states);
@@ -127,6 +128,7 @@ pub fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
         sites,
         site_events,
         program,
+        sensors: sensors?,
         track_every,
         walls,
         rotate_sites,
@@ -284,4 +286,25 @@ fn rand_soft_durations(lw: &mut Lowerer, motion: &mut Motion, at: Span) -> Optio
         }
         None => Some(()),
     }
+}
+
+/// The sensor behind each input the program reads (every one the checker accepted is a
+/// kilobot input today; one another back-end's table added would be reported here).
+fn sensors(lw: &mut Lowerer) -> Option<Vec<super::sensors::Sensor>> {
+    let mut out = Vec::new();
+    for (name, span) in lw.inputs.clone() {
+        match super::sensors::Sensor::named(&name) {
+            Some(s) => out.push(s),
+            None => {
+                let names = catalogue::KILOBOT.inputs.iter().map(|i| i.name);
+                lw.error(
+                    Diagnostic::error("SW016", format!("the kilobot back-end has no input `{name}`"))
+                        .at(span, "not a kilobot input")
+                        .help(format!("its inputs: {}", names.collect::<Vec<_>>().join(", "))),
+                );
+                return None;
+            }
+        }
+    }
+    Some(out)
 }

@@ -10,11 +10,13 @@
 //! - [`motion`]: the thesis's motor-to-wheel mapping and the wheel-bias noise of eq 3.1;
 //! - [`ir`]: one step of infrared messaging over a uniform [`grid`];
 //! - [`ark`]: encounters, discovery and GPS messages, and the message-rate limit;
-//! - [`robot`]: one robot's controller (decision updates, broadcasts, exploration and
-//!   navigation); [`walk`]: its random walk and motion machines;
+//! - [`robot`]: one robot's controller (decision updates, `when` rules, broadcasts,
+//!   exploration and navigation); [`actions`]: its per-state actions (`entry`, `while`);
+//!   [`walk`]: its random walk and motion machines; [`sensors`]: its inputs;
 //! - [`placement`]: the Fig 3.8 concentric-polygon layout;
 //! - [`sim`]: one replicate, step by step, in the ARGoS order.
 
+pub mod actions;
 pub mod ark;
 pub mod grid;
 pub mod ir;
@@ -23,6 +25,7 @@ pub mod lower_motion;
 pub mod motion;
 pub mod placement;
 pub mod robot;
+pub mod sensors;
 pub mod setup;
 pub mod sim;
 pub mod walk;

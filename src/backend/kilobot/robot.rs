@@ -3,18 +3,22 @@
 //!
 //! Each control step a robot (1) reads its ARK message, then its infrared messages (the
 //! last one wins; none while it goes to resample), (2) steers if it navigates and a GPS
-//! message arrived, (3) runs a decision update when its update timer has passed (not while
-//! it goes to resample), (4) broadcasts when its broadcast timer has passed, and (5) sets
-//! its motors and LED, which take effect at the next step. Timers compare Kilobot ticks
-//! with `>`, as the thesis's code does, so a 50-tick period lasts 51-53 ticks.
+//! message arrived, (3) takes a `when` rule whose condition holds (or an `on ark message`
+//! rule, if an ARK message arrived), (4) runs a decision update when its update timer has
+//! passed (not while it goes to resample), (5) broadcasts when its broadcast timer has
+//! passed, (6) runs its state's actions ([`super::actions`]) and (7) sets its motors and
+//! LED, which take effect at the next step. Timers compare Kilobot ticks with `>`, as the
+//! thesis's code does, so a 50-tick period lasts 51-53 ticks.
 
+use super::actions::Running;
 use super::ark::{ArkMessage, HEADING_STEP_DEGREES};
+use super::sensors::Sensor;
 use super::motion::{Motors, WheelBias};
 use super::setup::{AfterSpec, Motion, Program};
 use super::walk::{Walk, turn};
 use crate::agents::decide::{self, Choice, Found, View};
 use crate::agents::sites::Sites;
-use crate::ir::program::{RED, Rgb};
+use crate::ir::program::{RETURN, RED, Rgb};
 use crate::rng::Stream;
 
 pub use crate::agents::decide::Message;
@@ -59,6 +63,20 @@ pub struct Robot {
     arrived: bool,
     /// `memory x = ...`, in the program's order.
     pub memory: Vec<f64>,
+    /// The program's inputs (`Program::inputs`): world inputs written by the simulation
+    /// before the step, clocks by the robot ([`Robot::refresh_clocks`]).
+    pub inputs: Vec<f64>,
+    /// When it entered its state: (Kilobot ticks, s).
+    pub(super) entered: (f64, f64),
+    /// The state the last `any -> S` rule interrupted (for `return`).
+    saved: Option<u32>,
+    /// An ARK message arrived at this step (`on ark message` rules).
+    ark_received: bool,
+    /// `led C` in its state's actions: shown instead of the state's colour until it
+    /// leaves the state.
+    pub(super) led_override: Option<Rgb>,
+    /// Its state's actions in progress.
+    pub(super) running: Option<Running>,
 }
 
 /// What a robot's step needs to know of the world.
@@ -75,6 +93,8 @@ pub struct Context<'a> {
     pub cell: f64,
     /// Probabilities are drawn on this grid, as the thesis's C code does (0 = exact).
     pub quantum: f64,
+    /// What each input of the program reads (`Setup::sensors`).
+    pub sensors: &'a [Sensor],
 }
 
 impl Robot {
@@ -103,12 +123,42 @@ impl Robot {
             last_message: None,
             arrived: false,
             memory: program.map_or_else(Vec::new, |p| p.memory.iter().map(|m| m.1).collect()),
+            inputs: program.map_or_else(Vec::new, |p| vec![0.0; p.inputs.len()]),
+            entered: (0.0, 0.0),
+            saved: None,
+            ark_received: false,
+            led_override: None,
+            running: None,
         }
     }
 
-    /// Start the exploration walk (all robots together at t = 0).
-    pub fn start(&mut self, motion: &Motion, rng: &mut Stream) {
+    /// Start the exploration walk (all robots together at t = 0), and the starting
+    /// state's actions.
+    pub fn start(&mut self, motion: &Motion, program: Option<&Program>, rng: &mut Stream) {
         self.walk = Walk::start(motion, rng);
+        if let Some(p) = program {
+            self.running = Running::on_entry(p, self.state);
+        }
+    }
+
+    /// The clock inputs at this step (see [`super::sensors`]).
+    pub(super) fn refresh_clocks(&mut self, ctx: &Context) {
+        for (slot, sensor) in self.inputs.iter_mut().zip(ctx.sensors) {
+            if let Some(v) = sensor.clock(ctx.ticks, ctx.t, self.entered) {
+                *slot = v;
+            }
+        }
+    }
+
+    /// Enter `to` (by a rule or a `go`): its clocks start, its LED is the state's, its
+    /// actions begin.
+    pub(super) fn enter(&mut self, p: &Program, to: u32, ctx: &Context, rng: &mut Stream) {
+        self.state = to;
+        self.walk = self.walk.on_decision(ctx.motion, to, ctx.ticks, rng);
+        self.entered = (ctx.ticks, ctx.t);
+        self.led_override = None;
+        self.running = Running::on_entry(p, to);
+        self.refresh_clocks(ctx);
     }
 
     /// One control step of the controller.
@@ -119,8 +169,13 @@ impl Robot {
         inbox: impl Iterator<Item = Message>,
         rng: &mut Stream,
     ) {
+        self.ark_received = ark.is_some();
         let gps = self.receive(ctx, ark, inbox, rng);
         if let Some(p) = ctx.program {
+            self.refresh_clocks(ctx);
+            if p.rules.iter().any(|r| r.trigger.is_step()) {
+                self.step_rules(p, ctx, rng);
+            }
             if ctx.ticks > self.last_update + p.update_ticks {
                 if !matches!(self.goal, Some(Goal::Resample { .. })) {
                     self.last_update = ctx.ticks;
@@ -132,11 +187,23 @@ impl Robot {
             }
             if ctx.ticks > self.last_broadcast + p.broadcast_ticks {
                 self.last_broadcast = ctx.ticks;
-                self.tx = decide::shares(p, self.state, self.estimate, &self.memory, ctx.t, rng)
+                let values = (&self.memory[..], &self.inputs[..]);
+                self.tx = decide::shares(p, self.state, self.estimate, values, ctx.t, rng)
                     .then(|| self.broadcast());
+            }
+            if self.running.is_some() {
+                self.run_actions(p, ctx, rng);
             }
         }
         self.move_on(ctx, gps, rng);
+    }
+
+    /// The `when` and `on ark message` rules of this control step.
+    fn step_rules(&mut self, p: &Program, ctx: &Context, rng: &mut Stream) {
+        let view = self.view(ctx, false);
+        if let Some(c) = decide::decide_step(p, &view, self.ark_received, rng) {
+            self.take(p, &c, ctx, rng);
+        }
     }
 
     /// Messages in: the ARK's first, then the neighbours' (the last one wins). Returns a GPS
@@ -217,6 +284,7 @@ impl Robot {
             state: self.state,
             estimate: self.estimate,
             memory: &self.memory,
+            inputs: &self.inputs,
             found: self
                 .discovered
                 .filter(|_| with_found)
@@ -230,11 +298,14 @@ impl Robot {
 
     fn take(&mut self, p: &Program, c: &Choice, ctx: &Context, rng: &mut Stream) {
         let (r, estimate) = (&p.rules[c.rule], c.estimate);
-        decide::remember(p, c, &mut self.memory, ctx.t);
-        self.state = r.to;
-        self.walk = self.walk.on_decision(ctx.motion, r.to, ctx.ticks, rng);
-        let site = p.state_site[r.to as usize];
-        self.estimate = decide::estimate_after(p, r.to, estimate);
+        // `return` with nothing interrupted stays where it is.
+        let Some(to) = self.target(r) else {
+            return;
+        };
+        decide::remember(p, c, &mut self.memory, &self.inputs, ctx.t);
+        self.enter(p, to, ctx, rng);
+        let site = p.state_site[to as usize];
+        self.estimate = decide::estimate_after(p, to, estimate);
         self.goal = None;
         self.steer = None;
         match r.after {
@@ -262,6 +333,18 @@ impl Robot {
             }
             None => {}
         }
+    }
+
+    /// Where rule `r` takes the robot: its state, or the one the last interrupt left (for
+    /// `return`, `None` if there is none); an interrupt from another state saves it.
+    fn target(&mut self, r: &crate::ir::program::Rule) -> Option<u32> {
+        if r.to == RETURN {
+            return self.saved.take();
+        }
+        if r.interrupt && self.state != r.to {
+            self.saved = Some(self.state);
+        }
+        Some(r.to)
     }
 
     /// After resampling, a robot leaves the site as it does after a discovery, if the
@@ -303,11 +386,14 @@ impl Robot {
                 return;
             }
         }
-        self.led = ctx
-            .program
-            .and_then(|p| p.leds[self.state as usize])
+        self.led = self
+            .led_override
+            .or_else(|| ctx.program.and_then(|p| p.leds[self.state as usize]))
             .unwrap_or([0, 0, 0]);
-        self.motors = self.walk.motors(ctx.motion, ctx.ticks, rng);
+        // The walk advances even while an action drives the motors (its draws stay where
+        // they were without actions).
+        let walk = self.walk.motors(ctx.motion, ctx.ticks, rng);
+        self.motors = self.running.as_ref().and_then(|r| r.motors()).unwrap_or(walk);
     }
 
     /// On a GPS fix: arrived, or head straight on, or turn toward the goal (thesis ch. 4).

@@ -28,6 +28,8 @@ pub struct Setup {
     /// Timed changes of the sites, sorted by time.
     pub site_events: Vec<SiteEvent>,
     pub program: Option<Program>,
+    /// What each of the program's inputs reads (`Program::inputs`, in order).
+    pub sensors: Vec<super::sensors::Sensor>,
     /// Record every robot's pose on this time grid (`track every`), s.
     pub track_every: Option<f64>,
     /// Straight walls inside the arena.

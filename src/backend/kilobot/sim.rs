@@ -18,6 +18,7 @@ use super::ir;
 use super::motion::{Motors, Pose, WheelBias, actual_speeds};
 use super::placement::concentric_polygons;
 use super::robot::{Context, Message, Robot};
+use super::sensors;
 use super::setup::{Placement, Setup, SiteSpec};
 use super::world::{
     BODY_RADIUS, CLEARANCE, CONTROL_STEP, ECCENTRICITY, STEPS_PER_SECOND, WALL_THICKNESS, World,
@@ -160,7 +161,7 @@ impl<'a> Sim<'a> {
                     right: setup.noise.bias_mean + setup.noise.bias_sd * rng.normal(),
                 };
                 let mut r = Robot::new(s, bias, program, rng);
-                r.start(&setup.motion, rng);
+                r.start(&setup.motion, program, rng);
                 r
             })
             .collect();
@@ -290,6 +291,7 @@ impl<'a> Sim<'a> {
             gps_cells: setup.gps_cells as i32,
             cell: self.ark.cell_size(),
             quantum: setup.probability_quantum,
+            sensors: &setup.sensors,
         };
         for (i, robot) in self.robots.iter_mut().enumerate() {
             let message = self.ark.message(
@@ -300,6 +302,9 @@ impl<'a> Sim<'a> {
                 &self.sites,
                 rng,
             );
+            if !setup.sensors.is_empty() {
+                sensors::world_inputs(&setup.sensors, self.poses[i], &self.sites, &mut robot.inputs);
+            }
             let before = robot.state;
             // At most 4 packets per step, the ARK's first.
             let room = ir::MAX_RX - usize::from(message.is_some());

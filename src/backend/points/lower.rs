@@ -29,7 +29,7 @@ pub fn build(lw: &mut Lowerer, plan: &Plan) -> Option<PointsSetup> {
     let settings = settings_table(lw, &catalogue::POINTS);
     let sites = sites(lw);
     let site_events = site_events(lw, &sites);
-    let program = program(lw, plan, &sites);
+    let program = program(lw, plan, &sites).and_then(|p| without_controller(lw, p, exp_span));
     if program.is_none() && lw.model.behaviours.is_empty() {
         lw.error(
             Diagnostic::error(
@@ -132,4 +132,22 @@ fn kilobot_only_entries(lw: &mut Lowerer, w: &crate::ast::World, exp_span: crate
             .help("points move by `points { step_length = ..., straight_steps = ... }` and start uniformly placed; remove the kilobot entries or run `--backend kilobot`"),
         );
     }
+}
+
+/// Point agents have no motors, no inputs and no control step apart from their decision
+/// step: a program that needs them is an error here (`backend kilobot` runs it).
+fn without_controller(
+    lw: &mut Lowerer,
+    p: crate::ir::program::Program,
+    experiment: crate::span::Span,
+) -> Option<crate::ir::program::Program> {
+    let Some((what, span)) = p.controller_feature() else {
+        return Some(p);
+    };
+    lw.error(
+        Diagnostic::error("SW016", format!("the points back-end cannot run {what}"))
+            .at(span.unwrap_or(experiment), "needs a robot controller")
+            .help("point agents have no motors, sensors or control step: use `backend kilobot`"),
+    );
+    None
 }

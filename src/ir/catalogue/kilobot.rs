@@ -3,7 +3,7 @@
 //! uses the table for unknown names and units, lowering for defaults and ranges, and the
 //! back-end's `Default`s ([`default_of`]) for its physics, drive and noise.
 
-use super::Setting;
+use super::{Input, Setting};
 use crate::units::Dim;
 
 const SPEED: Dim = Dim {
@@ -13,6 +13,37 @@ const SPEED: Dim = Dim {
 
 /// `msd`: the robots' mean squared displacement from t = 0 (m^2), always recorded.
 pub const RECORDS: &[(&str, Dim)] = &[("msd", Dim { time: 0, length: 2 })];
+
+/// The per-robot inputs a kilobot behaviour may read (see `backend::kilobot::sensors`, which
+/// computes each): the site the robot's origin is in and its quality, as the ARK tracks
+/// it every control step, and the robot's own clocks.
+pub const INPUTS: &[Input] = &[
+    Input {
+        name: "site",
+        dim: Dim::NONE,
+        what: "the site the robot's origin is strictly inside: its number in declaration order, from 1 (0 outside every site); the first such site when sites overlap",
+    },
+    Input {
+        name: "site_quality",
+        dim: Dim::NONE,
+        what: "the quality of the site the robot is in (0 outside every site)",
+    },
+    Input {
+        name: "kilo_ticks",
+        dim: Dim::NONE,
+        what: "the robot's clock in Kilobot ticks (31 per second, accumulated fractionally: 3.1 per 0.1 s control step)",
+    },
+    Input {
+        name: "ticks_in_state",
+        dim: Dim::NONE,
+        what: "Kilobot ticks since the robot entered its current state",
+    },
+    Input {
+        name: "time_in_state",
+        dim: Dim::TIME,
+        what: "the time since the robot entered its current state (control-step resolution, 0.1 s)",
+    },
+];
 
 pub const SETTINGS: &[Setting] = &[
     Setting {

@@ -25,6 +25,16 @@ pub struct Setting {
     pub what: &'static str,
 }
 
+/// A named per-robot value a back-end writes into every robot's expression context (a
+/// sensor reading, a clock): behaviours read it by name in conditions, probabilities,
+/// rates, memory changes and actions (`when site == 1`, `set q = site_quality`).
+#[derive(Debug)]
+pub struct Input {
+    pub name: &'static str,
+    pub dim: Dim,
+    pub what: &'static str,
+}
+
 /// What the front end knows of a back-end.
 #[derive(Debug)]
 pub struct BackendInfo {
@@ -38,6 +48,8 @@ pub struct BackendInfo {
     /// Columns it always records beside the observables, with their units (kilobot:
     /// `msd`); `mean(...)` in an `expect` may read them.
     pub records: &'static [(&'static str, Dim)],
+    /// The per-robot inputs it provides (empty: its robots read none).
+    pub inputs: &'static [Input],
 }
 
 impl PartialEq for BackendInfo {
@@ -50,6 +62,11 @@ impl BackendInfo {
     /// The setting called `name`, if the back-end has one.
     pub fn setting(&self, name: &str) -> Option<&'static Setting> {
         self.settings.iter().find(|s| s.name == name)
+    }
+
+    /// The input called `name`, if its robots have one.
+    pub fn input(&self, name: &str) -> Option<&'static Input> {
+        self.inputs.iter().find(|i| i.name == name)
     }
 
     /// The unit of the column `name` it always records, if it records one.
@@ -67,6 +84,7 @@ pub const SSA: BackendInfo = BackendInfo {
     agents: false,
     settings: ssa::SETTINGS,
     records: &[],
+    inputs: &[],
 };
 
 pub const KILOBOT: BackendInfo = BackendInfo {
@@ -75,6 +93,7 @@ pub const KILOBOT: BackendInfo = BackendInfo {
     agents: true,
     settings: kilobot::SETTINGS,
     records: kilobot::RECORDS,
+    inputs: kilobot::INPUTS,
 };
 
 pub const POINTS: BackendInfo = BackendInfo {
@@ -83,6 +102,7 @@ pub const POINTS: BackendInfo = BackendInfo {
     agents: true,
     settings: points::SETTINGS,
     records: &[],
+    inputs: &[],
 };
 
 /// Every back-end, in the order `swarm` lists them; the first is the default.
@@ -91,6 +111,17 @@ pub static CATALOGUE: &[&BackendInfo] = &[&SSA, &KILOBOT, &POINTS];
 /// The back-end called `name`.
 pub fn find(name: &str) -> Option<&'static BackendInfo> {
     CATALOGUE.iter().copied().find(|b| b.name == name)
+}
+
+/// The input called `name` of any back-end (the checker resolves input names against every
+/// back-end's table; lowering rejects one the chosen back-end does not provide).
+pub fn any_input(name: &str) -> Option<&'static Input> {
+    CATALOGUE.iter().find_map(|b| b.input(name))
+}
+
+/// Every back-end's input names, for "did you mean".
+pub fn input_names() -> impl Iterator<Item = &'static str> {
+    CATALOGUE.iter().flat_map(|b| b.inputs.iter().map(|i| i.name))
 }
 
 /// The back-end names, for messages.
