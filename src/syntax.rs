@@ -137,9 +137,7 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         }
         Rule::EOI => "end of file",
         Rule::binders => "`[`",
-        Rule::rate_law | Rule::mass_action | Rule::propensity => {
-            "`rate`, `propensity` or `probability`"
-        }
+        Rule::rate_law | Rule::mass_action | Rule::propensity => "`rate` or `propensity`",
         Rule::side | Rule::term | Rule::species_ref | Rule::empty_side => "a species or `0`",
         Rule::op_or | Rule::op_and | Rule::op_cmp | Rule::op_add | Rule::op_mul | Rule::op_pow => {
             "an operator"

@@ -81,15 +81,15 @@ fn robot_only_states(b: &Behaviour, t: &Transition, errors: &mut Vec<Diagnostic>
         && !matches!(trigger, Trigger::Ark(_))
     {
         errors.push(
-            Diagnostic::error("SW016", "a `when` condition goes with no trigger or with `on ark message`")
-                .at(w.span, "condition")
-                .help("fold the condition into the rate instead: `rate if COND then r else 0`"),
+            Diagnostic::error(
+                "SW016",
+                "a `when` condition goes with no trigger or with `on ark message`",
+            )
+            .at(w.span, "condition")
+            .help("fold the condition into the rate instead: `rate if COND then r else 0`"),
         );
     }
-    if t.is_step_rule()
-        && t.robot.probability.is_none()
-        && t.robot.no_law.is_none()
-    {
+    if t.is_step_rule() && t.robot.probability.is_none() && t.robot.no_law.is_none() {
         let span = match &t.law {
             crate::ast::RateLaw::MassAction(e) | crate::ast::RateLaw::Propensity(e) => e.span,
         };

@@ -164,6 +164,15 @@ impl<'a> Inferer<'a> {
     /// probability (or rate) over the robot's values.
     fn robot_transition(&mut self, t: &crate::ast::Transition) {
         use crate::ast::Trigger;
+        let sender = match &t.trigger {
+            Some(Trigger::Message(s)) => Some(s),
+            _ => None,
+        };
+        for end in [&t.from, &t.to].into_iter().chain(sender) {
+            if matches!(self.m.symbols.get(&end.name.node), Some(Symbol::Species(_))) {
+                self.used.insert(end.name.node.clone());
+            }
+        }
         self.with_binders(&t.binders, |inferer| {
             for end in [&t.from, &t.to] {
                 for ix in &end.indices {
@@ -225,8 +234,16 @@ impl<'a> Inferer<'a> {
                                 inferer.expect(d, Want::Num(Dim::TIME), "an action's duration");
                             }
                             ActionEnd::For(Duration::Uniform(lo, hi)) => {
-                                inferer.constant(lo, Want::Num(Dim::TIME), "an action's shortest duration");
-                                inferer.constant(hi, Want::Num(Dim::TIME), "an action's longest duration");
+                                inferer.constant(
+                                    lo,
+                                    Want::Num(Dim::TIME),
+                                    "an action's shortest duration",
+                                );
+                                inferer.constant(
+                                    hi,
+                                    Want::Num(Dim::TIME),
+                                    "an action's longest duration",
+                                );
                             }
                         }
                     }

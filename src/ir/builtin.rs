@@ -222,7 +222,8 @@ fn truth(b: bool) -> f64 {
 
 /// Bit `k` of floor(x) (0 where it is not defined: x < 0, k not a whole number in 0..52).
 fn bit(x: f64, k: f64) -> f64 {
-    if !(x >= 0.0 && x < 2f64.powi(53)) || !(0.0..=52.0).contains(&k) || k.fract() != 0.0 {
+    let whole_bit = (0.0..=52.0).contains(&k) && k.fract() == 0.0;
+    if !((0.0..2f64.powi(53)).contains(&x) && whole_bit) {
         return 0.0;
     }
     truth((x.floor() as u64 >> k as u32) & 1 == 1)
@@ -271,7 +272,9 @@ mod tests {
     #[test]
     fn bits_read_a_sector_mask_and_directions_wrap() {
         // 0b1010: sectors 1 and 3.
-        let bits: Vec<f64> = (0..5).map(|k| Builtin::Bit.apply(&[10.0, k as f64])).collect();
+        let bits: Vec<f64> = (0..5)
+            .map(|k| Builtin::Bit.apply(&[10.0, k as f64]))
+            .collect();
         assert_eq!(bits, [0.0, 1.0, 0.0, 1.0, 0.0]);
         assert_eq!(Builtin::Bit.apply(&[-1.0, 0.0]), 0.0);
         assert_eq!(Builtin::Bit.apply(&[3.0, 0.5]), 0.0);

@@ -4,8 +4,9 @@
 //! probability `scale * r` per decision update. For every condition of the sweep, this
 //! rule evaluates that product at 64 times across the run and just before and after each
 //! breakpoint, with the robot's estimates at 9 values across the estimate's range, and
-//! reports the first value above 1 or below 0. Rates that read the robot's memory are
-//! not checked (its values are not known before the run).
+//! reports the first value above 1 or below 0. Rates that read the robot's memory or
+//! inputs are not checked (their values are not known before the run), nor transitions
+//! given a `probability` (clipped to [0, 1] by definition).
 //!
 //! **Why is this bad.** The robot clamps the probability to [0, 1], so the transition fires
 //! less often than the rate says: the robot model and the ssa model drift apart silently.
@@ -41,7 +42,8 @@ pub fn check(linted: &Context) -> Vec<Diagnostic> {
                 .context_slots()
                 .iter()
                 .any(|&k| k >= MEMORY_SLOTS_FROM);
-            if reported.contains(&r.span) || reads_memory {
+            // A `probability p` is clipped to [0, 1] by definition, not by accident.
+            if reported.contains(&r.span) || reads_memory || r.probability {
                 continue;
             }
             let found = times.iter().find_map(|&t| {

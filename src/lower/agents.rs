@@ -436,7 +436,12 @@ pub fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Option<Prog
 
 /// A transition's rule shapes: one per index tuple and source state (`any` has one per
 /// state), with the `after` action.
-type Shape<'t> = (&'t ast::Transition, Vec<i64>, (u32, u32, RuleTrigger), Option<AfterSpec>);
+type Shape<'t> = (
+    &'t ast::Transition,
+    Vec<i64>,
+    (u32, u32, RuleTrigger),
+    Option<AfterSpec>,
+);
 
 /// Every transition as robot rules, in declaration order (a state's rules keep that order,
 /// which fixes their slices of a shared draw), and the site each state stands for.
@@ -518,11 +523,7 @@ fn sources(t: &ast::Transition, from: u32, states: usize) -> impl Iterator<Item 
 }
 
 /// An expression a robot evaluates: over its estimates (`view`), memory and inputs.
-pub fn robot_ex(
-    lw: &mut Lowerer,
-    e: &ast::Expr,
-    view: Option<super::EstimateView>,
-) -> Option<Ex> {
+pub fn robot_ex(lw: &mut Lowerer, e: &ast::Expr, view: Option<super::EstimateView>) -> Option<Ex> {
     lw.estimate = view;
     lw.memory = true;
     let ex = lw.ex(e);

@@ -569,9 +569,12 @@ impl<'a> Lowerer<'a> {
             }
             None => {
                 self.error(
-                    Diagnostic::error("SW008", format!("a behaviour reads at most {MAX_INPUTS} inputs"))
-                        .at(span, "one too many")
-                        .help("the inputs sit in a fixed-size context every robot evaluates over"),
+                    Diagnostic::error(
+                        "SW008",
+                        format!("a behaviour reads at most {MAX_INPUTS} inputs"),
+                    )
+                    .at(span, "one too many")
+                    .help("the inputs sit in a fixed-size context every robot evaluates over"),
                 );
                 return None;
             }

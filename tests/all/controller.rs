@@ -100,7 +100,11 @@ fn an_interrupt_from_any_state_returns_to_the_state_it_left() {
         for robot in 0..4 {
             let s = states(&tracks, robot);
             assert!(s[..300].iter().all(|&x| x != AO));
-            assert!(s[300..320].iter().all(|&x| x == AO), "robot {robot}: {:?}", &s[295..325]);
+            assert!(
+                s[300..320].iter().all(|&x| x == AO),
+                "robot {robot}: {:?}",
+                &s[295..325]
+            );
             assert_eq!(s[320], s[299], "robot {robot} returns to the state it left");
             from_tb += usize::from(s[299] == TB);
             assert_eq!(tracks[300].1[robot].memory[3], 1.0, "avoided is set");
@@ -230,5 +234,18 @@ fn eq_6_2_and_6_3_as_user_functions_match_the_specification_tables() {
     for (k, (call, quantised)) in ticks_cells.iter().enumerate() {
         let v = value(&format!("d{k}"));
         assert!((percent(v) - quantised).abs() < 1e-12, "{call} = {v}");
+    }
+}
+
+/// Same seed, same runs on 1 and 2 threads, with every construct in play (a coin-side
+/// pivot and percent draws included).
+#[test]
+fn the_fixture_runs_the_same_on_any_number_of_threads() {
+    let path = common::root().join("tests/fixtures/controller/every_construct.swarm");
+    let (_, one) = common::run(&path, &[], None, 1);
+    let (_, two) = common::run(&path, &[], None, 2);
+    for (a, b) in one.runs[0].iter().zip(&two.runs[0]) {
+        assert_eq!(a.tracks, b.tracks);
+        assert_eq!(a.final_state, b.final_state);
     }
 }

@@ -68,7 +68,11 @@ impl Running {
 
     fn list<'p>(&self, p: &'p Program, state: u32) -> &'p [Action] {
         let s = state as usize;
-        if self.repeating { &p.during[s] } else { &p.entry[s] }
+        if self.repeating {
+            &p.during[s]
+        } else {
+            &p.entry[s]
+        }
     }
 }
 
@@ -114,7 +118,8 @@ impl Robot {
                 self.running = next(run);
             }
             Action::Set(k, value) => {
-                self.memory[*k as usize] = value.eval_f(&self.context(), ctx.t);
+                let (c, len) = self.context();
+                self.memory[*k as usize] = value.eval_f(&c[..len], ctx.t);
                 self.running = next(run);
             }
             // Entering the state starts its own actions.
@@ -135,18 +140,30 @@ impl Robot {
         true
     }
 
-    fn start_motion(&self, m: &Move, end: &End, ctx: &Context, rng: &mut Stream) -> (Motors, Until) {
-        let context = self.context();
+    fn start_motion(
+        &self,
+        m: &Move,
+        end: &End,
+        ctx: &Context,
+        rng: &mut Stream,
+    ) -> (Motors, Until) {
+        let (c, len) = self.context();
+        let context = &c[..len];
         let (motors, natural) = match m {
             Move::Forward => (Motors::Forward, Until::Never),
             Move::Stop => (Motors::Stop, Until::Never),
-            Move::Pivot(side) => (turn(side.unwrap_or_else(|| rng.uniform() < 0.5)), Until::Never),
-            Move::Toward(angle) => toward(angle.eval_f(&context, ctx.t), ctx.ticks, rng),
+            Move::Pivot(side) => (
+                turn(side.unwrap_or_else(|| rng.uniform() < 0.5)),
+                Until::Never,
+            ),
+            Move::Toward(angle) => toward(angle.eval_f(context, ctx.t), ctx.ticks, rng),
         };
         let until = match end {
             End::Open => natural,
-            End::For(d) => Until::Tick(ctx.ticks + d.eval_f(&context, ctx.t) * TICK_RATE),
-            End::Uniform(lo, hi) => Until::Tick(ctx.ticks + (lo + rng.uniform() * (hi - lo)) * TICK_RATE),
+            End::For(d) => Until::Tick(ctx.ticks + d.eval_f(context, ctx.t) * TICK_RATE),
+            End::Uniform(lo, hi) => {
+                Until::Tick(ctx.ticks + (lo + rng.uniform() * (hi - lo)) * TICK_RATE)
+            }
             End::Until(_) => Until::Condition,
         };
         (motors, until)
@@ -156,18 +173,21 @@ impl Robot {
         match (until, end) {
             (Until::Never, _) => false,
             (Until::Tick(t), _) => ctx.ticks > t,
-            (Until::Condition, End::Until(c)) => c.eval_f(&self.context(), ctx.t) != 0.0,
+            (Until::Condition, End::Until(c)) => {
+                let (context, len) = self.context();
+                c.eval_f(&context[..len], ctx.t) != 0.0
+            }
             (Until::Condition, _) => false,
         }
     }
 
     /// The robot's context: its estimate, memory and inputs (slot 1, the sender's
     /// estimate, is 0 outside a message rule).
-    fn context(&self) -> Vec<f64> {
+    fn context(&self) -> ([f64; CONTEXT], usize) {
         let mut c = [0.0; CONTEXT];
         c[0] = self.estimate;
         let len = crate::agents::decide::fill(&mut c, &self.memory, &self.inputs);
-        c[..len].to_vec()
+        (c, len)
     }
 }
 
@@ -180,7 +200,11 @@ fn toward(angle: f64, ticks: f64, rng: &mut Stream) -> (Motors, Until) {
     if a == 0.0 {
         return (Motors::Stop, Until::Tick(f64::NEG_INFINITY));
     }
-    let left = if a.abs() == pi { rng.uniform() < 0.5 } else { a > 0.0 };
+    let left = if a.abs() == pi {
+        rng.uniform() < 0.5
+    } else {
+        a > 0.0
+    };
     let duration = a.abs().to_degrees() / TOWARD_DEGREES_PER_SECOND * TICK_RATE;
     (turn(left), Until::Tick(ticks + duration))
 }

@@ -298,9 +298,15 @@ fn sensors(lw: &mut Lowerer) -> Option<Vec<super::sensors::Sensor>> {
             None => {
                 let names = catalogue::KILOBOT.inputs.iter().map(|i| i.name);
                 lw.error(
-                    Diagnostic::error("SW016", format!("the kilobot back-end has no input `{name}`"))
-                        .at(span, "not a kilobot input")
-                        .help(format!("its inputs: {}", names.collect::<Vec<_>>().join(", "))),
+                    Diagnostic::error(
+                        "SW016",
+                        format!("the kilobot back-end has no input `{name}`"),
+                    )
+                    .at(span, "not a kilobot input")
+                    .help(format!(
+                        "its inputs: {}",
+                        names.collect::<Vec<_>>().join(", ")
+                    )),
                 );
                 return None;
             }

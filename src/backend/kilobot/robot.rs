@@ -12,13 +12,13 @@
 
 use super::actions::Running;
 use super::ark::{ArkMessage, HEADING_STEP_DEGREES};
-use super::sensors::Sensor;
 use super::motion::{Motors, WheelBias};
+use super::sensors::Sensor;
 use super::setup::{AfterSpec, Motion, Program};
 use super::walk::{Walk, turn};
 use crate::agents::decide::{self, Choice, Found, View};
 use crate::agents::sites::Sites;
-use crate::ir::program::{RETURN, RED, Rgb};
+use crate::ir::program::{RED, RETURN, Rgb};
 use crate::rng::Stream;
 
 pub use crate::agents::decide::Message;
@@ -393,7 +393,11 @@ impl Robot {
         // The walk advances even while an action drives the motors (its draws stay where
         // they were without actions).
         let walk = self.walk.motors(ctx.motion, ctx.ticks, rng);
-        self.motors = self.running.as_ref().and_then(|r| r.motors()).unwrap_or(walk);
+        self.motors = self
+            .running
+            .as_ref()
+            .and_then(|r| r.motors())
+            .unwrap_or(walk);
     }
 
     /// On a GPS fix: arrived, or head straight on, or turn toward the goal (thesis ch. 4).

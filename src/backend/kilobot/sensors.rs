@@ -55,7 +55,11 @@ pub fn world_inputs(sensors: &[Sensor], pose: Pose, sites: &Sites, inputs: &mut 
     let mut site = None;
     for (slot, sensor) in inputs.iter_mut().zip(sensors) {
         match sensor {
-            Sensor::Site => *slot = site.get_or_insert_with(inside).map_or(0.0, |k| k as f64 + 1.0),
+            Sensor::Site => {
+                *slot = site
+                    .get_or_insert_with(inside)
+                    .map_or(0.0, |k| k as f64 + 1.0)
+            }
             Sensor::SiteQuality => {
                 *slot = site
                     .get_or_insert_with(inside)

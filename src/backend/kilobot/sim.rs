@@ -303,7 +303,12 @@ impl<'a> Sim<'a> {
                 rng,
             );
             if !setup.sensors.is_empty() {
-                sensors::world_inputs(&setup.sensors, self.poses[i], &self.sites, &mut robot.inputs);
+                sensors::world_inputs(
+                    &setup.sensors,
+                    self.poses[i],
+                    &self.sites,
+                    &mut robot.inputs,
+                );
             }
             let before = robot.state;
             // At most 4 packets per step, the ARK's first.

@@ -398,10 +398,12 @@ impl<'a> Sim<'a> {
             return None;
         }
         let memory = self.memory_of(i);
-        decide::shares(self.program, a.state, a.estimate, (memory, &[]), t, rng).then_some(Message {
-            sender_state: a.state,
-            estimate: a.estimate,
-        })
+        decide::shares(self.program, a.state, a.estimate, (memory, &[]), t, rng).then_some(
+            Message {
+                sender_state: a.state,
+                estimate: a.estimate,
+            },
+        )
     }
 
     fn record(&mut self) {

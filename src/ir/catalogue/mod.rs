@@ -121,7 +121,9 @@ pub fn any_input(name: &str) -> Option<&'static Input> {
 
 /// Every back-end's input names, for "did you mean".
 pub fn input_names() -> impl Iterator<Item = &'static str> {
-    CATALOGUE.iter().flat_map(|b| b.inputs.iter().map(|i| i.name))
+    CATALOGUE
+        .iter()
+        .flat_map(|b| b.inputs.iter().map(|i| i.name))
 }
 
 /// The back-end names, for messages.
