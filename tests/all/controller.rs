@@ -249,3 +249,35 @@ fn the_fixture_runs_the_same_on_any_number_of_threads() {
         assert_eq!(a.final_state, b.final_state);
     }
 }
+
+/// A step rule that cannot fire draws nothing: a random-walking swarm with a rate rule runs
+/// the same, pose for pose, when a `when` rule whose condition never holds (and a
+/// `while` list in a state no robot enters) is added.
+#[test]
+fn step_rules_that_cannot_fire_leave_every_draw_where_it_was() {
+    let scenario = |extra: &str, actions: &str| {
+        format!(
+            "behaviour b {{\n  states U = 8, C, D\n  transition commit: U -> C rate 0.05\n{extra}\
+             robot {{\n    update every 10 ticks\n{actions}  }}\n}}\n\
+             experiment {{\n  backend kilobot\n  arena 2 m by 2 m\n  place uniform\n\
+             motion random_walk(5 s, 0 s to 3 s)\n  track every 1 s\n\
+             stop when t >= 40 s\n  replicates 2\n  seed 21\n}}\n"
+        )
+    };
+    let plain = common::prepare_text("plain.swarm", &scenario("", ""));
+    let with = common::prepare_text(
+        "with_step_rule.swarm",
+        &scenario(
+            "  transition never: any -> D when t < 0 s probability 0.5\n",
+            "    while D: pivot either for 1 s\n",
+        ),
+    );
+    let (a, b) = (
+        experiment::run(&plain, 1, false).unwrap(),
+        experiment::run(&with, 1, false).unwrap(),
+    );
+    for (ra, rb) in a.runs[0].iter().zip(&b.runs[0]) {
+        assert_eq!(ra.tracks, rb.tracks);
+    }
+    assert!(a.runs[0][0].final_state[1] > 0, "some robots committed");
+}
