@@ -64,7 +64,7 @@ pub struct Robot {
     /// `memory x = ...`, in the program's order.
     pub memory: Vec<f64>,
     /// The program's inputs (`Program::inputs`): world inputs written by the simulation
-    /// before the step, clocks by the robot ([`Robot::refresh_clocks`]).
+    /// before the step, clocks by the robot itself (see [`super::sensors`]).
     pub inputs: Vec<f64>,
     /// When it entered its state: (Kilobot ticks, s).
     pub(super) entered: (f64, f64),
