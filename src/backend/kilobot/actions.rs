@@ -208,3 +208,30 @@ fn toward(angle: f64, ticks: f64, rng: &mut Stream) -> (Motors, Until) {
     let duration = a.abs().to_degrees() / TOWARD_DEGREES_PER_SECOND * TICK_RATE;
     (turn(left), Until::Tick(ticks + duration))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::{Until, toward};
+    use crate::backend::kilobot::motion::Motors;
+    use crate::rng::Stream;
+
+    /// 45 degrees left take 31 ticks (one second at 45 degrees per second), 90 right 62;
+    /// facing the angle ends at once; right behind, a coin picks the side (both occur)
+    /// and the turn takes 124 ticks.
+    #[test]
+    fn a_pivot_toward_an_angle_picks_its_side_and_time_from_the_angle() {
+        let pi = std::f64::consts::PI;
+        let mut rng = Stream::new(1, 0, 0);
+        assert_eq!(
+            toward(pi / 4.0, 100.0, &mut rng),
+            (Motors::TurnLeft, Until::Tick(131.0))
+        );
+        let (m, until) = toward(-pi / 2.0 + 2.0 * pi * 3.0, 0.0, &mut rng);
+        assert_eq!(m, Motors::TurnRight);
+        assert!(matches!(until, Until::Tick(t) if (t - 62.0).abs() < 1e-9));
+        assert_eq!(toward(0.0, 5.0, &mut rng).1, Until::Tick(f64::NEG_INFINITY));
+        let sides: Vec<Motors> = (0..40).map(|_| toward(pi, 0.0, &mut rng).0).collect();
+        assert!(sides.contains(&Motors::TurnLeft) && sides.contains(&Motors::TurnRight));
+        assert!(matches!(toward(-pi, 0.0, &mut rng).1, Until::Tick(t) if (t - 124.0).abs() < 1e-9));
+    }
+}

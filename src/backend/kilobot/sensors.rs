@@ -82,3 +82,46 @@ mod tests {
         }
     }
 }
+
+#[cfg(test)]
+mod placed {
+    use super::{Sensor, world_inputs};
+    use crate::agents::sites::Sites;
+    use crate::backend::kilobot::motion::Pose;
+    use crate::ir::sites::SiteSpec;
+
+    fn disc(name: &str, x: f64, quality: f64) -> SiteSpec {
+        SiteSpec {
+            name: name.to_string(),
+            index: vec![],
+            x,
+            y: 0.5,
+            random: false,
+            radius: 0.125,
+            half: None,
+            quality,
+        }
+    }
+
+    /// A robot's origin strictly inside the second site reads `site` 2 and its quality; on
+    /// the rim (distance = radius) and outside, 0; clock slots are left alone.
+    #[test]
+    fn the_site_inputs_read_the_site_under_the_origin() {
+        let sites = Sites::new(vec![disc("a", 0.25, 3.0), disc("b", 0.75, 7.0)], &[]);
+        let sensors = [Sensor::Site, Sensor::SiteQuality, Sensor::KiloTicks];
+        let read = |x: f64| {
+            let mut inputs = [0.0, 0.0, 42.0];
+            let pose = Pose {
+                x,
+                y: 0.5,
+                theta: 0.0,
+            };
+            world_inputs(&sensors, pose, &sites, &mut inputs);
+            inputs
+        };
+        assert_eq!(read(0.8), [2.0, 7.0, 42.0]);
+        assert_eq!(read(0.25), [1.0, 3.0, 42.0]);
+        assert_eq!(read(0.875), [0.0, 0.0, 42.0], "on the rim");
+        assert_eq!(read(0.5), [0.0, 0.0, 42.0]);
+    }
+}
