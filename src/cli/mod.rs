@@ -5,7 +5,9 @@
 
 mod check;
 mod lint;
+mod merge;
 mod run;
+mod slurm;
 mod snapshot;
 mod test;
 
@@ -28,8 +30,13 @@ pub enum Command {
     Check(check::CheckArgs),
     /// Check and lint scenarios: errors and warnings, with stable rule codes
     Lint(lint::LintArgs),
-    /// Run the experiment a scenario declares and print a summary
+    /// Run the experiment a scenario declares and print a summary (or, with --shard,
+    /// one shard of its sweep)
     Run(run::RunArgs),
+    /// Merge the shards of a sweep into the output of a single `swarm run`
+    Merge(merge::MergeArgs),
+    /// Write SLURM job-array scripts that run a sweep as shards and merge them
+    Slurm(slurm::SlurmArgs),
     /// Run scenarios and test their `expect` entries (or, with --snapshot, compare with
     /// their statistical snapshots) statistically
     Test(test::TestArgs),
@@ -47,6 +54,8 @@ pub fn execute(args: Args) -> i32 {
         Command::Check(a) => check::execute(a),
         Command::Lint(a) => lint::execute(a),
         Command::Run(a) => run::execute(a),
+        Command::Merge(a) => merge::execute(a),
+        Command::Slurm(a) => slurm::execute(a),
         Command::Test(a) => test::execute(a),
         Command::Snapshot(a) => snapshot::execute(a),
     }

@@ -1,15 +1,18 @@
 //! `swarm run FILE`: runs the declared experiment (its sweep and replicates), prints the
-//! summary, and with `--out DIR` writes CSV files and a manifest.
+//! summary, and with `--out DIR` writes CSV files and a manifest; with `--shard I/N` runs
+//! one shard of the sweep into `--out` for `swarm merge`.
 
 use super::{EXIT_FAILURE, EXIT_OK, EXIT_USAGE, fail};
 use crate::ast::{ExprKind, UnaryOp};
 use crate::check::Model;
-use crate::experiment::{self, Overrides, output, summary};
+use crate::experiment::{self, Overrides, output, shard, summary};
 use crate::ir::catalogue;
 use std::path::PathBuf;
 
+/// What names a sweep: the scenario and what the command line changes in it (shared by
+/// `swarm run` and `swarm slurm`).
 #[derive(clap::Args, Debug)]
-pub struct RunArgs {
+pub struct SweepArgs {
     /// The scenario file
     pub file: PathBuf,
     /// Pin a parameter, e.g. `--set kappa=0.9` or `--set tau0=5s` (removes it from the sweep)
@@ -21,107 +24,146 @@ pub struct RunArgs {
     /// Master seed (overrides the file)
     #[arg(long)]
     pub seed: Option<u64>,
-    /// Worker threads (0 = one per core); results do not depend on it
-    #[arg(long, default_value_t = 0)]
-    pub threads: usize,
     /// Back-end (overrides the file): `ssa`, `kilobot` or `points`
     #[arg(long)]
     pub backend: Option<String>,
+}
+
+#[derive(clap::Args, Debug)]
+pub struct RunArgs {
+    #[command(flatten)]
+    pub sweep: SweepArgs,
+    /// Worker threads (0 = one per core); results do not depend on it
+    #[arg(long, default_value_t = 0)]
+    pub threads: usize,
     /// Write replicates.csv, conditions.csv, trajectories.csv and manifest.json here
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Replace a non-empty --out directory
     #[arg(long)]
     pub force: bool,
+    /// Run only shard I of N of the sweep's (condition, replicate) jobs, e.g. `--shard 3/8`,
+    /// and write its runs to --out for `swarm merge`
+    #[arg(long, value_name = "I/N", requires = "out")]
+    pub shard: Option<String>,
+    /// With --shard: skip the run when --out already holds this shard complete (verified
+    /// against its manifest); replace an unfinished or failed attempt
+    #[arg(long, requires = "shard")]
+    pub resume: bool,
 }
 
-pub fn execute(a: RunArgs) -> i32 {
+/// A checked scenario with the command line's overrides, and its sources; or the exit
+/// code after reporting why not.
+pub(super) fn load_sweep(
+    a: &SweepArgs,
+) -> Result<(crate::source::SourceMap, Model, Overrides), i32> {
     let (sources, checked) = crate::check::load_and_check(&a.file);
     let checked = match checked {
         Ok(c) if !c.has_errors() => c,
-        Ok(c) => return fail(&sources, &c.diagnostics),
-        Err(e) => return fail(&sources, &e),
+        Ok(c) => return Err(fail(&sources, &c.diagnostics)),
+        Err(e) => return Err(fail(&sources, &e)),
+    };
+    let usage = |msg: String| {
+        eprintln!("error: {msg}");
+        EXIT_USAGE
     };
     let backend = match a.backend.as_deref().map(|b| (b, catalogue::find(b))) {
         None => None,
         Some((_, Some(info))) => Some(info),
         Some((b, None)) => {
-            eprintln!(
-                "error: unknown or unavailable back-end `{b}` (available: {})",
+            return Err(usage(format!(
+                "unknown or unavailable back-end `{b}` (available: {})",
                 catalogue::names()
-            );
-            return EXIT_USAGE;
+            )));
         }
     };
-    if a.threads > 1024 {
-        eprintln!("error: --threads {} is more than 1024", a.threads);
-        return EXIT_USAGE;
-    }
     if a.replicates == Some(0) {
-        eprintln!("error: --replicates must be at least 1");
-        return EXIT_USAGE;
+        return Err(usage("--replicates must be at least 1".into()));
     }
-    let params = match parse_sets(&checked.model, &a.set) {
-        Ok(p) => p,
-        Err(msg) => {
-            eprintln!("error: {msg}");
-            return EXIT_USAGE;
-        }
-    };
-    if let Some(dir) = &a.out
-        && let Err(msg) = output::check_destination(dir, a.force)
-    {
-        eprintln!("error: {msg}");
-        return EXIT_USAGE;
-    }
+    let params = parse_sets(&checked.model, &a.set).map_err(usage)?;
     let overrides = Overrides {
         params,
         replicates: a.replicates,
         seed: a.seed,
         backend,
     };
-    let x = match experiment::prepare(&checked.model, &overrides) {
+    Ok((sources, checked.model, overrides))
+}
+
+/// Prepare the loaded sweep, reporting lowering errors against `sources`.
+pub(super) fn prepare(
+    sources: &crate::source::SourceMap,
+    model: &Model,
+    overrides: &Overrides,
+) -> Result<experiment::Experiment, i32> {
+    experiment::prepare(model, overrides).map_err(|e| fail(sources, &e))
+}
+
+pub fn execute(a: RunArgs) -> i32 {
+    let (sources, model, overrides) = match load_sweep(&a.sweep) {
+        Ok(l) => l,
+        Err(code) => return code,
+    };
+    if a.threads > 1024 {
+        eprintln!("error: --threads {} is more than 1024", a.threads);
+        return EXIT_USAGE;
+    }
+    let shard = match a.shard.as_deref().map(shard::Shard::parse).transpose() {
+        Ok(s) => s,
+        Err(msg) => {
+            eprintln!("error: {msg}");
+            return EXIT_USAGE;
+        }
+    };
+    if shard.is_none()
+        && let Some(dir) = &a.out
+        && let Err(msg) = output::check_destination(dir, a.force)
+    {
+        eprintln!("error: {msg}");
+        return EXIT_USAGE;
+    }
+    let x = match prepare(&sources, &model, &overrides) {
         Ok(x) => x,
-        Err(e) => return fail(&sources, &e),
+        Err(code) => return code,
     };
-    let show_progress = {
-        use std::io::IsTerminal;
-        std::io::stderr().is_terminal()
+    let threads = if a.threads == 0 {
+        rayon::current_num_threads()
+    } else {
+        a.threads
     };
-    let results = match experiment::run(&x, a.threads, show_progress) {
+    let prov = output::Provenance::new(
+        &a.sweep.file.display().to_string(),
+        &sources,
+        std::env::args().collect(),
+        threads,
+    );
+    match (shard, &a.out) {
+        (Some(s), Some(dir)) => run_shard(&a, &x, s, &prov, dir),
+        _ => run_all(&a, &x, &prov),
+    }
+}
+
+fn show_progress() -> bool {
+    use std::io::IsTerminal;
+    std::io::stderr().is_terminal()
+}
+
+/// The whole sweep: summary on stdout, and with --out every output file.
+fn run_all(a: &RunArgs, x: &experiment::Experiment, prov: &output::Provenance) -> i32 {
+    let results = match experiment::run(x, a.threads, show_progress()) {
         Ok(r) => r,
         Err(f) => {
-            eprintln!(
-                "error: run failed in condition {} replicate {}: {}",
-                f.condition + 1,
-                f.replicate,
-                f.error.message
-            );
+            eprintln!("error: {}", shard::failure_text(&f));
             return EXIT_FAILURE;
         }
     };
-    let summaries = summary::summarise_all(&x, &results);
+    let summaries = summary::summarise_all(x, &results);
     print!(
         "{}",
-        summary::render(&a.file.display().to_string(), &x, &summaries)
+        summary::render(&a.sweep.file.display().to_string(), x, &summaries)
     );
     if let Some(dir) = &a.out {
-        let prov = output::Provenance {
-            scenario: a.file.display().to_string(),
-            scenario_hash: hash_sources(&sources),
-            sources: sources
-                .files()
-                .iter()
-                .map(|f| (f.path.display().to_string(), sha256(&f.text)))
-                .collect(),
-            command: std::env::args().collect(),
-            threads: if a.threads == 0 {
-                rayon::current_num_threads()
-            } else {
-                a.threads
-            },
-        };
-        if let Err(msg) = output::write_all(dir, a.force, &x, &results, &summaries, &prov) {
+        if let Err(msg) = output::write_all(dir, a.force, x, &results, &summaries, prov) {
             eprintln!("error: {msg}");
             return EXIT_FAILURE;
         }
@@ -130,25 +172,51 @@ pub fn execute(a: RunArgs) -> i32 {
     EXIT_OK
 }
 
-/// The SHA-256 of a file's text, in hex (what `sha256sum` prints for it).
-fn sha256(text: &str) -> String {
-    use sha2::{Digest, Sha256};
-    Sha256::digest(text.as_bytes())
-        .iter()
-        .map(|b| format!("{b:02x}"))
-        .collect()
-}
-
-fn hash_sources(sources: &crate::source::SourceMap) -> String {
-    use sha2::{Digest, Sha256};
-    let mut h = Sha256::new();
-    for f in sources.files() {
-        h.update(f.name.as_bytes());
-        h.update([0]);
-        h.update(f.text.as_bytes());
-        h.update([0]);
+/// One shard: its runs into `dir`, a line saying what it did (no summary: a shard holds
+/// only part of each condition).
+fn run_shard(
+    a: &RunArgs,
+    x: &experiment::Experiment,
+    s: shard::Shard,
+    prov: &output::Provenance,
+    dir: &std::path::Path,
+) -> i32 {
+    let opts = shard::ShardOptions {
+        threads: a.threads,
+        progress: show_progress(),
+        resume: a.resume,
+        force: a.force,
+    };
+    let total = shard::total_jobs(x);
+    let file = a.sweep.file.display();
+    match shard::run_shard(x, s, prov, dir, &opts) {
+        Ok(shard::ShardDone::Ran(n)) => {
+            println!(
+                "{file}: shard {s} ran {n} of the sweep's {total} runs; wrote {}",
+                dir.display()
+            );
+            EXIT_OK
+        }
+        Ok(shard::ShardDone::AlreadyComplete(n)) => {
+            println!(
+                "{file}: shard {s} ({n} of {total} runs) is already complete in {}; skipped",
+                dir.display()
+            );
+            EXIT_OK
+        }
+        Err(shard::ShardError::Run(f)) => {
+            eprintln!(
+                "error: {file}: shard {s}: {} (recorded in {})",
+                shard::failure_text(&f),
+                dir.display()
+            );
+            EXIT_FAILURE
+        }
+        Err(shard::ShardError::Output(msg)) => {
+            eprintln!("error: {file}: shard {s}: {msg}");
+            EXIT_FAILURE
+        }
     }
-    h.finalize().iter().map(|b| format!("{b:02x}")).collect()
 }
 
 /// `name=value` pairs -> parameter overrides in base units, with clear errors.

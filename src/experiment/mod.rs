@@ -6,7 +6,10 @@
 
 mod diagnose;
 pub mod expect;
+pub mod merge;
 pub mod output;
+pub mod shard;
+pub mod slurm;
 pub mod snapshot;
 pub mod stats;
 pub mod summary;
@@ -329,15 +332,33 @@ pub struct Results {
 
 /// Run every replicate of every condition on `threads` threads (0 = all cores).
 pub fn run(x: &Experiment, threads: usize, progress: bool) -> Result<Results, RunFailure> {
+    let reps = x.settings.replicates;
+    let jobs: Vec<(usize, u64)> = (0..x.conditions.len())
+        .flat_map(|c| (0..reps).map(move |k| (c, k)))
+        .collect();
+    let mut flat = run_jobs(x, &jobs, threads, progress)?.into_iter();
+    let runs = x
+        .conditions
+        .iter()
+        .map(|_| flat.by_ref().take(reps as usize).collect())
+        .collect();
+    Ok(Results { runs })
+}
+
+/// Run the given (condition, replicate) jobs on `threads` threads (0 = all cores); the
+/// results in the jobs' order. Each job draws only from its own stream, so any subset
+/// (a shard) gives exactly the runs the whole sweep gives for it.
+pub fn run_jobs(
+    x: &Experiment,
+    jobs: &[(usize, u64)],
+    threads: usize,
+    progress: bool,
+) -> Result<Vec<RunResult>, RunFailure> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(threads)
         .build()
         .expect("a thread pool can be built");
     let backend = backend::get(x.settings.backend);
-    let reps = x.settings.replicates;
-    let jobs: Vec<(usize, u64)> = (0..x.conditions.len())
-        .flat_map(|c| (0..reps).map(move |k| (c, k)))
-        .collect();
     let bar = progress_bar(jobs.len() as u64, progress);
     let flat: Result<Vec<RunResult>, RunFailure> = pool.install(|| {
         jobs.par_iter()
@@ -355,13 +376,7 @@ pub fn run(x: &Experiment, threads: usize, progress: bool) -> Result<Results, Ru
             .collect()
     });
     bar.finish_and_clear();
-    let mut flat = flat?.into_iter();
-    let runs = x
-        .conditions
-        .iter()
-        .map(|_| flat.by_ref().take(reps as usize).collect())
-        .collect();
-    Ok(Results { runs })
+    flat
 }
 
 fn progress_bar(len: u64, show: bool) -> indicatif::ProgressBar {

@@ -7,8 +7,9 @@ use super::ex::WithAverages;
 use super::plan::Plan;
 use super::program::MAX_MEMORY;
 
-/// What one replicate produced.
-#[derive(Clone, Debug, PartialEq)]
+/// What one replicate produced. Serialisable so a shard of a sweep can hand its runs to
+/// the merge bit for bit (`experiment::shard`).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RunResult {
     /// Index into the plan's outcomes (or 0 when it declares none).
     pub outcome: usize,
@@ -63,7 +64,7 @@ impl RunResult {
 }
 
 /// One robot's tracked pose and state.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct TrackedRobot {
     pub x: f64,
     pub y: f64,

@@ -94,6 +94,55 @@ pub struct Provenance {
     pub threads: usize,
 }
 
+impl Provenance {
+    /// The provenance of a run of `scenario` (as the user wrote it) loaded as `sources`,
+    /// started by `command` on `threads` threads.
+    pub fn new(
+        scenario: &str,
+        sources: &crate::source::SourceMap,
+        command: Vec<String>,
+        threads: usize,
+    ) -> Provenance {
+        Provenance {
+            scenario: scenario.to_string(),
+            scenario_hash: hash_sources(sources),
+            sources: sources
+                .files()
+                .iter()
+                .map(|f| (f.path.display().to_string(), sha256(f.text.as_bytes())))
+                .collect(),
+            command,
+            threads,
+        }
+    }
+}
+
+/// The SHA-256 of some bytes, in hex (what `sha256sum` prints for them).
+pub fn sha256(bytes: &[u8]) -> String {
+    use sha2::{Digest, Sha256};
+    hex(&Sha256::digest(bytes))
+}
+
+fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// One hash over every source file's name and text, in load order.
+pub fn hash_sources(sources: &crate::source::SourceMap) -> String {
+    use sha2::{Digest, Sha256};
+    let mut h = Sha256::new();
+    for f in sources.files() {
+        h.update(f.name.as_bytes());
+        h.update([0]);
+        h.update(f.text.as_bytes());
+        h.update([0]);
+    }
+    hex(&h.finalize())
+}
+
+/// The files of a shard directory (`experiment::shard`), which `--force` may replace too.
+pub const SHARD_FILES: &[&str] = &["shard.json", "runs.bin"];
+
 /// Check before running that `dir` can receive the results: it must not be (or contain)
 /// the current directory, must not be a file, and must be empty, or with `force` hold an
 /// earlier `swarm run --out` and nothing else (so `--force` never deletes a user's files);
@@ -140,13 +189,17 @@ fn not_written_by_swarm(dir: &Path) -> Option<String> {
     let entries = std::fs::read_dir(dir).ok()?;
     for entry in entries.flatten() {
         let name = entry.file_name().to_string_lossy().to_string();
-        let ours = FILES.iter().any(|f| f.name == name) && entry.path().is_file();
-        if !ours {
+        let known = FILES.iter().any(|f| f.name == name) || SHARD_FILES.contains(&name.as_str());
+        if !(known && entry.path().is_file()) {
             return Some(name);
         }
     }
-    let manifest = std::fs::read_to_string(dir.join("manifest.json")).unwrap_or_default();
-    (!manifest.contains("\"tool\": \"swarmlang\"")).then(|| "manifest.json".to_string())
+    let manifest = ["manifest.json", "shard.json"]
+        .iter()
+        .find(|m| dir.join(m).is_file())
+        .unwrap_or(&"manifest.json");
+    let text = std::fs::read_to_string(dir.join(manifest)).unwrap_or_default();
+    (!text.contains("\"tool\": \"swarmlang\"")).then(|| manifest.to_string())
 }
 
 /// Create and remove a directory beside `abs`, as the results' temporary directory will be.
@@ -181,8 +234,20 @@ pub fn write_all(
     prov: &Provenance,
 ) -> Result<(), String> {
     let dir = check_destination(dir, force)?;
-    let tmp = temp_sibling(&dir);
-    let result = write_into(&tmp, x, r, summaries, prov).and_then(|_| replace(&tmp, &dir));
+    write_atomically(&dir, |tmp| write_into(tmp, x, r, summaries, prov))
+}
+
+/// Fill a temporary sibling of `dir` (absolute, checked) with `fill`, then put it in
+/// `dir`'s place; on failure remove it, so nothing partial is left behind.
+pub fn write_atomically(
+    dir: &Path,
+    fill: impl FnOnce(&Path) -> Result<(), String>,
+) -> Result<(), String> {
+    let tmp = temp_sibling(dir);
+    let result = std::fs::create_dir_all(&tmp)
+        .map_err(|e| format!("cannot create `{}`: {e}", tmp.display()))
+        .and_then(|_| fill(&tmp))
+        .and_then(|_| replace(&tmp, dir));
     if result.is_err() {
         let _ = std::fs::remove_dir_all(&tmp);
     }
@@ -213,7 +278,6 @@ fn write_into(
     summaries: &[ConditionSummary],
     prov: &Provenance,
 ) -> Result<(), String> {
-    std::fs::create_dir_all(tmp).map_err(|e| format!("cannot create `{}`: {e}", tmp.display()))?;
     let write = |name: &str, text: String| {
         std::fs::write(tmp.join(name), text).map_err(|e| format!("cannot write {name}: {e}"))
     };
