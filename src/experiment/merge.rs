@@ -46,7 +46,14 @@ pub fn read(dirs: &[PathBuf]) -> Result<ShardSet, MergeProblems> {
         p.problems.push("no shard to merge".into());
         return Err(p);
     };
-    found.retain(|(dir, m)| belongs(dir, m, &first_dir, &first, &mut p));
+    let mut refused = vec![];
+    found.retain(|(dir, m)| {
+        let ok = belongs(dir, m, &first_dir, &first, &mut p);
+        if !ok {
+            refused.push(m.shard.index);
+        }
+        ok
+    });
     let by_index = unique_indices(found, &mut p);
     let count = first.shard.count;
     let total = first.sweep.total_jobs();
@@ -54,7 +61,10 @@ pub fn read(dirs: &[PathBuf]) -> Result<ShardSet, MergeProblems> {
     for index in 1..=count {
         let me = Shard { index, count };
         let Some((dir, m)) = by_index.get(&index) else {
-            p.problems.push(format!("shard {me} is missing"));
+            // A refused shard was named already; run it again for this sweep.
+            if !refused.contains(&index) {
+                p.problems.push(format!("shard {me} is missing"));
+            }
             p.rerun.push(me);
             continue;
         };
@@ -160,7 +170,7 @@ impl ShardSet {
         let now = SweepIdentity::of(x, scenario_sha256);
         if let Some(d) = self.sweep().difference(&now) {
             return Err(format!(
-                "the scenario as loaded now is not the sweep the shards ran ({d}, shards vs now); was it edited since?"
+                "the scenario as loaded now is not the sweep the shards ran (the shards': {d}); was it edited since?"
             ));
         }
         let reps = x.settings.replicates as usize;

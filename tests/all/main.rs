@@ -18,6 +18,7 @@ mod motion_machines;
 mod output;
 mod points;
 mod robustness;
+mod shards;
 mod snapshot;
 mod stdlib;
 mod thesis;

@@ -69,7 +69,7 @@ impl SweepIdentity {
         }
     }
 
-    /// The first way `other` differs from `self`, said as "what: theirs vs ours", or None.
+    /// The first way `self` differs from `other`, said as "what mine, not theirs", or None.
     pub fn difference(&self, other: &SweepIdentity) -> Option<String> {
         let pins = |s: &SweepIdentity| {
             let list: Vec<String> = s
@@ -107,7 +107,7 @@ impl SweepIdentity {
         fields
             .into_iter()
             .find(|(_, a, b)| a != b)
-            .map(|(what, a, b)| format!("{what}: {a} vs {b}"))
+            .map(|(what, a, b)| format!("{what} {a}, not {b}"))
     }
 
     /// The flat (condition, replicate) jobs of the sweep.
