@@ -15,7 +15,8 @@
 //!    [`backend::points`] (point agents, as DeMaMAS), the last two over the shared agent
 //!    runtime [`agents`].
 //! 6. [`experiment`]: sweeps, preparing every condition, replicates in parallel through the
-//!    registry, summaries and output files.
+//!    registry, summaries and output files; shards of a sweep, their merge, and the SLURM
+//!    scripts that run them.
 //! 7. [`lint`]: a registry of rules with stable codes ([`codes`]) over the checked model and
 //!    the prepared sweep.
 //! 8. [`cli`]: the `swarm` commands, which only call the stages above.

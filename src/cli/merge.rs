@@ -39,11 +39,11 @@ pub fn execute(a: MergeArgs) -> i32 {
     // The scenario path and its imports resolve as they did for the shards.
     let m = set.first();
     if let Err(e) = std::env::set_current_dir(&m.cwd) {
+        // Shards merged on another machine: the scenario's hash still has to match.
         eprintln!(
-            "error: cannot enter `{}`, where the shards ran `{}`: {e}",
+            "note: cannot enter `{}`, where the shards ran ({e}); reading `{}` from here",
             m.cwd, m.scenario
         );
-        return EXIT_FAILURE;
     }
     let file = PathBuf::from(&m.scenario);
     let (sources, checked) = crate::check::load_and_check(&file);
@@ -106,13 +106,20 @@ fn overrides_of(
 ) -> Result<Overrides, String> {
     let mut params = std::collections::BTreeMap::new();
     for p in &sweep.overrides {
-        let i = model
-            .param_index(&p.name)
-            .ok_or_else(|| format!("the shards pin `{}`, which the scenario no longer has", p.name))?;
+        let i = model.param_index(&p.name).ok_or_else(|| {
+            format!(
+                "the shards pin `{}`, which the scenario no longer has",
+                p.name
+            )
+        })?;
         params.insert(i, p.exact());
     }
-    let backend = catalogue::find(&sweep.backend)
-        .ok_or_else(|| format!("the shards ran on back-end `{}`, which this swarm lacks", sweep.backend))?;
+    let backend = catalogue::find(&sweep.backend).ok_or_else(|| {
+        format!(
+            "the shards ran on back-end `{}`, which this swarm lacks",
+            sweep.backend
+        )
+    })?;
     Ok(Overrides {
         params,
         replicates: Some(sweep.replicates),

@@ -68,18 +68,17 @@ pub fn execute(a: SlurmArgs) -> i32 {
 
 fn check_options(a: &SlurmArgs, r: &Resources) -> Result<(), String> {
     if a.shards == 0 || a.shards > MAX_SHARDS {
-        return Err(format!(
-            "--shards {}: expected 1 to {MAX_SHARDS}",
-            a.shards
-        ));
+        return Err(format!("--shards {}: expected 1 to {MAX_SHARDS}", a.shards));
     }
     r.validate()
 }
 
 /// The sweep as the scripts run it: this binary, this directory, the arguments as given.
 fn describe(a: &SlurmArgs, resources: Resources) -> Result<SlurmSweep, String> {
-    let swarm = std::env::current_exe().map_err(|e| format!("cannot find the swarm binary: {e}"))?;
-    let cwd = std::env::current_dir().map_err(|e| format!("cannot read the current directory: {e}"))?;
+    let swarm =
+        std::env::current_exe().map_err(|e| format!("cannot find the swarm binary: {e}"))?;
+    let cwd =
+        std::env::current_dir().map_err(|e| format!("cannot read the current directory: {e}"))?;
     let out = std::path::absolute(&a.out)
         .map_err(|e| format!("cannot resolve `{}`: {e}", a.out.display()))?;
     let s = &a.sweep;
@@ -112,11 +111,22 @@ fn print_instructions(s: &SlurmSweep, jobs: u64) {
     let d = s.out.display();
     let n = s.shards;
     let per = jobs.div_ceil(n);
-    println!("wrote {d}/shards.sbatch ({n} array tasks, up to {per} of {jobs} runs each), {d}/merge.sbatch and {d}/submit.sh");
+    println!(
+        "wrote {d}/shards.sbatch ({n} array tasks, up to {per} of {jobs} runs each), {d}/merge.sbatch and {d}/submit.sh"
+    );
     if n > jobs {
-        println!("note: {} of the {n} shards have no runs (more shards than runs)", n - jobs);
+        println!(
+            "note: {} of the {n} shards have no runs (more shards than runs)",
+            n - jobs
+        );
     }
-    println!("\nsubmit from a login node:\n  bash {d}/submit.sh\nor by hand:\n  jobid=$(sbatch --parsable {d}/shards.sbatch)\n  sbatch --dependency=afterok:${{jobid%%;*}} {d}/merge.sbatch");
-    println!("\nresults: {d}/results (logs in {d}/logs). If a shard fails, the merge waits forever;");
-    println!("`swarm merge {d}/results {d}/shards/*` names it, and resubmitting shards.sbatch reruns only shards that are not complete.");
+    println!(
+        "\nsubmit from a login node:\n  bash {d}/submit.sh\nor by hand:\n  jobid=$(sbatch --parsable {d}/shards.sbatch)\n  sbatch --dependency=afterok:${{jobid%%;*}} {d}/merge.sbatch"
+    );
+    println!(
+        "\nresults: {d}/results (logs in {d}/logs). If a shard fails, the merge waits forever;"
+    );
+    println!(
+        "`swarm merge {d}/results {d}/shards/*` names it, and resubmitting shards.sbatch reruns only shards that are not complete."
+    );
 }

@@ -180,7 +180,9 @@ impl ShardSet {
                 slots[j as usize] = Some(run);
             }
         }
-        let mut flat = slots.into_iter().map(|r| r.expect("the shards cover every job"));
+        let mut flat = slots
+            .into_iter()
+            .map(|r| r.expect("the shards cover every job"));
         let runs = x
             .conditions
             .iter()

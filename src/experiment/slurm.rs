@@ -39,15 +39,20 @@ pub const DIRS: &[&str] = &["logs", "shards", "results"];
 
 /// A word for a shell command line, quoted where needed.
 fn sh(word: &str) -> Result<String, String> {
-    shlex::try_quote(word)
-        .map(|q| q.into_owned())
-        .map_err(|_| format!("`{}` cannot be passed to a shell (it holds a NUL byte)", word.escape_default()))
+    shlex::try_quote(word).map(|q| q.into_owned()).map_err(|_| {
+        format!(
+            "`{}` cannot be passed to a shell (it holds a NUL byte)",
+            word.escape_default()
+        )
+    })
 }
 
 /// A path for an `#SBATCH` line: sbatch reads these without shell quoting.
 fn directive_path(p: &Path) -> Result<String, String> {
     let s = p.display().to_string();
-    if s.chars().any(|c| c.is_whitespace() || "\"'\\$`".contains(c)) {
+    if s.chars()
+        .any(|c| c.is_whitespace() || "\"'\\$`".contains(c))
+    {
         return Err(format!(
             "`{s}` holds a space, quote or `$`, which an #SBATCH line cannot carry; use a directory without them"
         ));
@@ -67,16 +72,33 @@ impl Resources {
             }
         };
         if let Some(p) = &self.partition {
-            word("--partition", p, |c| c.is_ascii_alphanumeric() || "_-.,".contains(c), "a partition name (letters, digits, `_-.`; several separated by commas)")?;
+            word(
+                "--partition",
+                p,
+                |c| c.is_ascii_alphanumeric() || "_-.,".contains(c),
+                "a partition name (letters, digits, `_-.`; several separated by commas)",
+            )?;
         }
         if let Some(t) = &self.time {
-            word("--time", t, |c| c.is_ascii_digit() || c == ':' || c == '-', "a time limit such as 30, 2:00:00 or 1-12:00:00")?;
+            word(
+                "--time",
+                t,
+                |c| c.is_ascii_digit() || c == ':' || c == '-',
+                "a time limit such as 30, 2:00:00 or 1-12:00:00",
+            )?;
         }
         if let Some(m) = &self.mem {
             let digits = m.trim_end_matches(['K', 'M', 'G', 'T']);
-            word("--mem", digits, |c| c.is_ascii_digit(), "a memory size such as 4G or 500M")?;
+            word(
+                "--mem",
+                digits,
+                |c| c.is_ascii_digit(),
+                "a memory size such as 4G or 500M",
+            )?;
             if m.len() - digits.len() > 1 {
-                return Err(format!("--mem `{m}`: expected a memory size such as 4G or 500M"));
+                return Err(format!(
+                    "--mem `{m}`: expected a memory size such as 4G or 500M"
+                ));
             }
         }
         if self.cpus_per_task == 0 || self.cpus_per_task > 1024 {
@@ -124,7 +146,11 @@ impl SlurmSweep {
             self.resources.cpus_per_task,
         )?;
         s += &format!("#SBATCH --array=1-{n}\nset -euo pipefail\n");
-        let args: Vec<String> = self.run_args.iter().map(|a| sh(a)).collect::<Result<_, _>>()?;
+        let args: Vec<String> = self
+            .run_args
+            .iter()
+            .map(|a| sh(a))
+            .collect::<Result<_, _>>()?;
         s += &format!(
             "exec {} run {} --shard \"$SLURM_ARRAY_TASK_ID/{n}\" --threads \"${{SLURM_CPUS_PER_TASK:-1}}\" --out {}/\"$SLURM_ARRAY_TASK_ID\" --resume\n",
             sh(&self.swarm.display().to_string())?,
@@ -233,11 +259,26 @@ mod tests {
         };
         assert!(ok.validate().is_ok());
         let bad = [
-            Resources { partition: Some("a b".into()), ..ok.clone() },
-            Resources { time: Some("1h\n#SBATCH --x".into()), ..ok.clone() },
-            Resources { mem: Some("4GG".into()), ..ok.clone() },
-            Resources { mem: Some("G".into()), ..ok.clone() },
-            Resources { cpus_per_task: 0, ..ok.clone() },
+            Resources {
+                partition: Some("a b".into()),
+                ..ok.clone()
+            },
+            Resources {
+                time: Some("1h\n#SBATCH --x".into()),
+                ..ok.clone()
+            },
+            Resources {
+                mem: Some("4GG".into()),
+                ..ok.clone()
+            },
+            Resources {
+                mem: Some("G".into()),
+                ..ok.clone()
+            },
+            Resources {
+                cpus_per_task: 0,
+                ..ok.clone()
+            },
         ];
         for r in bad {
             assert!(r.validate().is_err(), "{r:?}");

@@ -53,7 +53,10 @@ fn shard_and_merge(dir: &Path, args: &[&str], n: u64) -> String {
 
 /// The summary without its last line (`wrote DIR`).
 fn summary(stdout: &str) -> &str {
-    stdout.trim_end().rsplit_once('\n').map_or(stdout, |(s, _)| s)
+    stdout
+        .trim_end()
+        .rsplit_once('\n')
+        .map_or(stdout, |(s, _)| s)
 }
 
 /// Every file of `a` is in `b` with the same bytes, and `b` has no others; the manifests
@@ -69,7 +72,10 @@ fn assert_same_outputs(a: &Path, b: &Path) {
     };
     assert_eq!(names(a), names(b), "{} vs {}", a.display(), b.display());
     for name in names(a) {
-        let (x, y) = (std::fs::read(a.join(&name)).unwrap(), std::fs::read(b.join(&name)).unwrap());
+        let (x, y) = (
+            std::fs::read(a.join(&name)).unwrap(),
+            std::fs::read(b.join(&name)).unwrap(),
+        );
         if name == "manifest.json" {
             let strip = |bytes: &[u8]| {
                 let mut v: serde_json::Value = serde_json::from_slice(bytes).unwrap();
@@ -79,7 +85,11 @@ fn assert_same_outputs(a: &Path, b: &Path) {
             };
             assert_eq!(strip(&x), strip(&y), "{name} of {}", b.display());
         } else {
-            assert!(x == y, "{name} of {} differs from the single run's", b.display());
+            assert!(
+                x == y,
+                "{name} of {} differs from the single run's",
+                b.display()
+            );
         }
     }
 }
@@ -114,7 +124,16 @@ fn a_merged_sweep_with_outcomes_is_the_single_run() {
 #[test]
 fn merged_trajectories_and_series_are_the_single_run() {
     let file = scenario("tests/validation/immigration_death.swarm");
-    let args = ["run", &file, "--replicates", "5", "--set", "mu=0.2", "--seed", "7"];
+    let args = [
+        "run",
+        &file,
+        "--replicates",
+        "5",
+        "--set",
+        "mu=0.2",
+        "--seed",
+        "7",
+    ];
     merged_equals_single("sampled", &args, 5);
 }
 
@@ -148,7 +167,10 @@ fn refuses_mix(name: &str, first: &[&str], second: &[&str], what: &str) {
     }
     let (code, _, err) = swarm_in(&dir, &["merge", "m", "a/1", "b/2"]);
     assert_eq!(code, 1, "{err}");
-    assert!(err.contains("shard 2/2 (`") && err.contains("is from another sweep"), "{err}");
+    assert!(
+        err.contains("shard 2/2 (`") && err.contains("is from another sweep"),
+        "{err}"
+    );
     assert!(err.contains(what), "{what}: {err}");
     assert!(!dir.join("m").exists());
     std::fs::remove_dir_all(&dir).unwrap();
@@ -157,25 +179,54 @@ fn refuses_mix(name: &str, first: &[&str], second: &[&str], what: &str) {
 #[test]
 fn merge_refuses_shards_of_another_seed_override_or_replicates() {
     let r = ["--replicates", "3"];
-    refuses_mix("seed", &r, &["--replicates", "3", "--seed", "3"], "seed 3, not 2");
-    let (a, b) = (["--set", "mu=0.2", r[0], r[1]], ["--set", "mu=0.3", r[0], r[1]]);
-    refuses_mix("set", &a, &b, "--set overrides mu=0.3 [3fd3333333333333], not mu=0.2");
+    refuses_mix(
+        "seed",
+        &r,
+        &["--replicates", "3", "--seed", "3"],
+        "seed 3, not 2",
+    );
+    let (a, b) = (
+        ["--set", "mu=0.2", r[0], r[1]],
+        ["--set", "mu=0.3", r[0], r[1]],
+    );
+    refuses_mix(
+        "set",
+        &a,
+        &b,
+        "--set overrides mu=0.3 [3fd3333333333333], not mu=0.2",
+    );
     refuses_mix("reps", &r, &["--replicates", "4"], "replicates 4, not 3");
 }
 
 #[test]
 fn merge_refuses_shards_of_an_edited_scenario_or_another_version() {
     let dir = scratch("edited");
-    let text = std::fs::read_to_string(common::root().join("tests/validation/immigration_death.swarm")).unwrap();
+    let text =
+        std::fs::read_to_string(common::root().join("tests/validation/immigration_death.swarm"))
+            .unwrap();
     std::fs::write(dir.join("s.swarm"), &text).unwrap();
     let run = |i: u64| {
         let (shard, out) = (format!("{i}/2"), format!("s/{i}"));
-        let args = ["run", "s.swarm", "--replicates", "3", "--shard", &shard, "--out", &out, "--force"];
+        let args = [
+            "run",
+            "s.swarm",
+            "--replicates",
+            "3",
+            "--shard",
+            &shard,
+            "--out",
+            &out,
+            "--force",
+        ];
         let (code, _, err) = swarm_in(&dir, &args);
         assert_eq!(code, 0, "{err}");
     };
     run(1);
-    std::fs::write(dir.join("s.swarm"), text.replace("param mu = 0.1", "param mu = 0.12")).unwrap();
+    std::fs::write(
+        dir.join("s.swarm"),
+        text.replace("param mu = 0.1", "param mu = 0.12"),
+    )
+    .unwrap();
     run(2);
     let (code, _, err) = swarm_in(&dir, &["merge", "m", "s/1", "s/2"]);
     assert_eq!(code, 1);
@@ -185,9 +236,16 @@ fn merge_refuses_shards_of_an_edited_scenario_or_another_version() {
     std::fs::write(dir.join("s.swarm"), &text).unwrap();
     let (code, _, err) = swarm_in(&dir, &["merge", "m", "s/1", "s/2"]);
     assert_eq!(code, 1);
-    assert!(err.contains("the scenario as loaded now is not the sweep the shards ran"), "{err}");
+    assert!(
+        err.contains("the scenario as loaded now is not the sweep the shards ran"),
+        "{err}"
+    );
     // A shard written by another version of swarm.
-    std::fs::write(dir.join("s.swarm"), text.replace("param mu = 0.1", "param mu = 0.12")).unwrap();
+    std::fs::write(
+        dir.join("s.swarm"),
+        text.replace("param mu = 0.1", "param mu = 0.12"),
+    )
+    .unwrap();
     let manifest = dir.join("s/2/shard.json");
     let m = std::fs::read_to_string(&manifest).unwrap();
     let version = format!("\"version\": \"{}\"", env!("CARGO_PKG_VERSION"));
@@ -204,12 +262,27 @@ fn merge_names_missing_duplicated_and_damaged_shards() {
     let file = scenario("tests/validation/immigration_death.swarm");
     for i in 1..=4 {
         let (shard, out) = (format!("{i}/4"), format!("s/{i}"));
-        let (code, _, err) = swarm_in(&dir, &["run", &file, "--replicates", "6", "--shard", &shard, "--out", &out]);
+        let (code, _, err) = swarm_in(
+            &dir,
+            &[
+                "run",
+                &file,
+                "--replicates",
+                "6",
+                "--shard",
+                &shard,
+                "--out",
+                &out,
+            ],
+        );
         assert_eq!(code, 0, "{err}");
     }
     let (code, _, err) = swarm_in(&dir, &["merge", "m", "s/1", "s/2", "s/4"]);
     assert_eq!(code, 1);
-    assert!(err.contains("shard 3/4 is missing") && err.contains("--array=3 "), "{err}");
+    assert!(
+        err.contains("shard 3/4 is missing") && err.contains("--array=3 "),
+        "{err}"
+    );
     let (code, _, err) = swarm_in(&dir, &["merge", "m", "s/1", "s/2", "s/3", "s/4", "s/2"]);
     assert_eq!(code, 1);
     assert!(err.contains("shard 2/4 is given twice"), "{err}");
@@ -220,27 +293,77 @@ fn merge_names_missing_duplicated_and_damaged_shards() {
     std::fs::write(&runs, &bytes).unwrap();
     let (code, _, err) = swarm_in(&dir, &["merge", "m", "s/1", "s/2", "s/3", "s/4"]);
     assert_eq!(code, 1);
-    assert!(err.contains("shard 3/4 (`") && err.contains("does not match the SHA-256"), "{err}");
+    assert!(
+        err.contains("shard 3/4 (`") && err.contains("does not match the SHA-256"),
+        "{err}"
+    );
     let resume = |i: u64| {
         let (shard, out) = (format!("{i}/4"), format!("s/{i}"));
-        swarm_in(&dir, &["run", &file, "--replicates", "6", "--shard", &shard, "--out", &out, "--resume"])
+        swarm_in(
+            &dir,
+            &[
+                "run",
+                &file,
+                "--replicates",
+                "6",
+                "--shard",
+                &shard,
+                "--out",
+                &out,
+                "--resume",
+            ],
+        )
     };
     let (code, out, err) = resume(2);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("already complete") && out.contains("skipped"), "{out}");
+    assert!(
+        out.contains("already complete") && out.contains("skipped"),
+        "{out}"
+    );
     let (code, out, err) = resume(3);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("shard 3/4 ran 1 of the sweep's 6 runs"), "{out}");
+    assert!(
+        out.contains("shard 3/4 ran 1 of the sweep's 6 runs"),
+        "{out}"
+    );
     let (code, _, err) = swarm_in(&dir, &["merge", "m", "s/1", "s/2", "s/3", "s/4"]);
     assert_eq!(code, 0, "{err}");
     // Without --resume a complete shard directory is not overwritten.
-    let (code, _, err) = swarm_in(&dir, &["run", &file, "--replicates", "6", "--shard", "1/4", "--out", "s/1"]);
+    let (code, _, err) = swarm_in(
+        &dir,
+        &[
+            "run",
+            &file,
+            "--replicates",
+            "6",
+            "--shard",
+            "1/4",
+            "--out",
+            "s/1",
+        ],
+    );
     assert_eq!(code, 1);
     assert!(err.contains("not empty"), "{err}");
     // With --resume, a directory holding another sweep's shard is refused too.
-    let (code, _, err) = swarm_in(&dir, &["run", &file, "--replicates", "7", "--shard", "1/4", "--out", "s/1", "--resume"]);
+    let (code, _, err) = swarm_in(
+        &dir,
+        &[
+            "run",
+            &file,
+            "--replicates",
+            "7",
+            "--shard",
+            "1/4",
+            "--out",
+            "s/1",
+            "--resume",
+        ],
+    );
     assert_eq!(code, 1);
-    assert!(err.contains("of another sweep (replicates 6, not 7)"), "{err}");
+    assert!(
+        err.contains("of another sweep (replicates 6, not 7)"),
+        "{err}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -261,12 +384,20 @@ fn a_failing_shard_exits_non_zero_and_merge_names_it() {
     // of condition 2.
     let (code, _, err) = run(1);
     assert_eq!(code, 1);
-    assert!(err.contains("shard 1/2: run failed in condition 2 replicate 0") && err.contains("max_events"), "{err}");
+    assert!(
+        err.contains("shard 1/2: run failed in condition 2 replicate 0")
+            && err.contains("max_events"),
+        "{err}"
+    );
     let (code, _, _) = run(2);
     assert_eq!(code, 1);
     let (code, _, err) = swarm_in(&dir, &["merge", "m", "s/1", "s/2"]);
     assert_eq!(code, 1);
-    assert!(err.contains("shard 1/2 (`") && err.contains("failed: run failed in condition 2 replicate 0"), "{err}");
+    assert!(
+        err.contains("shard 1/2 (`")
+            && err.contains("failed: run failed in condition 2 replicate 0"),
+        "{err}"
+    );
     assert!(err.contains("--array=1,2"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -289,7 +420,10 @@ fn bad_shard_arguments_are_usage_errors() {
     }
     let (code, _, err) = swarm_in(&dir, &["merge", "m", "nowhere"]);
     assert_eq!(code, 1);
-    assert!(err.contains("no shard in") && err.contains("nowhere"), "{err}");
+    assert!(
+        err.contains("no shard in") && err.contains("nowhere"),
+        "{err}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -302,16 +436,47 @@ fn the_slurm_scripts_run_the_sweep_and_merge_it() {
     let file = scenario("tests/validation/immigration_death.swarm");
     let (code, out, err) = swarm_in(
         &dir,
-        &["slurm", &file, "--replicates", "4", "--shards", "3", "--out", "job", "--partition", "short", "--time", "0:10:00", "--cpus-per-task", "2", "--mem", "1G"],
+        &[
+            "slurm",
+            &file,
+            "--replicates",
+            "4",
+            "--shards",
+            "3",
+            "--out",
+            "job",
+            "--partition",
+            "short",
+            "--time",
+            "0:10:00",
+            "--cpus-per-task",
+            "2",
+            "--mem",
+            "1G",
+        ],
     );
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("bash ") && out.contains("submit.sh") && out.contains("--dependency=afterok:"), "{out}");
+    assert!(
+        out.contains("bash ") && out.contains("submit.sh") && out.contains("--dependency=afterok:"),
+        "{out}"
+    );
     let array = std::fs::read_to_string(dir.join("job/shards.sbatch")).unwrap();
-    for line in ["#SBATCH --array=1-3", "#SBATCH --partition=short", "#SBATCH --time=0:10:00", "#SBATCH --cpus-per-task=2", "#SBATCH --mem=1G", "--resume", "SLURM_CPUS_PER_TASK"] {
+    for line in [
+        "#SBATCH --array=1-3",
+        "#SBATCH --partition=short",
+        "#SBATCH --time=0:10:00",
+        "#SBATCH --cpus-per-task=2",
+        "#SBATCH --mem=1G",
+        "--resume",
+        "SLURM_CPUS_PER_TASK",
+    ] {
         assert!(array.contains(line), "{line}: {array}");
     }
     let submit = std::fs::read_to_string(dir.join("job/submit.sh")).unwrap();
-    assert!(submit.contains("--dependency=afterok:\"$array\""), "{submit}");
+    assert!(
+        submit.contains("--dependency=afterok:\"$array\""),
+        "{submit}"
+    );
     for task in 1..=3 {
         let status = Command::new("bash")
             .arg(dir.join("job/shards.sbatch"))
@@ -321,13 +486,24 @@ fn the_slurm_scripts_run_the_sweep_and_merge_it() {
             .unwrap();
         assert!(status.success(), "task {task}");
     }
-    let status = Command::new("bash").arg(dir.join("job/merge.sbatch")).status().unwrap();
+    let status = Command::new("bash")
+        .arg(dir.join("job/merge.sbatch"))
+        .status()
+        .unwrap();
     assert!(status.success());
-    let (code, _, err) = swarm_in(&dir, &["run", &file, "--replicates", "4", "--out", "single"]);
+    let (code, _, err) = swarm_in(
+        &dir,
+        &["run", &file, "--replicates", "4", "--out", "single"],
+    );
     assert_eq!(code, 0, "{err}");
     assert_same_outputs(&dir.join("single"), &dir.join("job/results"));
     // Bad options are refused before anything is written.
-    let (code, _, err) = swarm_in(&dir, &["slurm", &file, "--shards", "2", "--out", "other", "--time", "1 h"]);
+    let (code, _, err) = swarm_in(
+        &dir,
+        &[
+            "slurm", &file, "--shards", "2", "--out", "other", "--time", "1 h",
+        ],
+    );
     assert_eq!(code, 2);
     assert!(err.contains("--time `1 h`"), "{err}");
     assert!(!dir.join("other").exists());

@@ -178,9 +178,8 @@ impl ShardManifest {
     /// Read `dir/shard.json`.
     pub fn read(dir: &Path) -> Result<ShardManifest, String> {
         let path = dir.join(FILE);
-        let text = std::fs::read_to_string(&path).map_err(|e| {
-            format!("no shard in `{}`: cannot read {FILE}: {e}", dir.display())
-        })?;
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| format!("no shard in `{}`: cannot read {FILE}: {e}", dir.display()))?;
         let m: ShardManifest = serde_json::from_str(&text)
             .map_err(|e| format!("`{}` is not a swarm shard manifest: {e}", path.display()))?;
         if m.tool != "swarmlang" {

@@ -219,7 +219,8 @@ pub fn verify(dir: &Path, m: &ShardManifest) -> Result<Vec<crate::ir::RunResult>
         ));
     }
     let path = dir.join("runs.bin");
-    let bytes = std::fs::read(&path).map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
+    let bytes =
+        std::fs::read(&path).map_err(|e| format!("cannot read `{}`: {e}", path.display()))?;
     let sha = output::sha256(&bytes);
     if m.runs_sha256.as_deref() != Some(sha.as_str()) {
         return Err("runs.bin does not match the SHA-256 its manifest records".into());
