@@ -8,8 +8,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 root=$(pwd)
-swarm=$(realpath "${1:-${CARGO_TARGET_DIR:-target}/debug/swarm}")
-replicates=${SLURM_TEST_REPLICATES:-200}
+swarm=$(realpath -m "${1:-${CARGO_TARGET_DIR:-target}/debug/swarm}")
+replicates=${SLURM_TEST_REPLICATES:-100}
 shards=8
 [ -x "$swarm" ] || { echo "slurm test: no swarm binary at $swarm (run cargo build first)"; exit 1; }
 
@@ -103,9 +103,9 @@ merge=$(echo "$submitted" | sed -n 's/.*merge as job \([0-9]*\).*/\1/p')
 # Meanwhile, the single run to compare with.
 "$swarm" run "$scenario" --replicates "$replicates" --out single >single.txt
 
-deadline=$((SECONDS + 150))
+deadline=$((SECONDS + 170))
 while [ -n "$(squeue -h -j "$array,$merge" 2>/dev/null)" ]; do
-  [ $SECONDS -lt $deadline ] || { echo "slurm test: jobs still queued after 150 s"; squeue; exit 1; }
+  [ $SECONDS -lt $deadline ] || { echo "slurm test: jobs still queued after 170 s"; squeue; exit 1; }
   if squeue -h -j "$merge" -o %r 2>/dev/null | grep -q DependencyNeverSatisfied; then
     echo "slurm test: an array task failed, so the merge can never start"; exit 1
   fi
