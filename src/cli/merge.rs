@@ -87,12 +87,12 @@ fn refuse(p: &merge::MergeProblems) -> i32 {
         eprintln!("error: {problem}");
     }
     if !p.rerun.is_empty() {
-        let list: Vec<String> = p.rerun.iter().map(|s| s.to_string()).collect();
-        let tasks: Vec<String> = p.rerun.iter().map(|s| s.index.to_string()).collect();
+        let tasks: Vec<u64> = p.rerun.iter().map(|s| s.index).collect();
         eprintln!(
-            "help: run shard(s) {} again: the same `swarm run` with `--shard I/N --resume`, or on SLURM `sbatch --array={} shards.sbatch`",
-            list.join(", "),
-            tasks.join(",")
+            "help: run shard(s) {} of {} again: the same `swarm run` with `--shard I/N --resume`, or on SLURM `sbatch --array={} shards.sbatch`",
+            merge::ranges(&tasks),
+            p.rerun[0].count,
+            merge::ranges(&tasks)
         );
     }
     EXIT_FAILURE

@@ -56,14 +56,24 @@ pub fn read(dirs: &[PathBuf]) -> Result<ShardSet, MergeProblems> {
     });
     let by_index = unique_indices(found, &mut p);
     let count = first.shard.count;
+    if count > shard::MAX_SHARDS || by_index.keys().any(|i| *i == 0 || *i > count) {
+        p.problems.push(format!(
+            "shard {} (`{}`) has a shard number outside 1 to {} shards",
+            first.shard,
+            first_dir.display(),
+            shard::MAX_SHARDS
+        ));
+        return Err(p);
+    }
     let total = first.sweep.total_jobs();
     let mut shards = vec![];
+    let mut missing = vec![];
     for index in 1..=count {
         let me = Shard { index, count };
         let Some((dir, m)) = by_index.get(&index) else {
             // A refused shard was named already; run it again for this sweep.
             if !refused.contains(&index) {
-                p.problems.push(format!("shard {me} is missing"));
+                missing.push(index);
             }
             p.rerun.push(me);
             continue;
@@ -81,11 +91,36 @@ pub fn read(dirs: &[PathBuf]) -> Result<ShardSet, MergeProblems> {
             }
         }
     }
+    if !missing.is_empty() {
+        let (n, which) = (missing.len(), ranges(&missing));
+        p.problems.push(match n {
+            1 => format!("shard {which}/{count} is missing"),
+            _ => format!("{n} of the {count} shards are missing: {which}"),
+        });
+    }
     if p.problems.is_empty() {
         Ok(ShardSet { shards })
     } else {
         Err(p)
     }
+}
+
+/// Increasing numbers as SLURM's `--array` writes them: `1-3,7,9-10`.
+pub fn ranges(numbers: &[u64]) -> String {
+    let mut parts: Vec<String> = vec![];
+    let mut i = 0;
+    while i < numbers.len() {
+        let start = numbers[i];
+        while i + 1 < numbers.len() && numbers[i + 1] == numbers[i] + 1 {
+            i += 1;
+        }
+        parts.push(match numbers[i] {
+            end if end == start => start.to_string(),
+            end => format!("{start}-{end}"),
+        });
+        i += 1;
+    }
+    parts.join(",")
 }
 
 /// Whether shard `m` in `dir` belongs with the first shard read; records why not.
@@ -207,5 +242,15 @@ impl ShardSet {
                 .max()
                 .unwrap_or(1),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    #[test]
+    fn shard_numbers_are_written_as_ranges() {
+        assert_eq!(super::ranges(&[1, 2, 3, 7, 9, 10]), "1-3,7,9-10");
+        assert_eq!(super::ranges(&[4]), "4");
+        assert_eq!(super::ranges(&[]), "");
     }
 }

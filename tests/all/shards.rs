@@ -283,6 +283,10 @@ fn merge_names_missing_duplicated_and_damaged_shards() {
         err.contains("shard 3/4 is missing") && err.contains("--array=3 "),
         "{err}"
     );
+    let (code, _, err) = swarm_in(&dir, &["merge", "m", "s/4", "s/1"]);
+    assert_eq!(code, 1);
+    let says = "2 of the 4 shards are missing: 2-3";
+    assert!(err.contains(says) && err.contains("--array=2-3 "), "{err}");
     let (code, _, err) = swarm_in(&dir, &["merge", "m", "s/1", "s/2", "s/3", "s/4", "s/2"]);
     assert_eq!(code, 1);
     assert!(err.contains("shard 2/4 is given twice"), "{err}");
@@ -398,7 +402,7 @@ fn a_failing_shard_exits_non_zero_and_merge_names_it() {
             && err.contains("failed: run failed in condition 2 replicate 0"),
         "{err}"
     );
-    assert!(err.contains("--array=1,2"), "{err}");
+    assert!(err.contains("--array=1-2 "), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
 

@@ -214,7 +214,7 @@ fn write_shard(dir: &Path, m: &ShardManifest, runs: Option<&[u8]>) -> Result<(),
 pub fn verify(dir: &Path, m: &ShardManifest) -> Result<Vec<crate::ir::RunResult>, String> {
     if m.status == Status::Failed {
         return Err(format!(
-            "it failed: {}",
+            "failed: {}",
             m.error.as_deref().unwrap_or("no reason recorded")
         ));
     }
