@@ -149,6 +149,18 @@ pub const CODES: &[Code] = &[
         summary: "a constant rate is negative or not finite",
     },
     Code {
+        code: "SW021",
+        name: None,
+        severity: Severity::Error,
+        summary: "plot problem (a plot of something the run does not record, an unknown axis)",
+    },
+    Code {
+        code: "SW022",
+        name: None,
+        severity: Severity::Error,
+        summary: "nothing to show: an output folder lacks a file a command reads, or a file has nothing to draw",
+    },
+    Code {
         code: "SW101",
         name: Some("unused-parameter"),
         severity: Severity::Warning,

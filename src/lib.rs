@@ -56,4 +56,5 @@ pub mod lower;
 // Top: drivers.
 pub mod cli;
 pub mod experiment;
+pub mod graph;
 pub mod lint;

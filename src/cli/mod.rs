@@ -4,6 +4,7 @@
 //! May import: every layer; holds no simulation logic.
 
 mod check;
+mod graph;
 mod lint;
 mod run;
 mod snapshot;
@@ -35,6 +36,8 @@ pub enum Command {
     Test(test::TestArgs),
     /// Run scenarios and record their distributions as statistical snapshots (NAME.stats)
     Snapshot(snapshot::SnapshotArgs),
+    /// Draw the behaviours' state machines and the reaction network (DOT or Mermaid)
+    Graph(graph::GraphArgs),
 }
 
 pub const EXIT_OK: i32 = 0;
@@ -49,6 +52,7 @@ pub fn execute(args: Args) -> i32 {
         Command::Run(a) => run::execute(a),
         Command::Test(a) => test::execute(a),
         Command::Snapshot(a) => snapshot::execute(a),
+        Command::Graph(a) => graph::execute(a),
     }
 }
 

@@ -6,10 +6,12 @@
 //! back-end lowers its own (`backend/<name>/lower.rs`) with this module's [`Lowerer`].
 
 pub mod agents;
+mod expand;
 mod expect;
 mod plan;
 mod settings;
 
+pub use expand::Expander;
 pub use settings::{Settings, SweepAxis, settings};
 
 use crate::ast::{Binders, Expr, ExprKind, UnaryOp};

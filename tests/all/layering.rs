@@ -17,6 +17,7 @@ const LAYERS: &[&[&str]] = &[
     &["backend"],
     &["experiment"],
     &["lint"],
+    &["graph", "plot", "replay"],
     &["cli"],
 ];
 
