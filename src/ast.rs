@@ -173,6 +173,8 @@ pub struct Experiment {
     pub times_from: Option<Expr>,
     /// `expect ...`: results `swarm test` checks statistically.
     pub expectations: Vec<Expectation>,
+    /// `plot ...`: figures `swarm plot` draws from the run's files.
+    pub plots: Vec<PlotEntry>,
     pub world: World,
     pub span: Option<Span>,
 }
@@ -189,6 +191,27 @@ pub struct Expectation {
     pub claim: Claim,
     pub when: Option<Expr>,
     pub span: Span,
+}
+
+/// `plot share(correct) over n by strategy`, `plot C[i] over t with band`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlotEntry {
+    pub y: PlotY,
+    /// A swept parameter, or `t` (a name spanned like any other).
+    pub over: Ident,
+    /// One line per value of this swept parameter.
+    pub by: Option<Ident>,
+    /// `with band`: the 95 % band around a series' mean.
+    pub band: bool,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum PlotY {
+    /// `share(outcome)` or `mean(decision_time)`, per condition.
+    Stat(ExpectStat, Ident),
+    /// An observable, species (family) or recorded column, over time.
+    Series(SpeciesRef),
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

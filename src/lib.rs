@@ -58,3 +58,4 @@ pub mod cli;
 pub mod experiment;
 pub mod graph;
 pub mod lint;
+pub mod plot;

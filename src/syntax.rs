@@ -159,10 +159,11 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         | Rule::change
         | Rule::times_from
         | Rule::expect
+        | Rule::plot
         | Rule::track
         | Rule::wall
         | Rule::rotate => {
-            "an experiment entry (backend, replicates, seed, sweep, stop, outcome, observe, sample, arena, robots, place, motion, site, track, wall, rotate, at, times from, or a back-end's settings such as kilobot { ... })"
+            "an experiment entry (backend, replicates, seed, sweep, stop, outcome, observe, sample, arena, robots, place, motion, site, track, wall, rotate, at, times from, expect, plot, or a back-end's settings such as kilobot { ... })"
         }
         Rule::robot_block => "`robot`",
         Rule::r_update
@@ -439,6 +440,37 @@ impl Cx {
         }
     }
 
+    /// `plot Y over AXIS [by NAME] [with band]`.
+    fn plot(&mut self, mut pi: pest::iterators::Pairs<'_, Rule>, span: Span) -> PlotEntry {
+        let y = pi.next().unwrap();
+        let y = if y.as_rule() == Rule::plot_stat {
+            let mut inner = y.into_inner();
+            let stat = match inner.next().unwrap().as_str() {
+                "share" => ExpectStat::Share,
+                _ => ExpectStat::Mean,
+            };
+            PlotY::Stat(stat, self.ident(inner.next().unwrap()))
+        } else {
+            PlotY::Series(self.species_ref(y))
+        };
+        let axis = pi.next().unwrap();
+        let over = Spanned::new(axis.as_str().to_string(), self.span(&axis));
+        let mut entry = PlotEntry {
+            y,
+            over,
+            by: None,
+            band: false,
+            span,
+        };
+        for p in pi {
+            match p.as_rule() {
+                Rule::plot_by => entry.by = Some(self.ident(p.into_inner().next().unwrap())),
+                _ => entry.band = true,
+            }
+        }
+        entry
+    }
+
     fn claim(&mut self, p: P) -> Claim {
         let rule = p.as_rule();
         let mut inner = p.into_inner();
@@ -574,6 +606,10 @@ impl Cx {
                 Rule::expect => {
                     let e = self.expectation(ei, espan);
                     x.expectations.push(e);
+                }
+                Rule::plot => {
+                    let p = self.plot(ei, espan);
+                    x.plots.push(p);
                 }
                 Rule::outcome => {
                     let name = self.ident(ei.next().unwrap());

@@ -3,6 +3,7 @@
 //! truth value, ...). User functions are checked at each call with the argument types.
 
 mod expect;
+mod plot;
 
 use super::model::*;
 use super::suggest;
@@ -190,6 +191,9 @@ impl<'a> Inferer<'a> {
         }
         for e in &x.expectations {
             self.expectation(e);
+        }
+        for p in &x.plots {
+            self.plot(p);
         }
         for (k, s) in x.sweeps.iter().enumerate() {
             if let Some(first) = x.sweeps[..k].iter().find(|f| f.name.node == s.name.node) {

@@ -6,6 +6,7 @@
 mod check;
 mod graph;
 mod lint;
+mod plot;
 mod run;
 mod snapshot;
 mod test;
@@ -38,6 +39,8 @@ pub enum Command {
     Snapshot(snapshot::SnapshotArgs),
     /// Draw the behaviours' state machines and the reaction network (DOT or Mermaid)
     Graph(graph::GraphArgs),
+    /// Draw a run's output folder as figures (SVG and PNG) in DIR/plots/
+    Plot(plot::PlotArgs),
 }
 
 pub const EXIT_OK: i32 = 0;
@@ -53,6 +56,7 @@ pub fn execute(args: Args) -> i32 {
         Command::Test(a) => test::execute(a),
         Command::Snapshot(a) => snapshot::execute(a),
         Command::Graph(a) => graph::execute(a),
+        Command::Plot(a) => plot::execute(a),
     }
 }
 

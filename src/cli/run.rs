@@ -33,6 +33,9 @@ pub struct RunArgs {
     /// Replace a non-empty --out directory
     #[arg(long)]
     pub force: bool,
+    /// After the run, draw the scenario's plots into DIR/plots/ (needs --out)
+    #[arg(long, requires = "out")]
+    pub plot: bool,
 }
 
 pub fn execute(a: RunArgs) -> i32 {
@@ -126,6 +129,9 @@ pub fn execute(a: RunArgs) -> i32 {
             return EXIT_FAILURE;
         }
         println!("\nwrote {}", dir.display());
+        if a.plot {
+            return super::plot::plot_into(dir);
+        }
     }
     EXIT_OK
 }

@@ -12,6 +12,7 @@ pub mod ex;
 pub mod expect;
 pub mod interval;
 pub mod plan;
+pub mod plot;
 pub mod program;
 pub mod result;
 pub mod sites;

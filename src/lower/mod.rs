@@ -9,6 +9,7 @@ pub mod agents;
 mod expand;
 mod expect;
 mod plan;
+mod plot;
 mod settings;
 
 pub use expand::Expander;

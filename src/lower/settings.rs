@@ -20,6 +20,8 @@ pub struct Settings {
     pub replicates: u64,
     pub seed: u64,
     pub sweeps: Vec<SweepAxis>,
+    /// The figures the experiment declares (`plot ...`), for `manifest.json`.
+    pub plots: Vec<crate::ir::plot::Plot>,
 }
 
 pub const DEFAULT_REPLICATES: u64 = 100;
@@ -57,6 +59,7 @@ pub fn settings(model: &Model) -> Result<Settings, Vec<Diagnostic>> {
             replicates,
             seed,
             sweeps,
+            plots: super::plot::plots(model, backend),
         })
     } else {
         Err(lw.errors)

@@ -99,7 +99,7 @@ impl Inferer<'_> {
 
     /// The back-end the experiment declares (the default without `backend`); `None` if
     /// the name is unknown (reported elsewhere).
-    fn backend(&self) -> Option<&'static crate::ir::catalogue::BackendInfo> {
+    pub(super) fn backend(&self) -> Option<&'static crate::ir::catalogue::BackendInfo> {
         match &self.m.experiment.backend {
             Some(b) => crate::ir::catalogue::find(&b.node),
             None => crate::ir::catalogue::CATALOGUE.first().copied(),

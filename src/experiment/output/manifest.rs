@@ -34,6 +34,8 @@ fn manifest(x: &Experiment, prov: &Provenance) -> String {
         "rng": "Xoshiro256++ per replicate, seeded by SplitMix64(seed, hash of the condition's parameter values, replicate)",
         "units": "time in seconds, length in metres",
         "conditions": conditions,
+        // The declared figures, which `swarm plot DIR` draws from this folder.
+        "plots": x.settings.plots.iter().map(|p| p.to_json()).collect::<Vec<_>>(),
     });
     serde_json::to_string_pretty(&m).expect("JSON values serialise") + "\n"
 }

@@ -65,6 +65,10 @@ pub const FILES: &[OutputFile] = &[
     },
 ];
 
+/// Folders other commands add to an output directory from its files (`swarm plot`'s
+/// figures); `--force` replaces them with the rest.
+pub const DERIVED: &[&str] = &["plots"];
+
 fn always(_: &Inputs) -> bool {
     true
 }
@@ -140,7 +144,8 @@ fn not_written_by_swarm(dir: &Path) -> Option<String> {
     let entries = std::fs::read_dir(dir).ok()?;
     for entry in entries.flatten() {
         let name = entry.file_name().to_string_lossy().to_string();
-        let ours = FILES.iter().any(|f| f.name == name) && entry.path().is_file();
+        let ours = (FILES.iter().any(|f| f.name == name) && entry.path().is_file())
+            || (DERIVED.contains(&name.as_str()) && entry.path().is_dir());
         if !ours {
             return Some(name);
         }
