@@ -17,6 +17,7 @@ mod memory;
 mod micro_macro;
 mod motion_machines;
 mod output;
+mod plot;
 mod points;
 mod robustness;
 mod snapshot;

@@ -1,0 +1,133 @@
+//! `swarm plot` and `swarm run --plot`: the SVG parses as XML and shows the declared series
+//! (one legend entry and one band per line, the axis labels from the names in the file), a
+//! snapshot of one small figure, the default figures without declarations, and missing
+//! files reported with the entry that writes them.
+
+use crate::common;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn swarm(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_swarm"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+/// A fresh directory under the system's temporary folder (removed first if it is there).
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("swarm-plot-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// `tests/plots/small.swarm` run with `--plot` into `out`.
+fn small_run(out: &Path) {
+    let file = common::root().join("tests/plots/small.swarm");
+    let (ok, stdout, err) = swarm(&["run", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "--plot"]);
+    assert!(ok, "{err}");
+    assert!(stdout.contains("wrote 2 figures"), "{stdout}");
+}
+
+/// Every `<text>`'s content, trimmed.
+fn texts(doc: &roxmltree::Document) -> Vec<String> {
+    doc.descendants()
+        .filter(|n| n.has_tag_name("text"))
+        .map(|n| n.text().unwrap_or("").trim().to_string())
+        .collect()
+}
+
+fn count(doc: &roxmltree::Document, tag: &str) -> usize {
+    doc.descendants().filter(|n| n.has_tag_name(tag)).count()
+}
+
+#[test]
+fn declared_plots_are_valid_svg_with_their_series_and_labels() {
+    let out = temp("declared");
+    small_run(&out);
+    let share = std::fs::read_to_string(out.join("plots/share_reached_over_m_by_k.svg")).unwrap();
+    let doc = roxmltree::Document::parse(&share).unwrap();
+    let t = texts(&doc);
+    for label in ["Share of runs ending reached, over m by k", "m", "share reached (95 % CI)", "k = 1", "k = 2"] {
+        assert!(t.iter().any(|s| s == label), "no text `{label}` in {t:?}");
+    }
+    // One legend entry per value of `by`; no bands on a share.
+    assert_eq!(t.iter().filter(|s| s.starts_with("k = ")).count(), 2);
+    assert_eq!(count(&doc, "polygon"), 0);
+
+    let series = std::fs::read_to_string(out.join("plots/X_over_t_with_band.svg")).unwrap();
+    let doc = roxmltree::Document::parse(&series).unwrap();
+    let t = texts(&doc);
+    // A single series over time: one line and one 95 % band per condition (2 x 3).
+    assert_eq!(count(&doc, "polygon"), 6, "{t:?}");
+    assert_eq!(t.iter().filter(|s| s.starts_with("k = ")).count(), 6, "{t:?}");
+    assert!(t.iter().any(|s| s == "t (s)") && t.iter().any(|s| s == "X (mean, 95 % band)"), "{t:?}");
+    assert!(t.iter().any(|s| s == "k = 2, m = 4"), "{t:?}");
+    // PNGs beside the SVGs, drawn with the bundled font.
+    let png = std::fs::read(out.join("plots/X_over_t_with_band.png")).unwrap();
+    assert_eq!(&png[1..4], b"PNG");
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+#[test]
+fn a_small_plot_svg_is_stable() {
+    let out = temp("snapshot");
+    small_run(&out);
+    let share = std::fs::read_to_string(out.join("plots/share_reached_over_m_by_k.svg")).unwrap();
+    insta::with_settings!({ snapshot_path => "../../snapshots", prepend_module_to_snapshot => false }, {
+        insta::assert_snapshot!("plot_small", share);
+    });
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+/// A folder without the files a plot reads says which file and which entry writes it.
+#[test]
+fn missing_files_name_the_entry_that_writes_them() {
+    let out = temp("missing");
+    small_run(&out);
+    std::fs::remove_file(out.join("series.csv")).unwrap();
+    let (ok, _, err) = swarm(&["plot", out.to_str().unwrap()]);
+    assert!(!ok);
+    assert!(err.contains("SW022") && err.contains("has no `series.csv`"), "{err}");
+    assert!(err.contains("`plot X over t with band`") && err.contains("sample every"), "{err}");
+    std::fs::remove_file(out.join("conditions.csv")).unwrap();
+    let (_, _, err) = swarm(&["plot", out.to_str().unwrap()]);
+    assert!(err.contains("has no `conditions.csv`"), "{err}");
+    let empty = temp("empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let (_, _, err) = swarm(&["plot", empty.to_str().unwrap()]);
+    assert!(err.contains("has no `manifest.json`") && err.contains("swarm run FILE --out DIR"), "{err}");
+    std::fs::remove_dir_all(&out).unwrap();
+    std::fs::remove_dir_all(&empty).unwrap();
+}
+
+/// Without `plot` entries: every outcome's share over the first swept parameter by the
+/// second, and every sampled series; a rerun with --force replaces the figures too.
+#[test]
+fn without_declarations_the_default_figures_are_drawn() {
+    let dir = temp("defaults");
+    std::fs::create_dir_all(&dir).unwrap();
+    let text = std::fs::read_to_string(common::root().join("tests/plots/small.swarm")).unwrap();
+    let text: String = text.lines().filter(|l| !l.trim_start().starts_with("plot ")).map(|l| format!("{l}\n")).collect();
+    let file = dir.join("defaults.swarm");
+    std::fs::write(&file, text).unwrap();
+    let out = dir.join("out");
+    let args = ["run", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "--plot"];
+    let (ok, _, err) = swarm(&args);
+    assert!(ok, "{err}");
+    let mut names: Vec<String> = std::fs::read_dir(out.join("plots"))
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .filter(|n| n.ends_with(".svg"))
+        .collect();
+    names.sort();
+    assert_eq!(names, ["X_over_t_with_band.svg", "share_reached_over_k_by_m.svg", "share_short_over_k_by_m.svg"]);
+    let (ok, _, err) = swarm(&[&args[..], &["--force"]].concat());
+    assert!(ok, "a rerun with --force replaces an output folder with its figures: {err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
