@@ -59,3 +59,4 @@ pub mod experiment;
 pub mod graph;
 pub mod lint;
 pub mod plot;
+pub mod replay;

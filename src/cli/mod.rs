@@ -7,6 +7,7 @@ mod check;
 mod graph;
 mod lint;
 mod plot;
+mod replay;
 mod run;
 mod snapshot;
 mod test;
@@ -41,6 +42,8 @@ pub enum Command {
     Graph(graph::GraphArgs),
     /// Draw a run's output folder as figures (SVG and PNG) in DIR/plots/
     Plot(plot::PlotArgs),
+    /// Write an animated HTML page of one tracked run of an output folder
+    Replay(replay::ReplayArgs),
 }
 
 pub const EXIT_OK: i32 = 0;
@@ -57,6 +60,7 @@ pub fn execute(args: Args) -> i32 {
         Command::Snapshot(a) => snapshot::execute(a),
         Command::Graph(a) => graph::execute(a),
         Command::Plot(a) => plot::execute(a),
+        Command::Replay(a) => replay::execute(a),
     }
 }
 

@@ -15,6 +15,7 @@ pub mod plan;
 pub mod plot;
 pub mod program;
 pub mod result;
+pub mod scene;
 pub mod sites;
 pub mod time_grid;
 

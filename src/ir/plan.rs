@@ -107,6 +107,10 @@ pub trait BackendPlan: std::fmt::Debug + Send + Sync + Any {
         let _ = horizon;
         0.0
     }
+    /// The arena, walls and sites as a picture of a run shows them (agent back-ends).
+    fn scene(&self) -> Option<super::scene::Scene> {
+        None
+    }
     /// For [`Plan::world`]'s downcast.
     fn as_any(&self) -> &dyn Any;
 }

@@ -19,6 +19,7 @@ mod motion_machines;
 mod output;
 mod plot;
 mod points;
+mod replay;
 mod robustness;
 mod snapshot;
 mod stdlib;

@@ -29,7 +29,13 @@ fn temp(name: &str) -> PathBuf {
 /// `tests/plots/small.swarm` run with `--plot` into `out`.
 fn small_run(out: &Path) {
     let file = common::root().join("tests/plots/small.swarm");
-    let (ok, stdout, err) = swarm(&["run", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "--plot"]);
+    let (ok, stdout, err) = swarm(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--plot",
+    ]);
     assert!(ok, "{err}");
     assert!(stdout.contains("wrote 2 figures"), "{stdout}");
 }
@@ -53,7 +59,13 @@ fn declared_plots_are_valid_svg_with_their_series_and_labels() {
     let share = std::fs::read_to_string(out.join("plots/share_reached_over_m_by_k.svg")).unwrap();
     let doc = roxmltree::Document::parse(&share).unwrap();
     let t = texts(&doc);
-    for label in ["Share of runs ending reached, over m by k", "m", "share reached (95 % CI)", "k = 1", "k = 2"] {
+    for label in [
+        "Share of runs ending reached, over m by k",
+        "m",
+        "share reached (95 % CI)",
+        "k = 1",
+        "k = 2",
+    ] {
         assert!(t.iter().any(|s| s == label), "no text `{label}` in {t:?}");
     }
     // One legend entry per value of `by`; no bands on a share.
@@ -65,8 +77,15 @@ fn declared_plots_are_valid_svg_with_their_series_and_labels() {
     let t = texts(&doc);
     // A single series over time: one line and one 95 % band per condition (2 x 3).
     assert_eq!(count(&doc, "polygon"), 6, "{t:?}");
-    assert_eq!(t.iter().filter(|s| s.starts_with("k = ")).count(), 6, "{t:?}");
-    assert!(t.iter().any(|s| s == "t (s)") && t.iter().any(|s| s == "X (mean, 95 % band)"), "{t:?}");
+    assert_eq!(
+        t.iter().filter(|s| s.starts_with("k = ")).count(),
+        6,
+        "{t:?}"
+    );
+    assert!(
+        t.iter().any(|s| s == "t (s)") && t.iter().any(|s| s == "X (mean, 95 % band)"),
+        "{t:?}"
+    );
     assert!(t.iter().any(|s| s == "k = 2, m = 4"), "{t:?}");
     // PNGs beside the SVGs, drawn with the bundled font.
     let png = std::fs::read(out.join("plots/X_over_t_with_band.png")).unwrap();
@@ -93,15 +112,24 @@ fn missing_files_name_the_entry_that_writes_them() {
     std::fs::remove_file(out.join("series.csv")).unwrap();
     let (ok, _, err) = swarm(&["plot", out.to_str().unwrap()]);
     assert!(!ok);
-    assert!(err.contains("SW022") && err.contains("has no `series.csv`"), "{err}");
-    assert!(err.contains("`plot X over t with band`") && err.contains("sample every"), "{err}");
+    assert!(
+        err.contains("SW022") && err.contains("has no `series.csv`"),
+        "{err}"
+    );
+    assert!(
+        err.contains("`plot X over t with band`") && err.contains("sample every"),
+        "{err}"
+    );
     std::fs::remove_file(out.join("conditions.csv")).unwrap();
     let (_, _, err) = swarm(&["plot", out.to_str().unwrap()]);
     assert!(err.contains("has no `conditions.csv`"), "{err}");
     let empty = temp("empty");
     std::fs::create_dir_all(&empty).unwrap();
     let (_, _, err) = swarm(&["plot", empty.to_str().unwrap()]);
-    assert!(err.contains("has no `manifest.json`") && err.contains("swarm run FILE --out DIR"), "{err}");
+    assert!(
+        err.contains("has no `manifest.json`") && err.contains("swarm run FILE --out DIR"),
+        "{err}"
+    );
     std::fs::remove_dir_all(&out).unwrap();
     std::fs::remove_dir_all(&empty).unwrap();
 }
@@ -113,11 +141,21 @@ fn without_declarations_the_default_figures_are_drawn() {
     let dir = temp("defaults");
     std::fs::create_dir_all(&dir).unwrap();
     let text = std::fs::read_to_string(common::root().join("tests/plots/small.swarm")).unwrap();
-    let text: String = text.lines().filter(|l| !l.trim_start().starts_with("plot ")).map(|l| format!("{l}\n")).collect();
+    let text: String = text
+        .lines()
+        .filter(|l| !l.trim_start().starts_with("plot "))
+        .map(|l| format!("{l}\n"))
+        .collect();
     let file = dir.join("defaults.swarm");
     std::fs::write(&file, text).unwrap();
     let out = dir.join("out");
-    let args = ["run", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "--plot"];
+    let args = [
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--plot",
+    ];
     let (ok, _, err) = swarm(&args);
     assert!(ok, "{err}");
     let mut names: Vec<String> = std::fs::read_dir(out.join("plots"))
@@ -126,8 +164,18 @@ fn without_declarations_the_default_figures_are_drawn() {
         .filter(|n| n.ends_with(".svg"))
         .collect();
     names.sort();
-    assert_eq!(names, ["X_over_t_with_band.svg", "share_reached_over_k_by_m.svg", "share_short_over_k_by_m.svg"]);
+    assert_eq!(
+        names,
+        [
+            "X_over_t_with_band.svg",
+            "share_reached_over_k_by_m.svg",
+            "share_short_over_k_by_m.svg"
+        ]
+    );
     let (ok, _, err) = swarm(&[&args[..], &["--force"]].concat());
-    assert!(ok, "a rerun with --force replaces an output folder with its figures: {err}");
+    assert!(
+        ok,
+        "a rerun with --force replaces an output folder with its figures: {err}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }

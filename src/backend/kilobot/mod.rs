@@ -48,6 +48,16 @@ impl BackendPlan for setup::Setup {
     fn tracked_per_run(&self, horizon: f64) -> f64 {
         crate::ir::time_grid::most_points(self.track_every, horizon) * self.robots as f64
     }
+    fn scene(&self) -> Option<crate::ir::scene::Scene> {
+        Some(crate::ir::scene::Scene {
+            width: self.width,
+            height: self.height,
+            torus: false,
+            body_radius: world::BODY_RADIUS,
+            walls: self.walls.iter().map(|w| (w.from, w.to)).collect(),
+            sites: self.sites.clone(),
+        })
+    }
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }

@@ -35,6 +35,16 @@ impl BackendPlan for setup::PointsSetup {
     fn tracked_per_run(&self, horizon: f64) -> f64 {
         crate::ir::time_grid::most_points(self.track_every, horizon) * self.agents as f64
     }
+    fn scene(&self) -> Option<crate::ir::scene::Scene> {
+        Some(crate::ir::scene::Scene {
+            width: self.width,
+            height: self.height,
+            torus: self.torus,
+            body_radius: 0.0,
+            walls: vec![],
+            sites: self.sites.clone(),
+        })
+    }
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }

@@ -10,6 +10,7 @@ mod positions;
 mod replicates;
 mod series;
 mod trajectories;
+mod world;
 
 use super::summary::{ConditionSummary, num};
 use super::{Experiment, Results};
@@ -59,15 +60,20 @@ pub const FILES: &[OutputFile] = &[
         write: positions::write,
     },
     OutputFile {
+        name: "world.json",
+        wanted: tracked,
+        write: world::write,
+    },
+    OutputFile {
         name: "manifest.json",
         wanted: always,
         write: manifest::write,
     },
 ];
 
-/// Folders other commands add to an output directory from its files (`swarm plot`'s
-/// figures); `--force` replaces them with the rest.
-pub const DERIVED: &[&str] = &["plots"];
+/// What other commands add to an output directory from its files (`swarm plot`'s
+/// figures, a replay page); `--force` replaces them with the rest.
+pub const DERIVED: &[&str] = &["plots", "replay.html"];
 
 fn always(_: &Inputs) -> bool {
     true
@@ -145,7 +151,7 @@ fn not_written_by_swarm(dir: &Path) -> Option<String> {
     for entry in entries.flatten() {
         let name = entry.file_name().to_string_lossy().to_string();
         let ours = (FILES.iter().any(|f| f.name == name) && entry.path().is_file())
-            || (DERIVED.contains(&name.as_str()) && entry.path().is_dir());
+            || DERIVED.contains(&name.as_str());
         if !ours {
             return Some(name);
         }

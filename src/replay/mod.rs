@@ -1,0 +1,50 @@
+//! `swarm replay DIR [--condition C] [--replicate K] -o replay.html`: one tracked run of an
+//! output folder as a self-contained HTML page that animates it (arena, walls, sites with
+//! their qualities, each robot as a disc with its heading and its LED or state colour;
+//! play/pause, a time slider, speed, the time and per-state counts).
+//! Top layer: reads the run's files (`positions.csv`, `world.json`); may import every layer
+//! below `cli` (here: foundation, `ir`).
+
+mod pack;
+mod page;
+mod track;
+
+pub use page::{CANVAS, PAD, STATE_COLOURS};
+pub use track::Track;
+
+use crate::diagnostic::Diagnostic;
+use std::path::Path;
+
+/// What was written: the page's size and the packed track's.
+pub struct Written {
+    pub bytes: usize,
+    /// The packed track before compression, bytes.
+    pub raw: usize,
+    pub frames: usize,
+    pub robots: usize,
+}
+
+/// Write the replay page of run `replicate` of condition `condition` (1-based) in `dir`.
+pub fn replay(
+    dir: &Path,
+    condition: usize,
+    replicate: usize,
+    out: &Path,
+) -> Result<Written, Diagnostic> {
+    let track = track::read(dir, condition, replicate)?;
+    let packed = pack::pack(&track);
+    let title = format!(
+        "swarm replay: {} (condition {condition}, replicate {replicate})",
+        dir.display()
+    );
+    let html = page::html(&title, &track, &packed, "s");
+    std::fs::write(out, &html).map_err(|e| {
+        Diagnostic::error("SW022", format!("cannot write `{}`: {e}", out.display()))
+    })?;
+    Ok(Written {
+        bytes: html.len(),
+        raw: packed.raw,
+        frames: track.times.len(),
+        robots: track.robots,
+    })
+}

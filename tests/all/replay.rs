@@ -1,0 +1,257 @@
+//! `swarm replay` in a real browser: a tracked Kilobot run's page opened in headless
+//! Chromium (Debian's `chromium`, installed if absent) at two times through the page's
+//! slider, and the screenshots' pixels checked against `positions.csv`: each robot's disc,
+//! in its state's colour, where the file puts it (within a few pixels), and the slider
+//! moving the discs away from where they were. Also: the page needs no network, and a
+//! folder without tracks says which entry writes them.
+
+use crate::{common, tools};
+use std::collections::HashMap;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use swarmlang::replay::{CANVAS, PAD, STATE_COLOURS};
+
+fn swarm(args: &[&str]) -> (bool, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_swarm"))
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        out.status.success(),
+        String::from_utf8(out.stdout).unwrap(),
+        String::from_utf8(out.stderr).unwrap(),
+    )
+}
+
+fn temp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("swarm-replay-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+/// The tracked test scenario run into `out`, and its replay page.
+fn tracked_run(out: &Path) -> PathBuf {
+    let file = common::root().join("tests/replay/tracked.swarm");
+    let (ok, _, err) = swarm(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let page = out.join("replay.html");
+    let (ok, stdout, err) = swarm(&[
+        "replay",
+        out.to_str().unwrap(),
+        "-o",
+        page.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    assert!(stdout.contains("50 robots, 25 frames"), "{stdout}");
+    page
+}
+
+/// A robot at one frame, as positions.csv gives it.
+#[derive(Clone, Debug)]
+struct Pose {
+    x: f64,
+    y: f64,
+    state: String,
+}
+
+/// frame -> robots, from positions.csv (condition 1, replicate 0).
+fn frames(dir: &Path) -> Vec<Vec<Pose>> {
+    let text = std::fs::read_to_string(dir.join("positions.csv")).unwrap();
+    let mut by_time: Vec<(String, Vec<Pose>)> = vec![];
+    for line in text.lines().skip(1) {
+        let c: Vec<&str> = line.split(',').collect();
+        let pose = Pose {
+            x: c[4].parse().unwrap(),
+            y: c[5].parse().unwrap(),
+            state: c[7].to_string(),
+        };
+        match by_time.last_mut() {
+            Some((t, robots)) if t == c[2] => robots.push(pose),
+            _ => by_time.push((c[2].to_string(), vec![pose])),
+        }
+    }
+    by_time.into_iter().map(|(_, r)| r).collect()
+}
+
+/// The state colours the page uses, by state name (the order of world.json's states).
+fn state_colours(dir: &Path) -> HashMap<String, [u8; 3]> {
+    let world: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("world.json")).unwrap()).unwrap();
+    let states = world["conditions"][0]["states"].as_array().unwrap();
+    states
+        .iter()
+        .enumerate()
+        .map(|(k, s)| {
+            let hex = STATE_COLOURS[k % STATE_COLOURS.len()];
+            let ch = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).unwrap();
+            (s.as_str().unwrap().to_string(), [ch(1), ch(3), ch(5)])
+        })
+        .collect()
+}
+
+/// Screenshot of the page opened at `frame` (the page moves its slider there).
+fn screenshot(chromium: &str, page: &Path, frame: usize, shot: &Path) -> (u32, u32, Vec<u8>) {
+    let url = format!("file://{}#frame={frame}", page.display());
+    let out = Command::new(chromium)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--hide-scrollbars",
+        ])
+        .args([
+            "--force-device-scale-factor=1",
+            "--window-size=960,660",
+            "--virtual-time-budget=5000",
+        ])
+        .arg(format!("--screenshot={}", shot.display()))
+        .arg(url)
+        .output()
+        .unwrap();
+    assert!(
+        shot.exists(),
+        "no screenshot: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let decoder = png::Decoder::new(std::fs::File::open(shot).unwrap());
+    let mut reader = decoder.read_info().unwrap();
+    let mut buf = vec![0; reader.output_buffer_size()];
+    let info = reader.next_frame(&mut buf).unwrap();
+    let channels = info.color_type.samples();
+    let rgb: Vec<u8> = buf[..info.buffer_size()]
+        .chunks(channels)
+        .flat_map(|p| [p[0], p[1], p[2]])
+        .collect();
+    (info.width, info.height, rgb)
+}
+
+/// The pixel where the page draws a point of the 1 m x 1 m arena.
+fn pixel(x: f64, y: f64) -> (i64, i64) {
+    let scale = (CANVAS - 2 * PAD) as f64;
+    (
+        (PAD as f64 + x * scale).round() as i64,
+        (PAD as f64 + (1.0 - y) * scale).round() as i64,
+    )
+}
+
+fn near(a: [u8; 3], b: [u8; 3]) -> bool {
+    a.iter()
+        .zip(b)
+        .all(|(p, q)| (*p as i32 - q as i32).abs() <= 10)
+}
+
+/// Whether the 5 x 5 block around a point holds mostly `colour` (a few pixels' slack).
+fn shows(img: &(u32, u32, Vec<u8>), (px, py): (i64, i64), colour: [u8; 3]) -> bool {
+    let (w, _, rgb) = img;
+    let mut hits = 0;
+    for dy in -2..=2 {
+        for dx in -2..=2 {
+            let i = (((py + dy) * *w as i64 + px + dx) * 3) as usize;
+            if near([rgb[i], rgb[i + 1], rgb[i + 2]], colour) {
+                hits += 1;
+            }
+        }
+    }
+    hits >= 13
+}
+
+/// Robots with no other robot within `d` metres (their discs are not covered).
+fn clear(robots: &[Pose], k: usize, d: f64) -> bool {
+    robots
+        .iter()
+        .enumerate()
+        .all(|(j, o)| j == k || (o.x - robots[k].x).hypot(o.y - robots[k].y) > d)
+}
+
+#[test]
+fn robots_are_drawn_where_positions_csv_puts_them_and_the_slider_moves_them() {
+    let chromium = tools::require("chromium", "chromium");
+    let out = temp("browser");
+    let page = tracked_run(&out);
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(
+        !html.contains("http://") && !html.contains("https://"),
+        "the page must not fetch anything"
+    );
+    let frames = frames(&out);
+    let colours = state_colours(&out);
+    let last = frames.len() - 1;
+    let shots = [
+        (0, screenshot(&chromium, &page, 0, &out.join("a.png"))),
+        (last, screenshot(&chromium, &page, last, &out.join("b.png"))),
+    ];
+    let body = 0.0165;
+    for (frame, img) in &shots {
+        let robots = &frames[*frame];
+        let mut checked = 0;
+        for (k, r) in robots.iter().enumerate() {
+            if !clear(robots, k, 2.5 * body) {
+                continue;
+            }
+            checked += 1;
+            let colour = colours[&r.state];
+            assert!(
+                shows(img, pixel(r.x, r.y), colour),
+                "frame {frame}: robot {k} ({r:?}) is not drawn in {colour:?} at {:?}",
+                pixel(r.x, r.y)
+            );
+        }
+        assert!(
+            checked >= 20,
+            "only {checked} robots stand clear at frame {frame}"
+        );
+    }
+    // The slider moved them: where a robot stood at frame 0 (drawn there in the first
+    // screenshot) and no robot stands at the last frame, the last screenshot shows no
+    // disc of its colour.
+    let (first, end) = (&frames[0], &frames[last]);
+    let img = &shots[1].1;
+    let mut vacated = 0;
+    for (k, r) in first.iter().enumerate() {
+        let gone = end
+            .iter()
+            .all(|o| (o.x - r.x).hypot(o.y - r.y) > 2.5 * body);
+        if !gone || !clear(first, k, 2.5 * body) {
+            continue;
+        }
+        vacated += 1;
+        let p = pixel(r.x, r.y);
+        let colour = colours[&r.state];
+        assert!(
+            !shows(img, p, colour),
+            "robot {k}'s old place {p:?} still shows its disc at the last frame"
+        );
+    }
+    assert!(vacated >= 10, "only {vacated} robots left their place");
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+#[test]
+fn a_folder_without_tracks_names_the_entry_that_writes_them() {
+    let out = temp("untracked");
+    let file = common::root().join("tests/plots/small.swarm");
+    let (ok, _, err) = swarm(&[
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(ok, "{err}");
+    let (ok, _, err) = swarm(&[
+        "replay",
+        out.to_str().unwrap(),
+        "-o",
+        out.join("r.html").to_str().unwrap(),
+    ]);
+    assert!(!ok);
+    assert!(
+        err.contains("SW022") && err.contains("has no `world.json`") && err.contains("track every"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&out).unwrap();
+}
