@@ -18,10 +18,13 @@
 //!    registry, summaries and output files.
 //! 7. [`lint`]: a registry of rules with stable codes ([`codes`]) over the checked model and
 //!    the prepared sweep.
-//! 8. [`cli`]: the `swarm` commands, which only call the stages above.
+//! 8. Results people look at, read from the checked model or a run's files: [`graph`]
+//!    (state machines and reaction networks as DOT or Mermaid), [`plot`] (figures of an
+//!    output folder), [`replay`] (an HTML page animating a tracked run).
+//! 9. [`cli`]: the `swarm` commands, which only call the stages above.
 //!
 //! Layers import only downwards (foundation, front end, [`ir`], check, lower, agents,
-//! backend, experiment, lint, cli); `tests/all/layering.rs` enforces it and
+//! backend, experiment, lint, results, cli); `tests/all/layering.rs` enforces it and
 //! `docs/architecture.md` is the map.
 //!
 //! Diagnostics from every stage are [`diagnostic::Diagnostic`]s, rendered by miette at the edge.

@@ -2,7 +2,7 @@
 //! and PNG (text drawn with the DejaVu Sans the binary carries, so a PNG is the same on
 //! every machine, with or without system fonts).
 
-use super::figure::{Figure, Spread};
+use super::figure::{Figure, Point, Spread};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::Path;
@@ -130,7 +130,7 @@ type Chart<'a, DB> = ChartContext<
 /// The 95 % band: one polygon along the upper ends and back along the lower ones.
 fn band<DB: DrawingBackend>(
     chart: &mut Chart<DB>,
-    points: &[(f64, f64, Option<(f64, f64)>)],
+    points: &[Point],
     colour: RGBAColor,
 ) -> DrawResult<DB> {
     let with_ci: Vec<(f64, f64, f64)> = points
@@ -155,7 +155,7 @@ fn band<DB: DrawingBackend>(
 /// A marker and an error bar over the 95 % interval at every point.
 fn bars<DB: DrawingBackend>(
     chart: &mut Chart<DB>,
-    points: &[(f64, f64, Option<(f64, f64)>)],
+    points: &[Point],
     colour: RGBAColor,
 ) -> DrawResult<DB> {
     chart.draw_series(points.iter().filter_map(|(x, y, ci)| {

@@ -12,11 +12,14 @@ pub enum Spread {
     None,
 }
 
+/// (x, y, its 95 % interval if there is one).
+pub type Point = (f64, f64, Option<(f64, f64)>);
+
 #[derive(Clone, Debug)]
 pub struct Line {
     pub label: String,
     /// (x, y, interval) sorted by x; the interval may be missing (a single run).
-    pub points: Vec<(f64, f64, Option<(f64, f64)>)>,
+    pub points: Vec<Point>,
 }
 
 #[derive(Clone, Debug)]
