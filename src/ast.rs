@@ -199,6 +199,8 @@ pub struct PlotEntry {
     pub y: PlotY,
     /// A swept parameter, or `t` (a name spanned like any other).
     pub over: Ident,
+    /// `over x, y`: the second swept parameter of a heat map.
+    pub across: Option<Ident>,
     /// One line per value of this swept parameter.
     pub by: Option<Ident>,
     /// `with band`: the 95 % band around a series' mean.

@@ -458,6 +458,7 @@ impl Cx {
         let mut entry = PlotEntry {
             y,
             over,
+            across: None,
             by: None,
             band: false,
             span,
@@ -465,6 +466,9 @@ impl Cx {
         for p in pi {
             match p.as_rule() {
                 Rule::plot_by => entry.by = Some(self.ident(p.into_inner().next().unwrap())),
+                Rule::plot_across => {
+                    entry.across = Some(self.ident(p.into_inner().next().unwrap()))
+                }
                 _ => entry.band = true,
             }
         }

@@ -29,6 +29,8 @@ pub struct Axis {
 pub struct Plot {
     pub y: PlotY,
     pub over: Axis,
+    /// `over x, y`: the heat map's second axis.
+    pub across: Option<Axis>,
     pub by: Option<Axis>,
     pub band: bool,
 }
@@ -49,8 +51,13 @@ impl Plot {
             .as_ref()
             .map(|b| format!(" by {}", b.name))
             .unwrap_or_default();
+        let across = self
+            .across
+            .as_ref()
+            .map(|a| format!(", {}", a.name))
+            .unwrap_or_default();
         let band = if self.band { " with band" } else { "" };
-        format!("plot {y} over {}{by}{band}", self.over.name)
+        format!("plot {y} over {}{across}{by}{band}", self.over.name)
     }
 
     pub fn to_json(&self) -> Value {
@@ -64,7 +71,8 @@ impl Plot {
         let axis = |a: &Axis| json!({ "name": a.name, "unit": a.unit });
         json!({
             "y": kind, "target": target, "family": family, "unit": unit,
-            "over": axis(&self.over), "by": self.by.as_ref().map(axis), "band": self.band,
+            "over": axis(&self.over), "across": self.across.as_ref().map(axis),
+            "by": self.by.as_ref().map(axis), "band": self.band,
         })
     }
 
@@ -90,6 +98,11 @@ impl Plot {
         Some(Plot {
             y,
             over: axis(&v["over"])?,
+            across: if v["across"].is_null() {
+                None
+            } else {
+                Some(axis(&v["across"])?)
+            },
             by: if v["by"].is_null() {
                 None
             } else {
@@ -135,6 +148,7 @@ mod tests {
                 name: "n".into(),
                 unit: String::new(),
             },
+            across: None,
             by: Some(Axis {
                 name: "strategy".into(),
                 unit: String::new(),

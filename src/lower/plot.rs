@@ -26,6 +26,7 @@ fn plot(model: &Model, backend: &BackendInfo, p: &PlotEntry) -> Plot {
     Plot {
         y,
         over: axis(model, &p.over.node),
+        across: p.across.as_ref().map(|a| axis(model, &a.node)),
         by: p.by.as_ref().map(|b| axis(model, &b.node)),
         band: p.band,
     }

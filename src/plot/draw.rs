@@ -2,9 +2,11 @@
 //! and PNG (text drawn with the DejaVu Sans the binary carries, so a PNG is the same on
 //! every machine, with or without system fonts).
 
-use super::figure::{Figure, Point, Spread};
+use super::figure::{Figure, Heat, Point, Spread};
+use crate::diagnostic::format_number;
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 use std::path::Path;
 use std::sync::Once;
 
@@ -60,6 +62,9 @@ type DrawResult<DB> = Result<(), DrawingAreaErrorKind<<DB as DrawingBackend>::Er
 
 fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, f: &Figure) -> DrawResult<DB> {
     root.fill(&WHITE)?;
+    if let Some(heat) = &f.heat {
+        return heat_map(root, f, heat);
+    }
     let ((x0, x1), (y0, y1)) = f.ranges();
     let mut chart = ChartBuilder::on(root)
         .caption(&f.title, ("sans-serif", 20))
@@ -100,6 +105,84 @@ fn draw<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, f: &Figure) -> DrawRe
     }
     legend(root, f)?;
     Ok(())
+}
+
+/// A cell per (x, y) pair, evenly spaced, shaded from white (0) to navy (the largest value,
+/// 1 for a share) and labelled with its value.
+fn heat_map<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    f: &Figure,
+    heat: &Heat,
+) -> DrawResult<DB> {
+    let (nx, ny) = (heat.xs.len() as i32, heat.ys.len() as i32);
+    let top = if f.unit_interval {
+        1.0
+    } else {
+        heat.values
+            .iter()
+            .flatten()
+            .flatten()
+            .fold(0.0f64, |m, v| m.max(*v))
+            .max(f64::MIN_POSITIVE)
+    };
+    let mut chart = ChartBuilder::on(root)
+        .caption(&f.title, ("sans-serif", 20))
+        .margin(12)
+        .margin_right(LEGEND_WIDTH)
+        .x_label_area_size(44)
+        .y_label_area_size(64)
+        // A segmented range a..b has a segment per value a..=b: one per column and row.
+        .build_cartesian_2d((0..nx - 1).into_segmented(), (0..ny - 1).into_segmented())?;
+    let label = |values: &[f64], v: &SegmentValue<i32>| match v {
+        SegmentValue::CenterOf(i) => values
+            .get(*i as usize)
+            .map(|x| format_number(*x))
+            .unwrap_or_default(),
+        _ => String::new(),
+    };
+    chart
+        .configure_mesh()
+        .disable_mesh()
+        .x_desc(&f.x_label)
+        .y_desc(&f.y_label)
+        .x_labels(heat.xs.len())
+        .y_labels(heat.ys.len())
+        .x_label_formatter(&|v| label(&heat.xs, v))
+        .y_label_formatter(&|v| label(&heat.ys, v))
+        .label_style(("sans-serif", 13))
+        .axis_desc_style(("sans-serif", 15))
+        .draw()?;
+    for (j, row) in heat.values.iter().enumerate() {
+        for (i, v) in row.iter().enumerate() {
+            let Some(v) = v else { continue };
+            let (i, j) = (i as i32, j as i32);
+            let shade = shade(*v / top);
+            let cell = [
+                (SegmentValue::Exact(i), SegmentValue::Exact(j)),
+                (SegmentValue::Exact(i + 1), SegmentValue::Exact(j + 1)),
+            ];
+            chart.draw_series(std::iter::once(Rectangle::new(cell, shade.filled())))?;
+            let ink = if *v / top > 0.55 { WHITE } else { BLACK };
+            let style = ("sans-serif", 12)
+                .into_font()
+                .color(&ink)
+                .pos(Pos::new(HPos::Center, VPos::Center));
+            let text = Text::new(
+                format_number((*v * 100.0).round() / 100.0),
+                (SegmentValue::CenterOf(i), SegmentValue::CenterOf(j)),
+                style,
+            );
+            chart.draw_series(std::iter::once(text))?;
+        }
+    }
+    Ok(())
+}
+
+/// White at 0 to navy at 1.
+fn shade(v: f64) -> RGBColor {
+    let v = v.clamp(0.0, 1.0);
+    let mix = |lo: f64| (255.0 - v * (255.0 - lo)).round() as u8;
+    RGBColor(mix(8.0), mix(48.0), mix(107.0))
 }
 
 /// The legend in the right margin, clear of the data: a swatch and the label per line.

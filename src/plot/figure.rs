@@ -33,6 +33,54 @@ pub struct Figure {
     /// Shares are drawn on [0, 1] whatever the data.
     pub unit_interval: bool,
     pub lines: Vec<Line>,
+    /// A heat map instead of lines (`over x, y`).
+    pub heat: Option<Heat>,
+}
+
+/// A heat map: a cell per (x, y) value pair, coloured by its value.
+#[derive(Clone, Debug, Default)]
+pub struct Heat {
+    /// The x and y values, sorted; cells are evenly spaced whatever the values' spacing.
+    pub xs: Vec<f64>,
+    pub ys: Vec<f64>,
+    /// `values[j][i]` at (xs[i], ys[j]); `None` where no condition ran.
+    pub values: Vec<Vec<Option<f64>>>,
+}
+
+impl Heat {
+    pub fn set(&mut self, x: f64, y: f64, v: f64) {
+        let (i, j) = (insert(&mut self.xs, x), insert(&mut self.ys, y));
+        self.reshape(i, j);
+        self.values[j][i] = Some(v);
+    }
+
+    /// Make room for a new x column or y row, keeping the cells where they were.
+    fn reshape(&mut self, i: usize, j: usize) {
+        let width = self.xs.len();
+        if self.values.len() < self.ys.len() {
+            self.values.insert(j, vec![None; width]);
+        }
+        for row in &mut self.values {
+            if row.len() < width {
+                row.insert(i, None);
+            }
+        }
+    }
+}
+
+/// The position of `v` in the sorted `values`, inserted if new.
+fn insert(values: &mut Vec<f64>, v: f64) -> usize {
+    match values.iter().position(|x| *x >= v) {
+        Some(k) if values[k] == v => k,
+        Some(k) => {
+            values.insert(k, v);
+            k
+        }
+        None => {
+            values.push(v);
+            values.len() - 1
+        }
+    }
 }
 
 impl Figure {

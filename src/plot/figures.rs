@@ -111,6 +111,9 @@ fn pooled_time(rows: &[&OutcomeRow]) -> Option<(f64, Option<(f64, f64)>)> {
 }
 
 fn per_condition(plot: &Plot, folder: &Folder) -> Result<Vec<Figure>, Diagnostic> {
+    if let Some(across) = &plot.across {
+        return heat_maps(plot, folder, across);
+    }
     let over = position(folder, plot, &plot.over)?;
     let by = plot
         .by
@@ -156,6 +159,37 @@ fn per_condition(plot: &Plot, folder: &Folder) -> Result<Vec<Figure>, Diagnostic
     Ok(figures)
 }
 
+/// `over x, y`: a heat map of the statistic per facet of the other swept parameters.
+fn heat_maps(plot: &Plot, folder: &Folder, across: &Axis) -> Result<Vec<Figure>, Diagnostic> {
+    let over = position(folder, plot, &plot.over)?;
+    let up = position(folder, plot, across)?;
+    let rest: Vec<usize> = (0..folder.swept.len())
+        .filter(|i| *i != over && *i != up)
+        .collect();
+    let mut figures: Vec<Figure> = vec![];
+    let mut conditions: Vec<usize> = folder.outcomes.iter().map(|r| r.condition).collect();
+    conditions.dedup();
+    for c in conditions {
+        let rows: Vec<&OutcomeRow> = folder
+            .outcomes
+            .iter()
+            .filter(|r| r.condition == c)
+            .collect();
+        let values = &rows[0].swept;
+        let Some((v, _)) = statistic(plot, &rows) else {
+            continue;
+        };
+        let facet = describe(&folder.swept, &rest, values);
+        let figure = facet_figure(&mut figures, plot, &facet);
+        figure.y_label = axis_label(across);
+        figure
+            .heat
+            .get_or_insert_with(Default::default)
+            .set(values[over], values[up], v);
+    }
+    Ok(figures)
+}
+
 /// The figure of one combination of the other swept parameters, made on first use.
 fn facet_figure<'a>(figures: &'a mut Vec<Figure>, plot: &Plot, facet: &str) -> &'a mut Figure {
     let title = match facet {
@@ -176,6 +210,7 @@ fn facet_figure<'a>(figures: &'a mut Vec<Figure>, plot: &Plot, facet: &str) -> &
         spread: Spread::Bars,
         unit_interval: matches!(plot.y, PlotY::Share(_)),
         lines: vec![],
+        heat: None,
     });
     figures.last_mut().expect("just pushed")
 }
@@ -273,6 +308,7 @@ fn series_figure<'a>(figures: &'a mut Vec<Figure>, plot: &Plot, facet: &str) -> 
         },
         unit_interval: false,
         lines: vec![],
+        heat: None,
     });
     figures.last_mut().expect("just pushed")
 }
@@ -294,11 +330,11 @@ impl Words for Plot {
     }
 
     fn title(&self) -> String {
-        let by = self
-            .by
-            .as_ref()
-            .map(|b| format!(" by {}", b.name))
-            .unwrap_or_default();
+        let by = match (&self.by, &self.across) {
+            (Some(b), _) => format!(" by {}", b.name),
+            (_, Some(a)) => format!(" and {}", a.name),
+            _ => String::new(),
+        };
         match &self.y {
             PlotY::Share(o) => format!("Share of runs ending {o}, over {}{by}", self.over.name),
             PlotY::DecisionTime => format!("Mean decision time over {}{by}", self.over.name),

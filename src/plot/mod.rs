@@ -95,6 +95,7 @@ fn default_plots(folder: &Folder) -> Vec<Plot> {
             plots.push(Plot {
                 y: PlotY::Share(o.to_string()),
                 over: axis(first, ""),
+                across: None,
                 by: folder.swept.get(1).map(|b| axis(b, "")),
                 band: false,
             });
@@ -119,6 +120,7 @@ fn default_plots(folder: &Folder) -> Vec<Plot> {
                 },
             },
             over: axis("t", "s"),
+            across: None,
             by: None,
             band: true,
         });

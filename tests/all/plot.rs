@@ -37,7 +37,7 @@ fn small_run(out: &Path) {
         "--plot",
     ]);
     assert!(ok, "{err}");
-    assert!(stdout.contains("wrote 2 figures"), "{stdout}");
+    assert!(stdout.contains("wrote 3 figures"), "{stdout}");
 }
 
 /// Every `<text>`'s content, trimmed.
@@ -87,6 +87,30 @@ fn declared_plots_are_valid_svg_with_their_series_and_labels() {
         "{t:?}"
     );
     assert!(t.iter().any(|s| s == "k = 2, m = 4"), "{t:?}");
+    // The heat map: a cell per (m, k) pair, each labelled with its share, the values of
+    // both parameters as tick labels.
+    let heat = std::fs::read_to_string(out.join("plots/share_reached_over_m_k.svg")).unwrap();
+    let doc = roxmltree::Document::parse(&heat).unwrap();
+    let t = texts(&doc);
+    let cells = std::fs::read_to_string(out.join("conditions.csv")).unwrap();
+    let shares: Vec<String> = cells
+        .lines()
+        .filter(|l| l.contains(",reached,"))
+        .map(|l| {
+            let v: f64 = l.split(',').nth(6).unwrap().parse().unwrap();
+            swarmlang::diagnostic::format_number((v * 100.0).round() / 100.0)
+        })
+        .collect();
+    assert_eq!(shares.len(), 6);
+    for s in &shares {
+        assert!(t.contains(s), "no cell labelled {s} in {t:?}");
+    }
+    for tick in ["1", "2", "4", "m", "k"] {
+        assert!(
+            t.iter().any(|s| s == tick),
+            "no tick or axis label {tick} in {t:?}"
+        );
+    }
     // PNGs beside the SVGs, drawn with the bundled font.
     let png = std::fs::read(out.join("plots/X_over_t_with_band.png")).unwrap();
     assert_eq!(&png[1..4], b"PNG");

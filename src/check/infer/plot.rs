@@ -18,6 +18,9 @@ impl Inferer<'_> {
                 if let Some(by) = &p.by {
                     self.plot_by(by, &p.over);
                 }
+                if let Some(across) = &p.across {
+                    self.plot_across(p, across);
+                }
             }
             PlotY::Series(r) => {
                 self.plot_series(r);
@@ -90,11 +93,28 @@ impl Inferer<'_> {
         self.swept_axis(by, "one line per value");
     }
 
+    /// `over x, y`: a heat map over two swept parameters, drawn without `by` lines.
+    fn plot_across(&mut self, p: &PlotEntry, across: &Ident) {
+        if let Some(by) = &p.by {
+            let d = Diagnostic::error("SW021", "a heat map has no lines")
+                .at(by.span, "`by` draws lines")
+                .help("write `over x, y` for a heat map or `over x by y` for lines");
+            self.errors.push(d);
+        }
+        self.plot_by(across, &p.over);
+    }
+
     fn time_axis(&mut self, p: &PlotEntry) {
         if p.over.node != "t" {
             let d = Diagnostic::error("SW021", "a series is plotted over time")
                 .at(p.over.span, "not `t`")
                 .help("write `over t`; a share or a mean is plotted over a swept parameter");
+            self.errors.push(d);
+        }
+        if let Some(across) = &p.across {
+            let d = Diagnostic::error("SW021", "a series over time has one axis")
+                .at(across.span, "a second axis")
+                .help("a heat map (`over x, y`) is for shares and means per condition");
             self.errors.push(d);
         }
         if let Some(by) = &p.by {
