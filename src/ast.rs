@@ -175,6 +175,8 @@ pub struct Experiment {
     pub expectations: Vec<Expectation>,
     /// `test replicates N with p = v, ...`: the runs `swarm test` makes instead.
     pub test_runs: Vec<TestRun>,
+    /// `plot ...`: figures `swarm plot` draws from the run's files.
+    pub plots: Vec<PlotEntry>,
     pub world: World,
     pub span: Option<Span>,
 }
@@ -200,6 +202,29 @@ pub struct Expectation {
     pub claim: Claim,
     pub when: Option<Expr>,
     pub span: Span,
+}
+
+/// `plot share(correct) over n by strategy`, `plot C[i] over t with band`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlotEntry {
+    pub y: PlotY,
+    /// A swept parameter, or `t` (a name spanned like any other).
+    pub over: Ident,
+    /// `over x, y`: the second swept parameter of a heat map.
+    pub across: Option<Ident>,
+    /// One line per value of this swept parameter.
+    pub by: Option<Ident>,
+    /// `with band`: the 95 % band around a series' mean.
+    pub band: bool,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum PlotY {
+    /// `share(outcome)` or `mean(decision_time)`, per condition.
+    Stat(ExpectStat, Ident),
+    /// An observable, species (family) or recorded column, over time.
+    Series(SpeciesRef),
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

@@ -162,10 +162,11 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         | Rule::times_from
         | Rule::expect
         | Rule::test_run
+        | Rule::plot
         | Rule::track
         | Rule::wall
         | Rule::rotate => {
-            "an experiment entry (backend, replicates, seed, sweep, stop, outcome, observe, sample, arena, robots, place, motion, site, track, wall, rotate, at, times from, expect, test, or a back-end's settings such as kilobot { ... })"
+            "an experiment entry (backend, replicates, seed, sweep, stop, outcome, observe, sample, arena, robots, place, motion, site, track, wall, rotate, at, times from, expect, test, plot, or a back-end's settings such as kilobot { ... })"
         }
         Rule::robot_block => "`robot`",
         Rule::r_update
@@ -454,6 +455,41 @@ impl Cx {
         }
     }
 
+    /// `plot Y over AXIS [by NAME] [with band]`.
+    fn plot(&mut self, mut pi: pest::iterators::Pairs<'_, Rule>, span: Span) -> PlotEntry {
+        let y = pi.next().unwrap();
+        let y = if y.as_rule() == Rule::plot_stat {
+            let mut inner = y.into_inner();
+            let stat = match inner.next().unwrap().as_str() {
+                "share" => ExpectStat::Share,
+                _ => ExpectStat::Mean,
+            };
+            PlotY::Stat(stat, self.ident(inner.next().unwrap()))
+        } else {
+            PlotY::Series(self.species_ref(y))
+        };
+        let axis = pi.next().unwrap();
+        let over = Spanned::new(axis.as_str().to_string(), self.span(&axis));
+        let mut entry = PlotEntry {
+            y,
+            over,
+            across: None,
+            by: None,
+            band: false,
+            span,
+        };
+        for p in pi {
+            match p.as_rule() {
+                Rule::plot_by => entry.by = Some(self.ident(p.into_inner().next().unwrap())),
+                Rule::plot_across => {
+                    entry.across = Some(self.ident(p.into_inner().next().unwrap()))
+                }
+                _ => entry.band = true,
+            }
+        }
+        entry
+    }
+
     fn claim(&mut self, p: P) -> Claim {
         let rule = p.as_rule();
         let mut inner = p.into_inner();
@@ -635,6 +671,10 @@ impl Cx {
                         pins,
                         span: espan,
                     });
+                }
+                Rule::plot => {
+                    let p = self.plot(ei, espan);
+                    x.plots.push(p);
                 }
                 Rule::outcome => {
                     let name = self.ident(ei.next().unwrap());

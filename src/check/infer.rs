@@ -3,6 +3,7 @@
 //! truth value, ...). User functions are checked at each call with the argument types.
 
 mod expect;
+mod plot;
 
 use super::model::*;
 use super::suggest;
@@ -294,6 +295,9 @@ impl<'a> Inferer<'a> {
         }
         for r in &x.test_runs {
             self.test_run(r);
+        }
+        for p in &x.plots {
+            self.plot(p);
         }
         for (k, s) in x.sweeps.iter().enumerate() {
             if let Some(first) = x.sweeps[..k].iter().find(|f| f.name.node == s.name.node) {

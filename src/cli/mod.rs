@@ -4,8 +4,11 @@
 //! May import: every layer; holds no simulation logic.
 
 mod check;
+mod graph;
 mod lint;
 mod merge;
+mod plot;
+mod replay;
 mod run;
 mod slurm;
 mod snapshot;
@@ -42,6 +45,12 @@ pub enum Command {
     Test(test::TestArgs),
     /// Run scenarios and record their distributions as statistical snapshots (NAME.stats)
     Snapshot(snapshot::SnapshotArgs),
+    /// Draw the behaviours' state machines and the reaction network (DOT or Mermaid)
+    Graph(graph::GraphArgs),
+    /// Draw a run's output folder as figures (SVG and PNG) in DIR/plots/
+    Plot(plot::PlotArgs),
+    /// Write an animated HTML page of one tracked run of an output folder
+    Replay(replay::ReplayArgs),
 }
 
 pub const EXIT_OK: i32 = 0;
@@ -58,6 +67,9 @@ pub fn execute(args: Args) -> i32 {
         Command::Slurm(a) => slurm::execute(a),
         Command::Test(a) => test::execute(a),
         Command::Snapshot(a) => snapshot::execute(a),
+        Command::Graph(a) => graph::execute(a),
+        Command::Plot(a) => plot::execute(a),
+        Command::Replay(a) => replay::execute(a),
     }
 }
 

@@ -50,6 +50,9 @@ pub struct RunArgs {
     /// against its manifest); replace an unfinished or failed attempt
     #[arg(long, requires = "shard")]
     pub resume: bool,
+    /// After the run, draw the scenario's plots into DIR/plots/ (needs --out)
+    #[arg(long, requires = "out")]
+    pub plot: bool,
 }
 
 /// A checked scenario with the command line's overrides, and its sources; or the exit
@@ -168,6 +171,9 @@ fn run_all(a: &RunArgs, x: &experiment::Experiment, prov: &output::Provenance) -
             return EXIT_FAILURE;
         }
         println!("\nwrote {}", dir.display());
+        if a.plot {
+            return super::plot::plot_into(dir);
+        }
     }
     EXIT_OK
 }

@@ -12,8 +12,10 @@ pub mod ex;
 pub mod expect;
 pub mod interval;
 pub mod plan;
+pub mod plot;
 pub mod program;
 pub mod result;
+pub mod scene;
 pub mod sites;
 pub mod time_grid;
 

@@ -7,10 +7,13 @@
 
 mod actions;
 pub mod agents;
+mod expand;
 mod expect;
 mod plan;
+mod plot;
 mod settings;
 
+pub use expand::Expander;
 pub use settings::{Settings, SweepAxis, settings};
 
 use crate::ast::{Binders, Expr, ExprKind, UnaryOp};

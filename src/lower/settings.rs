@@ -22,6 +22,8 @@ pub struct Settings {
     pub sweeps: Vec<SweepAxis>,
     /// The `test` entries: the runs `swarm test` makes instead of the full experiment.
     pub test_runs: Vec<TestRunSettings>,
+    /// The figures the experiment declares (`plot ...`), for `manifest.json`.
+    pub plots: Vec<crate::ir::plot::Plot>,
 }
 
 /// `test replicates 12 with sigma2 = 0`, resolved: the replicates and the pinned
@@ -75,6 +77,7 @@ pub fn settings(model: &Model) -> Result<Settings, Vec<Diagnostic>> {
             seed,
             sweeps,
             test_runs,
+            plots: super::plot::plots(model, backend),
         })
     } else {
         Err(lw.errors)

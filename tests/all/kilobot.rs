@@ -286,7 +286,9 @@ fn tracked_positions_agree_with_the_placement_and_the_msd() {
     assert_eq!(run.tracks.len(), 181);
     let start = &run.tracks[0].1;
     assert_eq!(start.len(), 50);
-    assert!((start[0].x - 1.533).abs() < 1e-12 && (start[0].y - 1.5).abs() < 1e-12);
+    // The first robot's disc centre is on the inner ring (radius 0.033 m about (1.5, 1.5)),
+    // facing the centre: its tracked origin is 9.2 mm further out.
+    assert!((start[0].x - 1.5422).abs() < 1e-12 && (start[0].y - 1.5).abs() < 1e-12);
     let column = x.conditions[0]
         .plan
         .observables

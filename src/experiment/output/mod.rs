@@ -10,6 +10,7 @@ mod positions;
 mod replicates;
 mod series;
 mod trajectories;
+mod world;
 
 use super::summary::{ConditionSummary, num};
 use super::{Experiment, Results};
@@ -59,11 +60,20 @@ pub const FILES: &[OutputFile] = &[
         write: positions::write,
     },
     OutputFile {
+        name: "world.json",
+        wanted: tracked,
+        write: world::write,
+    },
+    OutputFile {
         name: "manifest.json",
         wanted: always,
         write: manifest::write,
     },
 ];
+
+/// What other commands add to an output directory from its files (`swarm plot`'s
+/// figures, a replay page); `--force` replaces them with the rest.
+pub const DERIVED: &[&str] = &["plots", "replay.html"];
 
 fn always(_: &Inputs) -> bool {
     true
@@ -189,8 +199,10 @@ fn not_written_by_swarm(dir: &Path) -> Option<String> {
     let entries = std::fs::read_dir(dir).ok()?;
     for entry in entries.flatten() {
         let name = entry.file_name().to_string_lossy().to_string();
-        let known = FILES.iter().any(|f| f.name == name) || SHARD_FILES.contains(&name.as_str());
-        if !(known && entry.path().is_file()) {
+        let ours = (FILES.iter().any(|f| f.name == name) || SHARD_FILES.contains(&name.as_str()))
+            && entry.path().is_file()
+            || DERIVED.contains(&name.as_str());
+        if !ours {
             return Some(name);
         }
     }
