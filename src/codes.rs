@@ -202,6 +202,30 @@ pub const CODES: &[Code] = &[
         severity: Severity::Warning,
         summary: "on robots, scale x rate can leave [0, 1] for some value in the sweep",
     },
+    Code {
+        code: "SW201",
+        name: None,
+        severity: Severity::Error,
+        summary: "`swarm yield`: a data or parameter file is unreadable or not in its layout (header, cells per row, numbers)",
+    },
+    Code {
+        code: "SW202",
+        name: None,
+        severity: Severity::Error,
+        summary: "`swarm yield`: a value out of range (negative count, bad source id, zero distance, a source given twice)",
+    },
+    Code {
+        code: "SW203",
+        name: None,
+        severity: Severity::Error,
+        summary: "`swarm yield fit`: too few or too flat pairs to fit a source",
+    },
+    Code {
+        code: "SW204",
+        name: None,
+        severity: Severity::Error,
+        summary: "`swarm yield fit`: the fit failed (no congestion in the data, parameters not identifiable, no convergence)",
+    },
 ];
 
 /// The entry for `code`.

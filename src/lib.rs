@@ -57,3 +57,5 @@ pub mod lower;
 pub mod cli;
 pub mod experiment;
 pub mod lint;
+// The yield model of chapter 6 (eqs 6.4-6.6): the foundation only.
+pub mod yield_model;
