@@ -20,8 +20,12 @@
 //!    the prepared sweep.
 //! 8. [`cli`]: the `swarm` commands, which only call the stages above.
 //!
-//! Layers import only downwards (foundation, front end, [`ir`], check, lower, agents,
-//! backend, experiment, lint, cli); `tests/all/layering.rs` enforces it and
+//! Beside the pipeline, [`yield_model`] holds the yield model of chapter 6 (eqs 6.4-6.6):
+//! the fit of eq 6.5 to (robots on trail, items per minute) data and the yield over
+//! allocations of workers (`swarm yield`), on the foundation alone.
+//!
+//! Layers import only downwards (foundation, the yield model, front end, [`ir`], check,
+//! lower, agents, backend, experiment, lint, cli); `tests/all/layering.rs` enforces it and
 //! `docs/architecture.md` is the map.
 //!
 //! Diagnostics from every stage are [`diagnostic::Diagnostic`]s, rendered by miette at the edge.
@@ -41,6 +45,8 @@ pub mod rng;
 pub mod source;
 pub mod span;
 pub mod units;
+// The yield model of chapter 6 (eqs 6.4-6.6): on the foundation alone.
+pub mod yield_model;
 // Front end.
 pub mod ast;
 pub mod loader;
@@ -57,5 +63,3 @@ pub mod lower;
 pub mod cli;
 pub mod experiment;
 pub mod lint;
-// The yield model of chapter 6 (eqs 6.4-6.6): the foundation only.
-pub mod yield_model;

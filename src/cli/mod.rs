@@ -8,6 +8,7 @@ mod lint;
 mod run;
 mod snapshot;
 mod test;
+mod yield_cmd;
 
 use clap::{Parser, Subcommand};
 
@@ -35,6 +36,8 @@ pub enum Command {
     Test(test::TestArgs),
     /// Run scenarios and record their distributions as statistical snapshots (NAME.stats)
     Snapshot(snapshot::SnapshotArgs),
+    /// The yield model of chapter 6 (eqs 6.4-6.6): fit it to data, map the yield
+    Yield(yield_cmd::YieldArgs),
 }
 
 pub const EXIT_OK: i32 = 0;
@@ -49,6 +52,7 @@ pub fn execute(args: Args) -> i32 {
         Command::Run(a) => run::execute(a),
         Command::Test(a) => test::execute(a),
         Command::Snapshot(a) => snapshot::execute(a),
+        Command::Yield(a) => yield_cmd::execute(a),
     }
 }
 

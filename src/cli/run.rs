@@ -185,7 +185,7 @@ pub fn parse_sets(
     Ok(out)
 }
 
-fn parse_value(text: &str) -> Option<(f64, crate::units::Dim)> {
+pub(super) fn parse_value(text: &str) -> Option<(f64, crate::units::Dim)> {
     let e = crate::syntax::parse_expr(0, text.trim()).ok()?;
     match e.node {
         ExprKind::Number(v, d) => Some((v, d)),

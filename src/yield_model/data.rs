@@ -75,7 +75,10 @@ pub fn read_pairs(t: &Table, layout: &SeriesLayout) -> Result<Vec<SourceData>, V
 
 /// The pairs layout: one (source, robots, items/min) a row.
 fn from_pairs(t: &Table) -> Result<Vec<SourceData>, Vec<Diagnostic>> {
-    let cols = t.require(&PAIR_COLUMNS, "a table of pairs has the columns source, robots_on_trail, items_per_minute")?;
+    let cols = t.require(
+        &PAIR_COLUMNS,
+        "a table of pairs has the columns source, robots_on_trail, items_per_minute",
+    )?;
     let mut by_source: BTreeMap<u32, SourceData> = BTreeMap::new();
     let mut errors = vec![];
     for row in &t.rows {
@@ -111,7 +114,8 @@ fn finish(
     }
     if by_source.is_empty() {
         return Err(vec![
-            Diagnostic::error(MALFORMED, "the file has no data rows").at(t.header_span(), "only a header"),
+            Diagnostic::error(MALFORMED, "the file has no data rows")
+                .at(t.header_span(), "only a header"),
         ]);
     }
     Ok(by_source.into_values().collect())
@@ -133,9 +137,11 @@ fn source_id(cell: &Cell) -> Result<u32, Diagnostic> {
 fn count(cell: &Cell, column: &str) -> Result<f64, Diagnostic> {
     let v = number(cell, column)?;
     if v < 0.0 {
-        return Err(Diagnostic::error(INVALID, format!("`{}` is negative", cell.text))
-            .at(cell.span, format!("column `{column}`"))
-            .help("robots and items are counted: they are never below zero"));
+        return Err(
+            Diagnostic::error(INVALID, format!("`{}` is negative", cell.text))
+                .at(cell.span, format!("column `{column}`"))
+                .help("robots and items are counted: they are never below zero"),
+        );
     }
     Ok(v)
 }
@@ -155,8 +161,12 @@ fn from_series(t: &Table, layout: &SeriesLayout) -> Result<Vec<SourceData>, Vec<
     let condition = t.column("condition");
     let mut runs: BTreeMap<(String, String), Vec<usize>> = BTreeMap::new();
     for (i, row) in t.rows.iter().enumerate() {
-        let cond = condition.map(|c| row.cells[c].text.clone()).unwrap_or_default();
-        runs.entry((cond, row.cells[cols[0]].text.clone())).or_default().push(i);
+        let cond = condition
+            .map(|c| row.cells[c].text.clone())
+            .unwrap_or_default();
+        runs.entry((cond, row.cells[cols[0]].text.clone()))
+            .or_default()
+            .push(i);
     }
     let mut by_source: BTreeMap<u32, SourceData> = BTreeMap::new();
     let mut errors = vec![];
@@ -197,18 +207,32 @@ fn families(t: &Table, layout: &SeriesLayout) -> Result<Vec<Family>, Vec<Diagnos
         let name = format!("{}[{id}]", layout.robots);
         match t.column(&name) {
             Some(robots) => out.push(Family { id, items: i, robots }),
-            None => errors.push(t.missing(&name, &format!("source {id} has `{}` but not `{name}`: the fit needs both per source", cell.text))),
+            None => errors.push(
+                Diagnostic::error(MALFORMED, format!("no column `{name}`"))
+                    .at(cell.span, format!("source {id}'s items, without its robots"))
+                    .help(format!("the fit needs both `{}` and `{name}` for source {id} (set the families' names with --items and --robots)", cell.text)),
+            ),
         }
     }
     if out.is_empty() && errors.is_empty() {
         errors.push(t.missing(&format!("{}[1]", layout.items), &format!("a run's series names each source's columns `{}[j]` and `{}[j]` (set other names with --items and --robots)", layout.items, layout.robots)));
     }
-    if errors.is_empty() { Ok(out) } else { Err(errors) }
+    if errors.is_empty() {
+        Ok(out)
+    } else {
+        Err(errors)
+    }
 }
 
 /// One run's pair for one source: the mean robots on the trail over the samples in
 /// [T1, T2] and the items collected between the samples at T1 and T2, per minute.
-fn run_pair(t: &Table, rows: &[usize], time: usize, f: &Family, layout: &SeriesLayout) -> Result<Pair, Diagnostic> {
+fn run_pair(
+    t: &Table,
+    rows: &[usize],
+    time: usize,
+    f: &Family,
+    layout: &SeriesLayout,
+) -> Result<Pair, Diagnostic> {
     let (t1, t2) = layout.window;
     let mut at = (None, None);
     let (mut robots, mut samples) = (0.0, 0usize);
@@ -236,10 +260,9 @@ fn run_pair(t: &Table, rows: &[usize], time: usize, f: &Family, layout: &SeriesL
         (Some(_), Some(_)) => Err(Diagnostic::error(INVALID, format!("`{}` falls between T1 and T2 in this run", t.header[f.items].text))
             .at(t.rows[rows[0]].span, "the run's first row")
             .help("collected items are cumulative counts: they never decrease")),
-        _ => Err(Diagnostic::error(INVALID, format!(
-            "this run has no sample at T1 = {} s or T2 = {} s",
-            format_number(t1),
-            format_number(t2)
+        (a, _) => Err(Diagnostic::error(INVALID, format!(
+            "this run has no sample at {}",
+            if a.is_none() { format!("T1 = {} s", format_number(t1)) } else { format!("T2 = {} s", format_number(t2)) }
         ))
         .at(t.rows[rows[0]].span, "the run's first row")
         .help("sample the run every minute (or at least at both times), or set the window with --window")),
@@ -252,21 +275,44 @@ mod tests {
 
     fn read(text: &str) -> Result<Vec<SourceData>, Vec<Diagnostic>> {
         let t = Table::parse(0, text).map_err(|e| e)?;
-        read_pairs(&t, &SeriesLayout { window: (60.0, 180.0), ..SeriesLayout::default() })
+        read_pairs(
+            &t,
+            &SeriesLayout {
+                window: (60.0, 180.0),
+                ..SeriesLayout::default()
+            },
+        )
     }
 
     #[test]
     fn pairs_are_grouped_by_source_in_id_order() {
-        let d = read("source,robots_on_trail,items_per_minute,run\n2,10,3,a\n1,5,2,a\n2,20,4,b\n").unwrap();
-        assert_eq!(d.iter().map(|s| (s.id, s.pairs.len())).collect::<Vec<_>>(), [(1, 1), (2, 2)]);
-        assert_eq!(d[1].pairs[1], Pair { robots: 20.0, items_per_minute: 4.0 });
+        let d = read("source,robots_on_trail,items_per_minute,run\n2,10,3,a\n1,5,2,a\n2,20,4,b\n")
+            .unwrap();
+        assert_eq!(
+            d.iter().map(|s| (s.id, s.pairs.len())).collect::<Vec<_>>(),
+            [(1, 1), (2, 2)]
+        );
+        assert_eq!(
+            d[1].pairs[1],
+            Pair {
+                robots: 20.0,
+                items_per_minute: 4.0
+            }
+        );
     }
 
     #[test]
     fn every_bad_cell_is_reported() {
         let e = read("source,robots_on_trail,items_per_minute\n0,-1,x\n1,2,3\n").unwrap_err();
         let msgs: Vec<_> = e.iter().map(|d| d.message.as_str()).collect();
-        assert_eq!(msgs, ["`0` is not a source id", "`-1` is negative", "`x` is not a number"]);
+        assert_eq!(
+            msgs,
+            [
+                "`0` is not a source id",
+                "`-1` is negative",
+                "`x` is not a number"
+            ]
+        );
     }
 
     /// A run's pair: mean on_trail over the samples at 60, 120, 180 s and the items
@@ -278,7 +324,19 @@ mod tests {
                     1,1,60,0,1\n1,1,180,4,1\n";
         let d = read(text).unwrap();
         assert_eq!(d.len(), 1);
-        assert_eq!(d[0].pairs, [Pair { robots: 6.0, items_per_minute: 3.0 }, Pair { robots: 1.0, items_per_minute: 2.0 }]);
+        assert_eq!(
+            d[0].pairs,
+            [
+                Pair {
+                    robots: 6.0,
+                    items_per_minute: 3.0
+                },
+                Pair {
+                    robots: 1.0,
+                    items_per_minute: 2.0
+                }
+            ]
+        );
     }
 
     #[test]
@@ -286,7 +344,7 @@ mod tests {
         let e = read("replicate,time,collected[1]\n0,60,1\n").unwrap_err();
         assert_eq!(e[0].message, "no column `on_trail[1]`");
         let e = read("replicate,time,collected[1],on_trail[1]\n0,60,1,2\n0,120,3,4\n").unwrap_err();
-        assert_eq!(e[0].message, "this run has no sample at T1 = 60 s or T2 = 180 s");
+        assert_eq!(e[0].message, "this run has no sample at T2 = 180 s");
     }
 
     #[test]

@@ -59,12 +59,17 @@ impl Fit {
 /// Why a source could not be fitted.
 #[derive(Clone, Debug, PartialEq)]
 pub enum FitError {
-    TooFewPoints { points: usize, distinct: usize },
+    TooFewPoints {
+        points: usize,
+        distinct: usize,
+    },
     /// Every pair has the same items per minute: nothing to explain, R^2 undefined.
     NoSpread,
     /// No robot count on the trail slows the collection: T_0 and kappa are not in the data.
     NoCongestion,
-    NotIdentifiable { condition: f64 },
+    NotIdentifiable {
+        condition: f64,
+    },
     NoConvergence(String),
 }
 
@@ -75,11 +80,15 @@ impl FitError {
                 "{points} pairs at {distinct} different robot counts: the fit needs at least {MIN_POINTS} pairs at {MIN_DISTINCT} counts"
             ),
             FitError::NoSpread => "every pair has the same items per minute".into(),
-            FitError::NoCongestion => "the data show no congestion: T_0 and kappa cannot be fitted".into(),
+            FitError::NoCongestion => {
+                "the data show no congestion: T_0 and kappa cannot be fitted".into()
+            }
             FitError::NotIdentifiable { condition } => format!(
                 "beta, T_0 and kappa are not identifiable from these data (the Jacobian's condition number is {condition:.1e})"
             ),
-            FitError::NoConvergence(why) => format!("the least-squares fit did not converge: {why}"),
+            FitError::NoConvergence(why) => {
+                format!("the least-squares fit did not converge: {why}")
+            }
         }
     }
 
@@ -190,13 +199,19 @@ impl LeastSquaresProblem<f64, Dyn, U3> for Problem<'_> {
     }
 
     fn residuals(&self) -> Option<OVector<f64, Dyn>> {
-        let r = self.pairs.iter().map(|p| self.model(p.robots).0 - p.items_per_minute);
+        let r = self
+            .pairs
+            .iter()
+            .map(|p| self.model(p.robots).0 - p.items_per_minute);
         finite(OVector::<f64, Dyn>::from_iterator(self.pairs.len(), r))
     }
 
     fn jacobian(&self) -> Option<OMatrix<f64, Dyn, U3>> {
         let rows = self.pairs.iter().flat_map(|p| self.model(p.robots).1);
-        finite(OMatrix::<f64, Dyn, U3>::from_row_iterator(self.pairs.len(), rows))
+        finite(OMatrix::<f64, Dyn, U3>::from_row_iterator(
+            self.pairs.len(),
+            rows,
+        ))
     }
 }
 
@@ -210,7 +225,9 @@ fn finite<M: nalgebra::Dim, N: nalgebra::Dim, S: nalgebra::storage::Storage<f64,
 /// Estimates, standard errors and R^2 at the optimum.
 fn summarise(p: &Problem) -> Result<Fit, FitError> {
     let m = p.pairs.len();
-    let jacobian = p.jacobian().ok_or(FitError::NoConvergence("overflow at the optimum".into()))?;
+    let jacobian = p
+        .jacobian()
+        .ok_or(FitError::NoConvergence("overflow at the optimum".into()))?;
     let svd = jacobian.svd(false, true);
     let (largest, smallest) = (svd.singular_values.max(), svd.singular_values.min());
     let condition = largest / smallest;
@@ -222,17 +239,33 @@ fn summarise(p: &Problem) -> Result<Fit, FitError> {
     let v_t = svd.v_t.expect("requested V^T");
     // (J^T J)^-1 = V S^-2 V^T; its diagonal is sum_k V_ik^2 / s_k^2.
     let var = |i: usize| -> f64 {
-        (0..3).map(|k| (v_t[(k, i)] / svd.singular_values[k]).powi(2)).sum::<f64>() * sigma2
+        (0..3)
+            .map(|k| (v_t[(k, i)] / svd.singular_values[k]).powi(2))
+            .sum::<f64>()
+            * sigma2
     };
     let mean = p.pairs.iter().map(|q| q.items_per_minute).sum::<f64>() / m as f64;
-    let sst: f64 = p.pairs.iter().map(|q| (q.items_per_minute - mean).powi(2)).sum();
+    let sst: f64 = p
+        .pairs
+        .iter()
+        .map(|q| (q.items_per_minute - mean).powi(2))
+        .sum();
     let (t0, kappa) = (p.t0(), p.kappa());
     Ok(Fit {
-        beta: Estimate { value: p.beta(), se: var(0).sqrt() },
+        beta: Estimate {
+            value: p.beta(),
+            se: var(0).sqrt(),
+        },
         // Standard errors of ln T_0 and ln kappa, carried to T_0 and kappa by their
         // derivatives (exact for the linearised covariance).
-        t0: Estimate { value: t0, se: t0 * var(1).sqrt() },
-        kappa: Estimate { value: kappa, se: kappa * var(2).sqrt() },
+        t0: Estimate {
+            value: t0,
+            se: t0 * var(1).sqrt(),
+        },
+        kappa: Estimate {
+            value: kappa,
+            se: kappa * var(2).sqrt(),
+        },
         n_crit: p.n_crit,
         r2: 1.0 - sse / sst,
         points: m,
@@ -253,7 +286,13 @@ fn profile_start(pairs: &[Pair], distance: f64, n_crit: f64) -> Result<Vector3<f
             continue;
         };
         let theta = Vector3::new(beta, t0.ln(), kappa.ln());
-        let sse = Problem { pairs, distance, n_crit, theta }.sse();
+        let sse = Problem {
+            pairs,
+            distance,
+            n_crit,
+            theta,
+        }
+        .sse();
         if sse.is_finite() && best.is_none_or(|(b, _)| sse < b) {
             best = Some((sse, theta));
         }
@@ -267,7 +306,10 @@ fn profile_start(pairs: &[Pair], distance: f64, n_crit: f64) -> Result<Vector3<f
 /// T_0.
 fn linear_start(pairs: &[Pair], distance: f64, k: f64) -> Option<(f64, f64)> {
     let (mut s_dd, mut s_du, mut s_uu, mut s_dz, mut s_uz) = (0.0, 0.0, 0.0, 0.0, 0.0);
-    for p in pairs.iter().filter(|p| p.robots > 0.0 && p.items_per_minute > 0.0) {
+    for p in pairs
+        .iter()
+        .filter(|p| p.robots > 0.0 && p.items_per_minute > 0.0)
+    {
         let z = SHUTTLE * p.robots / p.items_per_minute;
         let u = KILOBOT_SPEED * (k * p.robots).exp_m1();
         let w = (p.items_per_minute / z).powi(2);
@@ -292,7 +334,10 @@ mod tests {
         (1..=40)
             .map(|i| {
                 let robots = 5.0 * i as f64;
-                Pair { robots, items_per_minute: items_per_minute(beta, t0, kappa / n_crit, d, robots) }
+                Pair {
+                    robots,
+                    items_per_minute: items_per_minute(beta, t0, kappa / n_crit, d, robots),
+                }
             })
             .collect()
     }
@@ -301,7 +346,11 @@ mod tests {
     /// and R^2 = 1.
     #[test]
     fn exact_data_are_recovered_with_r2_one() {
-        for (beta, t0, kappa, d) in [(0.951, 0.0004, 3.692, 1.0), (1.091, 0.805, 0.991, 0.5), (1.035, 0.18, 1.483, 0.6)] {
+        for (beta, t0, kappa, d) in [
+            (0.951, 0.0004, 3.692, 1.0),
+            (1.091, 0.805, 0.991, 0.5),
+            (1.035, 0.18, 1.483, 0.6),
+        ] {
             let f = fit(&exact(beta, t0, kappa, d, 50.0), d, 50.0).unwrap();
             assert!((f.beta.value / beta - 1.0).abs() < 1e-6, "{f:?}");
             assert!((f.t0.value / t0 - 1.0).abs() < 1e-4, "{f:?}");
@@ -316,7 +365,10 @@ mod tests {
         let mut stream = crate::rng::Stream::new(2019, 6, rep);
         exact(truth.0, truth.1, truth.2, d, n_crit)
             .into_iter()
-            .map(|p| Pair { items_per_minute: (p.items_per_minute + 0.5 * stream.normal()).max(0.0), ..p })
+            .map(|p| Pair {
+                items_per_minute: (p.items_per_minute + 0.5 * stream.normal()).max(0.0),
+                ..p
+            })
             .collect()
     }
 
@@ -346,24 +398,58 @@ mod tests {
         }
         for c in covered {
             let share = c as f64 / reps as f64;
-            assert!((0.90..=0.987).contains(&share), "coverage {covered:?} of {reps}");
+            assert!(
+                (0.90..=0.987).contains(&share),
+                "coverage {covered:?} of {reps}"
+            );
         }
     }
 
     #[test]
     fn a_straight_line_has_no_congestion_to_fit() {
-        let pairs: Vec<Pair> = (1..=10).map(|i| Pair { robots: i as f64, items_per_minute: 0.3 * i as f64 }).collect();
+        let pairs: Vec<Pair> = (1..=10)
+            .map(|i| Pair {
+                robots: i as f64,
+                items_per_minute: 0.3 * i as f64,
+            })
+            .collect();
         let e = fit(&pairs, 1.0, 100.0).unwrap_err();
-        assert!(matches!(e, FitError::NoCongestion | FitError::NotIdentifiable { .. }), "{e:?}");
+        assert!(
+            matches!(e, FitError::NoCongestion | FitError::NotIdentifiable { .. }),
+            "{e:?}"
+        );
     }
 
     #[test]
     fn too_few_or_flat_data_are_refused() {
         let few = exact(1.0, 0.1, 1.0, 1.0, 10.0)[..4].to_vec();
-        assert_eq!(fit(&few, 1.0, 10.0), Err(FitError::TooFewPoints { points: 4, distinct: 4 }));
-        let same = vec![Pair { robots: 3.0, items_per_minute: 1.0 }; 10];
-        assert_eq!(fit(&same, 1.0, 10.0), Err(FitError::TooFewPoints { points: 10, distinct: 1 }));
-        let flat: Vec<Pair> = (0..6).map(|i| Pair { robots: i as f64, items_per_minute: 2.0 }).collect();
+        assert_eq!(
+            fit(&few, 1.0, 10.0),
+            Err(FitError::TooFewPoints {
+                points: 4,
+                distinct: 4
+            })
+        );
+        let same = vec![
+            Pair {
+                robots: 3.0,
+                items_per_minute: 1.0
+            };
+            10
+        ];
+        assert_eq!(
+            fit(&same, 1.0, 10.0),
+            Err(FitError::TooFewPoints {
+                points: 10,
+                distinct: 1
+            })
+        );
+        let flat: Vec<Pair> = (0..6)
+            .map(|i| Pair {
+                robots: i as f64,
+                items_per_minute: 2.0,
+            })
+            .collect();
         assert_eq!(fit(&flat, 1.0, 10.0), Err(FitError::NoSpread));
     }
 }

@@ -53,14 +53,27 @@ pub fn csv(sources: &[Source; 2], grid: Grid, congestion: Congestion) -> String 
 
 /// The share of the grid with the largest R for a worker count, and that R (the first
 /// share on ties, so the answer does not depend on rounding noise between equal shares).
-pub fn best_share(sources: &[Source; 2], shares: usize, workers: f64, congestion: Congestion) -> (f64, f64) {
-    let grid = Grid { shares, max_workers: 0, step: 1 };
+pub fn best_share(
+    sources: &[Source; 2],
+    shares: usize,
+    workers: f64,
+    congestion: Congestion,
+) -> (f64, f64) {
+    let grid = Grid {
+        shares,
+        max_workers: 0,
+        step: 1,
+    };
     let at = |i: usize| {
         let x = grid.share(i);
         (x, yield_of(sources, x, workers, congestion))
     };
     (1..shares).map(at).fold(at(0), |best, (x, r)| {
-        if r > best.1 + 1e-12 * best.1.abs() { (x, r) } else { best }
+        if r > best.1 + 1e-12 * best.1.abs() {
+            (x, r)
+        } else {
+            best
+        }
     })
 }
 
@@ -76,7 +89,15 @@ mod tests {
     use super::*;
 
     fn source(id: u32, quality: f64, distance: f64) -> Source {
-        Source { id, quality, distance, beta: 1.0, t0: 0.5, kappa: 1.0, n_crit: 50.0 }
+        Source {
+            id,
+            quality,
+            distance,
+            beta: 1.0,
+            t0: 0.5,
+            kappa: 1.0,
+            n_crit: 50.0,
+        }
     }
 
     /// Without congestion R is linear in each source's robots, so every worker goes to
@@ -108,7 +129,11 @@ mod tests {
     #[test]
     fn the_csv_has_a_row_per_grid_point() {
         let s = [source(1, 1.0, 1.0), source(2, 1.0, 0.5)];
-        let grid = Grid { shares: 3, max_workers: 10, step: 5 };
+        let grid = Grid {
+            shares: 3,
+            max_workers: 10,
+            step: 5,
+        };
         let text = csv(&s, grid, Congestion::Off);
         assert_eq!(text.lines().count(), 1 + grid.points());
         assert_eq!(text.lines().nth(6), Some("1,5,5,0,5"));

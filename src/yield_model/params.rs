@@ -54,7 +54,10 @@ pub fn read_sources(t: &Table, fill: &Fill) -> Result<Vec<Source>, Vec<Diagnosti
         }
     }
     if errors.is_empty() && out.is_empty() {
-        errors.push(Diagnostic::error(MALFORMED, "the table has no sources").at(t.header_span(), "only a header"));
+        errors.push(
+            Diagnostic::error(MALFORMED, "the table has no sources")
+                .at(t.header_span(), "only a header"),
+        );
     }
     if errors.is_empty() {
         Ok(out.into_values().map(|(s, _)| s).collect())
@@ -63,13 +66,21 @@ pub fn read_sources(t: &Table, fill: &Fill) -> Result<Vec<Source>, Vec<Diagnosti
     }
 }
 
-fn source_row(t: &Table, row: &Row, cols: &[usize], fill: &Fill) -> Result<Source, Vec<Diagnostic>> {
+fn source_row(
+    t: &Table,
+    row: &Row,
+    cols: &[usize],
+    fill: &Fill,
+) -> Result<Source, Vec<Diagnostic>> {
     let mut errors = vec![];
     let cell = |i: usize| &row.cells[cols[i]];
     let id = match cell(0).text.parse::<u32>() {
         Ok(id) if id >= 1 => id,
         _ => {
-            errors.push(Diagnostic::error(INVALID, format!("`{}` is not a source id", cell(0).text)).at(cell(0).span, "column `source`"));
+            errors.push(
+                Diagnostic::error(INVALID, format!("`{}` is not a source id", cell(0).text))
+                    .at(cell(0).span, "column `source`"),
+            );
             0
         }
     };
@@ -77,7 +88,12 @@ fn source_row(t: &Table, row: &Row, cols: &[usize], fill: &Fill) -> Result<Sourc
         let v = match (cell, given) {
             (Some(c), _) => in_range(c, name, positive),
             (None, Some(v)) => Ok(v),
-            (None, None) => Err(t.missing(name, &format!("give `{name}` per source in the table or for all sources on the command line"))),
+            (None, None) => Err(t.missing(
+                name,
+                &format!(
+                    "give `{name}` per source in the table or for all sources on the command line"
+                ),
+            )),
         };
         v.unwrap_or_else(|e| {
             errors.push(e);
@@ -96,15 +112,27 @@ fn source_row(t: &Table, row: &Row, cols: &[usize], fill: &Fill) -> Result<Sourc
     };
     // A missing column is one problem, not one per row.
     errors.dedup();
-    if errors.is_empty() { Ok(s) } else { Err(errors) }
+    if errors.is_empty() {
+        Ok(s)
+    } else {
+        Err(errors)
+    }
 }
 
 /// A parameter: a number at least zero (above zero when `positive`).
 fn in_range(cell: &Cell, name: &str, positive: bool) -> Result<f64, Diagnostic> {
     let v = number(cell, name)?;
     if v < 0.0 || (positive && v == 0.0) {
-        let bound = if positive { "above zero" } else { "at least zero" };
-        return Err(Diagnostic::error(INVALID, format!("`{name}` must be {bound}, not {}", cell.text)).at(cell.span, format!("column `{name}`")));
+        let bound = if positive {
+            "above zero"
+        } else {
+            "at least zero"
+        };
+        return Err(Diagnostic::error(
+            INVALID,
+            format!("`{name}` must be {bound}, not {}", cell.text),
+        )
+        .at(cell.span, format!("column `{name}`")));
     }
     Ok(v)
 }
@@ -120,24 +148,62 @@ mod tests {
     #[test]
     fn missing_columns_come_from_the_command_line() {
         let fill = Fill {
-            n_crit: PerSource { all: Some(100.0), by_id: BTreeMap::from([(2, 80.0)]) },
-            quality: PerSource { all: Some(1.0), ..PerSource::default() },
+            n_crit: PerSource {
+                all: Some(100.0),
+                by_id: BTreeMap::from([(2, 80.0)]),
+            },
+            quality: PerSource {
+                all: Some(1.0),
+                ..PerSource::default()
+            },
         };
-        let s = read("source,distance_m,beta,t0_s,kappa\n2,0.5,1.091,0.805,0.991\n1,1,0.951,0.0004,3.692\n", &fill).unwrap();
-        assert_eq!((s[0].id, s[0].n_crit, s[1].n_crit, s[1].quality), (1, 100.0, 80.0, 1.0));
+        let s = read(
+            "source,distance_m,beta,t0_s,kappa\n2,0.5,1.091,0.805,0.991\n1,1,0.951,0.0004,3.692\n",
+            &fill,
+        )
+        .unwrap();
+        assert_eq!(
+            (s[0].id, s[0].n_crit, s[1].n_crit, s[1].quality),
+            (1, 100.0, 80.0, 1.0)
+        );
     }
 
     #[test]
     fn a_missing_value_is_one_error_and_bad_values_each_one() {
-        let e = read("source,distance_m,beta,t0_s,kappa,quality\n1,0,1,-1,1,1\n1,1,1,1,1,1\n", &Fill::default()).unwrap_err();
+        let e = read(
+            "source,distance_m,beta,t0_s,kappa,quality\n1,0,1,-1,1,1\n1,1,1,1,1,1\n",
+            &Fill::default(),
+        )
+        .unwrap_err();
         let msgs: Vec<_> = e.iter().map(|d| d.message.as_str()).collect();
-        assert_eq!(msgs, ["`distance_m` must be above zero, not 0", "`t0_s` must be at least zero, not -1", "no column `n_crit`", "no column `n_crit`"]);
+        assert_eq!(
+            msgs,
+            [
+                "`distance_m` must be above zero, not 0",
+                "`t0_s` must be at least zero, not -1",
+                "no column `n_crit`",
+                "no column `n_crit`"
+            ]
+        );
     }
 
     #[test]
     fn a_source_given_twice_is_an_error() {
-        let fill = Fill { n_crit: PerSource { all: Some(1.0), ..PerSource::default() }, quality: PerSource { all: Some(1.0), ..PerSource::default() } };
-        let e = read("source,distance_m,beta,t0_s,kappa\n1,1,1,1,1\n1,1,1,1,1\n", &fill).unwrap_err();
+        let fill = Fill {
+            n_crit: PerSource {
+                all: Some(1.0),
+                ..PerSource::default()
+            },
+            quality: PerSource {
+                all: Some(1.0),
+                ..PerSource::default()
+            },
+        };
+        let e = read(
+            "source,distance_m,beta,t0_s,kappa\n1,1,1,1,1\n1,1,1,1,1\n",
+            &fill,
+        )
+        .unwrap_err();
         assert_eq!(e[0].message, "source 1 is given twice");
     }
 }

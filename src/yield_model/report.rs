@@ -34,14 +34,15 @@ impl SourceFit {
 /// The fits as a text table, a row per source.
 pub fn fit_text(fits: &[SourceFit]) -> String {
     let mut out = String::from(
-        "source  d (m)  N_crit  beta               T_0 (s)            kappa              kappa/N_crit           R2_GoF  pairs  peak: robots, items/min\n",
+        "source  d (m)  N_crit  beta                 T_0 (s)                  kappa                kappa/N_crit             R2_GoF  pairs  peak: robots, items/min\n",
     );
     for s in fits {
         let f = &s.fit;
-        let peak = peak(&s.source()).map_or("none".into(), |(n, y)| format!("{}, {}", sig(n), sig(y)));
+        let peak =
+            peak(&s.source()).map_or("none".into(), |(n, y)| format!("{}, {}", sig(n), sig(y)));
         let _ = writeln!(
             out,
-            "{:<7} {:<6} {:<7} {:<18} {:<18} {:<18} {:<22} {:<7} {:<6} {peak}",
+            "{:<7} {:<6} {:<7} {:<20} {:<24} {:<20} {:<24} {:<7} {:<6} {peak}",
             s.id,
             sig(s.distance),
             sig(f.n_crit),
@@ -53,7 +54,9 @@ pub fn fit_text(fits: &[SourceFit]) -> String {
             f.points,
         );
     }
-    out.push_str("(± one standard error; N_crit is given, not fitted: only kappa/N_crit is identified)\n");
+    out.push_str(
+        "(± one standard error; N_crit is given, not fitted: only kappa/N_crit is identified)\n",
+    );
     out
 }
 
@@ -65,11 +68,26 @@ pub fn fit_csv(fits: &[SourceFit]) -> String {
     for s in fits {
         let f = &s.fit;
         let k = f.kappa_per_ncrit();
-        let (pn, py) = peak(&s.source()).map_or((String::new(), String::new()), |(n, y)| (n.to_string(), y.to_string()));
+        let (pn, py) = peak(&s.source()).map_or((String::new(), String::new()), |(n, y)| {
+            (n.to_string(), y.to_string())
+        });
         let _ = writeln!(
             out,
             "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{pn},{py}",
-            s.id, s.distance, f.n_crit, f.beta.value, f.beta.se, f.t0.value, f.t0.se, f.kappa.value, f.kappa.se, k.value, k.se, f.r2, f.points, f.sigma
+            s.id,
+            s.distance,
+            f.n_crit,
+            f.beta.value,
+            f.beta.se,
+            f.t0.value,
+            f.t0.se,
+            f.kappa.value,
+            f.kappa.se,
+            k.value,
+            k.se,
+            f.r2,
+            f.points,
+            f.sigma
         );
     }
     out
@@ -77,12 +95,23 @@ pub fn fit_csv(fits: &[SourceFit]) -> String {
 
 /// For each worker count, the best share on A_1 and its R, with and without the split the
 /// model prefers made visible (a text table).
-pub fn best_text(sources: &[Source; 2], shares: usize, workers: &[u32], congestion: Congestion) -> String {
+pub fn best_text(
+    sources: &[Source; 2],
+    shares: usize,
+    workers: &[u32],
+    congestion: Congestion,
+) -> String {
     let mut out = String::from("workers  best share on A_1  robots on A_1, A_2  R (1/m^2)\n");
     for &w in workers {
         let (x, r) = best_share(sources, shares, w as f64, congestion);
         let n1 = x * w as f64;
-        let _ = writeln!(out, "{w:<8} {:<17} {:<19} {}", sig(x), format!("{}, {}", sig(n1), sig(w as f64 - n1)), sig(r));
+        let _ = writeln!(
+            out,
+            "{w:<8} {:<17} {:<19} {}",
+            sig(x),
+            format!("{}, {}", sig(n1), sig(w as f64 - n1)),
+            sig(r)
+        );
     }
     out
 }

@@ -49,7 +49,13 @@ impl Source {
     /// Items per minute from this source with N robots on its trail (eq 6.5 divided by
     /// T2 - T1, with the foraging rate phi_j = v0 / (2 d~_j)).
     pub fn items_per_minute(&self, robots: f64) -> f64 {
-        items_per_minute(self.beta, self.t0, self.kappa / self.n_crit, self.distance, robots)
+        items_per_minute(
+            self.beta,
+            self.t0,
+            self.kappa / self.n_crit,
+            self.distance,
+            robots,
+        )
     }
 
     /// This source's term of the yield R (eq 6.4), in 1/m^2, with N robots on its trail.
@@ -96,7 +102,13 @@ pub fn congestion_delay(t0: f64, kappa_per_ncrit: f64, robots: f64) -> f64 {
 
 /// Items per minute of eq 6.5 for the given constants (the fit's model function):
 /// 60 beta N v0 / (2 [d + v0 T_C(N)]).
-pub fn items_per_minute(beta: f64, t0: f64, kappa_per_ncrit: f64, distance: f64, robots: f64) -> f64 {
+pub fn items_per_minute(
+    beta: f64,
+    t0: f64,
+    kappa_per_ncrit: f64,
+    distance: f64,
+    robots: f64,
+) -> f64 {
     let d = distance + KILOBOT_SPEED * congestion_delay(t0, kappa_per_ncrit, robots);
     60.0 * beta * robots * KILOBOT_SPEED / (2.0 * d)
 }

@@ -92,18 +92,23 @@ impl Table {
                 None => errors.push(self.missing(name, what)),
             }
         }
-        if errors.is_empty() { Ok(found) } else { Err(errors) }
+        if errors.is_empty() {
+            Ok(found)
+        } else {
+            Err(errors)
+        }
     }
 
-    /// The error for a missing column `name`.
+    /// The error for a missing column `name`: at the header name closest to it when one
+    /// is (a misspelling), at the whole header otherwise.
     pub fn missing(&self, name: &str, what: &str) -> Diagnostic {
         let names = self.header.iter().map(|c| c.text.as_str());
-        let hint = suggest(name, names)
-            .map(|s| format!("did you mean `{s}`? "))
-            .unwrap_or_default();
-        Diagnostic::error(MALFORMED, format!("no column `{name}`"))
-            .at(self.header_span(), "this header")
-            .help(format!("{hint}{what}"))
+        let error =
+            Diagnostic::error(MALFORMED, format!("no column `{name}`")).help(what.to_string());
+        match suggest(name, names).and_then(|s| self.column(&s)) {
+            Some(i) => error.at(self.header[i].span, format!("did you mean `{name}`?")),
+            None => error.at(self.header_span(), "this header"),
+        }
     }
 
     /// The span of the whole header row.
@@ -115,7 +120,11 @@ impl Table {
 
     /// The span of the whole file (for problems of the data as a whole).
     pub fn span(&self) -> Span {
-        let end = self.rows.last().map(|r| r.span).unwrap_or(self.header_span());
+        let end = self
+            .rows
+            .last()
+            .map(|r| r.span)
+            .unwrap_or(self.header_span());
         self.header_span().to(end)
     }
 }
@@ -180,11 +189,7 @@ fn past_comments(text: &str, mut start: usize) -> usize {
 /// agree cell for cell; should they not (a stray quote), every cell points at the row.
 fn row(file: FileId, text: &str, start: usize, record: &csv::StringRecord) -> Row {
     let ranges = cell_ranges(text, start);
-    let whole = Span::new(
-        file,
-        start,
-        ranges.last().map_or(start, |r| r.1).max(start),
-    );
+    let whole = Span::new(file, start, ranges.last().map_or(start, |r| r.1).max(start));
     let span_of = |i: usize| match ranges.get(i) {
         Some(&(a, b)) if ranges.len() == record.len() => Span::new(file, a, b),
         _ => whole,
@@ -232,7 +237,10 @@ fn trimmed(text: &str, a: usize, b: usize) -> (usize, usize) {
 }
 
 fn undecodable(file: FileId, text: &str, e: &csv::Error) -> Diagnostic {
-    let at = e.position().map_or(0, |p| p.byte() as usize).min(text.len());
+    let at = e
+        .position()
+        .map_or(0, |p| p.byte() as usize)
+        .min(text.len());
     Diagnostic::error(MALFORMED, format!("not a readable CSV file: {e}"))
         .at(Span::new(file, at, at), "here")
 }
@@ -243,7 +251,10 @@ fn too_long(file: FileId, text: &str, rows: &[Row]) -> Diagnostic {
         MALFORMED,
         format!("the file has more than {MAX_ROWS} data rows"),
     )
-    .at(Span::new(file, at, at.min(text.len())), "the first row beyond the limit")
+    .at(
+        Span::new(file, at, at.min(text.len())),
+        "the first row beyond the limit",
+    )
     .help("pool fewer runs, or average them before fitting")
 }
 
@@ -284,7 +295,8 @@ mod tests {
     fn a_missing_column_suggests_the_closest_name() {
         let t = parse("source,robots_on_trial\n").unwrap();
         let e = t.require(&["robots_on_trail"], "").unwrap_err();
-        assert!(e[0].help.as_ref().unwrap().contains("did you mean `robots_on_trial`"));
+        assert_eq!(e[0].labels[0].text, "did you mean `robots_on_trail`?");
+        assert_eq!(e[0].primary_span(), Some(t.header[1].span));
     }
 
     #[test]

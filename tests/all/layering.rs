@@ -9,6 +9,9 @@ use std::path::Path;
 /// own row only those listed before it (the foundation is ordered so).
 const LAYERS: &[&[&str]] = &[
     &["span", "units", "rng", "codes", "source", "diagnostic"],
+    // The yield model stands on the foundation alone: placing it here makes this test
+    // refuse any other import of it.
+    &["yield_model"],
     &["ast", "syntax", "stdlib", "loader"],
     &["ir"],
     &["check"],

@@ -22,3 +22,4 @@ mod snapshot;
 mod stdlib;
 mod thesis;
 mod validation;
+mod yield_model;
