@@ -274,7 +274,7 @@ mod tests {
     use super::*;
 
     fn read(text: &str) -> Result<Vec<SourceData>, Vec<Diagnostic>> {
-        let t = Table::parse(0, text).map_err(|e| e)?;
+        let t = Table::parse(0, text)?;
         read_pairs(
             &t,
             &SeriesLayout {
