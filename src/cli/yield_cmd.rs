@@ -169,7 +169,7 @@ fn map(a: MapArgs) -> Result<i32, String> {
         .collect();
     let mut shown = shown;
     shown.dedup();
-    print!("{}", report::best_text(&pair, a.shares, &shown, congestion));
+    print!("{}", report::best_text(&pair, grid, &shown, congestion));
     match &a.out {
         Some(_) => Ok(write_out(
             a.out.as_deref(),

@@ -77,6 +77,24 @@ pub fn best_share(
     })
 }
 
+/// The best allocation of a swarm of `size` robots: how many work (0, step, ... up to
+/// `size`; the others explore), the share of them on A_1, and R.
+pub fn best_allocation(
+    sources: &[Source; 2],
+    grid: Grid,
+    size: u32,
+    congestion: Congestion,
+) -> (u32, f64, f64) {
+    let mut best = (0, 0.0, 0.0);
+    for w in grid.workers().take_while(|w| *w <= size) {
+        let (x, r) = best_share(sources, grid.shares, w as f64, congestion);
+        if r > best.2 * (1.0 + 1e-12) {
+            best = (w, x, r);
+        }
+    }
+    best
+}
+
 /// A number as the CSV writes it: at most 6 decimals, no trailing zeros.
 fn cell(v: f64) -> String {
     let s = format!("{v:.6}");
@@ -124,6 +142,29 @@ mod tests {
         assert_eq!(x, 0.5);
         let one_side = yield_of(&equal, 1.0, 500.0, Congestion::On);
         assert!(r > one_side, "{r} vs {one_side}");
+    }
+
+    /// Without congestion R grows with every worker, so the best swarm puts all to work;
+    /// with it, a large swarm keeps some robots off the trails.
+    #[test]
+    fn the_best_allocation_of_a_large_congested_swarm_leaves_robots_idle() {
+        let s = [source(1, 1.0, 1.0), source(2, 1.0, 0.5)];
+        let grid = Grid {
+            shares: 101,
+            max_workers: 2000,
+            step: 1,
+        };
+        assert_eq!(best_allocation(&s, grid, 300, Congestion::Off).0, 300);
+        let (w, _, r) = best_allocation(&s, grid, 2000, Congestion::On);
+        assert!(w < 2000, "{w}");
+        assert!(
+            r >= yield_of(
+                &s,
+                best_share(&s, 101, 2000.0, Congestion::On).0,
+                2000.0,
+                Congestion::On
+            )
+        );
     }
 
     #[test]

@@ -3,7 +3,7 @@
 //! map's best shares per worker count.
 
 use super::fit::{Estimate, Fit};
-use super::map::best_share;
+use super::map::{Grid, best_allocation, best_share};
 use super::source::{Congestion, Source, peak};
 use std::fmt::Write as _;
 
@@ -93,26 +93,27 @@ pub fn fit_csv(fits: &[SourceFit]) -> String {
     out
 }
 
-/// For each worker count, the best share on A_1 and its R, with and without the split the
-/// model prefers made visible (a text table).
+/// For each of `counts`: the best share on A_1 when that many robots work, and the best
+/// allocation of a swarm of that size (how many of them work, and their share): a text
+/// table.
 pub fn best_text(
     sources: &[Source; 2],
-    shares: usize,
-    workers: &[u32],
+    grid: Grid,
+    counts: &[u32],
     congestion: Congestion,
 ) -> String {
-    let mut out = String::from("workers  best share on A_1  robots on A_1, A_2  R (1/m^2)\n");
-    for &w in workers {
-        let (x, r) = best_share(sources, shares, w as f64, congestion);
-        let n1 = x * w as f64;
-        let _ = writeln!(
-            out,
-            "{w:<8} {:<17} {:<19} {}",
-            sig(x),
-            format!("{}, {}", sig(n1), sig(w as f64 - n1)),
-            sig(r)
-        );
+    let mut out = String::from(
+        "S        all S working: share on A_1, R     best allocation of S: workers, share on A_1, R\n",
+    );
+    for &size in counts {
+        let (x, r) = best_share(sources, grid.shares, size as f64, congestion);
+        let (w, bx, br) = best_allocation(sources, grid, size, congestion);
+        let all = format!("{}, {}", sig(x), sig(r));
+        let _ = writeln!(out, "{size:<8} {all:<34} {w}, {}, {}", sig(bx), sig(br));
     }
+    out.push_str(
+        "(R in 1/m^2; shares on the --shares grid, worker counts on the --workers-step grid)\n",
+    );
     out
 }
 

@@ -112,7 +112,7 @@ fn fit_recovers_known_parameters_and_map_reads_its_output() {
     ]);
     assert_eq!(code, 0, "{err}");
     assert!(
-        stdout.lines().nth(1).unwrap().starts_with("50       0 "),
+        stdout.lines().nth(1).unwrap().starts_with("50       0, "),
         "{stdout}"
     );
     let (code, _, err) = swarm(&[
@@ -194,12 +194,20 @@ fn map_prints_the_best_allocations_and_writes_the_grid() {
         "500",
         "--no-congestion",
     ]);
-    assert!(
-        free.lines()
-            .skip(1)
-            .all(|l| l.split_whitespace().nth(1) == Some("0")),
-        "{free}"
-    );
+    let rows: Vec<&str> = free
+        .lines()
+        .skip(1)
+        .filter(|l| !l.starts_with('('))
+        .collect();
+    assert_eq!(rows.len(), 4, "{free}");
+    for row in rows {
+        let size = row.split_whitespace().next().unwrap();
+        assert!(
+            row.contains(&format!("{size}, 0, ")),
+            "all of S on A_2: {row}"
+        );
+        assert_eq!(row.split_whitespace().nth(1), Some("0,"), "{row}");
+    }
     let out = temp("map.csv");
     let _ = std::fs::remove_file(&out);
     let (code, _, err) = swarm(&[
