@@ -10,7 +10,7 @@
 
 use super::data::Pair;
 use super::source::{KILOBOT_SPEED, congestion_delay};
-use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt};
+use levenberg_marquardt::{LeastSquaresProblem, LevenbergMarquardt, TerminationReason};
 use nalgebra::{Dyn, OMatrix, OVector, U3, Vector3, storage::Owned};
 
 /// Items per minute per robot of ideal shuttling at unit distance: 60 v0 / 2.
@@ -77,7 +77,7 @@ impl FitError {
     pub fn message(&self) -> String {
         match self {
             FitError::TooFewPoints { points, distinct } => format!(
-                "{points} pairs at {distinct} different robot counts: the fit needs at least {MIN_POINTS} pairs at {MIN_DISTINCT} counts"
+                "too few pairs ({points}, at {distinct} robot count(s)): the fit needs at least {MIN_POINTS} pairs at {MIN_DISTINCT} different counts"
             ),
             FitError::NoSpread => "every pair has the same items per minute".into(),
             FitError::NoCongestion => {
@@ -119,9 +119,20 @@ pub fn fit(pairs: &[Pair], distance: f64, n_crit: f64) -> Result<Fit, FitError> 
     };
     let (done, report) = LevenbergMarquardt::new().minimize(problem);
     if !report.termination.was_successful() {
-        return Err(FitError::NoConvergence(format!("{:?}", report.termination)));
+        return Err(FitError::NoConvergence(why(&report.termination)));
     }
     summarise(&done)
+}
+
+/// Why the minimiser stopped, for users.
+fn why(t: &TerminationReason) -> String {
+    match t {
+        TerminationReason::LostPatience => "it stopped at its limit of evaluations".into(),
+        TerminationReason::Numerical(_) | TerminationReason::User(_) => {
+            "the model overflowed (exp(kappa N / N_crit) beyond floating point)".into()
+        }
+        other => format!("{other:?}"),
+    }
 }
 
 fn enough(pairs: &[Pair]) -> Result<(), FitError> {
@@ -402,6 +413,34 @@ mod tests {
                 (0.90..=0.987).contains(&share),
                 "coverage {covered:?} of {reps}"
             );
+        }
+    }
+
+    /// Arbitrary data (random counts, rates and distances, zeros, huge and tiny N_crit)
+    /// give a fit with finite values and standard errors or an error: never a panic,
+    /// never a NaN.
+    #[test]
+    fn arbitrary_data_fit_or_fail_cleanly() {
+        for rep in 0..300 {
+            let mut s = crate::rng::Stream::new(7, 6, rep);
+            let n = 5 + (s.uniform() * 40.0) as usize;
+            let scale = 10f64.powf(s.uniform() * 12.0 - 4.0);
+            let pairs: Vec<Pair> = (0..n)
+                .map(|_| Pair {
+                    robots: (s.uniform() * 300.0).floor(),
+                    items_per_minute: s.uniform() * scale,
+                })
+                .collect();
+            let n_crit = 10f64.powf(s.uniform() * 20.0 - 10.0);
+            if let Ok(f) = fit(&pairs, 0.01 + s.uniform() * 2.0, n_crit) {
+                for e in [f.beta, f.t0, f.kappa] {
+                    assert!(
+                        e.value.is_finite() && e.se.is_finite() && e.se >= 0.0,
+                        "{f:?}"
+                    );
+                }
+                assert!(f.r2.is_finite() && f.r2 <= 1.0, "{f:?}");
+            }
         }
     }
 

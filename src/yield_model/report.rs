@@ -122,10 +122,14 @@ fn pm(e: Estimate) -> String {
     format!("{} ± {}", sig(e.value), sig(e.se))
 }
 
-/// A number to 4 significant digits, without trailing zeros (0.0004, 1.035, 213.4).
+/// A number to 4 significant digits, without trailing zeros (0.0004, 1.035, 213.4), in
+/// scientific notation outside [1e-4, 1e6).
 pub fn sig(v: f64) -> String {
     if v == 0.0 || !v.is_finite() {
         return format!("{v}");
+    }
+    if !(1e-4..1e6).contains(&v.abs()) {
+        return format!("{v:.3e}");
     }
     let digits = (3 - v.abs().log10().floor() as i32).clamp(0, 12) as usize;
     let s = format!("{v:.digits$}");
@@ -147,5 +151,7 @@ mod tests {
         assert_eq!(sig(213.449), "213.4");
         assert_eq!(sig(12345.6), "12346");
         assert_eq!(sig(0.5), "0.5");
+        assert_eq!(sig(1e300), "1.000e300");
+        assert_eq!(sig(-0.0000323), "-3.230e-5");
     }
 }
