@@ -136,21 +136,7 @@ fn map(a: MapArgs) -> Result<i32, String> {
         quality: per_source(&a.quality, "--quality")?,
     };
     positive(&fill.n_crit.by_id, fill.n_crit.all, "--ncrit")?;
-    let grid = Grid {
-        shares: a.shares,
-        max_workers: a.swarm_size_max,
-        step: a.workers_step,
-    };
-    if a.shares < 2 || a.workers_step == 0 {
-        return Err("--shares must be at least 2 and --workers-step at least 1".into());
-    }
-    if grid.points() > map::MAX_POINTS {
-        return Err(format!(
-            "the map would have {} points, more than {}: raise --workers-step or lower --shares",
-            grid.points(),
-            map::MAX_POINTS
-        ));
-    }
+    let grid = grid(&a)?;
     check_out(a.out.as_deref(), a.force)?;
     let mut sources = SourceMap::default();
     let pair = match crate::yield_model::map_sources(&mut sources, &a.params, &fill) {
@@ -162,21 +148,42 @@ fn map(a: MapArgs) -> Result<i32, String> {
     } else {
         Congestion::On
     };
-    let shown: Vec<u32> = [50, 100, 200, 500]
-        .into_iter()
-        .filter(|w| *w <= a.swarm_size_max)
-        .chain([a.swarm_size_max])
-        .collect();
-    let mut shown = shown;
-    shown.dedup();
-    print!("{}", report::best_text(&pair, grid, &shown, congestion));
-    match &a.out {
-        Some(_) => Ok(write_out(
-            a.out.as_deref(),
-            &map::csv(&pair, grid, congestion),
-        )),
-        None => Ok(EXIT_OK),
+    let sizes = shown_sizes(a.swarm_size_max);
+    print!("{}", report::best_text(&pair, grid, &sizes, congestion));
+    Ok(write_out(
+        a.out.as_deref(),
+        &map::csv(&pair, grid, congestion),
+    ))
+}
+
+/// The map's grid, bounded.
+fn grid(a: &MapArgs) -> Result<Grid, String> {
+    if a.shares < 2 || a.workers_step == 0 {
+        return Err("--shares must be at least 2 and --workers-step at least 1".into());
     }
+    let grid = Grid {
+        shares: a.shares,
+        max_workers: a.swarm_size_max,
+        step: a.workers_step,
+    };
+    if grid.points() > map::MAX_POINTS {
+        return Err(format!(
+            "the map would have {} points, more than {}: raise --workers-step or lower --shares",
+            grid.points(),
+            map::MAX_POINTS
+        ));
+    }
+    Ok(grid)
+}
+
+/// The thesis's swarm sizes up to the largest, and the largest.
+fn shown_sizes(largest: u32) -> Vec<u32> {
+    let mut sizes: Vec<u32> = [50, 100, 200, 500]
+        .into_iter()
+        .filter(|s| *s < largest)
+        .collect();
+    sizes.push(largest);
+    sizes
 }
 
 fn failed(sources: &SourceMap, e: &mut Vec<crate::diagnostic::Diagnostic>) -> i32 {

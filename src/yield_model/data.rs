@@ -234,39 +234,77 @@ fn run_pair(
     layout: &SeriesLayout,
 ) -> Result<Pair, Diagnostic> {
     let (t1, t2) = layout.window;
-    let mut at = (None, None);
-    let (mut robots, mut samples) = (0.0, 0usize);
+    let scan = scan_window(t, rows, time, f, layout.window)?;
+    let first = t.rows[rows[0]].span;
+    match (scan.at_t1, scan.at_t2) {
+        (Some(a), Some(b)) if b >= a => Ok(Pair {
+            robots: scan.robots / scan.samples as f64,
+            items_per_minute: (b - a) / ((t2 - t1) / 60.0),
+        }),
+        (Some(_), Some(_)) => Err(decreasing(&t.header[f.items].text, first)),
+        (None, _) => Err(no_sample("T1", t1, first)),
+        (Some(_), None) => Err(no_sample("T2", t2, first)),
+    }
+}
+
+/// What one run's samples in [T1, T2] hold for one source.
+#[derive(Default)]
+struct Scan {
+    at_t1: Option<f64>,
+    at_t2: Option<f64>,
+    robots: f64,
+    samples: usize,
+}
+
+/// Times match the window's ends within a microsecond (written times are decimals).
+const SAME_TIME: f64 = 1e-6;
+
+fn scan_window(
+    t: &Table,
+    rows: &[usize],
+    time: usize,
+    f: &Family,
+    (t1, t2): (f64, f64),
+) -> Result<Scan, Diagnostic> {
+    let mut scan = Scan::default();
     for &i in rows {
         let cells = &t.rows[i].cells;
         let s = number(&cells[time], "time")?;
-        if s < t1 - 1e-6 || s > t2 + 1e-6 {
+        if s < t1 - SAME_TIME || s > t2 + SAME_TIME {
             continue;
         }
-        robots += count(&cells[f.robots], &t.header[f.robots].text)?;
-        samples += 1;
+        scan.robots += count(&cells[f.robots], &t.header[f.robots].text)?;
+        scan.samples += 1;
         let items = || count(&cells[f.items], &t.header[f.items].text);
-        if (s - t1).abs() <= 1e-6 {
-            at.0 = Some(items()?);
+        if (s - t1).abs() <= SAME_TIME {
+            scan.at_t1 = Some(items()?);
         }
-        if (s - t2).abs() <= 1e-6 {
-            at.1 = Some(items()?);
+        if (s - t2).abs() <= SAME_TIME {
+            scan.at_t2 = Some(items()?);
         }
     }
-    match at {
-        (Some(a), Some(b)) if b >= a => Ok(Pair {
-            robots: robots / samples as f64,
-            items_per_minute: (b - a) / ((t2 - t1) / 60.0),
-        }),
-        (Some(_), Some(_)) => Err(Diagnostic::error(INVALID, format!("`{}` falls between T1 and T2 in this run", t.header[f.items].text))
-            .at(t.rows[rows[0]].span, "the run's first row")
-            .help("collected items are cumulative counts: they never decrease")),
-        (a, _) => Err(Diagnostic::error(INVALID, format!(
-            "this run has no sample at {}",
-            if a.is_none() { format!("T1 = {} s", format_number(t1)) } else { format!("T2 = {} s", format_number(t2)) }
-        ))
-        .at(t.rows[rows[0]].span, "the run's first row")
-        .help("sample the run every minute (or at least at both times), or set the window with --window")),
-    }
+    Ok(scan)
+}
+
+fn decreasing(column: &str, first: Span) -> Diagnostic {
+    Diagnostic::error(
+        INVALID,
+        format!("`{column}` falls between T1 and T2 in this run"),
+    )
+    .at(first, "the run's first row")
+    .help("collected items are cumulative counts: they never decrease")
+}
+
+fn no_sample(which: &str, at: f64, first: Span) -> Diagnostic {
+    let at = format_number(at);
+    Diagnostic::error(
+        INVALID,
+        format!("this run has no sample at {which} = {at} s"),
+    )
+    .at(first, "the run's first row")
+    .help(
+        "sample the run every minute (or at least at both times), or set the window with --window",
+    )
 }
 
 #[cfg(test)]

@@ -236,52 +236,45 @@ fn finite<M: nalgebra::Dim, N: nalgebra::Dim, S: nalgebra::storage::Storage<f64,
 /// Estimates, standard errors and R^2 at the optimum.
 fn summarise(p: &Problem) -> Result<Fit, FitError> {
     let m = p.pairs.len();
-    let jacobian = p
-        .jacobian()
-        .ok_or(FitError::NoConvergence("overflow at the optimum".into()))?;
-    let svd = jacobian.svd(false, true);
-    let (largest, smallest) = (svd.singular_values.max(), svd.singular_values.min());
-    let condition = largest / smallest;
-    if !condition.is_finite() || condition > MAX_CONDITION {
-        return Err(FitError::NotIdentifiable { condition });
-    }
     let sse = p.sse();
     let sigma2 = sse / (m - 3) as f64;
-    let v_t = svd.v_t.expect("requested V^T");
-    // (J^T J)^-1 = V S^-2 V^T; its diagonal is sum_k V_ik^2 / s_k^2.
-    let var = |i: usize| -> f64 {
-        (0..3)
-            .map(|k| (v_t[(k, i)] / svd.singular_values[k]).powi(2))
-            .sum::<f64>()
-            * sigma2
-    };
-    let mean = p.pairs.iter().map(|q| q.items_per_minute).sum::<f64>() / m as f64;
-    let sst: f64 = p
-        .pairs
-        .iter()
-        .map(|q| (q.items_per_minute - mean).powi(2))
-        .sum();
+    let var = theta_variances(p, sigma2)?;
+    let estimate = |value: f64, se: f64| Estimate { value, se };
     let (t0, kappa) = (p.t0(), p.kappa());
     Ok(Fit {
-        beta: Estimate {
-            value: p.beta(),
-            se: var(0).sqrt(),
-        },
+        beta: estimate(p.beta(), var[0].sqrt()),
         // Standard errors of ln T_0 and ln kappa, carried to T_0 and kappa by their
         // derivatives (exact for the linearised covariance).
-        t0: Estimate {
-            value: t0,
-            se: t0 * var(1).sqrt(),
-        },
-        kappa: Estimate {
-            value: kappa,
-            se: kappa * var(2).sqrt(),
-        },
+        t0: estimate(t0, t0 * var[1].sqrt()),
+        kappa: estimate(kappa, kappa * var[2].sqrt()),
         n_crit: p.n_crit,
-        r2: 1.0 - sse / sst,
+        r2: 1.0 - sse / total_sum_of_squares(p.pairs),
         points: m,
         sigma: sigma2.sqrt(),
     })
+}
+
+/// The diagonal of sigma^2 (J^T J)^-1 in theta, from the SVD J = U S V^T: (J^T J)^-1 =
+/// V S^-2 V^T, so entry i is sigma^2 sum_k V_ik^2 / s_k^2. A J too ill-conditioned to
+/// trust that inverse means the parameters are not identifiable.
+fn theta_variances(p: &Problem, sigma2: f64) -> Result<[f64; 3], FitError> {
+    let overflow = || FitError::NoConvergence("the model overflowed at the optimum".into());
+    let svd = p.jacobian().ok_or_else(overflow)?.svd(false, true);
+    let s = &svd.singular_values;
+    let condition = s.max() / s.min();
+    if !condition.is_finite() || condition > MAX_CONDITION {
+        return Err(FitError::NotIdentifiable { condition });
+    }
+    let v_t = svd.v_t.as_ref().ok_or_else(overflow)?;
+    Ok([0, 1, 2].map(|i| sigma2 * (0..3).map(|k| (v_t[(k, i)] / s[k]).powi(2)).sum::<f64>()))
+}
+
+fn total_sum_of_squares(pairs: &[Pair]) -> f64 {
+    let mean = pairs.iter().map(|q| q.items_per_minute).sum::<f64>() / pairs.len() as f64;
+    pairs
+        .iter()
+        .map(|q| (q.items_per_minute - mean).powi(2))
+        .sum()
 }
 
 /// A start in theta from the profile over kappa: for each kappa on a grid, the best beta
