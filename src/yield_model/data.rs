@@ -122,7 +122,7 @@ fn finish(
 }
 
 /// A source id: a whole number from 1.
-fn source_id(cell: &Cell) -> Result<u32, Diagnostic> {
+pub(super) fn source_id(cell: &Cell) -> Result<u32, Diagnostic> {
     match cell.text.parse::<u32>() {
         Ok(id) if id >= 1 => Ok(id),
         _ => Err(

@@ -2,6 +2,7 @@
 //! `source`, `distance_m`, `beta`, `t0_s`, `kappa`, and optionally `n_crit` and `quality`
 //! (given on the command line otherwise). `swarm yield fit --out` writes this layout.
 
+use super::data::source_id;
 use super::source::Source;
 use super::table::{Cell, Row, Table, number};
 use super::{INVALID, MALFORMED};
@@ -74,16 +75,10 @@ fn source_row(
 ) -> Result<Source, Vec<Diagnostic>> {
     let mut errors = vec![];
     let cell = |i: usize| &row.cells[cols[i]];
-    let id = match cell(0).text.parse::<u32>() {
-        Ok(id) if id >= 1 => id,
-        _ => {
-            errors.push(
-                Diagnostic::error(INVALID, format!("`{}` is not a source id", cell(0).text))
-                    .at(cell(0).span, "column `source`"),
-            );
-            0
-        }
-    };
+    let id = source_id(cell(0)).unwrap_or_else(|e| {
+        errors.push(e);
+        0
+    });
     let mut value = |cell: Option<&Cell>, name: &str, given: Option<f64>, positive: bool| -> f64 {
         let v = match (cell, given) {
             (Some(c), _) => in_range(c, name, positive),
@@ -110,8 +105,6 @@ fn source_row(
         n_crit: value(optional("n_crit"), "n_crit", fill.n_crit.get(id), true),
         quality: value(optional("quality"), "quality", fill.quality.get(id), false),
     };
-    // A missing column is one problem, not one per row.
-    errors.dedup();
     if errors.is_empty() {
         Ok(s)
     } else {
