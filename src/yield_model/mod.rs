@@ -11,7 +11,8 @@
 //! - [`map`]: R over the (rho/rho_w, rho_w S) grid, and the best share per worker count;
 //! - [`report`]: the fit's and the map's text and CSV.
 //!
-//! May import: the foundation only (`span`, `source`, `diagnostic`, `units`).
+//! May import: the foundation only (it uses `span`, `source` and `diagnostic`);
+//! `tests/all/layering.rs` holds it to that.
 
 pub mod data;
 pub mod fit;
