@@ -13,6 +13,7 @@ mod run;
 mod slurm;
 mod snapshot;
 mod test;
+mod yield_cmd;
 
 use clap::{Parser, Subcommand};
 
@@ -51,6 +52,8 @@ pub enum Command {
     Plot(plot::PlotArgs),
     /// Write an animated HTML page of one tracked run of an output folder
     Replay(replay::ReplayArgs),
+    /// The yield model of chapter 6 (eqs 6.4-6.6): fit it to data, map the yield
+    Yield(yield_cmd::YieldArgs),
 }
 
 pub const EXIT_OK: i32 = 0;
@@ -70,6 +73,7 @@ pub fn execute(args: Args) -> i32 {
         Command::Graph(a) => graph::execute(a),
         Command::Plot(a) => plot::execute(a),
         Command::Replay(a) => replay::execute(a),
+        Command::Yield(a) => yield_cmd::execute(a),
     }
 }
 

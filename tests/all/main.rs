@@ -28,3 +28,4 @@ mod stdlib;
 mod thesis;
 mod tools;
 mod validation;
+mod yield_model;
