@@ -43,6 +43,7 @@ pub mod span;
 pub mod units;
 // Front end.
 pub mod ast;
+pub mod fmt;
 pub mod loader;
 pub mod stdlib;
 pub mod syntax;
@@ -57,3 +58,4 @@ pub mod lower;
 pub mod cli;
 pub mod experiment;
 pub mod lint;
+pub mod lsp;

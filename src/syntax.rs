@@ -9,6 +9,8 @@ use crate::units::{self, Dim};
 use pest::Parser;
 use pest::iterators::Pair;
 
+pub mod cst;
+
 #[derive(pest_derive::Parser)]
 #[grammar = "../grammar/swarm.pest"]
 struct SwarmParser;

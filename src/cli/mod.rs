@@ -4,7 +4,9 @@
 //! May import: every layer; holds no simulation logic.
 
 mod check;
+mod fmt;
 mod lint;
+mod lsp;
 mod run;
 mod snapshot;
 mod test;
@@ -26,6 +28,11 @@ pub struct Args {
 pub enum Command {
     /// Check a scenario for errors (names, types, units, indices)
     Check(check::CheckArgs),
+    /// Format scenario files in the canonical layout (`--check` to only list them, `-` for
+    /// standard input)
+    Fmt(fmt::FmtArgs),
+    /// Run the language server (Language Server Protocol over standard input and output)
+    Lsp(lsp::LspArgs),
     /// Check and lint scenarios: errors and warnings, with stable rule codes
     Lint(lint::LintArgs),
     /// Run the experiment a scenario declares and print a summary
@@ -45,6 +52,8 @@ pub const EXIT_USAGE: i32 = 2;
 pub fn execute(args: Args) -> i32 {
     match args.command {
         Command::Check(a) => check::execute(a),
+        Command::Fmt(a) => fmt::execute(a),
+        Command::Lsp(a) => lsp::execute(a),
         Command::Lint(a) => lint::execute(a),
         Command::Run(a) => run::execute(a),
         Command::Test(a) => test::execute(a),

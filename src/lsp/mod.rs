@@ -1,0 +1,4 @@
+//! placeholder
+pub fn serve_stdio() -> Result<(), String> {
+    Ok(())
+}
