@@ -20,8 +20,11 @@ pub struct Grammar {
     pub atomic: BTreeSet<String>,
     /// Of those, the compound-atomic ones (`${...}`): one token that still has inner pairs.
     pub compound: BTreeSet<String>,
-    /// Literal words of the grammar (`param`, `reaction`, `every`, ...): its keywords.
+    /// Literal words of the grammar (`param`, `reaction`, `every`, ...): its keywords
+    /// (the words of non-atomic rules and of the rule `keyword`; not a number's `e`).
     pub words: BTreeSet<String>,
+    /// Each rule's literal strings, in source order.
+    pub literals: std::collections::BTreeMap<String, Vec<String>>,
     /// Literal punctuation (`->`, `..`, `+-`, `{`, ...), longest first.
     pub punctuation: Vec<String>,
     /// Rules whose `{ ... }` holds a comma-separated list (`with { a = 1, b = 2 }`), as
@@ -48,6 +51,7 @@ fn read_grammar(text: &str) -> Grammar {
         words: BTreeSet::new(),
         punctuation: vec![],
         lists: BTreeSet::new(),
+        literals: Default::default(),
     };
     for rule in &rules {
         match rule.ty {
@@ -71,7 +75,11 @@ fn read_grammar(text: &str) -> Grammar {
         if braces_hold_a_list(&literals) {
             g.lists.insert(rule.name.clone());
         }
-        literals.into_iter().for_each(|s| add_literal(&mut g, s));
+        let keywords = rule.name == "keyword" || !g.atomic.contains(&rule.name);
+        for l in &literals {
+            add_literal(&mut g, l.clone(), keywords);
+        }
+        g.literals.insert(rule.name.clone(), literals);
     }
     g.punctuation.sort_by(|a, b| b.len().cmp(&a.len()).then(a.cmp(b)));
     g.punctuation.dedup();
@@ -92,9 +100,11 @@ fn braces_hold_a_list(literals: &[String]) -> bool {
     false
 }
 
-fn add_literal(g: &mut Grammar, s: String) {
+fn add_literal(g: &mut Grammar, s: String, keywords: bool) {
     if s.chars().all(is_word_char) && s.chars().next().is_some_and(|c| c.is_alphabetic()) {
-        g.words.insert(s);
+        if keywords {
+            g.words.insert(s);
+        }
     } else if !s.is_empty() && !s.chars().any(|c| c.is_whitespace() || is_word_char(c)) {
         g.punctuation.push(s);
     }
@@ -317,6 +327,8 @@ mod tests {
         assert!(g.atomic.contains("ident") && g.compound.contains("quantity"));
         assert!(!g.atomic.contains("reaction"));
         assert!(g.words.contains("reaction") && g.words.contains("behaviour"));
+        assert!(!g.words.contains("e") && g.words.contains("t"), "not a number's exponent");
+        assert!(g.literals["unit_word"].contains(&"ticks".to_string()));
         assert!(g.punctuation.contains(&"->".to_string()));
         assert!(g.lists.contains("overrides") && g.lists.contains("settings_block"));
         assert!(!g.lists.contains("experiment") && !g.lists.contains("behaviour"));

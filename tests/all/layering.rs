@@ -9,7 +9,7 @@ use std::path::Path;
 /// own row only those listed before it (the foundation is ordered so).
 const LAYERS: &[&[&str]] = &[
     &["span", "units", "rng", "codes", "source", "diagnostic"],
-    &["ast", "syntax", "stdlib", "loader"],
+    &["ast", "syntax", "stdlib", "loader", "fmt"],
     &["ir"],
     &["check"],
     &["lower"],
@@ -17,6 +17,7 @@ const LAYERS: &[&[&str]] = &[
     &["backend"],
     &["experiment"],
     &["lint"],
+    &["lsp"],
     &["cli"],
 ];
 

@@ -8,17 +8,17 @@ use std::panic::{AssertUnwindSafe, catch_unwind};
 use std::path::{Path, PathBuf};
 
 /// A small deterministic generator (SplitMix64) so failures reproduce.
-struct Gen(u64);
+pub(crate) struct Gen(pub(crate) u64);
 
 impl Gen {
-    fn next(&mut self) -> u64 {
+    pub(crate) fn next(&mut self) -> u64 {
         self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
         let mut z = self.0;
         z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
         z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
         z ^ (z >> 31)
     }
-    fn below(&mut self, n: usize) -> usize {
+    pub(crate) fn below(&mut self, n: usize) -> usize {
         (self.next() % n.max(1) as u64) as usize
     }
 }
@@ -74,7 +74,7 @@ const PIECES: &[&str] = &[
     "0 ->",
 ];
 
-fn mutate(text: &str, g: &mut Gen) -> String {
+pub(crate) fn mutate(text: &str, g: &mut Gen) -> String {
     let chars: Vec<char> = text.chars().collect();
     let p = g.below(chars.len() + 1);
     let head: String = chars[..p].iter().collect();
@@ -119,7 +119,7 @@ fn exercise(path: &Path, text: String) {
     let _ = swarmlang::diagnostic::render(&loaded.sources, &linted, false);
 }
 
-fn corpus() -> Vec<PathBuf> {
+pub(crate) fn corpus() -> Vec<PathBuf> {
     let mut files = Vec::new();
     for dir in [
         "scenarios/ch4",
