@@ -20,6 +20,10 @@
 //!    the prepared sweep.
 //! 8. [`cli`]: the `swarm` commands, which only call the stages above.
 //!
+//! Beside the pipeline, for editors: [`fmt`] (`swarm fmt`, the canonical layout over the
+//! concrete tree [`syntax::cst`]) and [`lsp`] (`swarm lsp`, the language server over the
+//! checker and the linter).
+//!
 //! Layers import only downwards (foundation, front end, [`ir`], check, lower, agents,
 //! backend, experiment, lint, cli); `tests/all/layering.rs` enforces it and
 //! `docs/architecture.md` is the map.

@@ -348,3 +348,4 @@ mod tests {
         assert_eq!(param.text(text), "param a = 5 s");
     }
 }
+

@@ -6,6 +6,7 @@ mod common;
 mod cli;
 mod determinism;
 mod diagnostics;
+mod editors;
 mod expect;
 mod fmt;
 mod golden;
