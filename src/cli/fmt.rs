@@ -41,7 +41,9 @@ fn stdin(check: bool) -> i32 {
     }
     match formatted(Path::new("<stdin>"), &text) {
         Some(out) if check => {
-            if out == text { EXIT_OK } else {
+            if out == text {
+                EXIT_OK
+            } else {
                 println!("<stdin>");
                 EXIT_FAILURE
             }
@@ -87,7 +89,11 @@ fn formatted(file: &Path, text: &str) -> Option<String> {
         Ok(out) => Some(out),
         Err(FmtError::Syntax(diagnostics)) => {
             let mut sources = SourceMap::default();
-            sources.add(file.display().to_string(), file.to_path_buf(), text.to_string());
+            sources.add(
+                file.display().to_string(),
+                file.to_path_buf(),
+                text.to_string(),
+            );
             report(&sources, &diagnostics);
             None
         }

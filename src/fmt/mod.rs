@@ -14,7 +14,7 @@
 //! - blank lines between entries are kept (at most one); comments stay where they are, a
 //!   comment after code is separated from it by two spaces (nothing is aligned);
 //! - a line wider than [`WIDTH`] columns is wrapped, continuation lines indented four spaces
-//!   more (see [`layout`] for the rule).
+//!   more (the rule is documented in `fmt/layout.rs` and the README).
 //!
 //! A construct the rules above do not name (one added to the grammar later) is formatted by
 //! the same generic rules. Front end: may import the foundation and `syntax`.
@@ -123,17 +123,31 @@ mod tests {
             "{head}  transition recruit_long[i in 1..3, j in 1..3 where j != i]: C[j] -> U on message from C[i] rate kappa_long_name * 2\n}}\n"
         );
         let out = fmt(&long);
-        assert!(out.contains("where j != i]: C[j] -> U on message from C[i]\n      rate kappa_long_name * 2\n"), "{out}");
+        assert!(
+            out.contains(
+                "where j != i]: C[j] -> U on message from C[i]\n      rate kappa_long_name * 2\n"
+            ),
+            "{out}"
+        );
         assert!(out.lines().all(|l| l.len() <= WIDTH));
         assert_eq!(fmt(&out), out);
     }
 
     #[test]
     fn long_expressions_break_at_the_shallowest_operator() {
-        let text = format!("let a = {}\n", vec!["(long_name_x + 1)"; 12].join(" * "));
+        let text = format!("let a = {}\n", ["(long_name_x + 1)"; 12].join(" * "));
         let out = fmt(&text);
-        assert!(out.lines().count() > 1 && out.lines().all(|l| l.len() <= WIDTH), "{out}");
-        assert!(out.lines().nth(1).unwrap().starts_with("    * (long_name_x"), "{out}");
+        assert!(
+            out.lines().count() > 1 && out.lines().all(|l| l.len() <= WIDTH),
+            "{out}"
+        );
+        assert!(
+            out.lines()
+                .nth(1)
+                .unwrap()
+                .starts_with("    * (long_name_x"),
+            "{out}"
+        );
         assert_eq!(fmt(&out), out);
     }
 

@@ -55,7 +55,9 @@ impl Printer {
             }
             El::Entry => {}
             El::Wrap(p) => self.wrap = Some(*p),
-            El::Open(mode, tok) => self.open(*mode, tok, matches!(els.get(i + 1), Some(El::Close(_)))),
+            El::Open(mode, tok) => {
+                self.open(*mode, tok, matches!(els.get(i + 1), Some(El::Close(_))))
+            }
             El::Close(tok) => self.close(tok),
             El::Tok(t) if t.class == Class::Comment => self.comment(t, mid_entry(els, i)),
             El::Tok(t) => self.push(t.clone()),
@@ -136,7 +138,11 @@ impl Printer {
         if self.line.is_empty() {
             return;
         }
-        let lines = wrap(&self.line, self.line_indent, self.entry_indent + CONTINUATION);
+        let lines = wrap(
+            &self.line,
+            self.line_indent,
+            self.entry_indent + CONTINUATION,
+        );
         for (indent, text) in lines {
             self.write_line(indent, &text);
         }
@@ -194,7 +200,11 @@ fn width(pieces: &[Piece]) -> usize {
         .iter()
         .enumerate()
         .map(|(i, p)| {
-            let sep = if i == 0 { 0 } else { separator(&pieces[i - 1].tok, &p.tok).len() };
+            let sep = if i == 0 {
+                0
+            } else {
+                separator(&pieces[i - 1].tok, &p.tok).len()
+            };
             sep + p.tok.text.chars().count()
         })
         .sum()
@@ -267,7 +277,9 @@ fn fill(pieces: &[Piece], indent: usize, continuation: usize, lines: &mut Vec<(u
 }
 
 fn fill_break(pieces: &[Piece], indent: usize) -> Option<usize> {
-    let points: Vec<usize> = (1..pieces.len()).filter(|&k| can_break_before(pieces, k)).collect();
+    let points: Vec<usize> = (1..pieces.len())
+        .filter(|&k| can_break_before(pieces, k))
+        .collect();
     let fitting = points
         .iter()
         .copied()
@@ -281,7 +293,8 @@ fn can_break_before(pieces: &[Piece], k: usize) -> bool {
     if t.class == Class::Comment {
         return false;
     }
-    let binary = t.rule.starts_with("op_") && !matches!(t.rule.as_str(), "op_neg" | "op_not" | "op_pow");
+    let binary =
+        t.rule.starts_with("op_") && !matches!(t.rule.as_str(), "op_neg" | "op_not" | "op_pow");
     let keyword = t.class == Class::Keyword;
     binary
         || keyword

@@ -24,7 +24,11 @@ pub fn analyse(path: &Path, text: &str) -> Analysis {
     let run = std::panic::catch_unwind(|| analyse_unguarded(path, text));
     run.unwrap_or_else(|_| {
         let mut sources = SourceMap::default();
-        sources.add(path.display().to_string(), path.to_path_buf(), text.to_string());
+        sources.add(
+            path.display().to_string(),
+            path.to_path_buf(),
+            text.to_string(),
+        );
         Analysis {
             trees: vec![cst::parse_tree(0, text).ok()],
             imported_at: vec![None],

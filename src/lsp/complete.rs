@@ -12,24 +12,58 @@ pub const BLOCKS: &[(&str, &[&str])] = &[
     (
         "file",
         &[
-            "import", "param", "let", "fn", "size", "species", "reaction", "at", "behaviour",
-            "experiment", "allow",
+            "import",
+            "param",
+            "let",
+            "fn",
+            "size",
+            "species",
+            "reaction",
+            "at",
+            "behaviour",
+            "experiment",
+            "allow",
         ],
     ),
     ("behaviour", &["states", "transition", "robot"]),
     (
         "robot_block",
         &[
-            "update", "broadcast", "probability", "estimate", "memory", "after", "share",
-            "combine", "reestimate", "listen", "led",
+            "update",
+            "broadcast",
+            "probability",
+            "estimate",
+            "memory",
+            "after",
+            "share",
+            "combine",
+            "reestimate",
+            "listen",
+            "led",
         ],
     ),
     (
         "experiment",
         &[
-            "backend", "replicates", "seed", "sweep", "stop", "outcome", "observe", "sample",
-            "arena", "robots", "place", "motion", "site", "track", "wall", "rotate", "at",
-            "times", "expect",
+            "backend",
+            "replicates",
+            "seed",
+            "sweep",
+            "stop",
+            "outcome",
+            "observe",
+            "sample",
+            "arena",
+            "robots",
+            "place",
+            "motion",
+            "site",
+            "track",
+            "wall",
+            "rotate",
+            "at",
+            "times",
+            "expect",
         ],
     ),
     ("motion_machine", &["when"]),
@@ -38,20 +72,28 @@ pub const BLOCKS: &[(&str, &[&str])] = &[
 /// Completion items at `offset` of the root document.
 pub fn complete(a: &Analysis, offset: usize) -> Vec<CompletionItem> {
     let text = a.text(0);
-    let line_start = text[..offset.min(text.len())].rfind('\n').map_or(0, |i| i + 1);
+    let line_start = text[..offset.min(text.len())]
+        .rfind('\n')
+        .map_or(0, |i| i + 1);
     let before = text.get(line_start..offset).unwrap_or("");
     let word_start = before.trim_end_matches(|c: char| c.is_alphanumeric() || "_/.".contains(c));
     if word_start.trim_end().ends_with("import") {
         return modules();
     }
     if word_start.ends_with(|c: char| c.is_ascii_digit() || c == ' ')
-        && word_start.trim_end().ends_with(|c: char| c.is_ascii_digit())
+        && word_start
+            .trim_end()
+            .ends_with(|c: char| c.is_ascii_digit())
     {
         return units();
     }
     let mut items = names(a, offset);
     items.extend(keywords(a, offset));
-    items.extend(docs::BUILTINS.iter().map(|(name, doc)| item(name, CompletionItemKind::FUNCTION, doc)));
+    items.extend(
+        docs::BUILTINS
+            .iter()
+            .map(|(name, doc)| item(name, CompletionItemKind::FUNCTION, doc)),
+    );
     items
 }
 
@@ -75,7 +117,9 @@ fn modules() -> Vec<CompletionItem> {
 }
 
 fn units() -> Vec<CompletionItem> {
-    let words = ["s", "ms", "min", "h", "ticks", "steps", "m", "cm", "mm", "/s", "/min", "/h"];
+    let words = [
+        "s", "ms", "min", "h", "ticks", "steps", "m", "cm", "mm", "/s", "/min", "/h",
+    ];
     words
         .iter()
         .map(|u| item(u, CompletionItemKind::UNIT, "unit"))
@@ -129,7 +173,13 @@ fn keywords(a: &Analysis, offset: usize) -> Vec<CompletionItem> {
     };
     words
         .iter()
-        .map(|w| item(w, CompletionItemKind::KEYWORD, docs::keyword(w).unwrap_or("keyword")))
+        .map(|w| {
+            item(
+                w,
+                CompletionItemKind::KEYWORD,
+                docs::keyword(w).unwrap_or("keyword"),
+            )
+        })
         .collect()
 }
 
@@ -157,7 +207,10 @@ pub fn enclosing_block(text: &str, offset: usize) -> Option<&'static str> {
         return Some("file");
     };
     let line_start = before[..brace].rfind('\n').map_or(0, |i| i + 1);
-    let first = before[line_start..brace].split_whitespace().next().unwrap_or("");
+    let first = before[line_start..brace]
+        .split_whitespace()
+        .next()
+        .unwrap_or("");
     match first {
         "behaviour" => Some("behaviour"),
         "robot" => Some("robot_block"),
@@ -176,7 +229,10 @@ mod tests {
     fn block_keywords_are_words_of_the_grammar() {
         for (block, words) in BLOCKS {
             for w in *words {
-                assert!(grammar().words.contains(*w), "`{w}` ({block}) is not in the grammar");
+                assert!(
+                    grammar().words.contains(*w),
+                    "`{w}` ({block}) is not in the grammar"
+                );
             }
         }
     }
@@ -189,7 +245,10 @@ mod block_tests {
     #[test]
     fn the_block_is_read_from_unbalanced_text() {
         let text = "behaviour b {\n  robot {\n    upd\n  }\n  tr";
-        assert_eq!(enclosing_block(text, text.find("upd").unwrap()), Some("robot_block"));
+        assert_eq!(
+            enclosing_block(text, text.find("upd").unwrap()),
+            Some("robot_block")
+        );
         assert_eq!(enclosing_block(text, text.len()), Some("behaviour"));
         assert_eq!(enclosing_block("import m with { a", 16), None);
         assert_eq!(enclosing_block("param a = 1 # {\n", 17), Some("file"));

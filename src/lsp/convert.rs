@@ -36,7 +36,9 @@ impl<'t> LineIndex<'t> {
         let Some(&start) = self.starts.get(p.line as usize) else {
             return self.text.len();
         };
-        let line_end = self.text[start..].find('\n').map_or(self.text.len(), |e| start + e);
+        let line_end = self.text[start..]
+            .find('\n')
+            .map_or(self.text.len(), |e| start + e);
         let mut units = 0;
         for (i, c) in self.text[start..line_end].char_indices() {
             if units >= p.character as usize {
@@ -104,7 +106,9 @@ fn percent_decode(s: &str) -> String {
     let mut out = Vec::with_capacity(bytes.len());
     let mut i = 0;
     while i < bytes.len() {
-        let hex = bytes.get(i + 1..i + 3).and_then(|h| std::str::from_utf8(h).ok());
+        let hex = bytes
+            .get(i + 1..i + 3)
+            .and_then(|h| std::str::from_utf8(h).ok());
         match (bytes[i], hex.and_then(|h| u8::from_str_radix(h, 16).ok())) {
             (b'%', Some(v)) => {
                 out.push(v);

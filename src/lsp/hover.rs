@@ -59,11 +59,22 @@ fn parameter(a: &Analysis, name: &str) -> String {
         return String::new();
     };
     let mut md = format!("\n\nunit: {}", p.dim);
-    md.push_str(&format!("\n\ndefault: `{}`", a.sources.slice(p.default.span)));
+    md.push_str(&format!(
+        "\n\ndefault: `{}`",
+        a.sources.slice(p.default.span)
+    ));
     if let Some(o) = &p.import_override {
-        md.push_str(&format!("\n\nset by its import: `{}`", a.sources.slice(o.span)));
+        md.push_str(&format!(
+            "\n\nset by its import: `{}`",
+            a.sources.slice(o.span)
+        ));
     }
-    for sweep in model.experiment.sweeps.iter().filter(|s| s.name.node == name) {
+    for sweep in model
+        .experiment
+        .sweeps
+        .iter()
+        .filter(|s| s.name.node == name)
+    {
         md.push_str(&format!("\n\nswept: `{}`", a.sources.slice(sweep.span)));
     }
     md
@@ -105,7 +116,11 @@ fn module(a: &Analysis, node: &Node) -> Option<String> {
         .take_while(|l| l.starts_with('#'))
         .map(|l| l.trim_start_matches('#').trim())
         .collect();
-    Some(format!("module `{}`\n\n{}", a.sources.file(file).name, header.join(" ")))
+    Some(format!(
+        "module `{}`\n\n{}",
+        a.sources.file(file).name,
+        header.join(" ")
+    ))
 }
 
 fn keyword_at(node: &Node, text: &str, offset: usize) -> Option<(String, usize, usize)> {

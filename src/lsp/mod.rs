@@ -1,6 +1,6 @@
 //! `swarm lsp`: a Language Server Protocol server over stdio (on `lsp-server` and
 //! `lsp-types`, as rust-analyzer). Each open document is analysed as `swarm lint` would
-//! ([`analysis`]) on open and on every change, and its diagnostics published; hover,
+//! (`lsp/analysis.rs`) on open and on every change, and its diagnostics published; hover,
 //! definition, references, completion, document symbols and formatting (through
 //! [`crate::fmt`]) read that analysis. A request that fails, even by a panic, gets an error
 //! response: the server keeps running.
@@ -63,7 +63,9 @@ pub fn serve(connection: &Connection) -> Result<(), Error> {
                 if connection.handle_shutdown(&req)? {
                     return Ok(());
                 }
-                connection.sender.send(Message::Response(server.request(req)))?;
+                connection
+                    .sender
+                    .send(Message::Response(server.request(req)))?;
             }
             Message::Notification(n) => {
                 for out in server.notification(n) {
@@ -180,7 +182,10 @@ impl Server {
         ))
     }
 
-    fn at(&self, p: &TextDocumentPositionParams) -> Result<(&Document, usize), (ErrorCode, String)> {
+    fn at(
+        &self,
+        p: &TextDocumentPositionParams,
+    ) -> Result<(&Document, usize), (ErrorCode, String)> {
         let doc = self.document(&p.text_document.uri)?;
         Ok((doc, LineIndex::new(&doc.text).offset(p.position)))
     }
@@ -188,13 +193,15 @@ impl Server {
     fn hover(&self, p: &TextDocumentPositionParams) -> Result<Option<Hover>, (ErrorCode, String)> {
         let (doc, offset) = self.at(p)?;
         let index = LineIndex::new(&doc.text);
-        Ok(hover::hover(&doc.analysis, 0, offset).map(|(md, s, e)| Hover {
-            contents: HoverContents::Markup(MarkupContent {
-                kind: MarkupKind::Markdown,
-                value: md,
+        Ok(
+            hover::hover(&doc.analysis, 0, offset).map(|(md, s, e)| Hover {
+                contents: HoverContents::Markup(MarkupContent {
+                    kind: MarkupKind::Markdown,
+                    value: md,
+                }),
+                range: Some(index.range(s, e)),
             }),
-            range: Some(index.range(s, e)),
-        }))
+        )
     }
 
     fn definition(
@@ -277,7 +284,9 @@ fn parse<T: serde::de::DeserializeOwned>(params: Value) -> Result<T, (ErrorCode,
     serde_json::from_value(params).map_err(|e| (ErrorCode::InvalidParams, e.to_string()))
 }
 
-fn reply<T: serde::Serialize>(r: Result<T, (ErrorCode, String)>) -> Result<Value, (ErrorCode, String)> {
+fn reply<T: serde::Serialize>(
+    r: Result<T, (ErrorCode, String)>,
+) -> Result<Value, (ErrorCode, String)> {
     let value = r?;
     serde_json::to_value(value).map_err(|e| (ErrorCode::InternalError, e.to_string()))
 }
@@ -298,7 +307,8 @@ fn imported_module_at(a: &Analysis, offset: usize) -> Option<usize> {
     if node.rule != "module_path" {
         return None;
     }
-    (0..a.imported_at.len()).find(|&f| a.imported_at[f].is_some_and(|s| s.file == 0 && s.start == node.start))
+    (0..a.imported_at.len())
+        .find(|&f| a.imported_at[f].is_some_and(|s| s.file == 0 && s.start == node.start))
 }
 
 /// A range of a loaded file as a protocol location (the document keeps its own URI).

@@ -96,7 +96,10 @@ pub fn resolve(a: &Analysis, defs: &[Def], file: FileId, path: &[&Node]) -> Opti
     if let Some((s, e)) = local_binding(a.text(file), path, name) {
         return Some(Target::Local(file, s, e));
     }
-    defs.iter().find(|d| d.name == name).cloned().map(Target::Global)
+    defs.iter()
+        .find(|d| d.name == name)
+        .cloned()
+        .map(Target::Global)
 }
 
 /// The enclosing index binder or function parameter named `name`.

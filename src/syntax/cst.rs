@@ -81,7 +81,8 @@ fn read_grammar(text: &str) -> Grammar {
         }
         g.literals.insert(rule.name.clone(), literals);
     }
-    g.punctuation.sort_by(|a, b| b.len().cmp(&a.len()).then(a.cmp(b)));
+    g.punctuation
+        .sort_by(|a, b| b.len().cmp(&a.len()).then(a.cmp(b)));
     g.punctuation.dedup();
     g
 }
@@ -297,7 +298,10 @@ impl Node {
     pub fn path_at(&self, offset: usize) -> Vec<&Node> {
         let mut path = vec![self];
         let mut at = self;
-        while let Some(n) = at.nodes().find(|n| n.start <= offset && offset < n.end.max(n.start + 1)) {
+        while let Some(n) = at
+            .nodes()
+            .find(|n| n.start <= offset && offset < n.end.max(n.start + 1))
+        {
             path.push(n);
             at = n;
         }
@@ -327,7 +331,10 @@ mod tests {
         assert!(g.atomic.contains("ident") && g.compound.contains("quantity"));
         assert!(!g.atomic.contains("reaction"));
         assert!(g.words.contains("reaction") && g.words.contains("behaviour"));
-        assert!(!g.words.contains("e") && g.words.contains("t"), "not a number's exponent");
+        assert!(
+            !g.words.contains("e") && g.words.contains("t"),
+            "not a number's exponent"
+        );
         assert!(g.literals["unit_word"].contains(&"ticks".to_string()));
         assert!(g.punctuation.contains(&"->".to_string()));
         assert!(g.lists.contains("overrides") && g.lists.contains("settings_block"));
@@ -348,4 +355,3 @@ mod tests {
         assert_eq!(param.text(text), "param a = 5 s");
     }
 }
-

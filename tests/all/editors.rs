@@ -15,7 +15,9 @@ fn textmate() -> Value {
 /// The words of a `\b(a|b|c)\b`-style pattern.
 fn words_of(pattern: &str) -> BTreeSet<String> {
     let open = pattern.find('(').map_or(0, |i| i + 1);
-    let close = pattern[open..].find(')').map_or(pattern.len(), |i| open + i);
+    let close = pattern[open..]
+        .find(')')
+        .map_or(pattern.len(), |i| open + i);
     pattern[open..close]
         .split('|')
         .map(|w| w.trim_start_matches("?:").to_string())
@@ -44,8 +46,14 @@ fn the_textmate_grammar_has_every_keyword_of_the_pest_grammar() {
     highlighted.insert("import".into()); // its own rule, with the module path
     let missing: Vec<_> = keywords.difference(&highlighted).collect();
     let stale: Vec<_> = highlighted.difference(&keywords).collect();
-    assert!(missing.is_empty(), "keywords missing from the TextMate grammar: {missing:?}");
-    assert!(stale.is_empty(), "TextMate keywords the grammar no longer has: {stale:?}");
+    assert!(
+        missing.is_empty(),
+        "keywords missing from the TextMate grammar: {missing:?}"
+    );
+    assert!(
+        stale.is_empty(),
+        "TextMate keywords the grammar no longer has: {stale:?}"
+    );
 }
 
 #[test]
@@ -53,10 +61,18 @@ fn the_textmate_grammar_has_every_unit_and_builtin() {
     let tm = textmate();
     let quantity = tm["repository"]["quantity"]["match"].as_str().unwrap();
     for unit in &grammar().literals["unit_word"] {
-        assert!(quantity.contains(&format!("|{unit}|")) || quantity.contains(&format!("(?:{unit}|")) || quantity.contains(&format!("|{unit})")), "unit {unit}");
+        assert!(
+            quantity.contains(&format!("|{unit}|"))
+                || quantity.contains(&format!("(?:{unit}|"))
+                || quantity.contains(&format!("|{unit})")),
+            "unit {unit}"
+        );
     }
     let builtins = rule_words(&tm, "builtin");
     for (name, _) in swarmlang::ir::builtin::NAMES {
-        assert!(builtins.contains(*name), "builtin {name} is not highlighted");
+        assert!(
+            builtins.contains(*name),
+            "builtin {name} is not highlighted"
+        );
     }
 }

@@ -52,11 +52,16 @@ fn formatting_is_idempotent_and_keeps_the_tree_and_comments() {
         let Some(before) = ast_without_spans(&text) else {
             continue; // a fixture of syntax errors
         };
-        let once = swarmlang::fmt::format(&text)
-            .unwrap_or_else(|e| panic!("{}: {e:?}", path.display()));
+        let once =
+            swarmlang::fmt::format(&text).unwrap_or_else(|e| panic!("{}: {e:?}", path.display()));
         let twice = swarmlang::fmt::format(&once).unwrap();
         assert_eq!(once, twice, "{}: not idempotent", path.display());
-        assert_eq!(ast_without_spans(&once).as_ref(), Some(&before), "{}", path.display());
+        assert_eq!(
+            ast_without_spans(&once).as_ref(),
+            Some(&before),
+            "{}",
+            path.display()
+        );
         let comments = |t: &str| cst::parse_tree(0, t).unwrap().comments(t).join("\n");
         assert_eq!(comments(&once), comments(&text), "{}", path.display());
         assert_eq!(once.matches('#').count(), text.matches('#').count());
@@ -74,7 +79,11 @@ fn shipped_scenarios_and_stdlib_are_formatted() {
         }
         let text = std::fs::read_to_string(&path).unwrap();
         let out = swarmlang::fmt::format(&text).unwrap();
-        assert!(out == text, "{} is not formatted: run `swarm fmt` on it", rel.display());
+        assert!(
+            out == text,
+            "{} is not formatted: run `swarm fmt` on it",
+            rel.display()
+        );
     }
 }
 
@@ -104,10 +113,19 @@ fn swarm_fmt(args: &[&str], stdin: &str) -> (i32, String, String) {
         .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    child.stdin.take().unwrap().write_all(stdin.as_bytes()).unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(stdin.as_bytes())
+        .unwrap();
     let out = child.wait_with_output().unwrap();
     let text = |b: Vec<u8>| String::from_utf8(b).unwrap();
-    (out.status.code().unwrap(), text(out.stdout), text(out.stderr))
+    (
+        out.status.code().unwrap(),
+        text(out.stdout),
+        text(out.stderr),
+    )
 }
 
 #[test]
@@ -126,7 +144,11 @@ fn the_command_formats_stdin_checks_and_rewrites_files() {
     let (code, out, _) = swarm_fmt(&["--check", f], "");
     assert_eq!(code, 1);
     assert!(out.contains("a.swarm"));
-    assert_eq!(std::fs::read_to_string(&file).unwrap(), "param  a=1\n", "--check changes nothing");
+    assert_eq!(
+        std::fs::read_to_string(&file).unwrap(),
+        "param  a=1\n",
+        "--check changes nothing"
+    );
     assert_eq!(swarm_fmt(&[f], "").0, 0);
     assert_eq!(std::fs::read_to_string(&file).unwrap(), "param a = 1\n");
     assert_eq!(swarm_fmt(&["--check", f], "").0, 0);

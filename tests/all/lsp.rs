@@ -43,7 +43,10 @@ impl Client {
         let mut length = 0;
         loop {
             let mut line = String::new();
-            assert!(self.stdout.read_line(&mut line).unwrap() > 0, "the server closed");
+            assert!(
+                self.stdout.read_line(&mut line).unwrap() > 0,
+                "the server closed"
+            );
             let line = line.trim_end();
             if line.is_empty() {
                 break;
@@ -76,7 +79,11 @@ impl Client {
     }
 
     fn notification(&mut self, method: &str) -> Value {
-        if let Some(i) = self.notifications.iter().position(|n| n["method"] == method) {
+        if let Some(i) = self
+            .notifications
+            .iter()
+            .position(|n| n["method"] == method)
+        {
             return self.notifications.remove(i);
         }
         loop {
@@ -129,7 +136,10 @@ fn an_editor_session_over_stdio() {
     let uri = format!("file://{}", file.display());
     let mut c = Client::start(&dir.join("cache"));
 
-    let init = c.request("initialize", json!({"processId": null, "rootUri": null, "capabilities": {}}));
+    let init = c.request(
+        "initialize",
+        json!({"processId": null, "rootUri": null, "capabilities": {}}),
+    );
     c.notify("initialized", json!({}));
     snapshot("lsp_initialize", &init["capabilities"], &dir);
 
@@ -138,36 +148,72 @@ fn an_editor_session_over_stdio() {
     let published = c.notification("textDocument/publishDiagnostics");
     let diagnostics = &published["params"]["diagnostics"];
     let start = position_of(SCENARIO, "quorm");
-    let first = diagnostics.as_array().unwrap().iter().find(|d| d["code"] == "SW001").unwrap();
+    let first = diagnostics
+        .as_array()
+        .unwrap()
+        .iter()
+        .find(|d| d["code"] == "SW001")
+        .unwrap();
     assert_eq!(first["range"]["start"], start);
-    assert_eq!(first["range"]["end"]["character"], start["character"].as_u64().unwrap() + 5);
+    assert_eq!(
+        first["range"]["end"]["character"],
+        start["character"].as_u64().unwrap() + 5
+    );
     snapshot("lsp_diagnostics", diagnostics, &dir);
 
     let at = |needle: &str| json!({"textDocument": {"uri": uri}, "position": position_of(SCENARIO, needle)});
     let hover = c.request("textDocument/hover", at("quorum in"));
     snapshot("lsp_hover_parameter", &hover, &dir);
     let hover = c.request("textDocument/hover", at("argmax"));
-    assert!(hover["contents"]["value"].as_str().unwrap().contains("largest element"));
+    assert!(
+        hover["contents"]["value"]
+            .as_str()
+            .unwrap()
+            .contains("largest element")
+    );
 
     // `C` is a species of the imported module: the definition opens the cached copy.
     let def = c.request("textDocument/definition", at("C) >= quorm"));
-    let target = def["uri"].as_str().unwrap().strip_prefix("file://").unwrap().to_string();
-    assert!(target.ends_with("swarmlang/stdlib/decision/cdci.swarm"), "{def}");
+    let target = def["uri"]
+        .as_str()
+        .unwrap()
+        .strip_prefix("file://")
+        .unwrap()
+        .to_string();
+    assert!(
+        target.ends_with("swarmlang/stdlib/decision/cdci.swarm"),
+        "{def}"
+    );
     let module = std::fs::read_to_string(&target).unwrap();
-    assert_eq!(module, swarmlang::stdlib::embedded("decision/cdci.swarm").unwrap());
-    let line = module.lines().nth(def["range"]["start"]["line"].as_u64().unwrap() as usize).unwrap();
+    assert_eq!(
+        module,
+        swarmlang::stdlib::embedded("decision/cdci.swarm").unwrap()
+    );
+    let line = module
+        .lines()
+        .nth(def["range"]["start"]["line"].as_u64().unwrap() as usize)
+        .unwrap();
     assert!(line.starts_with("species C["), "{line}");
     snapshot("lsp_definition", &def, &dir);
 
     let completion = c.request("textDocument/completion", at("replicates"));
-    let mut labels: Vec<String> = completion.as_array().unwrap().iter()
+    let mut labels: Vec<String> = completion
+        .as_array()
+        .unwrap()
+        .iter()
         .map(|i| i["label"].as_str().unwrap().to_string())
         .collect();
     labels.sort();
     for expected in ["quorum", "kappa", "sweep", "seed", "argmax", "discover"] {
-        assert!(labels.iter().any(|l| l == expected), "{expected} missing from {labels:?}");
+        assert!(
+            labels.iter().any(|l| l == expected),
+            "{expected} missing from {labels:?}"
+        );
     }
-    assert!(!labels.iter().any(|l| l == "transition"), "a behaviour keyword in an experiment");
+    assert!(
+        !labels.iter().any(|l| l == "transition"),
+        "a behaviour keyword in an experiment"
+    );
     snapshot("lsp_completion", &json!(labels), &dir);
 
     assert_eq!(c.request("shutdown", json!(null)), json!(null));
@@ -178,15 +224,22 @@ fn an_editor_session_over_stdio() {
 
 /// Requests the robustness test sends after each edit.
 fn requests_at(uri: &str, line: u32, character: u32) -> Vec<(&'static str, Value)> {
-    let pos = json!({"textDocument": {"uri": uri}, "position": {"line": line, "character": character}});
+    let pos =
+        json!({"textDocument": {"uri": uri}, "position": {"line": line, "character": character}});
     let doc = json!({"textDocument": {"uri": uri}});
     vec![
         ("textDocument/hover", pos.clone()),
         ("textDocument/definition", pos.clone()),
-        ("textDocument/references", json!({"textDocument": {"uri": uri}, "position": pos["position"], "context": {"includeDeclaration": true}})),
+        (
+            "textDocument/references",
+            json!({"textDocument": {"uri": uri}, "position": pos["position"], "context": {"includeDeclaration": true}}),
+        ),
         ("textDocument/completion", pos),
         ("textDocument/documentSymbol", doc.clone()),
-        ("textDocument/formatting", json!({"textDocument": {"uri": uri}, "options": {"tabSize": 2, "insertSpaces": true}})),
+        (
+            "textDocument/formatting",
+            json!({"textDocument": {"uri": uri}, "options": {"tabSize": 2, "insertSpaces": true}}),
+        ),
     ]
 }
 
@@ -194,12 +247,17 @@ fn requests_at(uri: &str, line: u32, character: u32) -> Vec<(&'static str, Value
 fn malformed_edits_never_stop_the_server() {
     use lsp_server::{Connection, Message, Notification, Request, RequestId};
     let (server, client) = Connection::memory();
-    let thread = std::thread::spawn(move || swarmlang::lsp::serve(&server).map_err(|e| e.to_string()));
+    let thread =
+        std::thread::spawn(move || swarmlang::lsp::serve(&server).map_err(|e| e.to_string()));
     let send = |m: Message| client.sender.send(m).unwrap();
     let mut id = 0;
     let mut ask = |method: &str, params: Value| -> lsp_server::Response {
         id += 1;
-        send(Message::Request(Request::new(RequestId::from(id), method.into(), params)));
+        send(Message::Request(Request::new(
+            RequestId::from(id),
+            method.into(),
+            params,
+        )));
         loop {
             match client.receiver.recv().unwrap() {
                 Message::Response(r) => return r,
@@ -209,7 +267,10 @@ fn malformed_edits_never_stop_the_server() {
     };
     let init = ask("initialize", json!({"capabilities": {}}));
     assert!(init.response_result.is_ok());
-    send(Message::Notification(Notification::new("initialized".into(), json!({}))));
+    send(Message::Notification(Notification::new(
+        "initialized".into(),
+        json!({}),
+    )));
     let mut g = crate::robustness::Gen(2026);
     let mut answered = 0;
     for path in crate::robustness::corpus().into_iter().step_by(3) {
@@ -217,21 +278,33 @@ fn malformed_edits_never_stop_the_server() {
         let text = std::fs::read_to_string(&path).unwrap();
         for version in 0..6 {
             let mutated = crate::robustness::mutate(&text, &mut g);
-            let doc = json!({"uri": uri, "languageId": "swarm", "version": version, "text": mutated});
-            send(Message::Notification(Notification::new("textDocument/didOpen".into(), json!({"textDocument": doc}))));
+            let doc =
+                json!({"uri": uri, "languageId": "swarm", "version": version, "text": mutated});
+            send(Message::Notification(Notification::new(
+                "textDocument/didOpen".into(),
+                json!({"textDocument": doc}),
+            )));
             let lines = mutated.lines().count().max(1) as u64;
             let line = (g.next() % lines) as u32;
             let character = (g.next() % 60) as u32;
             for (method, params) in requests_at(&uri, line, character) {
                 let r = ask(method, params);
-                assert!(r.response_result.is_ok(), "{method} on {}: {:?}", path.display(), r.response_result);
+                assert!(
+                    r.response_result.is_ok(),
+                    "{method} on {}: {:?}",
+                    path.display(),
+                    r.response_result
+                );
                 answered += 1;
             }
         }
     }
     assert!(answered > 100);
     assert!(ask("shutdown", json!(null)).response_result.is_ok());
-    send(Message::Notification(Notification::new("exit".into(), json!(null))));
+    send(Message::Notification(Notification::new(
+        "exit".into(),
+        json!(null),
+    )));
     drop(client);
     thread.join().unwrap().unwrap();
 }
