@@ -152,6 +152,14 @@ mod tests {
     }
 
     #[test]
+    fn windows_line_ends_become_unix_ones() {
+        assert_eq!(
+            fmt("param a = 1 # x\r\n\r\n\r\nparam b = 2\r\n"),
+            "param a = 1  # x\n\nparam b = 2\n"
+        );
+    }
+
+    #[test]
     fn syntax_errors_are_diagnostics() {
         assert!(matches!(format("param = 1"), Err(FmtError::Syntax(_))));
     }

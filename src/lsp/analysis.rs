@@ -1,5 +1,8 @@
 //! One open document analysed as `swarm lint` would: loaded with its imports, checked and
 //! linted, plus the parse tree of every loaded file (for names, hovers and completion).
+//! Linting prepares every condition of the sweep, which can take most of a second for a
+//! thesis-sized sweep, so it is a second step ([`Analysis::lint`]): the server publishes
+//! the checker's diagnostics at once and the full list when no newer edit is waiting.
 
 use crate::check::Checked;
 use crate::diagnostic::Diagnostic;
@@ -16,6 +19,8 @@ pub struct Analysis {
     pub imported_at: Vec<Option<crate::span::Span>>,
     pub checked: Option<Checked>,
     pub diagnostics: Vec<Diagnostic>,
+    /// Whether `diagnostics` are the linter's (else the loader's or the checker's).
+    pub linted: bool,
 }
 
 /// Analyse a document's text; its imports resolve from `path`. Never panics: a failure
@@ -34,10 +39,8 @@ pub fn analyse(path: &Path, text: &str) -> Analysis {
             imported_at: vec![None],
             sources,
             checked: None,
-            diagnostics: vec![Diagnostic::error(
-                "SW000",
-                "internal error while checking this file (please report it)",
-            )],
+            diagnostics: vec![internal_error()],
+            linted: true,
         }
     })
 }
@@ -49,11 +52,12 @@ fn analyse_unguarded(path: &Path, text: &str) -> Analysis {
     };
     let (checked, diagnostics) = if load_errors.is_empty() {
         let checked = crate::check::check(&loaded);
-        let diagnostics = crate::lint::lint(&checked);
+        let diagnostics = checked.diagnostics.clone();
         (Some(checked), diagnostics)
     } else {
         (None, load_errors)
     };
+    let linted = checked.is_none();
     let files = loaded.sources.files();
     let trees = files
         .iter()
@@ -70,10 +74,27 @@ fn analyse_unguarded(path: &Path, text: &str) -> Analysis {
         imported_at,
         checked,
         diagnostics,
+        linted,
     }
 }
 
+fn internal_error() -> Diagnostic {
+    Diagnostic::error(
+        "SW000",
+        "internal error while checking this file (please report it)",
+    )
+}
+
 impl Analysis {
+    /// Replace the checker's diagnostics by the linter's (which include them).
+    pub fn lint(&mut self) {
+        if let Some(checked) = &self.checked {
+            let linted = std::panic::catch_unwind(|| crate::lint::lint(checked));
+            self.diagnostics = linted.unwrap_or_else(|_| vec![internal_error()]);
+        }
+        self.linted = true;
+    }
+
     pub fn text(&self, file: FileId) -> &str {
         &self.sources.file(file).text
     }

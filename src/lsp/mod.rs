@@ -57,7 +57,17 @@ fn capabilities() -> ServerCapabilities {
 pub fn serve(connection: &Connection) -> Result<(), Error> {
     connection.initialize(serde_json::to_value(capabilities())?)?;
     let mut server = Server::default();
-    for message in &connection.receiver {
+    loop {
+        // Lint only when no edit is waiting: the document would change again anyway.
+        if connection.receiver.is_empty()
+            && let Some(out) = server.lint_one()
+        {
+            connection.sender.send(Message::Notification(out))?;
+            continue;
+        }
+        let Ok(message) = connection.receiver.recv() else {
+            break;
+        };
         match message {
             Message::Request(req) => {
                 if connection.handle_shutdown(&req)? {
@@ -79,6 +89,7 @@ pub fn serve(connection: &Connection) -> Result<(), Error> {
 }
 
 struct Document {
+    uri: Uri,
     text: String,
     analysis: Analysis,
 }
@@ -166,12 +177,26 @@ impl Server {
         }
     }
 
+    /// Lint one document whose diagnostics are only the checker's; its new diagnostics.
+    fn lint_one(&mut self) -> Option<Notification> {
+        let doc = self.documents.values_mut().find(|d| !d.analysis.linted)?;
+        doc.analysis.lint();
+        Some(publish(
+            doc.uri.clone(),
+            lsp_diagnostics(&doc.analysis, &doc.uri),
+        ))
+    }
+
     /// Analyse a document's new text and publish its diagnostics.
     fn update(&mut self, uri: Uri, text: String) -> Vec<Notification> {
         let analysis = analysis::analyse(&uri_to_path(&uri), &text);
         let diagnostics = lsp_diagnostics(&analysis, &uri);
-        self.documents
-            .insert(uri.as_str().to_string(), Document { text, analysis });
+        let doc = Document {
+            uri: uri.clone(),
+            text,
+            analysis,
+        };
+        self.documents.insert(uri.as_str().to_string(), doc);
         vec![publish(uri, diagnostics)]
     }
 

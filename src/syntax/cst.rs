@@ -215,7 +215,8 @@ fn lex(text: &str, from: usize, to: usize, out: &mut Vec<Child>) {
             i += c.len_utf8();
             continue;
         } else if c == '#' {
-            (TokenKind::Comment, rest.find('\n').unwrap_or(rest.len()))
+            let line = &rest[..rest.find('\n').unwrap_or(rest.len())];
+            (TokenKind::Comment, line.trim_end_matches('\r').len())
         } else if is_word_char(c) {
             let n = rest.find(|c: char| !is_word_char(c)).unwrap_or(rest.len());
             (TokenKind::Word, n)

@@ -145,19 +145,28 @@ fn an_editor_session_over_stdio() {
 
     let doc = json!({"uri": uri, "languageId": "swarm", "version": 1, "text": SCENARIO});
     c.notify("textDocument/didOpen", json!({"textDocument": doc}));
-    let published = c.notification("textDocument/publishDiagnostics");
-    let diagnostics = &published["params"]["diagnostics"];
+    // The checker's diagnostics at once, then the linter's (the same list as `swarm lint`).
+    let checked = c.notification("textDocument/publishDiagnostics");
+    let linted = c.notification("textDocument/publishDiagnostics");
     let start = position_of(SCENARIO, "quorm");
-    let first = diagnostics
+    for published in [&checked, &linted] {
+        let list = published["params"]["diagnostics"].as_array().unwrap();
+        let first = list.iter().find(|d| d["code"] == "SW001").unwrap();
+        assert_eq!(first["range"]["start"], start);
+        let end = start["character"].as_u64().unwrap() + 5;
+        assert_eq!(first["range"]["end"]["character"], end);
+    }
+    let diagnostics = &linted["params"]["diagnostics"];
+    let codes: Vec<&Value> = diagnostics
         .as_array()
         .unwrap()
         .iter()
-        .find(|d| d["code"] == "SW001")
-        .unwrap();
-    assert_eq!(first["range"]["start"], start);
+        .map(|d| &d["code"])
+        .collect();
     assert_eq!(
-        first["range"]["end"]["character"],
-        start["character"].as_u64().unwrap() + 5
+        codes,
+        [&json!("SW101"), &json!("SW001")],
+        "as `swarm lint` reports them"
     );
     snapshot("lsp_diagnostics", diagnostics, &dir);
 
