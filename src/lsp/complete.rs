@@ -69,8 +69,9 @@ pub const BLOCKS: &[(&str, &[&str])] = &[
     ("motion_machine", &["when"]),
 ];
 
-/// Completion items at `offset` of the root document.
-pub fn complete(a: &Analysis, offset: usize) -> Vec<CompletionItem> {
+/// Completion items at `offset` of the root document; names come from `names_from` (the
+/// last version of the document that parsed, while the current one does not).
+pub fn complete(a: &Analysis, names_from: &Analysis, offset: usize) -> Vec<CompletionItem> {
     let text = a.text(0);
     let line_start = text[..offset.min(text.len())]
         .rfind('\n')
@@ -87,7 +88,7 @@ pub fn complete(a: &Analysis, offset: usize) -> Vec<CompletionItem> {
     {
         return units();
     }
-    let mut items = names(a, offset);
+    let mut items = names(names_from, offset);
     items.extend(keywords(a, offset));
     items.extend(
         docs::BUILTINS

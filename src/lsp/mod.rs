@@ -92,6 +92,23 @@ struct Document {
     uri: Uri,
     text: String,
     analysis: Analysis,
+    /// The last analysis whose text parsed, while the current one does not (mid-edit):
+    /// completion offers its names.
+    parsed: Option<Analysis>,
+}
+
+impl Document {
+    fn parses(a: &Analysis) -> bool {
+        a.trees.first().is_some_and(|t| t.is_some())
+    }
+
+    /// The analysis to take names from.
+    fn names(&self) -> &Analysis {
+        match &self.parsed {
+            Some(p) if !Self::parses(&self.analysis) => p,
+            _ => &self.analysis,
+        }
+    }
 }
 
 #[derive(Default)]
@@ -191,10 +208,18 @@ impl Server {
     fn update(&mut self, uri: Uri, text: String) -> Vec<Notification> {
         let analysis = analysis::analyse(&uri_to_path(&uri), &text);
         let diagnostics = lsp_diagnostics(&analysis, &uri);
+        let old = self.documents.remove(uri.as_str());
+        let parsed = match old {
+            _ if Document::parses(&analysis) => None,
+            Some(old) if Document::parses(&old.analysis) => Some(old.analysis),
+            Some(old) => old.parsed,
+            None => None,
+        };
         let doc = Document {
             uri: uri.clone(),
             text,
             analysis,
+            parsed,
         };
         self.documents.insert(uri.as_str().to_string(), doc);
         vec![publish(uri, diagnostics)]
@@ -280,7 +305,7 @@ impl Server {
         p: &TextDocumentPositionParams,
     ) -> Result<Option<CompletionResponse>, (ErrorCode, String)> {
         let (doc, offset) = self.at(p)?;
-        let items = complete::complete(&doc.analysis, offset);
+        let items = complete::complete(&doc.analysis, doc.names(), offset);
         Ok(Some(CompletionResponse::Array(items)))
     }
 

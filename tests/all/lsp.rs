@@ -225,6 +225,27 @@ fn an_editor_session_over_stdio() {
     );
     snapshot("lsp_completion", &json!(labels), &dir);
 
+    // Mid-edit the text does not parse: completion still offers the names it had.
+    let typing = SCENARIO.replace(
+        "  replicates 10\n",
+        "  replicates 10\n  stop when 2 * ka +\n",
+    );
+    let change =
+        json!({"textDocument": {"uri": uri, "version": 2}, "contentChanges": [{"text": typing}]});
+    c.notify("textDocument/didChange", change);
+    let pos = json!({"textDocument": {"uri": uri}, "position": position_of(&typing, "a +\n")});
+    let completion = c.request("textDocument/completion", pos);
+    let labels: Vec<&str> = completion
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|i| i["label"].as_str().unwrap())
+        .collect();
+    assert!(
+        labels.contains(&"kappa") && labels.contains(&"stop"),
+        "{labels:?}"
+    );
+
     assert_eq!(c.request("shutdown", json!(null)), json!(null));
     c.notify("exit", json!(null));
     assert!(c.child.wait().unwrap().success());
