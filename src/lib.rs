@@ -28,8 +28,12 @@
 //! the fit of eq 6.5 to (robots on trail, items per minute) data and the yield over
 //! allocations of workers (`swarm yield`), on the foundation alone.
 //!
+//! Beside the pipeline, for editors: [`fmt`] (`swarm fmt`, the canonical layout over the
+//! concrete tree [`syntax::cst`]) and [`lsp`] (`swarm lsp`, the language server over the
+//! checker and the linter).
+//!
 //! Layers import only downwards (foundation, the yield model, front end, [`ir`], check,
-//! lower, agents, backend, experiment, lint, results, cli); `tests/all/layering.rs` enforces it and
+//! lower, agents, backend, experiment, lint, results, lsp, cli); `tests/all/layering.rs` enforces it and
 //! `docs/architecture.md` is the map.
 //!
 //! Diagnostics from every stage are [`diagnostic::Diagnostic`]s, rendered by miette at the edge.
@@ -53,6 +57,7 @@ pub mod units;
 pub mod yield_model;
 // Front end.
 pub mod ast;
+pub mod fmt;
 pub mod loader;
 pub mod stdlib;
 pub mod syntax;
@@ -70,3 +75,4 @@ pub mod graph;
 pub mod lint;
 pub mod plot;
 pub mod replay;
+pub mod lsp;

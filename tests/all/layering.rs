@@ -12,7 +12,7 @@ const LAYERS: &[&[&str]] = &[
     // The yield model stands on the foundation alone: placing it here makes this test
     // refuse any other import of it.
     &["yield_model"],
-    &["ast", "syntax", "stdlib", "loader"],
+    &["ast", "syntax", "stdlib", "loader", "fmt"],
     &["ir"],
     &["check"],
     &["lower"],
@@ -21,6 +21,7 @@ const LAYERS: &[&[&str]] = &[
     &["experiment"],
     &["lint"],
     &["graph", "plot", "replay"],
+    &["lsp"],
     &["cli"],
 ];
 
