@@ -73,6 +73,6 @@ pub mod cli;
 pub mod experiment;
 pub mod graph;
 pub mod lint;
+pub mod lsp;
 pub mod plot;
 pub mod replay;
-pub mod lsp;

@@ -226,6 +226,14 @@ pub const BUILTINS: &[(&str, &str)] = &[
         "average",
         "`average(x, W)`: the mean of x over the last W of the run (agent back-ends)",
     ),
+    (
+        "bit",
+        "`bit(x, k)`: bit k (from 0) of a bitmask such as a sector sensor, 0 or 1",
+    ),
+    (
+        "direction",
+        "`direction(k, n)`: the angle 2 pi k / n of sector k of n, wrapped into (-pi, pi]",
+    ),
 ];
 
 pub fn keyword(word: &str) -> Option<&'static str> {

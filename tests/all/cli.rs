@@ -64,9 +64,18 @@ fn run_writes_csv_and_a_manifest_and_refuses_to_overwrite() {
     let (code, out, err) = swarm(&args);
     assert_eq!(code, 0, "{err}");
     assert!(out.contains("correct"), "{out}");
-    for f in ["replicates.csv", "conditions.csv", "manifest.json"] {
+    for f in [
+        "replicates.csv",
+        "conditions.csv",
+        "manifest.json",
+        "invocation.json",
+    ] {
         assert!(dir.join(f).is_file(), "{f} missing");
     }
+    let invocation: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("invocation.json")).unwrap())
+            .unwrap();
+    assert!(invocation["command"].is_array() && invocation["threads"].is_number());
     let replicates = std::fs::read_to_string(dir.join("replicates.csv")).unwrap();
     assert_eq!(
         replicates.lines().count(),

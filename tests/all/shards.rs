@@ -59,8 +59,8 @@ fn summary(stdout: &str) -> &str {
         .map_or(stdout, |(s, _)| s)
 }
 
-/// Every file of `a` is in `b` with the same bytes, and `b` has no others; the manifests
-/// differ only in the `command` that made them (and the threads it ran on).
+/// Every file of `a` is in `b` with the same bytes, and `b` has no others, except
+/// `invocation.json`: the command that made each (and the threads it ran on).
 fn assert_same_outputs(a: &Path, b: &Path) {
     let names = |d: &Path| {
         let mut v: Vec<String> = std::fs::read_dir(d)
@@ -76,14 +76,18 @@ fn assert_same_outputs(a: &Path, b: &Path) {
             std::fs::read(a.join(&name)).unwrap(),
             std::fs::read(b.join(&name)).unwrap(),
         );
-        if name == "manifest.json" {
-            let strip = |bytes: &[u8]| {
-                let mut v: serde_json::Value = serde_json::from_slice(bytes).unwrap();
-                let m = v.as_object_mut().unwrap();
-                assert!(m.remove("command").is_some() && m.remove("threads").is_some());
-                v
+        if name == "invocation.json" {
+            let keys = |bytes: &[u8]| {
+                let v: serde_json::Value = serde_json::from_slice(bytes).unwrap();
+                v.as_object().unwrap().keys().cloned().collect::<Vec<_>>()
             };
-            assert_eq!(strip(&x), strip(&y), "{name} of {}", b.display());
+            assert_eq!(
+                keys(&x),
+                ["command", "threads"],
+                "{name} of {}",
+                a.display()
+            );
+            assert_eq!(keys(&x), keys(&y));
         } else {
             assert!(
                 x == y,

@@ -116,11 +116,9 @@ for i in $(seq "$shards"); do
 done
 [ -f sweep/results/manifest.json ] || { echo "slurm test: the merge job wrote no results"; exit 1; }
 
-# Byte for byte: every file but the manifest; the manifest but its command and threads.
-for f in single/*.csv; do cmp "$f" "sweep/results/$(basename "$f")"; done
+# Byte for byte: every file but invocation.json (the command line and threads of each).
+for f in single/*.csv single/manifest.json; do cmp "$f" "sweep/results/$(basename "$f")"; done
 [ "$(ls single)" = "$(ls sweep/results)" ] || { echo "slurm test: different files"; exit 1; }
-strip='/"command": \[/,/\]/d; /"threads":/d'
-cmp <(sed "$strip" single/manifest.json) <(sed "$strip" sweep/results/manifest.json)
 diff <(sed '$d' single.txt) <(sed '$d' sweep/logs/merge.log) >/dev/null \
   || { echo "slurm test: the merge's summary differs from the single run's"; exit 1; }
 echo "slurm test: $shards shards of $(basename "$scenario") (--replicates $replicates) on SLURM merged to the single run's output, byte for byte"

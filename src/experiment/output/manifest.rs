@@ -1,5 +1,6 @@
 //! `manifest.json`: everything needed to reproduce the results: tool version, scenario
-//! hash, command, back-end, seed, every condition's parameters.
+//! hash, back-end, seed, every condition's parameters. How the run was invoked (command
+//! line, threads) is in `invocation.json`: it does not change the results.
 
 use super::Inputs;
 use super::Provenance;
@@ -26,11 +27,9 @@ fn manifest(x: &Experiment, prov: &Provenance) -> String {
         "scenario": prov.scenario,
         "scenario_sha256": prov.scenario_hash,
         "sources": prov.sources.iter().map(|(path, sha)| json!({"path": path, "sha256": sha})).collect::<Vec<_>>(),
-        "command": prov.command,
         "backend": x.settings.backend.name,
         "seed": x.settings.seed,
         "replicates": x.settings.replicates,
-        "threads": prov.threads,
         "rng": "Xoshiro256++ per replicate, seeded by SplitMix64(seed, hash of the condition's parameter values, replicate)",
         "units": "time in seconds, length in metres",
         "conditions": conditions,

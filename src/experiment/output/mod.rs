@@ -5,6 +5,7 @@
 //! May import: everything below `experiment`, and `experiment`'s own results.
 
 mod conditions;
+mod invocation;
 mod manifest;
 mod positions;
 mod replicates;
@@ -63,6 +64,11 @@ pub const FILES: &[OutputFile] = &[
         name: "world.json",
         wanted: tracked,
         write: world::write,
+    },
+    OutputFile {
+        name: "invocation.json",
+        wanted: always,
+        write: invocation::write,
     },
     OutputFile {
         name: "manifest.json",
