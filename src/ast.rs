@@ -238,6 +238,66 @@ pub struct World {
     pub rotate: Option<(Expr, Expr, Expr)>,
     /// `at T: option[1] appears, ...`: timed changes of the sites.
     pub changes: Vec<SiteChange>,
+    /// `field NAME { ... }`: scalar grid fields over the arena.
+    pub fields: Vec<FieldDecl>,
+    /// `deposit FIELD AMOUNT while COND | on TRANSITION`.
+    pub deposits: Vec<Deposit>,
+    /// `box at (x, y) size w by h yaw a`: static wall boxes.
+    pub boxes: Vec<BoxSpec>,
+    /// `items from SOURCE to DEPOT ...`: ARK-side items and their counters.
+    pub items: Option<Items>,
+}
+
+/// `field pheromone { cells = 150 /m, ... }`
+#[derive(Clone, Debug, PartialEq)]
+pub struct FieldDecl {
+    pub name: Ident,
+    pub entries: Vec<Assign>,
+    pub span: Span,
+}
+
+/// `deposit pheromone 250 while led_blue == 3` or `deposit pheromone 250 on drop`
+#[derive(Clone, Debug, PartialEq)]
+pub struct Deposit {
+    pub field: Ident,
+    pub amount: Expr,
+    pub trigger: DepositTrigger,
+    pub span: Span,
+}
+
+#[derive(Clone, Debug, PartialEq)]
+pub enum DepositTrigger {
+    /// Every ARK cycle while this holds (over the robot's inputs and memory).
+    While(Expr),
+    /// Once each time the robot takes this transition.
+    On(Ident),
+}
+
+/// `box at (x, y) size w by h yaw a`
+#[derive(Clone, Debug, PartialEq)]
+pub struct BoxSpec {
+    pub centre: (Expr, Expr),
+    pub size: (Expr, Expr),
+    pub yaw: Option<Expr>,
+    pub span: Span,
+}
+
+/// `items from source to depot paths by angle while led_green == 0`
+#[derive(Clone, Debug, PartialEq)]
+pub struct Items {
+    pub source: Ident,
+    pub depot: Ident,
+    pub paths: Option<(PathRule, Expr)>,
+    pub span: Span,
+}
+
+/// How robots are assigned to paths (`paths by ...`).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum PathRule {
+    /// To the source nearest in polar angle about the depot.
+    Angle,
+    /// Left or right of the line from the depot to the (one) source.
+    Side,
 }
 
 /// One timed change of the environment.
@@ -355,6 +415,8 @@ pub struct Site {
     pub binders: Binders,
     /// `None` for `at random`: each run places the site uniformly, not overlapping others.
     pub at: Option<(Expr, Expr)>,
+    /// `at distance d angle a from other`: `at` holds (d, a), about this site's centre.
+    pub about: Option<SpeciesRef>,
     pub shape: SiteShape,
     pub quality: Expr,
     pub span: Span,

@@ -149,6 +149,12 @@ pub const CODES: &[Code] = &[
         summary: "a constant rate is negative or not finite",
     },
     Code {
+        code: "SW021",
+        name: None,
+        severity: Severity::Error,
+        summary: "field, deposit, box or items problem (unknown key or name, unstable field, a back-end that cannot run it)",
+    },
+    Code {
         code: "SW101",
         name: Some("unused-parameter"),
         severity: Severity::Warning,

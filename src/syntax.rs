@@ -161,8 +161,12 @@ fn rule_name(rule: Rule) -> Option<&'static str> {
         | Rule::expect
         | Rule::track
         | Rule::wall
+        | Rule::field
+        | Rule::deposit
+        | Rule::box_wall
+        | Rule::items
         | Rule::rotate => {
-            "an experiment entry (backend, replicates, seed, sweep, stop, outcome, observe, sample, arena, robots, place, motion, site, track, wall, rotate, at, times from, or a back-end's settings such as kilobot { ... })"
+            "an experiment entry (backend, replicates, seed, sweep, stop, outcome, observe, sample, arena, robots, place, motion, site, track, wall, box, field, deposit, items, rotate, at, times from, or a back-end's settings such as kilobot { ... })"
         }
         Rule::robot_block => "`robot`",
         Rule::r_update
@@ -618,8 +622,15 @@ impl Cx {
                 Rule::site => {
                     let name = self.ident(ei.next().unwrap());
                     let (binders, next) = self.optional_binders(&mut ei);
+                    let mut about = None;
                     let at = if next.as_rule() == Rule::site_random {
                         None
+                    } else if next.as_rule() == Rule::site_polar {
+                        let mut pi = next.into_inner();
+                        let d = self.expr(pi.next().unwrap());
+                        let a = self.expr(pi.next().unwrap());
+                        about = Some(self.species_ref(pi.next().unwrap()));
+                        Some((d, a))
                     } else {
                         let x0 = self.expr(next);
                         Some((x0, self.expr(ei.next().unwrap())))
@@ -637,6 +648,7 @@ impl Cx {
                         name,
                         binders,
                         at,
+                        about,
                         shape,
                         quality,
                         span: espan,
@@ -690,6 +702,63 @@ impl Cx {
                     x.world.walls.push(WallSpec {
                         from: (x0, y0),
                         to: (x1, y1),
+                        span: espan,
+                    });
+                }
+                Rule::field => {
+                    let name = self.ident(ei.next().unwrap());
+                    let entries = ei.map(|a| self.assign(a)).collect();
+                    x.world.fields.push(FieldDecl {
+                        name,
+                        entries,
+                        span: espan,
+                    });
+                }
+                Rule::deposit => {
+                    let field = self.ident(ei.next().unwrap());
+                    let amount = self.expr(ei.next().unwrap());
+                    let t = ei.next().unwrap();
+                    let on = t.as_rule() == Rule::deposit_on;
+                    let inner = t.into_inner().next().unwrap();
+                    let trigger = if on {
+                        DepositTrigger::On(self.ident(inner))
+                    } else {
+                        DepositTrigger::While(self.expr(inner))
+                    };
+                    x.world.deposits.push(Deposit {
+                        field,
+                        amount,
+                        trigger,
+                        span: espan,
+                    });
+                }
+                Rule::box_wall => {
+                    let mut v: Vec<Expr> = ei.map(|e| self.expr(e)).collect();
+                    let yaw = (v.len() == 5).then(|| v.pop().unwrap());
+                    let (h, w, y) = (v.pop().unwrap(), v.pop().unwrap(), v.pop().unwrap());
+                    x.world.boxes.push(BoxSpec {
+                        centre: (v.pop().unwrap(), y),
+                        size: (w, h),
+                        yaw,
+                        span: espan,
+                    });
+                }
+                Rule::items => {
+                    let source = self.ident(ei.next().unwrap());
+                    let depot = self.ident(ei.next().unwrap());
+                    let paths = ei.next().map(|p| {
+                        let mut pi = p.into_inner();
+                        let rule = if pi.next().unwrap().as_rule() == Rule::paths_side {
+                            PathRule::Side
+                        } else {
+                            PathRule::Angle
+                        };
+                        (rule, self.expr(pi.next().unwrap()))
+                    });
+                    x.world.items = Some(Items {
+                        source,
+                        depot,
+                        paths,
                         span: espan,
                     });
                 }

@@ -92,6 +92,8 @@ pub fn unit(text: &str) -> Option<(f64, Dim)> {
         "mm" => (1e-3, Dim::LENGTH),
         "cm" => (1e-2, Dim::LENGTH),
         "m" => (1.0, Dim::LENGTH),
+        // An angle is a plain number of radians.
+        "deg" => (std::f64::consts::PI / 180.0, Dim::NONE),
         _ => return None,
     };
     Some(if per {

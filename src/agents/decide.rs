@@ -17,7 +17,7 @@
 //!   (Forget applies to an agent that did not just change its mind).
 
 use crate::ir::Ex;
-use crate::ir::program::{CONTEXT, MAX_MEMORY, Program, RuleTrigger};
+use crate::ir::program::{CONTEXT, INPUT_SLOTS_FROM, MAX_MEMORY, Program, RuleTrigger};
 use crate::rng::Stream;
 
 /// A message between agents: the sender's state and its quality estimate.
@@ -41,6 +41,9 @@ pub struct View<'a> {
     pub estimate: f64,
     /// Its memory (`memory x = ...`), in the program's order.
     pub memory: &'a [f64],
+    /// Its inputs (the back-end's sensor values, `ir::catalogue::Input`), in table order;
+    /// empty on a back-end that has none.
+    pub inputs: &'a [f64],
     pub found: Option<Found>,
     pub heard: Option<Message>,
     /// The agent has reached its navigation goal since its last update.
@@ -143,7 +146,7 @@ fn applies(t: RuleTrigger, v: &View) -> bool {
 fn draw_at(p: &Program, v: &View, u: f64, select: impl Fn(RuleTrigger) -> bool) -> Option<Choice> {
     let mut cumulative = 0.0;
     let mut context = [0.0; CONTEXT];
-    let len = with_memory(&mut context, v.memory);
+    let len = with_memory(&mut context, v.memory, v.inputs);
     for &k in &p.rules_from[v.state as usize] {
         let (k, r) = (k as usize, &p.rules[k as usize]);
         if !select(r.trigger) {
@@ -174,10 +177,16 @@ fn draw_at(p: &Program, v: &View, u: f64, select: impl Fn(RuleTrigger) -> bool) 
     None
 }
 
-/// Copies the memory into its context slots; returns the context's length.
-fn with_memory(context: &mut [f64; CONTEXT], memory: &[f64]) -> usize {
+/// Copies the memory and the inputs into their context slots; returns the context's
+/// length.
+fn with_memory(context: &mut [f64; CONTEXT], memory: &[f64], inputs: &[f64]) -> usize {
     context[2..2 + memory.len()].copy_from_slice(memory);
-    2 + memory.len()
+    if inputs.is_empty() {
+        return 2 + memory.len();
+    }
+    let from = INPUT_SLOTS_FROM as usize;
+    context[from..from + inputs.len()].copy_from_slice(inputs);
+    from + inputs.len()
 }
 
 /// Does an agent in `state` send its message at this broadcast? (`share` entries; without
@@ -187,6 +196,7 @@ pub fn shares(
     state: u32,
     estimate: f64,
     memory: &[f64],
+    inputs: &[f64],
     t: f64,
     rng: &mut Stream,
 ) -> bool {
@@ -196,7 +206,7 @@ pub fn shares(
         Some(e) => {
             let mut context = [0.0; CONTEXT];
             context[0] = estimate;
-            let len = with_memory(&mut context, memory);
+            let len = with_memory(&mut context, memory, inputs);
             let q = e.eval_f(&context[..len], t).clamp(0.0, 1.0);
             q >= 1.0 || (q > 0.0 && rng.uniform() < q)
         }
@@ -205,14 +215,14 @@ pub fn shares(
 
 /// The memory changes of the rule chosen (`after ... set`): every new value is computed
 /// over the rule's context (its estimates, the memory as it was), then all are stored.
-pub fn remember(p: &Program, c: &Choice, memory: &mut [f64], t: f64) {
+pub fn remember(p: &Program, c: &Choice, memory: &mut [f64], inputs: &[f64], t: f64) {
     let sets = &p.rules[c.rule].sets;
     if sets.is_empty() {
         return;
     }
     let mut context = [0.0; CONTEXT];
     context[..2].copy_from_slice(&c.estimates);
-    let len = with_memory(&mut context, memory);
+    let len = with_memory(&mut context, memory, inputs);
     let mut new = [0.0; MAX_MEMORY];
     for (slot, (_, value)) in new.iter_mut().zip(sets) {
         *slot = value.eval_f(&context[..len], t);

@@ -43,7 +43,8 @@ pub fn lower(
     params: &ParamValues,
     backend: &BackendInfo,
 ) -> Result<Plan, Vec<Diagnostic>> {
-    lower::lower(model, params, backend, get(backend).lower)
+    let row = get(backend);
+    lower::lower(model, params, row.info, row.lower)
 }
 
 /// Run one replicate of a condition lowered for `backend`.

@@ -3,6 +3,7 @@
 //! truth value, ...). User functions are checked at each call with the argument types.
 
 mod expect;
+mod world_parts;
 
 use super::model::*;
 use super::suggest;
@@ -274,9 +275,16 @@ impl<'a> Inferer<'a> {
         }
         for site in &w.sites {
             self.with_binders(&site.binders, |inferer| {
-                if let Some((x, y)) = &site.at {
-                    inferer.constant(x, length, "a site's x position");
-                    inferer.constant(y, length, "a site's y position");
+                match (&site.at, &site.about) {
+                    (Some((d, a)), Some(_)) => {
+                        inferer.constant(d, length, "a site's distance from another");
+                        inferer.constant(a, Want::Num(Dim::NONE), "a site's angle (`45 deg`)");
+                    }
+                    (Some((x, y)), None) => {
+                        inferer.constant(x, length, "a site's x position");
+                        inferer.constant(y, length, "a site's y position");
+                    }
+                    (None, _) => {}
                 }
                 match &site.shape {
                     crate::ast::SiteShape::Radius(r) => {
@@ -296,6 +304,7 @@ impl<'a> Inferer<'a> {
         for block in &w.settings {
             self.settings_block(block);
         }
+        self.world_parts(w);
     }
 
     /// `at T: option[1] appears, ...`: a time, sites that exist, constant qualities.
@@ -761,6 +770,11 @@ impl<'a> Inferer<'a> {
             .filter(|(_, s)| !species_only || matches!(s, Symbol::Species(_)))
             .map(|(n, _)| n.as_str())
             .chain(self.locals.iter().map(|(n, _)| n.as_str()))
+            .chain(
+                crate::ir::catalogue::input_names()
+                    .filter(|_| !species_only)
+                    .map(|n| -> &str { n }),
+            )
             .collect();
         let mut d =
             Diagnostic::error("SW001", format!("`{name}` is not defined")).at(span, "unknown name");
@@ -800,6 +814,13 @@ impl<'a> Inferer<'a> {
             return Some(*info);
         }
         let Some(sym) = self.m.symbols.get(n).copied() else {
+            // A back-end's input (a robot's sensor value): robot-only, like memory.
+            if let Some((_, _, input)) = crate::ir::catalogue::find_input(n) {
+                return Some(Info {
+                    memory: true,
+                    ..Info::num(input.dim)
+                });
+            }
             self.undefined(n, span, false);
             return None;
         };

@@ -47,9 +47,15 @@ pub const MAX_MEMORY: usize = 8;
 /// The context slot of memory entry 0 (slots 0 and 1 are the two estimates, see
 /// [`Rule::rate`]); memory m is `Ex::Context(MEMORY_SLOTS_FROM + m)`.
 pub const MEMORY_SLOTS_FROM: u32 = 2;
-/// The length of the context a robot evaluates its expressions over: two estimates and
-/// its memory.
-pub const CONTEXT: usize = MEMORY_SLOTS_FROM as usize + MAX_MEMORY;
+/// The context slot of input 0: the named values a back-end's world writes for each robot
+/// (its virtual sensors, `ir::catalogue::Input`); input k is
+/// `Ex::Context(INPUT_SLOTS_FROM + k)`.
+pub const INPUT_SLOTS_FROM: u32 = MEMORY_SLOTS_FROM + MAX_MEMORY as u32;
+/// The most inputs a back-end may declare.
+pub const MAX_INPUTS: usize = 16;
+/// The length of the context a robot evaluates its expressions over: two estimates, its
+/// memory and its inputs.
+pub const CONTEXT: usize = INPUT_SLOTS_FROM as usize + MAX_INPUTS;
 
 /// An LED colour, 2 bits per channel (0..3), as a Kilobot's `RGB(r, g, b)`.
 pub type Rgb = [u8; 3];

@@ -166,12 +166,13 @@ pub fn sites(lw: &mut Lowerer) -> Vec<SiteSpec> {
         };
         for tuple in tuples {
             let site = lw.with_indices(&s.binders, &tuple, |lw| {
-                let (x, y) = match &s.at {
-                    Some((x, y)) => (
+                let (x, y) = match (&s.at, &s.about) {
+                    (Some((d, a)), Some(about)) => polar_about(lw, &out, d, a, about)?,
+                    (Some((x, y)), None) => (
                         lw.constant(x, "a site's x position")?,
                         lw.constant(y, "a site's y position")?,
                     ),
-                    None => (f64::NAN, f64::NAN),
+                    (None, _) => (f64::NAN, f64::NAN),
                 };
                 let (radius, half) = match &s.shape {
                     ast::SiteShape::Radius(r) => (positive(lw, r, "a site's radius")?, None),
@@ -209,6 +210,33 @@ pub fn sites(lw: &mut Lowerer) -> Vec<SiteSpec> {
         }
     }
     out
+}
+
+/// `at distance d angle a from other`: the point at distance d and angle a (radians,
+/// counter-clockwise from +x) from a site declared before this one.
+fn polar_about(
+    lw: &mut Lowerer,
+    before: &[SiteSpec],
+    d: &ast::Expr,
+    a: &ast::Expr,
+    about: &ast::SpeciesRef,
+) -> Option<(f64, f64)> {
+    let d = lw.constant(d, "a site's distance from another")?;
+    let a = lw.constant(a, "a site's angle")?;
+    let mut index = Vec::new();
+    for e in &about.indices {
+        index.push(lw.index(e)?);
+    }
+    let name = display_name(&about.name.node, &index);
+    let Some(centre) = before.iter().find(|s| s.name == name && !s.random) else {
+        lw.error(
+            Diagnostic::error("SW017", format!("`{name}` is not a site declared above at a fixed position"))
+                .at(about.span, "placed about this")
+                .help("declare the site it is placed about first, at a fixed position"),
+        );
+        return None;
+    };
+    Some((centre.x + d * a.cos(), centre.y + d * a.sin()))
 }
 
 /// A site placed `at random` in a walled arena must fit inside it.

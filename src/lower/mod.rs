@@ -51,11 +51,13 @@ pub fn resolve_params(
 pub fn lower(
     model: &Model,
     params: &ParamValues,
-    backend: &BackendInfo,
+    backend: &'static BackendInfo,
     world: impl FnOnce(&mut Lowerer, &mut Plan) -> Option<Arc<dyn BackendPlan>>,
 ) -> Result<Plan, Vec<Diagnostic>> {
     let mut lw = Lowerer::new(model, params.iter().map(|v| Some(*v)).collect());
+    lw.backend = Some(backend);
     lw.layout_species();
+    unsupported_world_parts(&mut lw, backend);
     let mut plan = plan::build(&mut lw, backend.agents);
     plan.averages = std::mem::take(&mut lw.averages);
     if let Some(span) = average_without_agents(model, backend, &plan) {
@@ -81,6 +83,39 @@ pub fn lower(
         Ok(plan)
     } else {
         Err(lw.errors)
+    }
+}
+
+/// The ch. 6 world entries (`field`, `deposit`, `box`, `items`) a back-end's catalogue row
+/// does not list are errors naming the entry and the back-end.
+fn unsupported_world_parts(lw: &mut Lowerer, backend: &BackendInfo) {
+    let w = &lw.model.experiment.world;
+    let mut found: Vec<(&str, Span)> = vec![];
+    found.extend(w.fields.iter().map(|f| ("field", f.span)));
+    found.extend(w.deposits.iter().map(|d| ("deposit", d.span)));
+    found.extend(w.boxes.iter().map(|b| ("box", b.span)));
+    found.extend(w.items.iter().map(|i| ("items", i.span)));
+    let able: Vec<&str> = crate::ir::catalogue::CATALOGUE
+        .iter()
+        .filter(|b| !b.world_parts.is_empty())
+        .map(|b| b.name)
+        .collect();
+    for (part, span) in found {
+        if backend.world_parts.contains(&part) {
+            continue;
+        }
+        lw.error(
+            Diagnostic::error(
+                "SW021",
+                format!("the {} back-end cannot run a `{part}`", backend.name),
+            )
+            .at(span, format!("`{part}` entry"))
+            .help(format!(
+                "run it with `backend {}` (or `--backend {}`), or remove the entry",
+                able.join(" | "),
+                able.first().copied().unwrap_or("kilobot")
+            )),
+        );
     }
 }
 
@@ -160,6 +195,8 @@ pub struct Lowerer<'a> {
     /// The trailing averages `average(x, W)` met so far: (x, W in s). The k-th reads as
     /// `Ex::Average(k)`.
     pub averages: Vec<(Ex, f64)>,
+    /// The back-end this condition is lowered for (its inputs are what robots can read).
+    pub backend: Option<&'static BackendInfo>,
 }
 
 /// While lowering a robot's rate: the estimated `let` family, and the context slot each of
@@ -192,6 +229,7 @@ impl<'a> Lowerer<'a> {
             estimate: None,
             memory: false,
             averages: vec![],
+            backend: None,
         }
     }
 
@@ -480,7 +518,10 @@ impl<'a> Lowerer<'a> {
         if let Some((_, v)) = self.locals.iter().rev().find(|(l, _)| l == n) {
             return Some(v.clone());
         }
-        match self.model.symbols.get(n).copied()? {
+        let Some(symbol) = self.model.symbols.get(n).copied() else {
+            return self.input(n, span);
+        };
+        match symbol {
             Symbol::Param(i) => self.param_over_time(i),
             Symbol::Let(i) => {
                 let value = &self.model.lets[i].value;
@@ -504,6 +545,32 @@ impl<'a> Lowerer<'a> {
             }
             Symbol::Fn(_) => None,
         }
+    }
+
+    /// A name no symbol has: a back-end's input (robot contexts only), or nothing (the
+    /// checker has reported it).
+    fn input(&mut self, n: &str, span: Span) -> Option<Ex> {
+        let (owner, _, _) = crate::ir::catalogue::find_input(n)?;
+        let own = self
+            .backend
+            .and_then(|b| b.inputs.iter().position(|i| i.name == n));
+        let problem = match own {
+            Some(k) if self.memory => {
+                return Some(Ex::Context(crate::ir::program::INPUT_SLOTS_FROM + k as u32));
+            }
+            Some(_) => format!("`{n}` is a robot's input (a sensor value), which only a robot can read"),
+            None => format!(
+                "`{n}` is an input of the {} back-end, which the {} back-end does not have",
+                owner.name,
+                self.backend.map_or("chosen", |b| b.name)
+            ),
+        };
+        self.error(
+            Diagnostic::error("SW016", problem)
+                .at(span, "robot input")
+                .help(format!("inputs are read by a robot's rates, memory changes and `deposit ... while` conditions on `backend {}`", owner.name)),
+        );
+        None
     }
 
     fn indices(&mut self, ix: &[Expr]) -> Option<Vec<i64>> {

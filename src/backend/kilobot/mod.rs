@@ -16,6 +16,8 @@
 //! - [`sim`]: one replicate, step by step, in the ARGoS order.
 
 pub mod ark;
+pub mod raster;
+pub mod field;
 pub mod grid;
 pub mod ir;
 pub mod lower;

@@ -59,6 +59,11 @@ pub struct Robot {
     arrived: bool,
     /// `memory x = ...`, in the program's order.
     pub memory: Vec<f64>,
+    /// The ARK's sensor values for this robot (`catalogue::kilobot::INPUTS`, in order),
+    /// rewritten every ARK cycle by `super::sense`; empty in a world without them.
+    pub inputs: Vec<f64>,
+    /// The rules the robot took during its last step (for `deposit ... on T`).
+    pub took: Vec<u32>,
 }
 
 /// What a robot's step needs to know of the world.
@@ -103,6 +108,8 @@ impl Robot {
             last_message: None,
             arrived: false,
             memory: program.map_or_else(Vec::new, |p| p.memory.iter().map(|m| m.1).collect()),
+            inputs: Vec::new(),
+            took: Vec::new(),
         }
     }
 
@@ -119,6 +126,7 @@ impl Robot {
         inbox: impl Iterator<Item = Message>,
         rng: &mut Stream,
     ) {
+        self.took.clear();
         let gps = self.receive(ctx, ark, inbox, rng);
         if let Some(p) = ctx.program {
             if ctx.ticks > self.last_update + p.update_ticks {
@@ -132,7 +140,15 @@ impl Robot {
             }
             if ctx.ticks > self.last_broadcast + p.broadcast_ticks {
                 self.last_broadcast = ctx.ticks;
-                self.tx = decide::shares(p, self.state, self.estimate, &self.memory, ctx.t, rng)
+                self.tx = decide::shares(
+                    p,
+                    self.state,
+                    self.estimate,
+                    &self.memory,
+                    &self.inputs,
+                    ctx.t,
+                    rng,
+                )
                     .then(|| self.broadcast());
             }
         }
@@ -217,6 +233,7 @@ impl Robot {
             state: self.state,
             estimate: self.estimate,
             memory: &self.memory,
+            inputs: &self.inputs,
             found: self
                 .discovered
                 .filter(|_| with_found)
@@ -230,7 +247,8 @@ impl Robot {
 
     fn take(&mut self, p: &Program, c: &Choice, ctx: &Context, rng: &mut Stream) {
         let (r, estimate) = (&p.rules[c.rule], c.estimate);
-        decide::remember(p, c, &mut self.memory, ctx.t);
+        decide::remember(p, c, &mut self.memory, &self.inputs, ctx.t);
+        self.took.push(c.rule as u32);
         self.state = r.to;
         self.walk = self.walk.on_decision(ctx.motion, r.to, ctx.ticks, rng);
         let site = p.state_site[r.to as usize];

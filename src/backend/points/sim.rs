@@ -293,6 +293,7 @@ impl<'a> Sim<'a> {
             state: a.state,
             estimate: a.estimate,
             memory: self.memory_of(i),
+            inputs: &[],
             found,
             heard,
             arrived: a.arrived,
@@ -306,7 +307,7 @@ impl<'a> Sim<'a> {
         let p = self.program;
         let rule = &p.rules[c.rule];
         let m = p.memory.len();
-        decide::remember(p, &c, &mut self.memory[i * m..(i + 1) * m], t);
+        decide::remember(p, &c, &mut self.memory[i * m..(i + 1) * m], &[], t);
         let before = self.agents[i].state;
         self.counts[before as usize] -= 1;
         self.counts[rule.to as usize] += 1;
@@ -397,7 +398,7 @@ impl<'a> Sim<'a> {
             return None;
         }
         let memory = self.memory_of(i);
-        decide::shares(self.program, a.state, a.estimate, memory, t, rng).then_some(Message {
+        decide::shares(self.program, a.state, a.estimate, memory, &[], t, rng).then_some(Message {
             sender_state: a.state,
             estimate: a.estimate,
         })

@@ -3,7 +3,7 @@
 //! uses the table for unknown names and units, lowering for defaults and ranges, and the
 //! back-end's `Default`s ([`default_of`]) for its physics, drive and noise.
 
-use super::Setting;
+use super::{Input, Setting};
 use crate::units::Dim;
 
 const SPEED: Dim = Dim {
@@ -11,8 +11,96 @@ const SPEED: Dim = Dim {
     length: 1,
 };
 
+/// Cells per metre.
+pub const PER_METRE: Dim = Dim {
+    time: 0,
+    length: -1,
+};
+
 /// `msd`: the robots' mean squared displacement from t = 0 (m^2), always recorded.
 pub const RECORDS: &[(&str, Dim)] = &[("msd", Dim { time: 0, length: 2 })];
+
+/// The ARK's virtual sensors as a robot reads them (thesis ch. 6, MODELS_CH6 section 2.2),
+/// rewritten every ARK cycle (`ark_period`) from the tracked pose: input k is context slot
+/// `INPUT_SLOTS_FROM + k` (`ir::program`), filled by `backend::kilobot::sense::sense` in
+/// this order. Angles are in the robot's frame, counter-clockwise; sector bits are
+/// bit 0 = [-90, -45) degrees (right) .. bit 3 = [45, 90) (left), so a mask is 0..15.
+pub const INPUTS: &[Input] = &[
+    Input {
+        name: "ark_type",
+        dim: Dim::NONE,
+        what: "the type of this cycle's ARK message by the priority depot > wall > source > pheromone: 0 pheromone (or nothing), 1 depot, 2 source, 3 wall (the AA bits of the thesis's message)",
+    },
+    Input {
+        name: "ark_value",
+        dim: Dim::NONE,
+        what: "the message's 4-bit value: the sector mask (pheromone, wall), the swarm's best delivered quality (depot) or the source's quality (source)",
+    },
+    Input {
+        name: "depot_direction",
+        dim: Dim::NONE,
+        what: "direction of the depot, round(angle / 45 degrees) mod 8, counter-clockwise from the heading (0: ahead, 2: left, 4: behind)",
+    },
+    Input {
+        name: "area",
+        dim: Dim::NONE,
+        what: "the area the robot's origin is in (within its radius): 0 the depot, j the source j, -1 none",
+    },
+    Input {
+        name: "area_quality",
+        dim: Dim::NONE,
+        what: "the quality of that area (0 when in none)",
+    },
+    Input {
+        name: "carrying",
+        dim: Dim::NONE,
+        what: "the source the ARK's item of this robot comes from (0: it carries none)",
+    },
+    Input {
+        name: "pheromone_sectors",
+        dim: Dim::NONE,
+        what: "4-bit mask of the front sectors where a cell of the sensed field (the first `field`) in the antenna window is > 0, own cell skipped",
+    },
+    Input {
+        name: "wall_sectors",
+        dim: Dim::NONE,
+        what: "4-bit mask of the front sectors where a cell of the wall raster in the wall window is a wall, own cell skipped",
+    },
+    Input {
+        name: "best_quality",
+        dim: Dim::NONE,
+        what: "the best quality of an item delivered to the depot so far (the ARK's Q_max)",
+    },
+    Input {
+        name: "led_red",
+        dim: Dim::NONE,
+        what: "the red channel (0..3) of the robot's LED as the ARK sees it",
+    },
+    Input {
+        name: "led_green",
+        dim: Dim::NONE,
+        what: "the green channel (0..3) of the robot's LED",
+    },
+    Input {
+        name: "led_blue",
+        dim: Dim::NONE,
+        what: "the blue channel (0..3) of the robot's LED",
+    },
+];
+
+/// Input positions, for the code that fills them.
+pub mod input {
+    pub const ARK_TYPE: usize = 0;
+    pub const ARK_VALUE: usize = 1;
+    pub const DEPOT_DIRECTION: usize = 2;
+    pub const AREA: usize = 3;
+    pub const AREA_QUALITY: usize = 4;
+    pub const CARRYING: usize = 5;
+    pub const PHEROMONE_SECTORS: usize = 6;
+    pub const WALL_SECTORS: usize = 7;
+    pub const BEST_QUALITY: usize = 8;
+    pub const LED_RED: usize = 9;
+}
 
 pub const SETTINGS: &[Setting] = &[
     Setting {
@@ -140,6 +228,69 @@ pub const SETTINGS: &[Setting] = &[
         max: 1.0,
         integer: true,
         what: "1: draw random motion durations as the Kilobot code does, lo + rand_soft() % (hi - lo + 1) whole ticks with an 8-bit rand_soft (for 1..150 ticks, 1-106 are twice as likely as 107-150); 0: uniform in [lo, hi]",
+    },
+    Setting {
+        name: "collisions",
+        dim: Dim::NONE,
+        default: 1.0,
+        min: 0.0,
+        max: 1.0,
+        integer: true,
+        what: "1: robots collide with each other; 0: they pass through each other and still collide with walls (thesis Fig 6.9)",
+    },
+    Setting {
+        name: "ark_period",
+        dim: Dim::TIME,
+        default: 0.2,
+        min: 0.1,
+        max: 60.0,
+        integer: false,
+        what: "period of the ARK's sensing cycle (inputs, `deposit ... while`, items), a whole number of 0.1 s control steps (0.2 s: the thesis's simulated ARK)",
+    },
+    Setting {
+        name: "wall_cells",
+        dim: PER_METRE,
+        default: 1000.0,
+        min: 1.0,
+        max: 10000.0,
+        integer: false,
+        what: "cells per metre of the wall raster the wall sensor reads",
+    },
+    Setting {
+        name: "wall_inflation",
+        dim: Dim::LENGTH,
+        default: 0.01,
+        min: 0.0,
+        max: 1.0,
+        integer: false,
+        what: "how far beyond a `box` the wall raster marks cells as wall",
+    },
+    Setting {
+        name: "wall_window",
+        dim: Dim::NONE,
+        default: 30.0,
+        min: 1.0,
+        max: 200.0,
+        integer: true,
+        what: "the wall sensor reads the square of wall-raster cells -k..k around the robot's cell",
+    },
+    Setting {
+        name: "antenna_from",
+        dim: Dim::NONE,
+        default: -5.0,
+        min: -50.0,
+        max: 0.0,
+        integer: true,
+        what: "the pheromone sensor reads the field cells from this offset ...",
+    },
+    Setting {
+        name: "antenna_to",
+        dim: Dim::NONE,
+        default: 4.0,
+        min: 0.0,
+        max: 50.0,
+        integer: true,
+        what: "... to this one, in both directions around the robot's cell (-5..4: the thesis's code)",
     },
     Setting {
         name: "gps_cells",

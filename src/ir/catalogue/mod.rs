@@ -4,6 +4,7 @@
 //! and run hooks) is registered in `backend::REGISTRY`, one row per catalogue row.
 //! May import: foundation (units, diagnostic).
 
+pub mod field;
 pub mod kilobot;
 pub mod points;
 pub mod ssa;
@@ -38,6 +39,37 @@ pub struct BackendInfo {
     /// Columns it always records beside the observables, with their units (kilobot:
     /// `msd`); `mean(...)` in an `expect` may read them.
     pub records: &'static [(&'static str, Dim)],
+    /// The named per-robot values its world writes into a robot's context (sensor readings:
+    /// `area`, `pheromone_sectors`, ...); behaviours read them by name.
+    pub inputs: &'static [Input],
+    /// The world entries of thesis ch. 6 it can run (`field`, `deposit`, `box`, `items`);
+    /// lowering rejects the others, naming the entry and the back-end.
+    pub world_parts: &'static [&'static str],
+}
+
+/// A named per-robot value a back-end's world computes (a virtual sensor) and writes into
+/// the robot's context before the robot's step: input k is context slot
+/// `program::INPUT_SLOTS_FROM + k`.
+#[derive(Debug)]
+pub struct Input {
+    pub name: &'static str,
+    pub dim: Dim,
+    pub what: &'static str,
+}
+
+/// The input called `name` of any back-end, with its back-end and position in its table.
+pub fn find_input(name: &str) -> Option<(&'static BackendInfo, usize, &'static Input)> {
+    CATALOGUE.iter().find_map(|b| {
+        b.inputs
+            .iter()
+            .position(|i| i.name == name)
+            .map(|k| (*b, k, &b.inputs[k]))
+    })
+}
+
+/// Every back-end's input names (for "did you mean").
+pub fn input_names() -> impl Iterator<Item = &'static str> {
+    CATALOGUE.iter().flat_map(|b| b.inputs.iter().map(|i| i.name))
 }
 
 impl PartialEq for BackendInfo {
@@ -67,6 +99,8 @@ pub const SSA: BackendInfo = BackendInfo {
     agents: false,
     settings: ssa::SETTINGS,
     records: &[],
+    inputs: &[],
+    world_parts: &[],
 };
 
 pub const KILOBOT: BackendInfo = BackendInfo {
@@ -75,6 +109,8 @@ pub const KILOBOT: BackendInfo = BackendInfo {
     agents: true,
     settings: kilobot::SETTINGS,
     records: kilobot::RECORDS,
+    inputs: kilobot::INPUTS,
+    world_parts: &["field", "deposit", "box", "items"],
 };
 
 pub const POINTS: BackendInfo = BackendInfo {
@@ -83,6 +119,8 @@ pub const POINTS: BackendInfo = BackendInfo {
     agents: true,
     settings: points::SETTINGS,
     records: &[],
+    inputs: &[],
+    world_parts: &[],
 };
 
 /// Every back-end, in the order `swarm` lists them; the first is the default.
@@ -133,6 +171,16 @@ mod tests {
                     "{at} twice"
                 );
             }
+            assert!(b.inputs.len() <= crate::ir::program::MAX_INPUTS, "{}", b.name);
+        }
+    }
+
+    /// Input names are unique over the catalogue: the checker resolves a name to one.
+    #[test]
+    fn input_names_are_unique() {
+        let names: Vec<&str> = super::input_names().collect();
+        for (k, n) in names.iter().enumerate() {
+            assert!(!names[..k].contains(n), "{n} twice");
         }
     }
 }

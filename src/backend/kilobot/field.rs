@@ -1,0 +1,365 @@
+//! A named scalar grid field over the arena (the virtual pheromone of thesis ch. 6, eq 6.1),
+//! updated explicitly every `period` seconds:
+//!
+//! `m(i,j) <- m(i,j) [0.5^(eps dt) - 4 gamma dt] + gamma dt [sum of the 4 neighbours]`
+//!
+//! - **Double buffer.** Every neighbour read uses the values before the update.
+//! - **Border.** `Frozen` (the thesis's code): the outermost rows and columns are never
+//!   updated nor thresholded, and act as fixed neighbours. `Closed` (Neumann, no flux): every
+//!   cell is updated and a neighbour outside the grid reads as the cell itself, so diffusion
+//!   conserves mass.
+//! - **Threshold.** After an update, a cell below it becomes 0 (the robots' sensor tests
+//!   `> 0`). **Cap**: a cell above it is lowered to it, at the update and at a deposit.
+//! - **Cheap updates.** Each row keeps the span of columns that may be non-zero; a cell whose
+//!   neighbourhood is all zero stays zero, so only the span of a row and its two neighbour
+//!   rows (widened by one) is computed. Trails cover a small part of an arena, so an update
+//!   costs about the trail's area, not the arena's.
+//!
+//! Cell (i, j) is column i, row j: the square [i h, (i+1) h) x [j h, (j+1) h) of the arena
+//! [0, W] x [0, H], h = 1 / cells per metre. A point outside the grid reads and writes the
+//! nearest cell (indices clamped, as the real ARK does).
+
+/// What happens at the grid's edge.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Border {
+    /// The outermost cells are never updated (the thesis's ARK code).
+    Frozen,
+    /// No flux across the edge (Neumann): mass leaves only by evaporation.
+    Closed,
+}
+
+/// A field's parameters, in base units.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FieldSpec {
+    pub name: String,
+    /// Cells per metre (150: 6.67 mm cells).
+    pub cells_per_metre: f64,
+    /// Update period dt, s.
+    pub period: f64,
+    /// Evaporation eps, half-lives per second: a factor 0.5^(eps dt) per update.
+    pub evaporation: f64,
+    /// Lattice diffusion gamma, 1/s.
+    pub diffusion: f64,
+    /// Cells below this become 0 after an update (0: never).
+    pub threshold: f64,
+    /// The largest value of a cell (`None`: unbounded).
+    pub cap: Option<f64>,
+    pub border: Border,
+}
+
+impl FieldSpec {
+    /// The explicit scheme is stable (no cell turns negative) when 4 gamma dt <= 1.
+    pub fn stability(&self) -> f64 {
+        4.0 * self.diffusion * self.period
+    }
+}
+
+/// The largest number of cells one field may have (see `docs/language.md`, Limits): 16 M
+/// cells of 8 bytes, two buffers, is 256 MB per run; the thesis's field has 90,000.
+pub const MAX_FIELD_CELLS: f64 = 16_000_000.0;
+
+/// The number of cells along a side of `length` m.
+pub fn cells_along(length: f64, cells_per_metre: f64) -> usize {
+    ((length * cells_per_metre) - 1e-9).ceil().max(1.0) as usize
+}
+
+#[derive(Clone, Debug)]
+pub struct Field {
+    pub spec: FieldSpec,
+    pub nx: usize,
+    pub ny: usize,
+    values: Vec<f64>,
+    before: Vec<f64>,
+    /// Per row, the columns [lo, hi) outside which every cell is 0 (lo >= hi: all 0).
+    span: Vec<(usize, usize)>,
+    /// The same for `before`.
+    before_span: Vec<(usize, usize)>,
+    keep: f64,
+    spread: f64,
+}
+
+impl Field {
+    /// An empty field over a `width` x `height` arena.
+    pub fn new(spec: FieldSpec, width: f64, height: f64) -> Field {
+        let nx = cells_along(width, spec.cells_per_metre);
+        let ny = cells_along(height, spec.cells_per_metre);
+        let g = spec.diffusion * spec.period;
+        Field {
+            keep: 0.5f64.powf(spec.evaporation * spec.period) - 4.0 * g,
+            spread: g,
+            values: vec![0.0; nx * ny],
+            before: vec![0.0; nx * ny],
+            span: vec![(usize::MAX, 0); ny],
+            before_span: vec![(usize::MAX, 0); ny],
+            spec,
+            nx,
+            ny,
+        }
+    }
+
+    /// The cell under point (x, y), clamped to the grid.
+    pub fn cell_of(&self, x: f64, y: f64) -> (usize, usize) {
+        let c = self.spec.cells_per_metre;
+        let clamp = |v: f64, n: usize| (v * c).floor().clamp(0.0, (n - 1) as f64) as usize;
+        (clamp(x, self.nx), clamp(y, self.ny))
+    }
+
+    /// The centre of cell (i, j), m.
+    pub fn centre_of(&self, i: usize, j: usize) -> (f64, f64) {
+        let h = 1.0 / self.spec.cells_per_metre;
+        ((i as f64 + 0.5) * h, (j as f64 + 0.5) * h)
+    }
+
+    pub fn get(&self, i: usize, j: usize) -> f64 {
+        self.values[j * self.nx + i]
+    }
+
+    /// Add `amount` to cell (i, j) (then cap it).
+    pub fn add(&mut self, i: usize, j: usize, amount: f64) {
+        let v = &mut self.values[j * self.nx + i];
+        *v += amount;
+        if let Some(cap) = self.spec.cap {
+            *v = v.min(cap);
+        }
+        let s = &mut self.span[j];
+        *s = (s.0.min(i), s.1.max(i + 1));
+    }
+
+    /// Add `amount` to the cell under point (x, y).
+    pub fn deposit(&mut self, x: f64, y: f64, amount: f64) {
+        let (i, j) = self.cell_of(x, y);
+        self.add(i, j, amount);
+    }
+
+    /// The sum of every cell.
+    pub fn mass(&self) -> f64 {
+        self.values.iter().sum()
+    }
+
+    /// Whether every cell is 0.
+    pub fn is_empty(&self) -> bool {
+        self.span.iter().all(|s| s.0 >= s.1)
+    }
+
+    /// One update of eq 6.1.
+    pub fn update(&mut self) {
+        // `values` now holds the stale buffer (with its span), `before` the current one.
+        std::mem::swap(&mut self.values, &mut self.before);
+        std::mem::swap(&mut self.span, &mut self.before_span);
+        let (first, last) = match self.spec.border {
+            Border::Frozen => (1, self.ny.saturating_sub(1)),
+            Border::Closed => (0, self.ny),
+        };
+        for j in 0..self.ny {
+            self.clear_stale(j);
+            if (first..last).contains(&j) {
+                self.update_row(j);
+            } else {
+                // A frozen row keeps its values.
+                let row = j * self.nx..(j + 1) * self.nx;
+                self.values[row.clone()].copy_from_slice(&self.before[row]);
+                self.span[j] = self.before_span[j];
+            }
+        }
+    }
+
+    /// Zero what row j of the stale buffer held, so that only spans need computing.
+    fn clear_stale(&mut self, j: usize) {
+        let (lo, hi) = self.span[j];
+        if lo < hi {
+            let row = j * self.nx;
+            self.values[row + lo..row + hi].fill(0.0);
+        }
+        self.span[j] = (usize::MAX, 0);
+    }
+
+    /// Row j from the previous values: only the columns the neighbourhood's spans reach.
+    fn update_row(&mut self, j: usize) {
+        let nx = self.nx;
+        let near = self.before_span[j.saturating_sub(1)..(j + 2).min(self.ny)].iter();
+        let (lo, hi) = near.fold((usize::MAX, 0), |a, s| (a.0.min(s.0), a.1.max(s.1)));
+        let row = j * nx;
+        let mut span = (usize::MAX, 0);
+        let (first, last) = match self.spec.border {
+            Border::Frozen => (1, nx.saturating_sub(1)),
+            Border::Closed => (0, nx),
+        };
+        if self.spec.border == Border::Frozen {
+            // The frozen end columns keep their values.
+            for i in [0, nx - 1] {
+                let v = self.before[row + i];
+                self.values[row + i] = v;
+                if v != 0.0 {
+                    span = (span.0.min(i), span.1.max(i + 1));
+                }
+            }
+        }
+        if lo < hi {
+            for i in lo.saturating_sub(1).max(first)..(hi + 1).min(last) {
+                let v = self.next_value(i, j);
+                self.values[row + i] = v;
+                if v != 0.0 {
+                    span = (span.0.min(i), span.1.max(i + 1));
+                }
+            }
+        }
+        self.span[j] = span;
+    }
+
+    /// Eq 6.1 at cell (i, j) over the previous values, thresholded and capped.
+    fn next_value(&self, i: usize, j: usize) -> f64 {
+        let (nx, ny) = (self.nx, self.ny);
+        let b = &self.before;
+        let at = |i: usize, j: usize| b[j * nx + i];
+        let me = at(i, j);
+        // Outside the grid (closed border only) a neighbour reads as the cell itself.
+        let west = if i > 0 { at(i - 1, j) } else { me };
+        let east = if i + 1 < nx { at(i + 1, j) } else { me };
+        let south = if j > 0 { at(i, j - 1) } else { me };
+        let north = if j + 1 < ny { at(i, j + 1) } else { me };
+        let mut v = me * self.keep + (west + east + south + north) * self.spread;
+        if v < self.spec.threshold {
+            v = 0.0;
+        }
+        match self.spec.cap {
+            Some(cap) => v.min(cap),
+            None => v,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The thesis's field (eq 6.1, MODELS_CH6 section 1) with update period `dt`, on a 2 m
+    /// arena (300 x 300 cells).
+    fn thesis(dt: f64, threshold: f64) -> Field {
+        let spec = FieldSpec {
+            name: "pheromone".into(),
+            cells_per_metre: 150.0,
+            period: dt,
+            evaporation: 0.1,
+            diffusion: 0.02,
+            threshold,
+            cap: None,
+            border: Border::Frozen,
+        };
+        Field::new(spec, 2.0, 2.0)
+    }
+
+    /// The time (s) at which an isolated drop of 250 at the arena's centre has fallen below
+    /// the threshold everywhere.
+    fn lifetime_of_a_drop(dt: f64) -> f64 {
+        let mut f = thesis(dt, 0.5);
+        f.deposit(1.0, 1.0, 250.0);
+        let mut updates = 0;
+        while !f.is_empty() {
+            f.update();
+            updates += 1;
+            assert!(updates < 10_000, "the drop never vanishes");
+        }
+        updates as f64 * dt
+    }
+
+    #[test]
+    fn the_grid_has_150_cells_per_metre() {
+        let f = thesis(0.5, 0.5);
+        assert_eq!((f.nx, f.ny), (300, 300));
+        assert_eq!(f.cell_of(1.0, 1.0), (150, 150));
+        assert_eq!(f.cell_of(-1.0, 5.0), (0, 299), "clamped");
+    }
+
+    /// Without threshold or border effects the total decays exactly by 0.5^(eps dt) per
+    /// update: 250 becomes 125 after 10 s, with either period.
+    #[test]
+    fn mass_halves_every_ten_seconds_without_threshold() {
+        for dt in [0.5, 1.0] {
+            let mut f = thesis(dt, 0.0);
+            f.deposit(1.0, 1.0, 250.0);
+            let factor = 0.5f64.powf(0.1 * dt);
+            let mut expected = 250.0;
+            for _ in 0..(10.0 / dt) as usize {
+                f.update();
+                expected *= factor;
+                assert!((f.mass() - expected).abs() < 1e-9, "{} {expected}", f.mass());
+            }
+            assert!((f.mass() - 125.0).abs() < 1e-9, "dt {dt}: {}", f.mass());
+        }
+    }
+
+    /// MODELS_CH6 section 8: an isolated 250 drop falls below 0.5 everywhere at 48.5 s
+    /// (dt 0.5 s) and 50 s (dt 1 s).
+    #[test]
+    fn an_isolated_drop_vanishes_at_the_derived_times() {
+        assert_eq!(lifetime_of_a_drop(0.5), 48.5);
+        assert_eq!(lifetime_of_a_drop(1.0), 50.0);
+    }
+
+    /// The sparse update equals a dense one (every interior cell computed) bit for bit.
+    #[test]
+    fn the_sparse_update_equals_the_dense_one() {
+        let mut f = thesis(0.5, 0.5);
+        for (x, y) in [(0.3, 0.4), (0.31, 0.4), (1.5, 1.9), (0.001, 1.0), (1.999, 0.002)] {
+            f.deposit(x, y, 250.0);
+        }
+        let mut dense = f.values.clone();
+        for _ in 0..40 {
+            f.update();
+            dense = dense_update(&f, &dense);
+            assert_eq!(f.values, dense);
+        }
+    }
+
+    fn dense_update(f: &Field, old: &[f64]) -> Vec<f64> {
+        let mut g = f.clone();
+        g.values = old.to_vec();
+        g.before = old.to_vec();
+        let mut out = old.to_vec();
+        for j in 1..f.ny - 1 {
+            for i in 1..f.nx - 1 {
+                out[j * f.nx + i] = g.next_value(i, j);
+            }
+        }
+        out
+    }
+
+    /// A closed border conserves mass under diffusion: with no evaporation a drop in a
+    /// corner keeps its mass.
+    #[test]
+    fn a_closed_border_lets_nothing_out() {
+        let mut f = thesis(1.0, 0.0);
+        f.spec.border = Border::Closed;
+        f.spec.evaporation = 0.0;
+        f = Field::new(f.spec.clone(), 0.2, 0.1);
+        f.deposit(0.0, 0.0, 100.0);
+        for _ in 0..500 {
+            f.update();
+        }
+        assert!((f.mass() - 100.0).abs() < 1e-9, "{}", f.mass());
+        assert!(f.get(f.nx - 1, f.ny - 1) > 0.0, "it spread to the far corner");
+    }
+
+    /// A frozen border keeps its cells; a cap holds cells down at deposit and update.
+    #[test]
+    fn frozen_borders_stay_and_caps_hold() {
+        let mut f = thesis(0.5, 0.5);
+        f.deposit(0.0, 0.0, 10.0);
+        f.update();
+        assert_eq!(f.get(0, 0), 10.0);
+        let mut spec = f.spec.clone();
+        spec.cap = Some(100.0);
+        let mut c = Field::new(spec, 2.0, 2.0);
+        c.deposit(1.0, 1.0, 250.0);
+        assert_eq!(c.get(150, 150), 100.0);
+        c.add(150, 150, 250.0);
+        c.update();
+        assert!(c.get(150, 150) <= 100.0);
+    }
+
+    #[test]
+    fn the_thesis_scheme_is_stable() {
+        assert!(thesis(0.5, 0.5).spec.stability() <= 1.0);
+        assert!((thesis(1.0, 0.5).spec.stability() - 0.08).abs() < 1e-12);
+    }
+}

@@ -1,0 +1,156 @@
+//! Wall boxes (`box at (x, y) size w by h yaw a`) and the wall raster the ARK's virtual
+//! wall sensor reads (thesis ch. 6): a boolean grid over the arena where a cell is wall when
+//! its centre lies within `inflation` of a box, of an internal `wall` or of the arena's own
+//! walls (the thesis's simulated ARK marks every box inflated by 1 cm, at 900-1000 cells/m).
+//! Indices of points outside the grid are clamped.
+
+use super::world::{WALL_THICKNESS, Wall};
+
+/// A static rectangular wall: centre, half sizes along its own axes, and yaw (radians,
+/// counter-clockwise).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WallBox {
+    pub centre: (f64, f64),
+    pub half: (f64, f64),
+    pub yaw: f64,
+}
+
+impl WallBox {
+    /// The box a straight `wall` is (1 cm thick along its segment).
+    pub fn of_wall(w: &Wall) -> WallBox {
+        let (dx, dy) = (w.to.0 - w.from.0, w.to.1 - w.from.1);
+        WallBox {
+            centre: ((w.from.0 + w.to.0) / 2.0, (w.from.1 + w.to.1) / 2.0),
+            half: (dx.hypot(dy) / 2.0, WALL_THICKNESS / 2.0),
+            yaw: dy.atan2(dx),
+        }
+    }
+
+    /// Point (x, y) in the box's own frame.
+    fn local(&self, (x, y): (f64, f64)) -> (f64, f64) {
+        let (s, c) = self.yaw.sin_cos();
+        let (dx, dy) = (x - self.centre.0, y - self.centre.1);
+        (c * dx + s * dy, -s * dx + c * dy)
+    }
+
+    /// Distance from the point to the box (0 inside).
+    pub fn distance_to(&self, p: (f64, f64)) -> f64 {
+        let (lx, ly) = self.local(p);
+        let ex = (lx.abs() - self.half.0).max(0.0);
+        let ey = (ly.abs() - self.half.1).max(0.0);
+        ex.hypot(ey)
+    }
+}
+
+/// The four boxes closing an arena [0, W] x [0, H] from outside (as `world` builds them).
+pub fn arena_boxes(width: f64, height: f64) -> [WallBox; 4] {
+    let t = WALL_THICKNESS;
+    let b = |x, y, hx, hy| WallBox {
+        centre: (x, y),
+        half: (hx, hy),
+        yaw: 0.0,
+    };
+    [
+        b(width / 2.0, -t / 2.0, width / 2.0 + t, t / 2.0),
+        b(width / 2.0, height + t / 2.0, width / 2.0 + t, t / 2.0),
+        b(-t / 2.0, height / 2.0, t / 2.0, height / 2.0 + t),
+        b(width + t / 2.0, height / 2.0, t / 2.0, height / 2.0 + t),
+    ]
+}
+
+/// The largest number of cells of the wall raster (one byte each): 64 M, 64 MB per run.
+pub const MAX_RASTER_CELLS: f64 = 64_000_000.0;
+
+#[derive(Clone, Debug, PartialEq)]
+pub struct Raster {
+    pub cells_per_metre: f64,
+    pub nx: usize,
+    pub ny: usize,
+    wall: Vec<bool>,
+}
+
+impl Raster {
+    /// The raster of `boxes` inflated by `inflation` over a `width` x `height` arena.
+    pub fn new(
+        width: f64,
+        height: f64,
+        cells_per_metre: f64,
+        boxes: &[WallBox],
+        inflation: f64,
+    ) -> Raster {
+        let nx = super::field::cells_along(width, cells_per_metre);
+        let ny = super::field::cells_along(height, cells_per_metre);
+        let mut r = Raster {
+            cells_per_metre,
+            nx,
+            ny,
+            wall: vec![false; nx * ny],
+        };
+        for b in boxes {
+            r.mark(b, inflation);
+        }
+        r
+    }
+
+    /// Mark the cells whose centres lie within `inflation` of the box (only the cells of
+    /// its bounding square are visited).
+    fn mark(&mut self, b: &WallBox, inflation: f64) {
+        let reach = b.half.0.hypot(b.half.1) + inflation;
+        let h = 1.0 / self.cells_per_metre;
+        let range = |c: f64, n: usize| {
+            let lo = ((c - reach) / h).floor().max(0.0) as usize;
+            let hi = (((c + reach) / h).ceil().max(0.0) as usize).min(n);
+            lo..hi
+        };
+        for j in range(b.centre.1, self.ny) {
+            for i in range(b.centre.0, self.nx) {
+                let centre = ((i as f64 + 0.5) * h, (j as f64 + 0.5) * h);
+                if b.distance_to(centre) <= inflation {
+                    self.wall[j * self.nx + i] = true;
+                }
+            }
+        }
+    }
+
+    pub fn is_wall(&self, i: usize, j: usize) -> bool {
+        self.wall[j * self.nx + i]
+    }
+
+    /// The cell under point (x, y), clamped to the grid.
+    pub fn cell_of(&self, x: f64, y: f64) -> (usize, usize) {
+        let c = self.cells_per_metre;
+        let clamp = |v: f64, n: usize| (v * c).floor().clamp(0.0, (n - 1) as f64) as usize;
+        (clamp(x, self.nx), clamp(y, self.ny))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A 4 cm x 1 m box turned by 90 degrees lies along x; inflated by 1 cm it marks the
+    /// cells within 3 cm of its centre line, and nothing 3.1 cm away.
+    #[test]
+    fn a_turned_box_is_rastered_with_its_inflation() {
+        let b = WallBox {
+            centre: (1.0, 1.0),
+            half: (0.02, 0.5),
+            yaw: std::f64::consts::FRAC_PI_2,
+        };
+        let r = Raster::new(2.0, 2.0, 1000.0, &[b], 0.01);
+        let at = |x: f64, y: f64| {
+            let (i, j) = r.cell_of(x, y);
+            r.is_wall(i, j)
+        };
+        assert!(at(0.6, 1.0) && at(1.4, 1.029) && at(1.0, 0.9705));
+        assert!(!at(1.0, 1.031) && !at(1.0, 0.969), "beyond the inflation");
+        assert!(!at(1.515, 1.0), "beyond the end");
+    }
+
+    #[test]
+    fn the_arena_walls_mark_its_edge() {
+        let r = Raster::new(1.0, 1.0, 1000.0, &arena_boxes(1.0, 1.0), 0.01);
+        assert!(r.is_wall(0, 500) && r.is_wall(999, 500) && r.is_wall(500, 9));
+        assert!(!r.is_wall(500, 10) && !r.is_wall(500, 500));
+    }
+}
