@@ -67,6 +67,11 @@ impl<'a> Recorder<'a> {
         self.samples.record(t, || observe(plan, &x, t, &extra));
     }
 
+    /// When the next sample is due (`None` without a sampling grid).
+    pub fn next_sample(&self) -> Option<f64> {
+        self.samples.next_time()
+    }
+
     /// The robots' poses at time t (call once per step, in time order), on the tracking
     /// grid; `robots()` builds them and runs only when a point is due.
     pub fn track(&mut self, t: f64, robots: impl FnMut() -> Vec<TrackedRobot>) {

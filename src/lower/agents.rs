@@ -109,8 +109,19 @@ pub fn at_least(lw: &mut Lowerer, e: &ast::Expr, what: &str, min: f64) -> Option
 
 /// A settings block's values (defaults for those not given), range-checked.
 pub fn settings_table(lw: &mut Lowerer, backend: &BackendInfo) -> Option<Vec<f64>> {
-    let (table, kind) = (backend.settings, backend.name);
-    let given = &lw.model.experiment.world.settings_of(kind);
+    let given = lw.model.experiment.world.settings_of(backend.name);
+    table_values(lw, backend.settings, &given, backend.name)
+}
+
+/// Every value of a settings `table` (defaults, or the `given` entries, range-checked);
+/// keys the table does not have are skipped (the checker reports them). `kind` names the
+/// table in messages.
+pub fn table_values(
+    lw: &mut Lowerer,
+    table: &[crate::ir::catalogue::Setting],
+    given: &[ast::Assign],
+    kind: &str,
+) -> Option<Vec<f64>> {
     let mut values: Vec<f64> = table.iter().map(|s| s.default).collect();
     let mut ok = true;
     for (k, a) in given.iter().enumerate() {

@@ -85,6 +85,17 @@ pub fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
         None => None,
     };
     let get = |name: &str| settings[SETTINGS.iter().position(|s| s.name == name).unwrap()];
+    let env = super::lower_env::build(
+        lw,
+        &super::lower_env::Inputs {
+            width,
+            height,
+            sites: &sites,
+            program: program.as_ref(),
+            walls: &walls,
+            setting: &get,
+        },
+    )?;
     let mut motion = motion;
     if get("rand_soft") == 1.0 {
         let given = w.settings_of("kilobot");
@@ -130,6 +141,7 @@ pub fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
         track_every,
         walls,
         rotate_sites,
+        env,
     })
 }
 

@@ -13,6 +13,10 @@
 //! - [`robot`]: one robot's controller (decision updates, broadcasts, exploration and
 //!   navigation); [`walk`]: its random walk and motion machines;
 //! - [`placement`]: the Fig 3.8 concentric-polygon layout;
+//! - thesis ch. 6 ([`lower_env`] lowers them into an [`env::EnvSpec`]): [`field`], the
+//!   scalar grid fields (eq 6.1); [`raster`], wall boxes and the wall raster; [`env`], one
+//!   run's fields, items and counters and the ARK cycle; [`sense`], the virtual sensors
+//!   written into each robot's inputs and the ARK message;
 //! - [`sim`]: one replicate, step by step, in the ARGoS order.
 
 pub mod ark;
@@ -20,11 +24,14 @@ pub mod raster;
 pub mod field;
 pub mod grid;
 pub mod ir;
+pub mod env;
 pub mod lower;
+pub mod lower_env;
 pub mod lower_motion;
 pub mod motion;
 pub mod placement;
 pub mod robot;
+pub mod sense;
 pub mod setup;
 pub mod sim;
 pub mod walk;
@@ -57,6 +64,13 @@ impl BackendPlan for setup::Setup {
 
 fn lower_world(lw: &mut Lowerer, plan: &mut Plan) -> Option<Arc<dyn BackendPlan>> {
     let setup = lower::build(lw, plan)?;
+    // The back-end fills these columns: items collected per source, robots per path, Q_max.
+    let names: Vec<String> = setup.sites.iter().map(|s| s.name.clone()).collect();
+    for (name, _) in setup.env.columns(&names) {
+        if !plan.observables.iter().any(|(n, _)| *n == name) {
+            plan.observables.push((name, Ex::Const(f64::NAN)));
+        }
+    }
     // The back-end fills this column with the swarm's mean squared displacement.
     if !plan.observables.iter().any(|(n, _)| n == sim::MSD) {
         plan.observables

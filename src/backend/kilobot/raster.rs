@@ -93,17 +93,19 @@ impl Raster {
     }
 
     /// Mark the cells whose centres lie within `inflation` of the box (only the cells of
-    /// its bounding square are visited).
+    /// its axis-aligned bounding box are visited).
     fn mark(&mut self, b: &WallBox, inflation: f64) {
-        let reach = b.half.0.hypot(b.half.1) + inflation;
+        let (s, c) = b.yaw.sin_cos();
+        let reach_x = c.abs() * b.half.0 + s.abs() * b.half.1 + inflation;
+        let reach_y = s.abs() * b.half.0 + c.abs() * b.half.1 + inflation;
         let h = 1.0 / self.cells_per_metre;
-        let range = |c: f64, n: usize| {
-            let lo = ((c - reach) / h).floor().max(0.0) as usize;
-            let hi = (((c + reach) / h).ceil().max(0.0) as usize).min(n);
+        let range = |centre: f64, reach: f64, n: usize| {
+            let lo = ((centre - reach) / h).floor().max(0.0) as usize;
+            let hi = (((centre + reach) / h).ceil().max(0.0) as usize).min(n);
             lo..hi
         };
-        for j in range(b.centre.1, self.ny) {
-            for i in range(b.centre.0, self.nx) {
+        for j in range(b.centre.1, reach_y, self.ny) {
+            for i in range(b.centre.0, reach_x, self.nx) {
                 let centre = ((i as f64 + 0.5) * h, (j as f64 + 0.5) * h);
                 if b.distance_to(centre) <= inflation {
                     self.wall[j * self.nx + i] = true;

@@ -34,6 +34,8 @@ pub struct Setup {
     pub walls: Vec<Wall>,
     /// Each run turns the sites about (x, y) by a random multiple of 2 pi / k.
     pub rotate_sites: Option<(f64, f64, u32)>,
+    /// Fields, deposits, wall boxes, items and the ARK cycle (thesis ch. 6).
+    pub env: super::env::EnvSpec,
 }
 
 #[derive(Clone, Debug, PartialEq)]

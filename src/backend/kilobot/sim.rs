@@ -14,6 +14,9 @@
 //! replicate is the same on any number of threads.
 
 use super::ark::Ark;
+use super::env::{Column, DepositWhen, Env, robot_context};
+use super::sense;
+use crate::ir::catalogue::kilobot::INPUTS;
 use super::ir;
 use super::motion::{Motors, Pose, WheelBias, actual_speeds};
 use super::placement::concentric_polygons;
@@ -95,7 +98,12 @@ fn uniform(setup: &Setup, margin: f64, rng: &mut Stream) -> Result<Vec<Pose>, Ru
         let on_wall = setup
             .walls
             .iter()
-            .any(|w| w.distance_to((disc_x, disc_y)) < BODY_RADIUS + WALL_GAP);
+            .any(|w| w.distance_to((disc_x, disc_y)) < BODY_RADIUS + WALL_GAP)
+            || setup
+                .env
+                .boxes
+                .iter()
+                .any(|b| b.distance_to((disc_x, disc_y)) < BODY_RADIUS + CLEARANCE);
         let (kx, ky) = cell(disc_x, disc_y);
         let overlaps = || {
             (kx - 1..=kx + 1).any(|gx| {
@@ -140,7 +148,10 @@ struct Sim<'a> {
     step: u64,
     t: f64,
     recorder: Recorder<'a>,
-    msd_column: Option<usize>,
+    /// Fields, items and the ARK cycle of thesis ch. 6, when the scenario has them.
+    env: Option<Env>,
+    /// The observable columns the back-end fills, and with what.
+    columns: Vec<(usize, Column)>,
 }
 
 impl<'a> Sim<'a> {
@@ -177,9 +188,27 @@ impl<'a> Sim<'a> {
             setup.width,
             setup.height,
             &setup.walls,
+            &setup.env.boxes,
             &poses,
             &setup.physics,
         );
+        let env = setup.env.active.then(|| {
+            Env::new(&setup.env, setup.width, setup.height, setup.robots, &sites)
+        });
+        let inputs = if env.is_some() { INPUTS.len() } else { 0 };
+        for r in &mut robots {
+            r.inputs = vec![0.0; inputs];
+        }
+        let names: Vec<String> = setup.sites.iter().map(|s| s.name.clone()).collect();
+        let mut columns: Vec<(usize, Column)> = setup
+            .env
+            .columns(&names)
+            .into_iter()
+            .filter_map(|(n, c)| plan.observables.iter().position(|(o, _)| *o == n).map(|k| (k, c)))
+            .collect();
+        if let Some(k) = plan.observables.iter().position(|(n, _)| n == MSD) {
+            columns.push((k, Column::Msd));
+        }
         Ok(Sim {
             plan,
             setup,
@@ -198,7 +227,8 @@ impl<'a> Sim<'a> {
             step: 0,
             t: 0.0,
             recorder: Recorder::new(plan, setup.track_every),
-            msd_column: plan.observables.iter().position(|(n, _)| n == MSD),
+            env,
+            columns,
         })
     }
 
@@ -219,8 +249,10 @@ impl<'a> Sim<'a> {
             self.drive(&mut wheels, rng);
             self.world.step(&wheels);
             self.world.poses(&mut self.poses);
+            self.ark_cycle();
             let inbox = self.infrared(rng);
             self.control(&inbox, rng);
+            self.deposits_on_rules();
             self.record_samples();
             if self.stopped() {
                 break;
@@ -311,15 +343,101 @@ impl<'a> Sim<'a> {
         }
     }
 
+    /// Thesis ch. 6: fields due are updated, then every `ark_period` each robot's items,
+    /// inputs and `while` deposits, in robot order (see [`super::env`]).
+    fn ark_cycle(&mut self) {
+        let (Some(env), spec) = (self.env.as_mut(), &self.setup.env) else {
+            return;
+        };
+        env.update_fields(spec, self.step);
+        if self.step % spec.ark_steps != 0 {
+            return;
+        }
+        env.refresh_sites(&self.sites);
+        for (i, robot) in self.robots.iter_mut().enumerate() {
+            let pose = self.poses[i];
+            env.items(i, pose);
+            sense::sense(env, i, pose, robot.led, &mut robot.inputs);
+            let context = robot_context(&robot.memory, &robot.inputs);
+            for d in &spec.deposits {
+                if let DepositWhen::While(c) = &d.when
+                    && c.eval_f(&context[..], self.t) != 0.0
+                {
+                    env.deposit(d.field, (pose.x, pose.y), d.amount);
+                }
+            }
+        }
+    }
+
+    /// `deposit ... on T`: once for each rule T a robot took in its step.
+    fn deposits_on_rules(&mut self) {
+        let Some(env) = self.env.as_mut() else {
+            return;
+        };
+        for (robot, pose) in self.robots.iter().zip(&self.poses) {
+            for d in &self.setup.env.deposits {
+                if let DepositWhen::On(rules) = &d.when {
+                    let times = robot.took.iter().filter(|r| rules.contains(r)).count();
+                    for _ in 0..times {
+                        env.deposit(d.field, (pose.x, pose.y), d.amount);
+                    }
+                }
+            }
+        }
+    }
+
+    /// The value of a column the back-end fills, now.
+    fn column(&self, c: Column) -> f64 {
+        let Some(env) = &self.env else {
+            return self.msd();
+        };
+        match c {
+            Column::Msd => self.msd(),
+            Column::Collected(k) => env.collected(k) as f64,
+            Column::BestQuality => env.best_quality(),
+            Column::OnPath(k) => self.on_path(env, k),
+        }
+    }
+
+    /// Robots counted on path k (`items ... paths by ...`).
+    fn on_path(&self, env: &Env, k: usize) -> f64 {
+        let Some(Some((rule, cond))) = self.setup.env.items.as_ref().map(|i| i.paths.as_ref()) else {
+            return 0.0;
+        };
+        let mut n = 0;
+        for (robot, pose) in self.robots.iter().zip(&self.poses) {
+            let context = robot_context(&robot.memory, &robot.inputs);
+            let counts = cond.eval_f(&context[..], self.t) != 0.0;
+            if env.path_of(*rule, *pose, counts) == Some(k) {
+                n += 1;
+            }
+        }
+        n as f64
+    }
+
     fn stopped(&self) -> bool {
         self.recorder.stopped(&self.counts, self.t)
     }
 
     fn record_samples(&mut self) {
         self.record_tracks();
-        let msd = self.msd_column.map(|k| (k, self.msd()));
-        let extra = |k: usize| msd.filter(|(c, _)| *c == k).map(|(_, v)| v);
+        let extra = self.extra_values();
+        let extra = |k: usize| extra.iter().find(|(c, _)| *c == k).map(|(_, v)| *v);
         self.recorder.step(&self.counts, self.t, extra);
+    }
+
+    /// The back-end's columns (only when the recorder samples now: they cost a pass over
+    /// the swarm).
+    fn extra_values(&self) -> Vec<(usize, f64)> {
+        // A sample may be due up to a step early (the grid is step-tolerant).
+        let due = self.recorder.next_sample().is_some_and(|next| next <= self.t + CONTROL_STEP);
+        if !due {
+            return vec![];
+        }
+        self.columns
+            .iter()
+            .map(|&(k, c)| (k, self.column(c)))
+            .collect()
     }
 
     fn record_tracks(&mut self) {
@@ -338,8 +456,12 @@ impl<'a> Sim<'a> {
     }
 
     fn finish(self) -> RunResult {
-        let msd = self.msd_column.map(|k| (k, self.msd()));
-        let extra = |k: usize| msd.filter(|(c, _)| *c == k).map(|(_, v)| v);
+        let values: Vec<(usize, f64)> = self
+            .columns
+            .iter()
+            .map(|&(k, c)| (k, self.column(c)))
+            .collect();
+        let extra = |k: usize| values.iter().find(|(c, _)| *c == k).map(|(_, v)| *v);
         let events = self.step * self.robots.len() as u64;
         self.recorder.finish(self.counts, self.t, events, extra)
     }

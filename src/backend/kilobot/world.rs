@@ -17,6 +17,7 @@
 //! - **Walls.** The arena [0, W] x [0, H] is closed by four 1 cm boxes outside it.
 
 use super::motion::{AXLE, Pose};
+use super::raster::WallBox;
 use crate::ir::catalogue::kilobot::default_of;
 use rapier2d_f64::prelude::*;
 
@@ -72,6 +73,9 @@ pub struct Physics {
     pub substeps: u32,
     /// rapier's solver iterations per sub-step.
     pub solver_iterations: u32,
+    /// Robots collide with each other (`kilobot { collisions = 0 }`: they pass through
+    /// each other and still collide with walls, thesis Fig 6.9).
+    pub robot_collisions: bool,
 }
 
 impl Physics {
@@ -82,6 +86,7 @@ impl Physics {
             wall_friction: value("wall_friction"),
             substeps: value("substeps") as u32,
             solver_iterations: value("solver_iterations") as u32,
+            robot_collisions: value("collisions") == 1.0,
         }
     }
 }
@@ -123,14 +128,15 @@ pub const CONTROL_STEP: f64 = 1.0 / STEPS_PER_SECOND as f64;
 impl World {
     /// A world of `poses.len()` robots (poses of their origins) in a `width` x `height` arena.
     pub fn new(width: f64, height: f64, poses: &[Pose], physics: &Physics) -> World {
-        World::with_walls(width, height, &[], poses, physics)
+        World::with_walls(width, height, &[], &[], poses, physics)
     }
 
-    /// As [`World::new`], with straight walls inside the arena.
+    /// As [`World::new`], with straight walls and wall boxes inside the arena.
     pub fn with_walls(
         width: f64,
         height: f64,
         walls: &[Wall],
+        boxes: &[WallBox],
         poses: &[Pose],
         physics: &Physics,
     ) -> World {
@@ -139,6 +145,9 @@ impl World {
         add_walls(&mut bodies, &mut colliders, width, height, physics);
         for wall in walls {
             add_wall(&mut bodies, &mut colliders, wall, physics);
+        }
+        for b in boxes {
+            add_box(&mut bodies, &mut colliders, b, physics);
         }
         let robots = poses
             .iter()
@@ -262,9 +271,50 @@ fn add_robot(
         .friction_combine_rule(CoefficientCombineRule::Multiply)
         .restitution(0.0)
         .restitution_combine_rule(CoefficientCombineRule::Multiply)
+        .collision_groups(robot_groups(physics))
         .build();
     colliders.insert_with_parent(shape, handle, bodies);
     handle
+}
+
+/// Robots are in group 1 and walls in group 2; without robot collisions a robot's disc
+/// meets only walls.
+fn robot_groups(physics: &Physics) -> InteractionGroups {
+    let filter = if physics.robot_collisions {
+        Group::ALL
+    } else {
+        Group::GROUP_2
+    };
+    InteractionGroups::new(Group::GROUP_1, filter, InteractionTestMode::And)
+}
+
+/// A static wall box (`box at (x, y) size w by h yaw a`).
+fn add_box(
+    bodies: &mut RigidBodySet,
+    colliders: &mut ColliderSet,
+    b: &WallBox,
+    physics: &Physics,
+) {
+    let body = bodies.insert(
+        RigidBodyBuilder::fixed()
+            .translation(Vector::new(b.centre.0, b.centre.1))
+            .rotation(b.yaw)
+            .build(),
+    );
+    colliders.insert_with_parent(wall_collider(b.half.0, b.half.1, physics), body, bodies);
+}
+
+fn wall_collider(hx: f64, hy: f64, physics: &Physics) -> Collider {
+    ColliderBuilder::cuboid(hx, hy)
+        .friction(physics.wall_friction)
+        .friction_combine_rule(CoefficientCombineRule::Multiply)
+        .restitution(0.0)
+        .collision_groups(InteractionGroups::new(
+            Group::GROUP_2,
+            Group::ALL,
+            InteractionTestMode::And,
+        ))
+        .build()
 }
 
 fn add_wall(
@@ -280,11 +330,7 @@ fn add_wall(
             .rotation(dy.atan2(dx))
             .build(),
     );
-    let wall = ColliderBuilder::cuboid(dx.hypot(dy) / 2.0, WALL_THICKNESS / 2.0)
-        .friction(physics.wall_friction)
-        .friction_combine_rule(CoefficientCombineRule::Multiply)
-        .restitution(0.0)
-        .build();
+    let wall = wall_collider(dx.hypot(dy) / 2.0, WALL_THICKNESS / 2.0, physics);
     colliders.insert_with_parent(wall, body, bodies);
 }
 
@@ -309,11 +355,7 @@ fn add_walls(
                 .translation(Vector::new(x, y))
                 .build(),
         );
-        let wall = ColliderBuilder::cuboid(hx, hy)
-            .friction(physics.wall_friction)
-            .friction_combine_rule(CoefficientCombineRule::Multiply)
-            .restitution(0.0)
-            .build();
+        let wall = wall_collider(hx, hy, physics);
         colliders.insert_with_parent(wall, body, bodies);
     }
 }

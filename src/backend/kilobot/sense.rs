@@ -1,0 +1,355 @@
+//! The ARK's virtual sensors of thesis ch. 6 (MODELS_CH6 section 2.2), computed from a
+//! robot's tracked pose: its origin (the axle midpoint, 9.2 mm behind the disc centre, as
+//! the thesis's simulated ARK uses) and heading.
+//!
+//! - **Sector sensors** over a grid (a field, the wall raster): the square window of cells
+//!   `from..=to` around the robot's cell in both directions, its own cell skipped; a cell
+//!   that is set (`> 0`, or wall) at angle a from the heading (to the cell's centre, in
+//!   (-90, 90) degrees) sets bit floor(a / 45) + 2: bit 0 = [-90, -45) (right) .. bit 3 =
+//!   [45, 90) (left). Exactly +-90 degrees counts for no sector.
+//! - **Depot direction**: round(a / 45) mod 8 of the depot centre's angle a from the
+//!   heading, counter-clockwise (0 ahead, 2 left, 4 behind, 6 right).
+//! - **Areas**: the first area (depot, then the sources in order) whose centre is within
+//!   its radius (<=) of the origin.
+//! - **The message** of the cycle, by the simulated ARK's priority depot > wall > source >
+//!   pheromone ([`AlfMessage`]).
+//!
+//! [`sense`] writes every input of `catalogue::kilobot::INPUTS`, in order.
+
+use super::env::Env;
+use super::motion::Pose;
+use crate::ir::catalogue::kilobot::input;
+use std::f64::consts::FRAC_PI_4;
+
+/// A square window of a grid, in cells around the robot's cell (`-5..=4`: the thesis's
+/// pheromone antennae).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Window {
+    pub from: i64,
+    pub to: i64,
+}
+
+/// A grid a sector sensor reads: its size, cell size and which cells are set.
+pub trait SectorGrid {
+    fn size(&self) -> (usize, usize);
+    fn cells_per_metre(&self) -> f64;
+    fn is_set(&self, i: usize, j: usize) -> bool;
+}
+
+impl SectorGrid for super::field::Field {
+    fn size(&self) -> (usize, usize) {
+        (self.nx, self.ny)
+    }
+    fn cells_per_metre(&self) -> f64 {
+        self.spec.cells_per_metre
+    }
+    fn is_set(&self, i: usize, j: usize) -> bool {
+        self.get(i, j) > 0.0
+    }
+}
+
+impl SectorGrid for super::raster::Raster {
+    fn size(&self) -> (usize, usize) {
+        (self.nx, self.ny)
+    }
+    fn cells_per_metre(&self) -> f64 {
+        self.cells_per_metre
+    }
+    fn is_set(&self, i: usize, j: usize) -> bool {
+        self.is_wall(i, j)
+    }
+}
+
+/// The 4-bit sector mask a robot at `pose` senses over `grid` in `window`.
+pub fn sectors(grid: &impl SectorGrid, pose: Pose, window: Window) -> u8 {
+    let (nx, ny) = grid.size();
+    let c = grid.cells_per_metre();
+    let cell = |v: f64, n: usize| (v * c).floor().clamp(0.0, (n - 1) as f64) as i64;
+    let (ci, cj) = (cell(pose.x, nx), cell(pose.y, ny));
+    let mut mask = 0u8;
+    for dj in window.from..=window.to {
+        for di in window.from..=window.to {
+            let (i, j) = (ci + di, cj + dj);
+            let inside = i >= 0 && j >= 0 && (i as usize) < nx && (j as usize) < ny;
+            if (di, dj) == (0, 0) || !inside || !grid.is_set(i as usize, j as usize) {
+                continue;
+            }
+            let centre = ((i as f64 + 0.5) / c, (j as f64 + 0.5) / c);
+            if let Some(bit) = sector_of(pose, centre) {
+                mask |= 1 << bit;
+            }
+        }
+    }
+    mask
+}
+
+/// The sector (0..3) of a point seen from `pose`, or `None` outside the front half-plane.
+pub fn sector_of(pose: Pose, (x, y): (f64, f64)) -> Option<u8> {
+    let a = relative_angle(pose, (x, y));
+    let bin = (a / FRAC_PI_4).floor() + 2.0;
+    (a.abs() < std::f64::consts::FRAC_PI_2).then_some(bin.clamp(0.0, 3.0) as u8)
+}
+
+/// The angle of point (x, y) from the robot's heading, in (-pi, pi], counter-clockwise.
+pub fn relative_angle(pose: Pose, (x, y): (f64, f64)) -> f64 {
+    let a = (y - pose.y).atan2(x - pose.x) - pose.theta;
+    let tau = std::f64::consts::TAU;
+    let a = a.rem_euclid(tau);
+    if a > std::f64::consts::PI { a - tau } else { a }
+}
+
+/// round(a / 45 degrees) mod 8 of the point's angle from the heading (0 ahead, 2 left).
+pub fn direction8(pose: Pose, point: (f64, f64)) -> u8 {
+    ((relative_angle(pose, point) / FRAC_PI_4).round() as i64).rem_euclid(8) as u8
+}
+
+/// The AA bits of the simulated ARK's message.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MessageKind {
+    Pheromone = 0,
+    Depot = 1,
+    Source = 2,
+    Wall = 3,
+}
+
+/// One ARK message of the thesis's simulated ARK: 24 bits, `id(10) | type(4) | data(10)`,
+/// with type = the depot direction and data = `AA VVVV 0000`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct AlfMessage {
+    /// The robot's id (10 bits).
+    pub id: u16,
+    pub depot_direction: u8,
+    pub kind: MessageKind,
+    /// VVVV: sector bits (pheromone, wall), the best delivered quality (depot) or the
+    /// source's quality.
+    pub value: u8,
+}
+
+impl AlfMessage {
+    /// The message by the priority depot > wall > source > pheromone.
+    pub fn by_priority(id: usize, s: &Sensed) -> AlfMessage {
+        let (kind, value) = if s.in_depot {
+            (MessageKind::Depot, s.best_quality)
+        } else if s.wall != 0 {
+            (MessageKind::Wall, f64::from(s.wall))
+        } else if s.in_source {
+            (MessageKind::Source, s.area_quality)
+        } else {
+            (MessageKind::Pheromone, f64::from(s.pheromone))
+        };
+        AlfMessage {
+            id: (id & 0x3ff) as u16,
+            depot_direction: s.depot_direction,
+            kind,
+            value: value.round().clamp(0.0, 15.0) as u8,
+        }
+    }
+
+    /// The 24-bit word: id in bits 14..23, type in 10..13, data (AA VVVV 0000) in 0..9.
+    pub fn pack(self) -> u32 {
+        let data = (u32::from(self.kind as u8) << 8) | (u32::from(self.value & 0xf) << 4);
+        (u32::from(self.id) << 14) | (u32::from(self.depot_direction & 0xf) << 10) | data
+    }
+
+    /// The message a 24-bit word holds.
+    pub fn unpack(word: u32) -> AlfMessage {
+        let kind = match (word >> 8) & 0b11 {
+            0 => MessageKind::Pheromone,
+            1 => MessageKind::Depot,
+            2 => MessageKind::Source,
+            _ => MessageKind::Wall,
+        };
+        AlfMessage {
+            id: ((word >> 14) & 0x3ff) as u16,
+            depot_direction: ((word >> 10) & 0xf) as u8,
+            kind,
+            value: ((word >> 4) & 0xf) as u8,
+        }
+    }
+}
+
+/// Everything the ARK senses for one robot in one cycle.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Sensed {
+    pub area: i64,
+    pub area_quality: f64,
+    pub in_depot: bool,
+    pub in_source: bool,
+    pub depot_direction: u8,
+    pub pheromone: u8,
+    pub wall: u8,
+    pub best_quality: f64,
+    pub carrying: f64,
+}
+
+/// What the ARK senses for robot `i` at `pose` (its item state as it is now).
+pub fn sensed(env: &Env, i: usize, pose: Pose) -> Sensed {
+    let (area, area_quality) = env.area_at((pose.x, pose.y));
+    let depot = env.depot_centre();
+    Sensed {
+        area,
+        area_quality,
+        in_depot: depot.is_some() && area == 0,
+        in_source: area > 0,
+        depot_direction: depot.map_or(0, |d| direction8(pose, d)),
+        pheromone: env
+            .sensed_field()
+            .map_or(0, |f| sectors(f, pose, env.antenna)),
+        wall: env
+            .raster
+            .as_ref()
+            .map_or(0, |r| sectors(r, pose, env.wall_window)),
+        best_quality: env.best_quality(),
+        carrying: env.carrying(i),
+    }
+}
+
+/// Fill `out` (one slot per input of `catalogue::kilobot::INPUTS`, in order) for robot
+/// `i` at `pose` with LED `led`.
+pub fn sense(env: &Env, i: usize, pose: Pose, led: [u8; 3], out: &mut [f64]) {
+    let s = sensed(env, i, pose);
+    let m = AlfMessage::by_priority(i, &s);
+    out[input::ARK_TYPE] = f64::from(m.kind as u8);
+    out[input::ARK_VALUE] = f64::from(m.value);
+    out[input::DEPOT_DIRECTION] = f64::from(s.depot_direction);
+    out[input::AREA] = s.area as f64;
+    out[input::AREA_QUALITY] = s.area_quality;
+    out[input::CARRYING] = s.carrying;
+    out[input::PHEROMONE_SECTORS] = f64::from(s.pheromone);
+    out[input::WALL_SECTORS] = f64::from(s.wall);
+    out[input::BEST_QUALITY] = s.best_quality;
+    for (k, c) in led.iter().enumerate() {
+        out[input::LED_RED + k] = f64::from(*c);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::backend::kilobot::field::{Border, Field, FieldSpec};
+
+    fn pose(x: f64, y: f64, degrees: f64) -> Pose {
+        Pose {
+            x,
+            y,
+            theta: degrees.to_radians(),
+        }
+    }
+
+    fn field() -> Field {
+        let spec = FieldSpec {
+            name: "pheromone".into(),
+            cells_per_metre: 150.0,
+            period: 0.5,
+            evaporation: 0.1,
+            diffusion: 0.02,
+            threshold: 0.5,
+            cap: None,
+            border: Border::Frozen,
+        };
+        Field::new(spec, 2.0, 2.0)
+    }
+
+    const ANTENNA: Window = Window { from: -5, to: 4 };
+
+    /// A robot at the centre of cell (150, 150) facing +x; a drop in a cell at offset
+    /// (di, dj) of it.
+    fn mask_with_drop_at(di: i64, dj: i64, heading: f64) -> u8 {
+        let mut f = field();
+        let h = 1.0 / 150.0;
+        f.add((150 + di) as usize, (150 + dj) as usize, 250.0);
+        sectors(&f, pose(150.5 * h, 150.5 * h, heading), ANTENNA)
+    }
+
+    #[test]
+    fn sectors_bin_by_floor_of_45_degrees() {
+        assert_eq!(mask_with_drop_at(3, -2, 0.0), 0b0010, "-33.7 deg: bit 1");
+        assert_eq!(mask_with_drop_at(3, -4, 0.0), 0b0001, "-53.1 deg: bit 0");
+        assert_eq!(mask_with_drop_at(3, 2, 0.0), 0b0100, "33.7 deg: bit 2");
+        assert_eq!(mask_with_drop_at(2, 3, 0.0), 0b1000, "56.3 deg: bit 3");
+        assert_eq!(mask_with_drop_at(3, 0, 0.0), 0b0100, "0 deg is bit 2");
+        assert_eq!(mask_with_drop_at(3, 3, 0.0), 0b1000, "45 deg is bit 3");
+        assert_eq!(mask_with_drop_at(3, -3, 0.0), 0b0010, "-45 deg is bit 1");
+    }
+
+    #[test]
+    fn only_the_front_half_plane_counts_and_exactly_sideways_is_none() {
+        assert_eq!(mask_with_drop_at(-2, 1, 0.0), 0, "behind");
+        assert_eq!(mask_with_drop_at(0, 3, 0.0), 0, "exactly +90 deg");
+        assert_eq!(mask_with_drop_at(0, -3, 0.0), 0, "exactly -90 deg");
+        // Turned to face +y, the same cell ahead-left is now ahead-right.
+        assert_eq!(mask_with_drop_at(2, 3, 90.0), 0b0010);
+    }
+
+    #[test]
+    fn the_window_runs_from_minus_5_to_4_and_skips_the_own_cell() {
+        assert_eq!(mask_with_drop_at(0, 0, 0.0), 0, "own cell");
+        assert_eq!(mask_with_drop_at(4, 0, 0.0), 0b0100, "+4 is in");
+        assert_eq!(mask_with_drop_at(5, 0, 0.0), 0, "+5 is out");
+        assert_eq!(mask_with_drop_at(4, 4, 0.0), 0b1000);
+        assert_eq!(mask_with_drop_at(4, -5, 0.0), 0b0001, "-5 is in");
+        assert_eq!(mask_with_drop_at(4, -6, 0.0), 0, "-6 is out");
+        assert_eq!(mask_with_drop_at(4, 5, 0.0), 0, "+5 is out");
+    }
+
+    #[test]
+    fn the_depot_direction_rounds_to_eighths_counter_clockwise() {
+        let p = pose(1.0, 1.0, 0.0);
+        assert_eq!(direction8(p, (2.0, 1.0)), 0);
+        assert_eq!(direction8(p, (1.0, 2.0)), 2, "left");
+        assert_eq!(direction8(p, (0.0, 1.0)), 4, "behind");
+        assert_eq!(direction8(p, (1.0, 0.0)), 6, "right");
+        // 22.4 degrees rounds to 0, 22.6 to 1; -22.6 to 7.
+        let at = |deg: f64| {
+            let a = f64::to_radians(deg);
+            (1.0 + a.cos(), 1.0 + a.sin())
+        };
+        assert_eq!(direction8(p, at(22.4)), 0);
+        assert_eq!(direction8(p, at(22.6)), 1);
+        assert_eq!(direction8(p, at(-22.6)), 7);
+        assert_eq!(direction8(pose(1.0, 1.0, 90.0), (2.0, 1.0)), 6, "turned left, +x is right");
+    }
+
+    #[test]
+    fn the_message_priority_is_depot_wall_source_pheromone() {
+        let s = Sensed {
+            in_depot: true,
+            in_source: true,
+            wall: 0b0110,
+            pheromone: 0b1000,
+            best_quality: 10.0,
+            area_quality: 4.0,
+            depot_direction: 3,
+            ..Sensed::default()
+        };
+        let m = |s: &Sensed| AlfMessage::by_priority(7, s);
+        assert_eq!((m(&s).kind, m(&s).value), (MessageKind::Depot, 10));
+        let s = Sensed {
+            in_depot: false,
+            ..s
+        };
+        assert_eq!((m(&s).kind, m(&s).value), (MessageKind::Wall, 0b0110));
+        let s = Sensed { wall: 0, ..s };
+        assert_eq!((m(&s).kind, m(&s).value), (MessageKind::Source, 4));
+        let s = Sensed {
+            in_source: false,
+            ..s
+        };
+        assert_eq!((m(&s).kind, m(&s).value), (MessageKind::Pheromone, 0b1000));
+    }
+
+    #[test]
+    fn messages_pack_into_24_bits_and_back() {
+        let m = AlfMessage {
+            id: 1023,
+            depot_direction: 7,
+            kind: MessageKind::Source,
+            value: 15,
+        };
+        let w = m.pack();
+        assert!(w < 1 << 24);
+        assert_eq!(w & 0xf, 0, "the low four data bits are 0");
+        assert_eq!(AlfMessage::unpack(w), m);
+        assert_eq!((w >> 8) & 0b11, 0b10, "AA = 10 for a source");
+    }
+}
