@@ -300,7 +300,90 @@ pub fn robot_context(memory: &[f64], inputs: &[f64]) -> [f64; CONTEXT] {
 
 #[cfg(test)]
 mod tests {
-    use super::side_of;
+    use super::*;
+    use crate::ir::sites::SiteSpec;
+
+    fn disc(name: &str, index: i64, x: f64, y: f64, quality: f64) -> SiteSpec {
+        SiteSpec {
+            name: name.into(),
+            index: vec![index],
+            x,
+            y,
+            random: false,
+            radius: 0.125,
+            half: None,
+            quality,
+        }
+    }
+
+    /// A depot at (1, 1) and sources 1 (quality 10) at (1.75, 1) and 2 (quality 4) at
+    /// (1, 1.7), all of radius 12.5 cm.
+    fn env(paths: Option<(PathRule, Ex)>) -> Env {
+        let sites = Sites::new(
+            vec![
+                disc("depot", 0, 1.0, 1.0, 0.0),
+                disc("source[1]", 1, 1.75, 1.0, 10.0),
+                disc("source[2]", 2, 1.0, 1.7, 4.0),
+            ],
+            &[],
+        );
+        let spec = EnvSpec {
+            items: Some(ItemsSpec {
+                depot: 0,
+                sources: vec![(1, 1), (2, 2)],
+                paths,
+            }),
+            ark_steps: 2,
+            active: true,
+            ..EnvSpec::default()
+        };
+        Env::new(&spec, 2.0, 2.0, 2, &sites)
+    }
+
+    fn at(x: f64, y: f64) -> Pose {
+        Pose { x, y, theta: 0.0 }
+    }
+
+    /// Areas are closed discs (on the radius is inside), the depot first.
+    #[test]
+    fn areas_are_found_by_the_origin_within_their_radius() {
+        let e = env(None);
+        assert_eq!(e.area_at((1.0, 1.0)), (0, 0.0));
+        assert_eq!(e.area_at((1.875, 1.0)), (1, 10.0), "on the edge");
+        assert_eq!(e.area_at((1.876, 1.0)), (-1, 0.0));
+        assert_eq!(e.area_at((1.0, 1.61)), (2, 4.0));
+        assert_eq!(e.area_at((1.4, 1.4)), (-1, 0.0));
+    }
+
+    /// One item at a time, picked up on entering a source, delivered in the depot, where
+    /// it counts for its source and raises the best delivered quality.
+    #[test]
+    fn items_are_picked_in_sources_and_counted_in_the_depot() {
+        let mut e = env(None);
+        e.items(0, at(1.7, 1.0));
+        assert_eq!(e.carrying(0), 1.0);
+        e.items(0, at(1.0, 1.7));
+        assert_eq!(e.carrying(0), 1.0, "carries one item at a time");
+        e.items(0, at(1.0, 1.0));
+        assert_eq!((e.carrying(0), e.collected(0), e.collected(1)), (0.0, 1, 0));
+        assert_eq!(e.best_quality(), 10.0);
+        e.items(1, at(1.0, 1.7));
+        e.items(1, at(1.05, 1.0));
+        assert_eq!((e.collected(1), e.best_quality()), (1, 10.0), "Q_max never falls");
+        e.items(1, at(1.0, 1.0));
+        assert_eq!(e.collected(1), 1, "nothing to deliver twice");
+    }
+
+    /// By angle: a robot in a source counts for it; a worker elsewhere for the source
+    /// nearest in polar angle about the depot; others for none.
+    #[test]
+    fn paths_by_angle_follow_the_nearest_source_direction() {
+        let e = env(Some((PathRule::Angle, Ex::Const(1.0))));
+        assert_eq!(e.path_of(PathRule::Angle, at(1.7, 1.05), false), Some(0));
+        assert_eq!(e.path_of(PathRule::Angle, at(1.3, 1.1), true), Some(0));
+        assert_eq!(e.path_of(PathRule::Angle, at(1.1, 1.3), true), Some(1));
+        assert_eq!(e.path_of(PathRule::Angle, at(1.1, 1.3), false), None);
+    }
 
     #[test]
     fn sides_are_left_and_right_of_the_depot_source_line() {

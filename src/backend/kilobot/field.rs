@@ -136,6 +136,13 @@ impl Field {
         self.values.iter().sum()
     }
 
+    /// Whether a cell of columns `i` and rows `j` may be non-zero (from the row spans).
+    pub fn any_in(&self, i: std::ops::Range<usize>, j: std::ops::Range<usize>) -> bool {
+        self.span[j]
+            .iter()
+            .any(|&(lo, hi)| lo < hi && lo < i.end && i.start < hi)
+    }
+
     /// Whether every cell is 0.
     pub fn is_empty(&self) -> bool {
         self.span.iter().all(|s| s.0 >= s.1)

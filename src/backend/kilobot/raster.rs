@@ -67,7 +67,14 @@ pub struct Raster {
     pub nx: usize,
     pub ny: usize,
     wall: Vec<bool>,
+    /// Per block of [`BLOCK`] x [`BLOCK`] cells, whether it holds a wall cell: a sensor
+    /// window away from walls is rejected in a few look-ups.
+    blocks: Vec<bool>,
+    bx: usize,
 }
+
+/// The side of a block of the raster's occupancy summary, cells.
+const BLOCK: usize = 16;
 
 impl Raster {
     /// The raster of `boxes` inflated by `inflation` over a `width` x `height` arena.
@@ -85,11 +92,29 @@ impl Raster {
             nx,
             ny,
             wall: vec![false; nx * ny],
+            blocks: vec![],
+            bx: nx.div_ceil(BLOCK),
         };
         for b in boxes {
             r.mark(b, inflation);
         }
+        r.blocks = vec![false; r.bx * ny.div_ceil(BLOCK)];
+        for j in 0..ny {
+            for i in (0..nx).filter(|&i| r.wall[j * nx + i]) {
+                r.blocks[(j / BLOCK) * r.bx + i / BLOCK] = true;
+            }
+        }
         r
+    }
+
+    /// Whether a cell of columns `i` and rows `j` may be wall (from the blocks).
+    pub fn any_in(&self, i: std::ops::Range<usize>, j: std::ops::Range<usize>) -> bool {
+        if i.is_empty() || j.is_empty() {
+            return false;
+        }
+        let cols = i.start / BLOCK..=(i.end - 1) / BLOCK;
+        (j.start / BLOCK..=(j.end - 1) / BLOCK)
+            .any(|bj| cols.clone().any(|bi| self.blocks[bj * self.bx + bi]))
     }
 
     /// Mark the cells whose centres lie within `inflation` of the box (only the cells of

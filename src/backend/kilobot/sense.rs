@@ -34,6 +34,9 @@ pub trait SectorGrid {
     fn size(&self) -> (usize, usize);
     fn cells_per_metre(&self) -> f64;
     fn is_set(&self, i: usize, j: usize) -> bool;
+    /// Whether any cell of columns `i` and rows `j` may be set (a cheap, conservative test
+    /// that lets a sensor far from any set cell skip its window).
+    fn any_in(&self, i: std::ops::Range<usize>, j: std::ops::Range<usize>) -> bool;
 }
 
 impl SectorGrid for super::field::Field {
@@ -45,6 +48,9 @@ impl SectorGrid for super::field::Field {
     }
     fn is_set(&self, i: usize, j: usize) -> bool {
         self.get(i, j) > 0.0
+    }
+    fn any_in(&self, i: std::ops::Range<usize>, j: std::ops::Range<usize>) -> bool {
+        self.any_in(i, j)
     }
 }
 
@@ -58,6 +64,9 @@ impl SectorGrid for super::raster::Raster {
     fn is_set(&self, i: usize, j: usize) -> bool {
         self.is_wall(i, j)
     }
+    fn any_in(&self, i: std::ops::Range<usize>, j: std::ops::Range<usize>) -> bool {
+        self.any_in(i, j)
+    }
 }
 
 /// The 4-bit sector mask a robot at `pose` senses over `grid` in `window`.
@@ -66,6 +75,13 @@ pub fn sectors(grid: &impl SectorGrid, pose: Pose, window: Window) -> u8 {
     let c = grid.cells_per_metre();
     let cell = |v: f64, n: usize| (v * c).floor().clamp(0.0, (n - 1) as f64) as i64;
     let (ci, cj) = (cell(pose.x, nx), cell(pose.y, ny));
+    let span = |c: i64, n: usize| {
+        let lo = (c + window.from).clamp(0, n as i64) as usize;
+        lo..((c + window.to + 1).clamp(0, n as i64) as usize)
+    };
+    if !grid.any_in(span(ci, nx), span(cj, ny)) {
+        return 0;
+    }
     let mut mask = 0u8;
     for dj in window.from..=window.to {
         for di in window.from..=window.to {
@@ -92,10 +108,16 @@ pub fn sector_of(pose: Pose, (x, y): (f64, f64)) -> Option<u8> {
 
 /// The angle of point (x, y) from the robot's heading, in (-pi, pi], counter-clockwise.
 pub fn relative_angle(pose: Pose, (x, y): (f64, f64)) -> f64 {
-    let a = (y - pose.y).atan2(x - pose.x) - pose.theta;
-    let tau = std::f64::consts::TAU;
-    let a = a.rem_euclid(tau);
-    if a > std::f64::consts::PI { a - tau } else { a }
+    use std::f64::consts::{PI, TAU};
+    // Wrapped only when needed, so that an angle already in range keeps its last bit.
+    let mut a = (y - pose.y).atan2(x - pose.x) - pose.theta.rem_euclid(TAU);
+    if a > PI {
+        a -= TAU;
+    }
+    if a <= -PI {
+        a += TAU;
+    }
+    a
 }
 
 /// round(a / 45 degrees) mod 8 of the point's angle from the heading (0 ahead, 2 left).
@@ -236,10 +258,12 @@ mod tests {
         }
     }
 
+    /// A field of 128 cells per metre, so that cell centres and offsets are exact binary
+    /// numbers and the 45-degree boundaries are hit exactly.
     fn field() -> Field {
         let spec = FieldSpec {
             name: "pheromone".into(),
-            cells_per_metre: 150.0,
+            cells_per_metre: 128.0,
             period: 0.5,
             evaporation: 0.1,
             diffusion: 0.02,
@@ -252,13 +276,11 @@ mod tests {
 
     const ANTENNA: Window = Window { from: -5, to: 4 };
 
-    /// A robot at the centre of cell (150, 150) facing +x; a drop in a cell at offset
-    /// (di, dj) of it.
+    /// A robot at the centre of cell (150, 150); a drop in a cell at offset (di, dj) of it.
     fn mask_with_drop_at(di: i64, dj: i64, heading: f64) -> u8 {
         let mut f = field();
-        let h = 1.0 / 150.0;
         f.add((150 + di) as usize, (150 + dj) as usize, 250.0);
-        sectors(&f, pose(150.5 * h, 150.5 * h, heading), ANTENNA)
+        sectors(&f, pose(150.5 / 128.0, 150.5 / 128.0, heading), ANTENNA)
     }
 
     #[test]
@@ -290,6 +312,27 @@ mod tests {
         assert_eq!(mask_with_drop_at(4, -5, 0.0), 0b0001, "-5 is in");
         assert_eq!(mask_with_drop_at(4, -6, 0.0), 0, "-6 is out");
         assert_eq!(mask_with_drop_at(4, 5, 0.0), 0, "+5 is out");
+    }
+
+    /// A wall 2.5 cm ahead of a robot (1 cm inflation, 1000 cells/m, window +-30 cells)
+    /// is sensed in every sector; facing away, in none.
+    #[test]
+    fn the_wall_sensor_reads_the_inflated_raster_in_front() {
+        use crate::backend::kilobot::raster::{Raster, WallBox};
+        let wall = WallBox {
+            centre: (1.025, 1.0),
+            half: (0.0, 0.3),
+            yaw: 0.0,
+        };
+        let r = Raster::new(2.0, 2.0, 1000.0, &[wall], 0.01);
+        let window = Window { from: -30, to: 30 };
+        // The window reaches 3 cm to each side, so the wall is seen from -63 to 63 degrees.
+        assert_eq!(sectors(&r, pose(1.0, 1.0, 0.0), window), 0b1111, "ahead");
+        assert_eq!(sectors(&r, pose(1.0, 1.0, 180.0), window), 0, "behind");
+        assert_eq!(sectors(&r, pose(0.9, 1.0, 0.0), window), 0, "out of reach");
+        // The wall runs across the window ahead: turned 60 degrees left, the right
+        // sectors see it.
+        assert_eq!(sectors(&r, pose(1.0, 1.0, 60.0), window) & 0b0011, 0b0011);
     }
 
     #[test]
