@@ -107,7 +107,11 @@ fn unsupported_world_parts(lw: &mut Lowerer, backend: &BackendInfo) {
         lw.error(
             Diagnostic::error(
                 "SW021",
-                format!("the {} back-end cannot run a `{part}`", backend.name),
+                format!(
+                    "the {} back-end cannot run `{part}` entries (only {} can)",
+                    backend.name,
+                    able.join(", ")
+                ),
             )
             .at(span, format!("`{part}` entry"))
             .help(format!(

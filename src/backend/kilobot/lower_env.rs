@@ -16,7 +16,7 @@ use crate::ir::catalogue::field::{BORDER_KEY, SETTINGS};
 use crate::ir::program::{INPUT_SLOTS_FROM, Program};
 use crate::ir::sites::SiteSpec;
 use crate::lower::Lowerer;
-use crate::lower::agents::{positive, table_values};
+use crate::lower::agents::{at_least, table_values};
 use crate::span::Span;
 
 /// What the environment lowering reads besides the model.
@@ -33,14 +33,17 @@ pub struct Inputs<'a> {
 pub fn build(lw: &mut Lowerer, cx: &Inputs) -> Option<EnvSpec> {
     let w = lw.model.experiment.world.clone();
     let fields: Vec<Option<FieldSpec>> = w.fields.iter().map(|f| field(lw, f, cx)).collect();
-    let boxes: Vec<Option<WallBox>> = w.boxes.iter().map(|b| wall_box(lw, b)).collect();
+    let boxes: Vec<Option<Option<WallBox>>> = w.boxes.iter().map(|b| wall_box(lw, b)).collect();
     let items = match &w.items {
-        Some(i) => Some(items(lw, i, cx.sites)?),
-        None => None,
+        Some(i) => items(lw, i, cx.sites).map(Some),
+        None => Some(None),
     };
+    let names: Vec<&str> = w.fields.iter().map(|f| f.name.node.as_str()).collect();
+    let deposits = deposits(lw, &w.deposits, &names, cx.program);
     let fields: Vec<FieldSpec> = fields.into_iter().collect::<Option<_>>()?;
-    let boxes: Vec<WallBox> = boxes.into_iter().collect::<Option<_>>()?;
-    let deposits = deposits(lw, &w.deposits, &fields, cx.program)?;
+    let boxes: Vec<Option<WallBox>> = boxes.into_iter().collect::<Option<_>>()?;
+    let boxes: Vec<WallBox> = boxes.into_iter().flatten().collect();
+    let (deposits, items) = (deposits?, items?);
     let ark_steps = whole_steps(lw, (cx.setting)("ark_period"), "`ark_period`", settings_span(lw, "ark_period"))?;
     let field_steps = fields.iter().map(|f| (f.period / CONTROL_STEP).round() as u64).collect();
     let reads_inputs = cx.program.is_some_and(reads_inputs);
@@ -197,20 +200,23 @@ fn raster_fits(lw: &mut Lowerer, cx: &Inputs, r: RasterSpec) -> Option<()> {
     None
 }
 
-fn wall_box(lw: &mut Lowerer, b: &ast::BoxSpec) -> Option<WallBox> {
+/// A box; one with a side of zero is left out (`None` inside), so a parameter can switch
+/// a box off.
+fn wall_box(lw: &mut Lowerer, b: &ast::BoxSpec) -> Option<Option<WallBox>> {
     let x = lw.constant(&b.centre.0, "a box's centre x");
     let y = lw.constant(&b.centre.1, "a box's centre y");
-    let w = positive(lw, &b.size.0, "a box's size");
-    let h = positive(lw, &b.size.1, "a box's size");
+    let w = at_least(lw, &b.size.0, "a box's size", 0.0);
+    let h = at_least(lw, &b.size.1, "a box's size", 0.0);
     let yaw = match &b.yaw {
         Some(e) => lw.constant(e, "a box's yaw"),
         None => Some(0.0),
     };
-    Some(WallBox {
+    let (w, h) = (w?, h?);
+    Some((w > 0.0 && h > 0.0).then_some(WallBox {
         centre: (x?, y?),
-        half: (w? / 2.0, h? / 2.0),
+        half: (w / 2.0, h / 2.0),
         yaw: yaw?,
-    })
+    }))
 }
 
 fn items(lw: &mut Lowerer, i: &ast::Items, sites: &[SiteSpec]) -> Option<ItemsSpec> {
@@ -279,13 +285,13 @@ fn robot_expr(lw: &mut Lowerer, e: &ast::Expr) -> Option<crate::ir::Ex> {
 fn deposits(
     lw: &mut Lowerer,
     specs: &[ast::Deposit],
-    fields: &[FieldSpec],
+    fields: &[&str],
     program: Option<&Program>,
 ) -> Option<Vec<DepositSpec>> {
     let mut out = Vec::new();
     let mut ok = true;
     for d in specs {
-        let field = fields.iter().position(|f| f.name == d.field.node);
+        let field = fields.iter().position(|f| *f == d.field.node);
         let amount = lw.constant(&d.amount, "the amount deposited");
         let when = match &d.trigger {
             DepositTrigger::While(c) => robot_expr(lw, c).map(DepositWhen::While),

@@ -47,7 +47,8 @@ impl Inferer<'_> {
             }
             match SETTINGS.iter().find(|s| s.name == a.name.node) {
                 Some(s) => {
-                    self.constant(&a.value, Want::Num(s.dim), s.what);
+                    let what = format!("a field's `{}`", s.name);
+                    self.constant(&a.value, Want::Num(s.dim), &what);
                 }
                 None => {
                     let keys = SETTINGS.iter().map(|s| s.name).chain([BORDER_KEY]);
