@@ -76,7 +76,10 @@ fn update_micros(rounds: usize) -> f64 {
         for k in 0..updates {
             // Keep laying both trails (a robot at 1 cm/s drops 250 every 0.2 s).
             let s = (k % 100) as f64 / 100.0;
-            for (x, y) in [(1.0 + 0.7 * s, 1.0 - 0.7 * s), (1.0 - 0.7 * s, 1.0 + 0.7 * s)] {
+            for (x, y) in [
+                (1.0 + 0.7 * s, 1.0 - 0.7 * s),
+                (1.0 - 0.7 * s, 1.0 + 0.7 * s),
+            ] {
                 f.deposit(x, y, 250.0);
             }
             f.update();

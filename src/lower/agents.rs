@@ -241,9 +241,12 @@ fn polar_about(
     let name = display_name(&about.name.node, &index);
     let Some(centre) = before.iter().find(|s| s.name == name && !s.random) else {
         lw.error(
-            Diagnostic::error("SW017", format!("`{name}` is not a site declared above at a fixed position"))
-                .at(about.span, "placed about this")
-                .help("declare the site it is placed about first, at a fixed position"),
+            Diagnostic::error(
+                "SW017",
+                format!("`{name}` is not a site declared above at a fixed position"),
+            )
+            .at(about.span, "placed about this")
+            .help("declare the site it is placed about first, at a fixed position"),
         );
         return None;
     };

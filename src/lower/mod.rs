@@ -562,7 +562,9 @@ impl<'a> Lowerer<'a> {
             Some(k) if self.memory => {
                 return Some(Ex::Context(crate::ir::program::INPUT_SLOTS_FROM + k as u32));
             }
-            Some(_) => format!("`{n}` is a robot's input (a sensor value), which only a robot can read"),
+            Some(_) => {
+                format!("`{n}` is a robot's input (a sensor value), which only a robot can read")
+            }
             None => format!(
                 "`{n}` is an input of the {} back-end, which the {} back-end does not have",
                 owner.name,

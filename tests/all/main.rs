@@ -21,5 +21,5 @@ mod robustness;
 mod snapshot;
 mod stdlib;
 mod thesis;
-mod worlds;
 mod validation;
+mod worlds;

@@ -11,7 +11,11 @@ fn world(name: &str) -> std::path::PathBuf {
 }
 
 /// The final value of column `name` in every run of condition 0.
-fn finals(x: &swarmlang::experiment::Experiment, r: &swarmlang::experiment::Results, name: &str) -> Vec<f64> {
+fn finals(
+    x: &swarmlang::experiment::Experiment,
+    r: &swarmlang::experiment::Results,
+    name: &str,
+) -> Vec<f64> {
     let plan = &x.conditions[0].plan;
     let k = plan
         .observables
@@ -26,7 +30,12 @@ fn finals(x: &swarmlang::experiment::Experiment, r: &swarmlang::experiment::Resu
 #[test]
 fn robots_sense_what_others_deposit() {
     let (x, r) = common::run(&world("trail_sensing.swarm"), &[], None, 1);
-    assert_eq!(r.runs[0][0].final_state, vec![0, 2], "{:?}", finals(&x, &r, "msd"));
+    assert_eq!(
+        r.runs[0][0].final_state,
+        vec![0, 2],
+        "{:?}",
+        finals(&x, &r, "msd")
+    );
     let (_, r) = common::run(&world("trail_sensing.swarm"), &[("drop", 0.0)], None, 1);
     assert_eq!(r.runs[0][0].final_state, vec![2, 0]);
 }
@@ -40,7 +49,11 @@ fn robots_pass_through_each_other_when_collisions_are_off() {
         finals(&x, &r, "msd")[0]
     };
     let (blocked, free) = (msd(1.0), msd(0.0));
-    assert!((blocked.sqrt() - 0.0243).abs() < 0.003, "{}", blocked.sqrt());
+    assert!(
+        (blocked.sqrt() - 0.0243).abs() < 0.003,
+        "{}",
+        blocked.sqrt()
+    );
     assert!((free.sqrt() - 0.149).abs() < 0.003, "{}", free.sqrt());
 }
 
@@ -54,7 +67,11 @@ fn the_double_bridge_is_written_with_boxes() {
         &std::fs::read_to_string(world("double_bridge.swarm")).unwrap(),
     );
     let setup = x.conditions[0].plan.world::<Setup>().unwrap();
-    assert_eq!(setup.env.boxes.len(), 6, "the two boxes of zero size are left out");
+    assert_eq!(
+        setup.env.boxes.len(),
+        6,
+        "the two boxes of zero size are left out"
+    );
     let raster = swarmlang::backend::kilobot::raster::Raster::new(
         2.0,
         2.0,
@@ -67,15 +84,35 @@ fn the_double_bridge_is_written_with_boxes() {
         raster.is_wall(i, j)
     };
     // Bar along y = 0, the vertical bar, the V apex (0, -0.2) and the Λ apex (0, 0.6).
-    for (x, y) in [(0.5, 0.0), (-0.5, 0.0), (0.0, 0.4), (0.0, -0.18), (0.0, 0.58)] {
+    for (x, y) in [
+        (0.5, 0.0),
+        (-0.5, 0.0),
+        (0.0, 0.4),
+        (0.0, -0.18),
+        (0.0, 0.58),
+    ] {
         assert!(wall(1.0 + x, 1.0 + y), "({x}, {y}) is wall");
     }
     // The short path passes under the V, the long one over the Λ.
-    for (x, y) in [(0.0, -0.3), (0.0, 0.7), (0.3, -0.3), (-0.3, 0.7), (-0.75, 0.0)] {
+    for (x, y) in [
+        (0.0, -0.3),
+        (0.0, 0.7),
+        (0.3, -0.3),
+        (-0.3, 0.7),
+        (-0.75, 0.0),
+    ] {
         assert!(!wall(1.0 + x, 1.0 + y), "({x}, {y}) is free");
     }
-    let names: Vec<&str> = x.conditions[0].plan.observables.iter().map(|(n, _)| n.as_str()).collect();
-    assert!(names.contains(&"on_path[1]") && names.contains(&"on_path[2]"), "{names:?}");
+    let names: Vec<&str> = x.conditions[0]
+        .plan
+        .observables
+        .iter()
+        .map(|(n, _)| n.as_str())
+        .collect();
+    assert!(
+        names.contains(&"on_path[1]") && names.contains(&"on_path[2]"),
+        "{names:?}"
+    );
     assert!(names.contains(&"collected[1]"), "{names:?}");
 }
 

@@ -85,7 +85,9 @@ impl EnvSpec {
         };
         let mut out = vec![];
         for (k, (site, _)) in items.sources.iter().enumerate() {
-            let index = site_names[*site].find('[').map_or("", |p| &site_names[*site][p..]);
+            let index = site_names[*site]
+                .find('[')
+                .map_or("", |p| &site_names[*site][p..]);
             out.push((format!("collected{index}"), Column::Collected(k)));
         }
         let paths = match &items.paths {
@@ -139,9 +141,15 @@ impl Env {
             .iter()
             .map(|f| Field::new(f.clone(), width, height))
             .collect();
-        let raster = spec
-            .raster
-            .map(|r| Raster::new(width, height, r.cells_per_metre, &spec.raster_boxes, r.inflation));
+        let raster = spec.raster.map(|r| {
+            Raster::new(
+                width,
+                height,
+                r.cells_per_metre,
+                &spec.raster_boxes,
+                r.inflation,
+            )
+        });
         let mut areas = vec![];
         let mut sources = 0;
         if let Some(items) = &spec.items {
@@ -215,7 +223,9 @@ impl Env {
             let id = self.carrying[i] as i64;
             if let Some(k) = self.areas[1..].iter().position(|a| a.id == id) {
                 self.collected[k] += 1;
-                self.best = self.best.max(self.site_state[self.areas[1 + k].site].quality);
+                self.best = self
+                    .best
+                    .max(self.site_state[self.areas[1 + k].site].quality);
             }
             self.carrying[i] = 0.0;
         }
@@ -229,7 +239,7 @@ impl Env {
     /// Update the fields due at control step `step`.
     pub fn update_fields(&mut self, spec: &EnvSpec, step: u64) {
         for (f, every) in self.fields.iter_mut().zip(&spec.field_steps) {
-            if step % every == 0 {
+            if step.is_multiple_of(*every) {
                 f.update();
             }
         }
@@ -243,9 +253,8 @@ impl Env {
         let sources = &self.areas[1..];
         let in_source = sources.iter().position(|a| a.id == area);
         match rule {
-            PathRule::Angle => in_source.or_else(|| {
-                counts.then(|| self.nearest_in_angle(depot, (pose.x, pose.y)))?
-            }),
+            PathRule::Angle => in_source
+                .or_else(|| counts.then(|| self.nearest_in_angle(depot, (pose.x, pose.y)))?),
             PathRule::Side => {
                 let s = &self.site_state[sources.first()?.site];
                 if in_source.is_none() && !counts {
@@ -369,7 +378,11 @@ mod tests {
         assert_eq!(e.best_quality(), 10.0);
         e.items(1, at(1.0, 1.7));
         e.items(1, at(1.05, 1.0));
-        assert_eq!((e.collected(1), e.best_quality()), (1, 10.0), "Q_max never falls");
+        assert_eq!(
+            (e.collected(1), e.best_quality()),
+            (1, 10.0),
+            "Q_max never falls"
+        );
         e.items(1, at(1.0, 1.0));
         assert_eq!(e.collected(1), 1, "nothing to deliver twice");
     }

@@ -289,7 +289,11 @@ mod tests {
             for _ in 0..(10.0 / dt) as usize {
                 f.update();
                 expected *= factor;
-                assert!((f.mass() - expected).abs() < 1e-9, "{} {expected}", f.mass());
+                assert!(
+                    (f.mass() - expected).abs() < 1e-9,
+                    "{} {expected}",
+                    f.mass()
+                );
             }
             assert!((f.mass() - 125.0).abs() < 1e-9, "dt {dt}: {}", f.mass());
         }
@@ -307,7 +311,13 @@ mod tests {
     #[test]
     fn the_sparse_update_equals_the_dense_one() {
         let mut f = thesis(0.5, 0.5);
-        for (x, y) in [(0.3, 0.4), (0.31, 0.4), (1.5, 1.9), (0.001, 1.0), (1.999, 0.002)] {
+        for (x, y) in [
+            (0.3, 0.4),
+            (0.31, 0.4),
+            (1.5, 1.9),
+            (0.001, 1.0),
+            (1.999, 0.002),
+        ] {
             f.deposit(x, y, 250.0);
         }
         let mut dense = f.values.clone();
@@ -344,7 +354,10 @@ mod tests {
             f.update();
         }
         assert!((f.mass() - 100.0).abs() < 1e-9, "{}", f.mass());
-        assert!(f.get(f.nx - 1, f.ny - 1) > 0.0, "it spread to the far corner");
+        assert!(
+            f.get(f.nx - 1, f.ny - 1) > 0.0,
+            "it spread to the far corner"
+        );
     }
 
     /// A frozen border keeps its cells; a cap holds cells down at deposit and update.
@@ -368,5 +381,48 @@ mod tests {
     fn the_thesis_scheme_is_stable() {
         assert!(thesis(0.5, 0.5).spec.stability() <= 1.0);
         assert!((thesis(1.0, 0.5).spec.stability() - 0.08).abs() < 1e-12);
+    }
+
+    /// A robot crossing the arena along a row at 1 cm/s and dropping 250 every 0.2 s (the
+    /// thesis's simulated ARK): the time from when a cell was first laid until it reads 0
+    /// again, over the cells of the trail.
+    fn trail_lifetimes(dt: f64) -> Vec<f64> {
+        let mut f = thesis(dt, 0.5);
+        let per_update = (dt / 0.1).round() as u64;
+        let (mut laid, mut gone) = (vec![None; f.nx], vec![None; f.nx]);
+        for step in 1..=4000u64 {
+            let t = step as f64 * 0.1;
+            if step % per_update == 0 {
+                f.update();
+            }
+            for i in 0..f.nx {
+                if laid[i].is_some() && gone[i].is_none() && f.get(i, 150) == 0.0 {
+                    gone[i] = Some(t);
+                }
+            }
+            let x = 0.2 + 0.01 * t;
+            if step % 2 == 0 && x < 1.8 {
+                f.deposit(x, 1.0, 250.0);
+                let (i, _) = f.cell_of(x, 1.0);
+                laid[i].get_or_insert(t);
+            }
+        }
+        let mut out: Vec<f64> = (0..f.nx).filter_map(|i| Some(gone[i]? - laid[i]?)).collect();
+        out.sort_by(f64::total_cmp);
+        out
+    }
+
+    /// MODELS_CH6 section 8 derives a median trail lifetime of 84.6 s with either period
+    /// from a NumPy model whose order of deposit and update it does not state; this
+    /// kernel, depositing after the update of a step, gives 84.1 s (dt 0.5) and 84.0 s
+    /// (dt 1): within 1 s, and the same for both periods as the derivation says.
+    #[test]
+    fn a_trail_laid_at_one_cm_per_second_lives_about_85_seconds() {
+        for dt in [0.5, 1.0] {
+            let life = trail_lifetimes(dt);
+            assert_eq!(life.len(), 240, "every cell of the 1.6 m trail was laid and vanished");
+            let median = life[life.len() / 2];
+            assert!((median - 84.6).abs() < 1.0, "dt {dt}: median {median}");
+        }
     }
 }

@@ -44,8 +44,16 @@ pub fn build(lw: &mut Lowerer, cx: &Inputs) -> Option<EnvSpec> {
     let boxes: Vec<Option<WallBox>> = boxes.into_iter().collect::<Option<_>>()?;
     let boxes: Vec<WallBox> = boxes.into_iter().flatten().collect();
     let (deposits, items) = (deposits?, items?);
-    let ark_steps = whole_steps(lw, (cx.setting)("ark_period"), "`ark_period`", settings_span(lw, "ark_period"))?;
-    let field_steps = fields.iter().map(|f| (f.period / CONTROL_STEP).round() as u64).collect();
+    let ark_steps = whole_steps(
+        lw,
+        (cx.setting)("ark_period"),
+        "`ark_period`",
+        settings_span(lw, "ark_period"),
+    )?;
+    let field_steps = fields
+        .iter()
+        .map(|f| (f.period / CONTROL_STEP).round() as u64)
+        .collect();
     let reads_inputs = cx.program.is_some_and(reads_inputs);
     let active = !fields.is_empty() || !boxes.is_empty() || items.is_some() || reads_inputs;
     let mut raster_boxes: Vec<WallBox> = arena_boxes(cx.width, cx.height).to_vec();
@@ -231,7 +239,9 @@ fn items(lw: &mut Lowerer, i: &ast::Items, sites: &[SiteSpec]) -> Option<ItemsSp
     let problem = if depot.is_none() || sources.is_empty() {
         None // the checker reported an unknown site
     } else if sources.iter().any(|(_, id)| *id < 1) || has_duplicates(&sources) {
-        Some("the sources' first indices must be distinct and at least 1 (they are the area ids; the depot is 0)")
+        Some(
+            "the sources' first indices must be distinct and at least 1 (they are the area ids; the depot is 0)",
+        )
     } else if sites[depot?].random || sources.iter().any(|(k, _)| sites[*k].random) {
         Some("the depot and the sources must have fixed positions")
     } else {
@@ -273,9 +283,12 @@ fn robot_expr(lw: &mut Lowerer, e: &ast::Expr) -> Option<crate::ir::Ex> {
     let ex = ex?;
     if !ex.species().is_empty() {
         lw.error(
-            Diagnostic::error("SW016", "a robot's condition cannot read the swarm's counts")
-                .at(e.span, "reads species counts")
-                .help("read the robot's inputs and memory, e.g. `led_blue == 3 and area != 1`"),
+            Diagnostic::error(
+                "SW016",
+                "a robot's condition cannot read the swarm's counts",
+            )
+            .at(e.span, "reads species counts")
+            .help("read the robot's inputs and memory, e.g. `led_blue == 3 and area != 1`"),
         );
         return None;
     }

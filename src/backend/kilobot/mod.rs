@@ -20,16 +20,16 @@
 //! - [`sim`]: one replicate, step by step, in the ARGoS order.
 
 pub mod ark;
-pub mod raster;
+pub mod env;
 pub mod field;
 pub mod grid;
 pub mod ir;
-pub mod env;
 pub mod lower;
 pub mod lower_env;
 pub mod lower_motion;
 pub mod motion;
 pub mod placement;
+pub mod raster;
 pub mod robot;
 pub mod sense;
 pub mod setup;

@@ -149,7 +149,7 @@ impl Robot {
                     ctx.t,
                     rng,
                 )
-                    .then(|| self.broadcast());
+                .then(|| self.broadcast());
             }
         }
         self.move_on(ctx, gps, rng);

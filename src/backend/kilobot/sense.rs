@@ -350,7 +350,11 @@ mod tests {
         assert_eq!(direction8(p, at(22.4)), 0);
         assert_eq!(direction8(p, at(22.6)), 1);
         assert_eq!(direction8(p, at(-22.6)), 7);
-        assert_eq!(direction8(pose(1.0, 1.0, 90.0), (2.0, 1.0)), 6, "turned left, +x is right");
+        assert_eq!(
+            direction8(pose(1.0, 1.0, 90.0), (2.0, 1.0)),
+            6,
+            "turned left, +x is right"
+        );
     }
 
     #[test]

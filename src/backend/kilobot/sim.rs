@@ -15,12 +15,11 @@
 
 use super::ark::Ark;
 use super::env::{Column, DepositWhen, Env, robot_context};
-use super::sense;
-use crate::ir::catalogue::kilobot::INPUTS;
 use super::ir;
 use super::motion::{Motors, Pose, WheelBias, actual_speeds};
 use super::placement::concentric_polygons;
 use super::robot::{Context, Message, Robot};
+use super::sense;
 use super::setup::{Placement, Setup, SiteSpec};
 use super::world::{
     BODY_RADIUS, CLEARANCE, CONTROL_STEP, ECCENTRICITY, STEPS_PER_SECOND, WALL_THICKNESS, World,
@@ -29,6 +28,7 @@ use crate::agents::decide;
 use crate::agents::record::Recorder;
 use crate::agents::sites::{self, Sites};
 use crate::ir::Plan;
+use crate::ir::catalogue::kilobot::INPUTS;
 use crate::ir::{RunError, RunResult, TrackedRobot};
 use crate::rng::Stream;
 use crate::units::TICKS_PER_SECOND;
@@ -192,9 +192,10 @@ impl<'a> Sim<'a> {
             &poses,
             &setup.physics,
         );
-        let env = setup.env.active.then(|| {
-            Env::new(&setup.env, setup.width, setup.height, setup.robots, &sites)
-        });
+        let env = setup
+            .env
+            .active
+            .then(|| Env::new(&setup.env, setup.width, setup.height, setup.robots, &sites));
         let inputs = if env.is_some() { INPUTS.len() } else { 0 };
         for r in &mut robots {
             r.inputs = vec![0.0; inputs];
@@ -204,7 +205,12 @@ impl<'a> Sim<'a> {
             .env
             .columns(&names)
             .into_iter()
-            .filter_map(|(n, c)| plan.observables.iter().position(|(o, _)| *o == n).map(|k| (k, c)))
+            .filter_map(|(n, c)| {
+                plan.observables
+                    .iter()
+                    .position(|(o, _)| *o == n)
+                    .map(|k| (k, c))
+            })
             .collect();
         if let Some(k) = plan.observables.iter().position(|(n, _)| n == MSD) {
             columns.push((k, Column::Msd));
@@ -350,7 +356,7 @@ impl<'a> Sim<'a> {
             return;
         };
         env.update_fields(spec, self.step);
-        if self.step % spec.ark_steps != 0 {
+        if !self.step.is_multiple_of(spec.ark_steps) {
             return;
         }
         env.refresh_sites(&self.sites);
@@ -401,7 +407,8 @@ impl<'a> Sim<'a> {
 
     /// Robots counted on path k (`items ... paths by ...`).
     fn on_path(&self, env: &Env, k: usize) -> f64 {
-        let Some(Some((rule, cond))) = self.setup.env.items.as_ref().map(|i| i.paths.as_ref()) else {
+        let Some(Some((rule, cond))) = self.setup.env.items.as_ref().map(|i| i.paths.as_ref())
+        else {
             return 0.0;
         };
         let mut n = 0;
@@ -430,7 +437,10 @@ impl<'a> Sim<'a> {
     /// the swarm).
     fn extra_values(&self) -> Vec<(usize, f64)> {
         // A sample may be due up to a step early (the grid is step-tolerant).
-        let due = self.recorder.next_sample().is_some_and(|next| next <= self.t + CONTROL_STEP);
+        let due = self
+            .recorder
+            .next_sample()
+            .is_some_and(|next| next <= self.t + CONTROL_STEP);
         if !due {
             return vec![];
         }

@@ -289,12 +289,7 @@ fn robot_groups(physics: &Physics) -> InteractionGroups {
 }
 
 /// A static wall box (`box at (x, y) size w by h yaw a`).
-fn add_box(
-    bodies: &mut RigidBodySet,
-    colliders: &mut ColliderSet,
-    b: &WallBox,
-    physics: &Physics,
-) {
+fn add_box(bodies: &mut RigidBodySet, colliders: &mut ColliderSet, b: &WallBox, physics: &Physics) {
     let body = bodies.insert(
         RigidBodyBuilder::fixed()
             .translation(Vector::new(b.centre.0, b.centre.1))

@@ -15,10 +15,13 @@ impl Inferer<'_> {
         for (k, f) in w.fields.iter().enumerate() {
             if let Some(first) = w.fields[..k].iter().find(|g| g.name.node == f.name.node) {
                 self.errors.push(
-                    Diagnostic::error("SW021", format!("field `{}` is declared twice", f.name.node))
-                        .at(f.name.span, "second declaration")
-                        .at(first.name.span, "first here")
-                        .help("give each field its own name"),
+                    Diagnostic::error(
+                        "SW021",
+                        format!("field `{}` is declared twice", f.name.node),
+                    )
+                    .at(f.name.span, "second declaration")
+                    .at(first.name.span, "first here")
+                    .help("give each field its own name"),
                 );
             }
             self.field(f);
@@ -139,7 +142,11 @@ impl Inferer<'_> {
         self.constant(&b.size.0, length, "a box's size along its x");
         self.constant(&b.size.1, length, "a box's size along its y");
         if let Some(yaw) = &b.yaw {
-            self.constant(yaw, Want::Num(Dim::NONE), "a box's yaw (an angle: `90 deg`)");
+            self.constant(
+                yaw,
+                Want::Num(Dim::NONE),
+                "a box's yaw (an angle: `90 deg`)",
+            );
         }
     }
 

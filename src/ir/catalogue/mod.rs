@@ -69,7 +69,9 @@ pub fn find_input(name: &str) -> Option<(&'static BackendInfo, usize, &'static I
 
 /// Every back-end's input names (for "did you mean").
 pub fn input_names() -> impl Iterator<Item = &'static str> {
-    CATALOGUE.iter().flat_map(|b| b.inputs.iter().map(|i| i.name))
+    CATALOGUE
+        .iter()
+        .flat_map(|b| b.inputs.iter().map(|i| i.name))
 }
 
 impl PartialEq for BackendInfo {
@@ -171,7 +173,11 @@ mod tests {
                     "{at} twice"
                 );
             }
-            assert!(b.inputs.len() <= crate::ir::program::MAX_INPUTS, "{}", b.name);
+            assert!(
+                b.inputs.len() <= crate::ir::program::MAX_INPUTS,
+                "{}",
+                b.name
+            );
         }
     }
 
