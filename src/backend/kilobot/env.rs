@@ -2,7 +2,7 @@
 //! areas with the ARK-side items and their counters. [`EnvSpec`] is what lowering makes of
 //! `field`, `deposit`, `box` and `items`; [`Env`] is one run's state.
 //!
-//! The ARK cycle (every `ark_period`, [`Env::cycle`]), for each robot in order:
+//! The ARK cycle (every `ark_period`, run by `sim`), for each robot in order:
 //! 1. **items**: a robot whose origin is in a source while it carries nothing picks an
 //!    item of it (whatever its own state: the thesis's simulated ARK); one in the depot
 //!    with an item delivers it: `collected[j]` grows and the best delivered quality

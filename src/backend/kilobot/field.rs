@@ -407,7 +407,9 @@ mod tests {
                 laid[i].get_or_insert(t);
             }
         }
-        let mut out: Vec<f64> = (0..f.nx).filter_map(|i| Some(gone[i]? - laid[i]?)).collect();
+        let mut out: Vec<f64> = (0..f.nx)
+            .filter_map(|i| Some(gone[i]? - laid[i]?))
+            .collect();
         out.sort_by(f64::total_cmp);
         out
     }
@@ -420,7 +422,11 @@ mod tests {
     fn a_trail_laid_at_one_cm_per_second_lives_about_85_seconds() {
         for dt in [0.5, 1.0] {
             let life = trail_lifetimes(dt);
-            assert_eq!(life.len(), 240, "every cell of the 1.6 m trail was laid and vanished");
+            assert_eq!(
+                life.len(),
+                240,
+                "every cell of the 1.6 m trail was laid and vanished"
+            );
             let median = life[life.len() / 2];
             assert!((median - 84.6).abs() < 1.0, "dt {dt}: median {median}");
         }

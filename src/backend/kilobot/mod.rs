@@ -14,7 +14,7 @@
 //!   navigation); [`walk`]: its random walk and motion machines;
 //! - [`placement`]: the Fig 3.8 concentric-polygon layout;
 //! - thesis ch. 6 ([`lower_env`] lowers them into an [`env::EnvSpec`]): [`field`], the
-//!   scalar grid fields (eq 6.1); [`raster`], wall boxes and the wall raster; [`env`], one
+//!   scalar grid fields (eq 6.1); [`raster`], wall boxes and the wall raster; [`mod@env`], one
 //!   run's fields, items and counters and the ARK cycle; [`sense`], the virtual sensors
 //!   written into each robot's inputs and the ARK message;
 //! - [`sim`]: one replicate, step by step, in the ARGoS order.
