@@ -5,6 +5,7 @@
 //! May import: foundation, front end, `ir`, `check`. Never a back-end's world: each
 //! back-end lowers its own (`backend/<name>/lower.rs`) with this module's [`Lowerer`].
 
+mod actions;
 pub mod agents;
 mod expect;
 mod plan;
@@ -55,7 +56,6 @@ pub fn lower(
     world: impl FnOnce(&mut Lowerer, &mut Plan) -> Option<Arc<dyn BackendPlan>>,
 ) -> Result<Plan, Vec<Diagnostic>> {
     let mut lw = Lowerer::new(model, params.iter().map(|v| Some(*v)).collect());
-    lw.backend = Some(backend);
     lw.layout_species();
     unsupported_world_parts(&mut lw, backend);
     let mut plan = plan::build(&mut lw, backend.agents);
@@ -74,6 +74,15 @@ pub fn lower(
             Diagnostic::error("SW016", "`on arrival` needs a robot back-end")
                 .at(span, "transition on arriving at a goal")
                 .help("arrival is an event of a navigating robot: use `backend kilobot` or `backend points`"),
+        );
+    }
+    if !backend.agents
+        && let Some((t, what)) = robot_only_transition(model)
+    {
+        lw.error(
+            Diagnostic::error("SW016", format!("{what} needs a robot back-end"))
+                .at(t.span, "runs only on robots")
+                .help("it has no reaction-network meaning: use `backend kilobot`"),
         );
     }
     plan.backend = world(&mut lw, &mut plan);
@@ -121,6 +130,30 @@ fn unsupported_world_parts(lw: &mut Lowerer, backend: &BackendInfo) {
             )),
         );
     }
+}
+
+/// The first transition only robots can run, and what makes it so.
+fn robot_only_transition(model: &Model) -> Option<(&crate::ast::Transition, &'static str)> {
+    let t = model
+        .behaviours
+        .iter()
+        .flat_map(|b| &b.transitions)
+        .find(|t| t.is_robot_only())?;
+    let f = &t.robot;
+    let what = if f.from_any.is_some() {
+        "a transition from `any` state"
+    } else if f.to_return.is_some() {
+        "a transition to `return`"
+    } else if f.when.is_some() {
+        "a `when` transition"
+    } else if f.probability.is_some() {
+        "a transition with a `probability`"
+    } else if matches!(t.trigger, Some(crate::ast::Trigger::Ark(_))) {
+        "an `on ark message` transition"
+    } else {
+        "a transition without a rate"
+    };
+    Some((t, what))
 }
 
 /// The first transition triggered `on arrival`, if any.
@@ -199,8 +232,11 @@ pub struct Lowerer<'a> {
     /// The trailing averages `average(x, W)` met so far: (x, W in s). The k-th reads as
     /// `Ex::Average(k)`.
     pub averages: Vec<(Ex, f64)>,
-    /// The back-end this condition is lowered for (its inputs are what robots can read).
-    pub backend: Option<&'static BackendInfo>,
+    /// The back-end inputs robots read (`site`, ...), in order of first use, with where:
+    /// input k reads as `Ex::Context(INPUT_SLOTS_FROM + k)` (only while `memory` is set).
+    /// A back-end's world conditions lowered after the program (kilobot's `deposit ...
+    /// while`, `paths by`) continue the list.
+    pub inputs: Vec<(String, Span)>,
 }
 
 /// While lowering a robot's rate: the estimated `let` family, and the context slot each of
@@ -233,7 +269,7 @@ impl<'a> Lowerer<'a> {
             estimate: None,
             memory: false,
             averages: vec![],
-            backend: None,
+            inputs: vec![],
         }
     }
 
@@ -551,32 +587,39 @@ impl<'a> Lowerer<'a> {
         }
     }
 
-    /// A name no symbol has: a back-end's input (robot contexts only), or nothing (the
-    /// checker has reported it).
+    /// A back-end input (`site`): a context slot of what a robot evaluates, an error
+    /// elsewhere. `None` without a diagnostic for a name that is not an input (the
+    /// checker reported it).
     fn input(&mut self, n: &str, span: Span) -> Option<Ex> {
-        let (owner, _, _) = crate::ir::catalogue::find_input(n)?;
-        let own = self
-            .backend
-            .and_then(|b| b.inputs.iter().position(|i| i.name == n));
-        let problem = match own {
-            Some(k) if self.memory => {
-                return Some(Ex::Context(crate::ir::program::INPUT_SLOTS_FROM + k as u32));
+        use crate::ir::program::{INPUT_SLOTS_FROM, MAX_INPUTS};
+        crate::ir::catalogue::any_input(n)?;
+        if !self.memory {
+            self.error(
+                Diagnostic::error("SW016", format!("`{n}` is a robot's input, which only a robot back-end provides"))
+                    .at(span, "robot input")
+                    .help("inputs are read by what a robot evaluates (conditions, probabilities, rates, memory changes, actions) on `backend kilobot`"),
+            );
+            return None;
+        }
+        let k = match self.inputs.iter().position(|(i, _)| i == n) {
+            Some(k) => k,
+            None if self.inputs.len() < MAX_INPUTS => {
+                self.inputs.push((n.to_string(), span));
+                self.inputs.len() - 1
             }
-            Some(_) => {
-                format!("`{n}` is a robot's input (a sensor value), which only a robot can read")
+            None => {
+                self.error(
+                    Diagnostic::error(
+                        "SW008",
+                        format!("a behaviour reads at most {MAX_INPUTS} inputs"),
+                    )
+                    .at(span, "one too many")
+                    .help("the inputs sit in a fixed-size context every robot evaluates over"),
+                );
+                return None;
             }
-            None => format!(
-                "`{n}` is an input of the {} back-end, which the {} back-end does not have",
-                owner.name,
-                self.backend.map_or("chosen", |b| b.name)
-            ),
         };
-        self.error(
-            Diagnostic::error("SW016", problem)
-                .at(span, "robot input")
-                .help(format!("inputs are read by a robot's rates, memory changes and `deposit ... while` conditions on `backend {}`", owner.name)),
-        );
-        None
+        Some(Ex::Context(INPUT_SLOTS_FROM + k as u32))
     }
 
     fn indices(&mut self, ix: &[Expr]) -> Option<Vec<i64>> {

@@ -276,7 +276,8 @@ fn fig4_2_reduced_direct_comparison_suffers_from_noise() {
     );
 }
 
-/// `track every 1 s` records every robot's origin: at t = 0 the Fig 3.8 rings exactly, and
+/// `track every 1 s` records every robot's origin: at t = 0 the Fig 3.8 rings exactly (the
+/// disc centres on the ring radii, the origins `ECCENTRICITY` further out), and
 /// at every time the recorded `msd` column is the mean squared displacement of the tracks.
 #[test]
 fn tracked_positions_agree_with_the_placement_and_the_msd() {
@@ -286,7 +287,9 @@ fn tracked_positions_agree_with_the_placement_and_the_msd() {
     assert_eq!(run.tracks.len(), 181);
     let start = &run.tracks[0].1;
     assert_eq!(start.len(), 50);
-    assert!((start[0].x - 1.533).abs() < 1e-12 && (start[0].y - 1.5).abs() < 1e-12);
+    let origin_radius = 0.033 + swarmlang::backend::kilobot::world::ECCENTRICITY;
+    assert!((start[0].x - (1.5 + origin_radius)).abs() < 1e-12);
+    assert!((start[0].y - 1.5).abs() < 1e-12);
     let column = x.conditions[0]
         .plan
         .observables

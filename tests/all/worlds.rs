@@ -40,8 +40,9 @@ fn robots_sense_what_others_deposit() {
     assert_eq!(r.runs[0][0].final_state, vec![2, 0]);
 }
 
-/// Head on at 1 cm/s for 15 s: bodies stop each other (each moves 2.4 cm until the discs
-/// touch), and without robot collisions each drives its full 14.9 cm.
+/// Head on at 1 cm/s for 15 s: bodies stop each other (disc centres 10 cm apart, each
+/// moves (10 - 3.3) / 2 = 3.35 cm until the 16.5 mm discs touch), and without robot
+/// collisions each drives its full 14.9 cm.
 #[test]
 fn robots_pass_through_each_other_when_collisions_are_off() {
     let msd = |collide: f64| {
@@ -50,7 +51,7 @@ fn robots_pass_through_each_other_when_collisions_are_off() {
     };
     let (blocked, free) = (msd(1.0), msd(0.0));
     assert!(
-        (blocked.sqrt() - 0.0243).abs() < 0.003,
+        (blocked.sqrt() - 0.0335).abs() < 0.003,
         "{}",
         blocked.sqrt()
     );
@@ -132,4 +133,32 @@ fn foraging_columns_are_the_same_on_any_thread_count() {
             assert!(values.iter().all(|v| v.is_finite()), "{values:?}");
         }
     }
+}
+
+/// A controller (`when` on `pheromone_sectors`, an `entry` LED action, `on ark message`
+/// on `led_blue`) reacting to the world's sensors: both robots sense the other's drops and
+/// end confirmed; without drops both keep waiting. The deposit condition's own input
+/// (`wall_sectors`) takes the slot after the program's inputs, each read by its sensor.
+#[test]
+fn a_controller_reacts_to_the_ark_sensors() {
+    use swarmlang::backend::kilobot::sensors::Sensor;
+    use swarmlang::ir::catalogue::kilobot::input;
+    let (x, r) = common::run(&world("trail_controller.swarm"), &[], None, 1);
+    assert_eq!(r.runs[0][0].final_state, vec![0, 0, 2]);
+    let setup = x.conditions[0].plan.world::<Setup>().unwrap();
+    let program = setup.program.as_ref().unwrap();
+    assert_eq!(
+        program.inputs,
+        ["pheromone_sectors", "led_blue", "wall_sectors"]
+    );
+    assert_eq!(
+        setup.sensors,
+        [
+            Sensor::Ark(input::PHEROMONE_SECTORS),
+            Sensor::Ark(input::LED_RED + 2),
+            Sensor::Ark(input::WALL_SECTORS),
+        ]
+    );
+    let (_, r) = common::run(&world("trail_controller.swarm"), &[("drop", 0.0)], None, 1);
+    assert_eq!(r.runs[0][0].final_state, vec![2, 0, 0]);
 }

@@ -7,7 +7,9 @@
 //!    item of it (whatever its own state: the thesis's simulated ARK); one in the depot
 //!    with an item delivers it: `collected[j]` grows and the best delivered quality
 //!    (Q_max) rises to the item's quality if that is higher;
-//! 2. **inputs**: [`super::sense::sense`] writes the robot's sensor values;
+//! 2. **inputs**: [`super::sense::sense`] writes the robot's sensor values into its ARK
+//!    buffer here ([`Env::ark_inputs`]), which `super::sensors::world_inputs` copies into
+//!    the robot's input slots (the ones its program reads) now and at every control step;
 //! 3. **deposits** `while`: each one whose condition holds over the robot's fresh inputs
 //!    and memory adds its amount to the field cell under the origin.
 //!
@@ -21,7 +23,7 @@ use super::sense::Window;
 use crate::agents::sites::Sites;
 use crate::ast::PathRule;
 use crate::ir::Ex;
-use crate::ir::program::{CONTEXT, INPUT_SLOTS_FROM};
+use crate::ir::catalogue::kilobot::ARK_INPUTS;
 
 /// When a deposit happens.
 #[derive(Clone, Debug, PartialEq)]
@@ -132,6 +134,9 @@ pub struct Env {
     carrying: Vec<f64>,
     collected: Vec<u64>,
     best: f64,
+    /// Per robot, the ARK-cycle inputs its last cycle sensed ([`ARK_INPUTS`] each, in the
+    /// order of `catalogue::kilobot::input`).
+    sensed: Vec<f64>,
 }
 
 impl Env {
@@ -171,7 +176,21 @@ impl Env {
             carrying: vec![0.0; robots],
             collected: vec![0; sources],
             best: 0.0,
+            sensed: vec![0.0; robots * ARK_INPUTS],
         }
+    }
+
+    /// Robot i's ARK-cycle inputs as its last cycle sensed them (0 before the first).
+    pub fn ark_inputs(&self, i: usize) -> &[f64] {
+        &self.sensed[i * ARK_INPUTS..(i + 1) * ARK_INPUTS]
+    }
+
+    /// Senses robot i's ARK-cycle inputs at `pose` with LED `led` (see
+    /// [`super::sense::sense`]).
+    pub fn sense(&mut self, i: usize, pose: Pose, led: [u8; 3]) {
+        let mut buffer = [0.0; ARK_INPUTS];
+        super::sense::sense(self, i, pose, led, &mut buffer);
+        self.sensed[i * ARK_INPUTS..(i + 1) * ARK_INPUTS].copy_from_slice(&buffer);
     }
 
     /// The field the pheromone sensor reads (the first declared).
@@ -295,16 +314,6 @@ fn side_of(depot: (f64, f64), source: (f64, f64), p: (f64, f64)) -> Option<usize
         return None;
     }
     Some(if ux * py - uy * px > 0.0 { 0 } else { 1 })
-}
-
-/// A robot's context for `deposit ... while` and path conditions: its memory and inputs
-/// (estimates 0).
-pub fn robot_context(memory: &[f64], inputs: &[f64]) -> [f64; CONTEXT] {
-    let mut c = [0.0; CONTEXT];
-    c[2..2 + memory.len()].copy_from_slice(memory);
-    let from = INPUT_SLOTS_FROM as usize;
-    c[from..from + inputs.len()].copy_from_slice(inputs);
-    c
 }
 
 #[cfg(test)]

@@ -13,7 +13,7 @@ use super::world::{CONTROL_STEP, Wall};
 use crate::ast::{self, DepositTrigger};
 use crate::diagnostic::Diagnostic;
 use crate::ir::catalogue::field::{BORDER_KEY, SETTINGS};
-use crate::ir::program::{INPUT_SLOTS_FROM, Program};
+use crate::ir::program::Program;
 use crate::ir::sites::SiteSpec;
 use crate::lower::Lowerer;
 use crate::lower::agents::{at_least, table_values};
@@ -54,8 +54,13 @@ pub fn build(lw: &mut Lowerer, cx: &Inputs) -> Option<EnvSpec> {
         .iter()
         .map(|f| (f.period / CONTROL_STEP).round() as u64)
         .collect();
-    let reads_inputs = cx.program.is_some_and(reads_inputs);
-    let active = !fields.is_empty() || !boxes.is_empty() || items.is_some() || reads_inputs;
+    let reads_ark = lw.inputs.iter().any(|(n, _)| {
+        matches!(
+            super::sensors::Sensor::named(n),
+            Some(super::sensors::Sensor::Ark(_))
+        )
+    });
+    let active = !fields.is_empty() || !boxes.is_empty() || items.is_some() || reads_ark;
     let mut raster_boxes: Vec<WallBox> = arena_boxes(cx.width, cx.height).to_vec();
     raster_boxes.extend(cx.walls.iter().map(WallBox::of_wall));
     raster_boxes.extend(boxes.iter().copied());
@@ -83,18 +88,6 @@ pub fn build(lw: &mut Lowerer, cx: &Inputs) -> Option<EnvSpec> {
         wall_window: Some(Window { from: -k, to: k }),
         active,
     })
-}
-
-/// Whether any expression of the program reads an input.
-fn reads_inputs(p: &Program) -> bool {
-    let exprs = p
-        .rules
-        .iter()
-        .flat_map(|r| std::iter::once(&r.rate).chain(r.sets.iter().map(|(_, e)| e)))
-        .chain(p.share.iter().flatten());
-    exprs
-        .flat_map(|e| e.context_slots())
-        .any(|k| k >= INPUT_SLOTS_FROM)
 }
 
 /// The span of a `kilobot { key = ... }` entry, or the experiment's.

@@ -10,8 +10,9 @@
 //! - [`motion`]: the thesis's motor-to-wheel mapping and the wheel-bias noise of eq 3.1;
 //! - [`ir`]: one step of infrared messaging over a uniform [`grid`];
 //! - [`ark`]: encounters, discovery and GPS messages, and the message-rate limit;
-//! - [`robot`]: one robot's controller (decision updates, broadcasts, exploration and
-//!   navigation); [`walk`]: its random walk and motion machines;
+//! - [`robot`]: one robot's controller (decision updates, `when` rules, broadcasts,
+//!   exploration and navigation); [`actions`]: its per-state actions (`entry`, `while`);
+//!   [`walk`]: its random walk and motion machines; [`sensors`]: its inputs;
 //! - [`placement`]: the Fig 3.8 concentric-polygon layout;
 //! - thesis ch. 6 ([`lower_env`] lowers them into an [`env::EnvSpec`]): [`field`], the
 //!   scalar grid fields (eq 6.1); [`raster`], wall boxes and the wall raster; [`mod@env`], one
@@ -19,6 +20,7 @@
 //!   written into each robot's inputs and the ARK message;
 //! - [`sim`]: one replicate, step by step, in the ARGoS order.
 
+pub mod actions;
 pub mod ark;
 pub mod env;
 pub mod field;
@@ -32,6 +34,7 @@ pub mod placement;
 pub mod raster;
 pub mod robot;
 pub mod sense;
+pub mod sensors;
 pub mod setup;
 pub mod sim;
 pub mod walk;

@@ -14,7 +14,8 @@
 //! - **The message** of the cycle, by the simulated ARK's priority depot > wall > source >
 //!   pheromone ([`AlfMessage`]).
 //!
-//! [`sense`] writes every input of `catalogue::kilobot::INPUTS`, in order.
+//! [`sense`] writes the ARK-cycle inputs (the rows of `catalogue::kilobot::INPUTS` from
+//! `ARK_INPUTS_FROM`), in order.
 
 use super::env::Env;
 use super::motion::Pose;
@@ -226,7 +227,7 @@ pub fn sensed(env: &Env, i: usize, pose: Pose) -> Sensed {
     }
 }
 
-/// Fill `out` (one slot per input of `catalogue::kilobot::INPUTS`, in order) for robot
+/// Fill `out` (the ARK-cycle inputs, positions `catalogue::kilobot::input`) for robot
 /// `i` at `pose` with LED `led`.
 pub fn sense(env: &Env, i: usize, pose: Pose, led: [u8; 3], out: &mut [f64]) {
     let s = sensed(env, i, pose);

@@ -14,12 +14,12 @@
 //! replicate is the same on any number of threads.
 
 use super::ark::Ark;
-use super::env::{Column, DepositWhen, Env, robot_context};
+use super::env::{Column, DepositWhen, Env};
 use super::ir;
 use super::motion::{Motors, Pose, WheelBias, actual_speeds};
 use super::placement::concentric_polygons;
 use super::robot::{Context, Message, Robot};
-use super::sense;
+use super::sensors;
 use super::setup::{Placement, Setup, SiteSpec};
 use super::world::{
     BODY_RADIUS, CLEARANCE, CONTROL_STEP, ECCENTRICITY, STEPS_PER_SECOND, WALL_THICKNESS, World,
@@ -28,7 +28,7 @@ use crate::agents::decide;
 use crate::agents::record::Recorder;
 use crate::agents::sites::{self, Sites};
 use crate::ir::Plan;
-use crate::ir::catalogue::kilobot::INPUTS;
+use crate::ir::program::CONTEXT;
 use crate::ir::{RunError, RunResult, TrackedRobot};
 use crate::rng::Stream;
 use crate::units::TICKS_PER_SECOND;
@@ -171,7 +171,7 @@ impl<'a> Sim<'a> {
                     right: setup.noise.bias_mean + setup.noise.bias_sd * rng.normal(),
                 };
                 let mut r = Robot::new(s, bias, program, rng);
-                r.start(&setup.motion, rng);
+                r.start(&setup.motion, program, rng);
                 r
             })
             .collect();
@@ -196,9 +196,9 @@ impl<'a> Sim<'a> {
             .env
             .active
             .then(|| Env::new(&setup.env, setup.width, setup.height, setup.robots, &sites));
-        let inputs = if env.is_some() { INPUTS.len() } else { 0 };
+        // The inputs the world's conditions read follow the program's (see `lower`).
         for r in &mut robots {
-            r.inputs = vec![0.0; inputs];
+            r.inputs.resize(setup.sensors.len(), 0.0);
         }
         let names: Vec<String> = setup.sites.iter().map(|s| s.name.clone()).collect();
         let mut columns: Vec<(usize, Column)> = setup
@@ -328,6 +328,8 @@ impl<'a> Sim<'a> {
             gps_cells: setup.gps_cells as i32,
             cell: self.ark.cell_size(),
             quantum: setup.probability_quantum,
+            sensors: &setup.sensors,
+            ark_cycle: self.env.is_some() && self.step.is_multiple_of(setup.env.ark_steps),
         };
         for (i, robot) in self.robots.iter_mut().enumerate() {
             let message = self.ark.message(
@@ -338,6 +340,11 @@ impl<'a> Sim<'a> {
                 &self.sites,
                 rng,
             );
+            if !setup.sensors.is_empty() {
+                let ark = self.env.as_ref().map_or(&[][..], |e| e.ark_inputs(i));
+                let seen = (self.poses[i], ark);
+                sensors::world_inputs(&setup.sensors, seen, &self.sites, &mut robot.inputs);
+            }
             let before = robot.state;
             // At most 4 packets per step, the ARK's first.
             let room = ir::MAX_RX - usize::from(message.is_some());
@@ -352,7 +359,8 @@ impl<'a> Sim<'a> {
     /// Thesis ch. 6: fields due are updated, then every `ark_period` each robot's items,
     /// inputs and `while` deposits, in robot order (see [`super::env`]).
     fn ark_cycle(&mut self) {
-        let (Some(env), spec) = (self.env.as_mut(), &self.setup.env) else {
+        let (Some(env), spec, sensors) = (self.env.as_mut(), &self.setup.env, &self.setup.sensors)
+        else {
             return;
         };
         env.update_fields(spec, self.step);
@@ -363,11 +371,14 @@ impl<'a> Sim<'a> {
         for (i, robot) in self.robots.iter_mut().enumerate() {
             let pose = self.poses[i];
             env.items(i, pose);
-            sense::sense(env, i, pose, robot.led, &mut robot.inputs);
-            let context = robot_context(&robot.memory, &robot.inputs);
+            env.sense(i, pose, robot.led);
+            let seen = (pose, env.ark_inputs(i));
+            sensors::world_inputs(sensors, seen, &self.sites, &mut robot.inputs);
+            let mut context = [0.0; CONTEXT];
+            let len = decide::fill(&mut context, &robot.memory, &robot.inputs);
             for d in &spec.deposits {
                 if let DepositWhen::While(c) = &d.when
-                    && c.eval_f(&context[..], self.t) != 0.0
+                    && c.eval_f(&context[..len], self.t) != 0.0
                 {
                     env.deposit(d.field, (pose.x, pose.y), d.amount);
                 }
@@ -413,8 +424,9 @@ impl<'a> Sim<'a> {
         };
         let mut n = 0;
         for (robot, pose) in self.robots.iter().zip(&self.poses) {
-            let context = robot_context(&robot.memory, &robot.inputs);
-            let counts = cond.eval_f(&context[..], self.t) != 0.0;
+            let mut context = [0.0; CONTEXT];
+            let len = decide::fill(&mut context, &robot.memory, &robot.inputs);
+            let counts = cond.eval_f(&context[..len], self.t) != 0.0;
             if env.path_of(*rule, *pose, counts) == Some(k) {
                 n += 1;
             }

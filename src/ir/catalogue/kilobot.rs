@@ -20,12 +20,41 @@ pub const PER_METRE: Dim = Dim {
 /// `msd`: the robots' mean squared displacement from t = 0 (m^2), always recorded.
 pub const RECORDS: &[(&str, Dim)] = &[("msd", Dim { time: 0, length: 2 })];
 
-/// The ARK's virtual sensors as a robot reads them (thesis ch. 6, MODELS_CH6 section 2.2),
-/// rewritten every ARK cycle (`ark_period`) from the tracked pose: input k is context slot
-/// `INPUT_SLOTS_FROM + k` (`ir::program`), filled by `backend::kilobot::sense::sense` in
-/// this order. Angles are in the robot's frame, counter-clockwise; sector bits are
-/// bit 0 = [-90, -45) degrees (right) .. bit 3 = [45, 90) (left), so a mask is 0..15.
+/// The per-robot inputs a kilobot behaviour may read (see `backend::kilobot::sensors`, which
+/// computes each): the site the robot's origin is in and its quality, as the ARK tracks
+/// it every control step, the robot's own clocks, then (from [`ARK_INPUTS_FROM`]) the
+/// ARK's ch. 6 virtual sensors, written every ARK cycle.
 pub const INPUTS: &[Input] = &[
+    Input {
+        name: "site",
+        dim: Dim::NONE,
+        what: "the site the robot's origin is strictly inside: its number in declaration order, from 1 (0 outside every site); the first such site when sites overlap",
+    },
+    Input {
+        name: "site_quality",
+        dim: Dim::NONE,
+        what: "the quality of the site the robot is in (0 outside every site)",
+    },
+    Input {
+        name: "kilo_ticks",
+        dim: Dim::NONE,
+        what: "the robot's clock in Kilobot ticks (31 per second, accumulated fractionally: 3.1 per 0.1 s control step)",
+    },
+    Input {
+        name: "ticks_in_state",
+        dim: Dim::NONE,
+        what: "Kilobot ticks since the robot entered its current state",
+    },
+    Input {
+        name: "time_in_state",
+        dim: Dim::TIME,
+        what: "the time since the robot entered its current state (control-step resolution, 0.1 s)",
+    },
+    // From here on (`ARK_INPUTS_FROM`): the ARK's virtual sensors as a robot reads them
+    // (thesis ch. 6, MODELS_CH6 section 2.2), rewritten every ARK cycle (`ark_period`)
+    // from the tracked pose by `backend::kilobot::sense::sense`, in this order (positions
+    // in `input`). Angles are in the robot's frame, counter-clockwise; sector bits are
+    // bit 0 = [-90, -45) degrees (right) .. bit 3 = [45, 90) (left), so a mask is 0..15.
     Input {
         name: "ark_type",
         dim: Dim::NONE,
@@ -88,7 +117,13 @@ pub const INPUTS: &[Input] = &[
     },
 ];
 
-/// Input positions, for the code that fills them.
+/// The position in [`INPUTS`] of the first ARK-cycle input (`ark_type`).
+pub const ARK_INPUTS_FROM: usize = 5;
+/// How many ARK-cycle inputs there are (the length of the buffer `sense::sense` fills).
+pub const ARK_INPUTS: usize = INPUTS.len() - ARK_INPUTS_FROM;
+
+/// Positions of the ARK-cycle inputs in the buffer `sense::sense` fills (row
+/// `ARK_INPUTS_FROM + k` of [`INPUTS`]).
 pub mod input {
     pub const ARK_TYPE: usize = 0;
     pub const ARK_VALUE: usize = 1;

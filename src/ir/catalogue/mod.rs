@@ -26,6 +26,16 @@ pub struct Setting {
     pub what: &'static str,
 }
 
+/// A named per-robot value a back-end writes into every robot's expression context (a
+/// sensor reading, a clock): behaviours read it by name in conditions, probabilities,
+/// rates, memory changes and actions (`when site == 1`, `set q = site_quality`).
+#[derive(Debug)]
+pub struct Input {
+    pub name: &'static str,
+    pub dim: Dim,
+    pub what: &'static str,
+}
+
 /// What the front end knows of a back-end.
 #[derive(Debug)]
 pub struct BackendInfo {
@@ -39,39 +49,11 @@ pub struct BackendInfo {
     /// Columns it always records beside the observables, with their units (kilobot:
     /// `msd`); `mean(...)` in an `expect` may read them.
     pub records: &'static [(&'static str, Dim)],
-    /// The named per-robot values its world writes into a robot's context (sensor readings:
-    /// `area`, `pheromone_sectors`, ...); behaviours read them by name.
+    /// The per-robot inputs it provides (empty: its robots read none).
     pub inputs: &'static [Input],
     /// The world entries of thesis ch. 6 it can run (`field`, `deposit`, `box`, `items`);
     /// lowering rejects the others, naming the entry and the back-end.
     pub world_parts: &'static [&'static str],
-}
-
-/// A named per-robot value a back-end's world computes (a virtual sensor) and writes into
-/// the robot's context before the robot's step: input k is context slot
-/// `program::INPUT_SLOTS_FROM + k`.
-#[derive(Debug)]
-pub struct Input {
-    pub name: &'static str,
-    pub dim: Dim,
-    pub what: &'static str,
-}
-
-/// The input called `name` of any back-end, with its back-end and position in its table.
-pub fn find_input(name: &str) -> Option<(&'static BackendInfo, usize, &'static Input)> {
-    CATALOGUE.iter().find_map(|b| {
-        b.inputs
-            .iter()
-            .position(|i| i.name == name)
-            .map(|k| (*b, k, &b.inputs[k]))
-    })
-}
-
-/// Every back-end's input names (for "did you mean").
-pub fn input_names() -> impl Iterator<Item = &'static str> {
-    CATALOGUE
-        .iter()
-        .flat_map(|b| b.inputs.iter().map(|i| i.name))
 }
 
 impl PartialEq for BackendInfo {
@@ -84,6 +66,11 @@ impl BackendInfo {
     /// The setting called `name`, if the back-end has one.
     pub fn setting(&self, name: &str) -> Option<&'static Setting> {
         self.settings.iter().find(|s| s.name == name)
+    }
+
+    /// The input called `name`, if its robots have one.
+    pub fn input(&self, name: &str) -> Option<&'static Input> {
+        self.inputs.iter().find(|i| i.name == name)
     }
 
     /// The unit of the column `name` it always records, if it records one.
@@ -133,6 +120,19 @@ pub fn find(name: &str) -> Option<&'static BackendInfo> {
     CATALOGUE.iter().copied().find(|b| b.name == name)
 }
 
+/// The input called `name` of any back-end (the checker resolves input names against every
+/// back-end's table; lowering rejects one the chosen back-end does not provide).
+pub fn any_input(name: &str) -> Option<&'static Input> {
+    CATALOGUE.iter().find_map(|b| b.input(name))
+}
+
+/// Every back-end's input names, for "did you mean".
+pub fn input_names() -> impl Iterator<Item = &'static str> {
+    CATALOGUE
+        .iter()
+        .flat_map(|b| b.inputs.iter().map(|i| i.name))
+}
+
 /// The back-end names, for messages.
 pub fn names() -> String {
     CATALOGUE
@@ -173,11 +173,6 @@ mod tests {
                     "{at} twice"
                 );
             }
-            assert!(
-                b.inputs.len() <= crate::ir::program::MAX_INPUTS,
-                "{}",
-                b.name
-            );
         }
     }
 
