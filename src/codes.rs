@@ -161,6 +161,12 @@ pub const CODES: &[Code] = &[
         summary: "nothing to show: an output folder lacks a file a command reads, or a file has nothing to draw",
     },
     Code {
+        code: "SW023",
+        name: None,
+        severity: Severity::Error,
+        summary: "field, deposit, box or items problem (unknown key or name, unstable field, a back-end that cannot run it)",
+    },
+    Code {
         code: "SW101",
         name: Some("unused-parameter"),
         severity: Severity::Warning,

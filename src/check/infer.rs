@@ -4,6 +4,7 @@
 
 mod expect;
 mod plot;
+mod world_parts;
 
 use super::model::*;
 use super::suggest;
@@ -382,9 +383,16 @@ impl<'a> Inferer<'a> {
         }
         for site in &w.sites {
             self.with_binders(&site.binders, |inferer| {
-                if let Some((x, y)) = &site.at {
-                    inferer.constant(x, length, "a site's x position");
-                    inferer.constant(y, length, "a site's y position");
+                match (&site.at, &site.about) {
+                    (Some((d, a)), Some(_)) => {
+                        inferer.constant(d, length, "a site's distance from another");
+                        inferer.constant(a, Want::Num(Dim::NONE), "a site's angle (`45 deg`)");
+                    }
+                    (Some((x, y)), None) => {
+                        inferer.constant(x, length, "a site's x position");
+                        inferer.constant(y, length, "a site's y position");
+                    }
+                    (None, _) => {}
                 }
                 match &site.shape {
                     crate::ast::SiteShape::Radius(r) => {
@@ -404,6 +412,7 @@ impl<'a> Inferer<'a> {
         for block in &w.settings {
             self.settings_block(block);
         }
+        self.world_parts(w);
     }
 
     /// `at T: option[1] appears, ...`: a time, sites that exist, constant qualities.

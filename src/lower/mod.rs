@@ -55,11 +55,12 @@ pub fn resolve_params(
 pub fn lower(
     model: &Model,
     params: &ParamValues,
-    backend: &BackendInfo,
+    backend: &'static BackendInfo,
     world: impl FnOnce(&mut Lowerer, &mut Plan) -> Option<Arc<dyn BackendPlan>>,
 ) -> Result<Plan, Vec<Diagnostic>> {
     let mut lw = Lowerer::new(model, params.iter().map(|v| Some(*v)).collect());
     lw.layout_species();
+    unsupported_world_parts(&mut lw, backend);
     let mut plan = plan::build(&mut lw, backend.agents);
     plan.averages = std::mem::take(&mut lw.averages);
     if let Some(span) = average_without_agents(model, backend, &plan) {
@@ -94,6 +95,43 @@ pub fn lower(
         Ok(plan)
     } else {
         Err(lw.errors)
+    }
+}
+
+/// The ch. 6 world entries (`field`, `deposit`, `box`, `items`) a back-end's catalogue row
+/// does not list are errors naming the entry and the back-end.
+fn unsupported_world_parts(lw: &mut Lowerer, backend: &BackendInfo) {
+    let w = &lw.model.experiment.world;
+    let mut found: Vec<(&str, Span)> = vec![];
+    found.extend(w.fields.iter().map(|f| ("field", f.span)));
+    found.extend(w.deposits.iter().map(|d| ("deposit", d.span)));
+    found.extend(w.boxes.iter().map(|b| ("box", b.span)));
+    found.extend(w.items.iter().map(|i| ("items", i.span)));
+    let able: Vec<&str> = crate::ir::catalogue::CATALOGUE
+        .iter()
+        .filter(|b| !b.world_parts.is_empty())
+        .map(|b| b.name)
+        .collect();
+    for (part, span) in found {
+        if backend.world_parts.contains(&part) {
+            continue;
+        }
+        lw.error(
+            Diagnostic::error(
+                "SW023",
+                format!(
+                    "the {} back-end cannot run `{part}` entries (only {} can)",
+                    backend.name,
+                    able.join(", ")
+                ),
+            )
+            .at(span, format!("`{part}` entry"))
+            .help(format!(
+                "run it with `backend {}` (or `--backend {}`), or remove the entry",
+                able.join(" | "),
+                able.first().copied().unwrap_or("kilobot")
+            )),
+        );
     }
 }
 
@@ -199,6 +237,8 @@ pub struct Lowerer<'a> {
     pub averages: Vec<(Ex, f64)>,
     /// The back-end inputs robots read (`site`, ...), in order of first use, with where:
     /// input k reads as `Ex::Context(INPUT_SLOTS_FROM + k)` (only while `memory` is set).
+    /// A back-end's world conditions lowered after the program (kilobot's `deposit ...
+    /// while`, `paths by`) continue the list.
     pub inputs: Vec<(String, Span)>,
 }
 

@@ -32,3 +32,4 @@ mod thesis;
 mod tools;
 mod validation;
 mod yield_model;
+mod worlds;

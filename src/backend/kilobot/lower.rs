@@ -35,8 +35,7 @@ pub fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
     let settings = settings(lw);
     let sites = sites(lw);
     let site_events = site_events(lw, &sites);
-    let program = program(lw, plan, &sites);
-    let sensors = program.as_ref().map_or(Some(vec![]), |_| sensors(lw));
+    let mut program = program(lw, plan, &sites);
     let from_states =
         (!lw.model.behaviours.is_empty()).then(|| plan.net.initial.iter().sum::<i64>() as f64);
     let robots = robot_count(lw, from_states);
@@ -86,6 +85,23 @@ pub fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
         None => None,
     };
     let get = |name: &str| settings[SETTINGS.iter().position(|s| s.name == name).unwrap()];
+    let env = super::lower_env::build(
+        lw,
+        &super::lower_env::Inputs {
+            width,
+            height,
+            sites: &sites,
+            program: program.as_ref(),
+            walls: &walls,
+            setting: &get,
+        },
+    )?;
+    // The world's conditions (`deposit ... while`, `paths by`) read inputs over the same
+    // slots as the program, the ones only they read after the program's.
+    let sensors = sensors(lw)?;
+    if let Some(p) = program.as_mut() {
+        p.inputs = lw.inputs.iter().map(|(n, _)| n.clone()).collect();
+    }
     let mut motion = motion;
     if get("rand_soft") == 1.0 {
         let given = w.settings_of("kilobot");
@@ -128,10 +144,11 @@ pub fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
         sites,
         site_events,
         program,
-        sensors: sensors?,
+        sensors,
         track_every,
         walls,
         rotate_sites,
+        env,
     })
 }
 

@@ -77,6 +77,8 @@ pub struct Robot {
     pub(super) led_override: Option<Rgb>,
     /// Its state's actions in progress.
     pub(super) running: Option<Running>,
+    /// The rules the robot took during its last step (for `deposit ... on T`).
+    pub took: Vec<u32>,
 }
 
 /// What a robot's step needs to know of the world.
@@ -95,6 +97,9 @@ pub struct Context<'a> {
     pub quantum: f64,
     /// What each input of the program reads (`Setup::sensors`).
     pub sensors: &'a [Sensor],
+    /// This step runs a ch. 6 ARK cycle: every robot gets the ARK's message (its
+    /// ARK-cycle inputs are fresh), which `on ark message` rules hear.
+    pub ark_cycle: bool,
 }
 
 impl Robot {
@@ -129,6 +134,7 @@ impl Robot {
             ark_received: false,
             led_override: None,
             running: None,
+            took: Vec::new(),
         }
     }
 
@@ -169,7 +175,8 @@ impl Robot {
         inbox: impl Iterator<Item = Message>,
         rng: &mut Stream,
     ) {
-        self.ark_received = ark.is_some();
+        self.took.clear();
+        self.ark_received = ark.is_some() || ctx.ark_cycle;
         let gps = self.receive(ctx, ark, inbox, rng);
         if let Some(p) = ctx.program {
             self.refresh_clocks(ctx);
@@ -303,6 +310,7 @@ impl Robot {
             return;
         };
         decide::remember(p, c, &mut self.memory, &self.inputs, ctx.t);
+        self.took.push(c.rule as u32);
         self.enter(p, to, ctx, rng);
         let site = p.state_site[to as usize];
         self.estimate = decide::estimate_after(p, to, estimate);

@@ -3,11 +3,14 @@
 //! are written by the simulation before every control step, from the tracked origin as
 //! the ARK sees it after physics; the clocks (`kilo_ticks`, `ticks_in_state`,
 //! `time_in_state`) by the robot itself whenever it evaluates something, so a state
-//! entered in this step reads 0.
+//! entered in this step reads 0; the ARK-cycle inputs (`ark_type` .. `led_blue`, thesis
+//! ch. 6) are copied, at the same time as the world inputs, from the buffer the last ARK
+//! cycle sensed for the robot (`super::sense::sense`, kept in `super::env::Env`).
 //! May import: foundation, `ir`, `agents`, this back-end.
 
 use super::motion::Pose;
 use crate::agents::sites::Sites;
+use crate::ir::catalogue::kilobot::{ARK_INPUTS_FROM, INPUTS};
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Sensor {
@@ -18,6 +21,8 @@ pub enum Sensor {
     KiloTicks,
     TicksInState,
     TimeInState,
+    /// Position k of the ARK cycle's buffer (`catalogue::kilobot::input`).
+    Ark(usize),
 }
 
 impl Sensor {
@@ -29,7 +34,10 @@ impl Sensor {
             "kilo_ticks" => Sensor::KiloTicks,
             "ticks_in_state" => Sensor::TicksInState,
             "time_in_state" => Sensor::TimeInState,
-            _ => return None,
+            _ => {
+                let k = INPUTS.iter().position(|i| i.name == name)?;
+                Sensor::Ark(k.checked_sub(ARK_INPUTS_FROM)?)
+            }
         })
     }
 
@@ -39,13 +47,20 @@ impl Sensor {
             Sensor::KiloTicks => Some(ticks),
             Sensor::TicksInState => Some(ticks - entered.0),
             Sensor::TimeInState => Some(t - entered.1),
-            Sensor::Site | Sensor::SiteQuality => None,
+            Sensor::Site | Sensor::SiteQuality | Sensor::Ark(_) => None,
         }
     }
 }
 
-/// Writes the world inputs of one robot at `pose`; the clock slots are left as they are.
-pub fn world_inputs(sensors: &[Sensor], pose: Pose, sites: &Sites, inputs: &mut [f64]) {
+/// Writes the world inputs of one robot at `pose`, the ARK-cycle ones from `ark` (the
+/// buffer its last ARK cycle sensed; empty before the first or in a world without one,
+/// which reads 0); the clock slots are left as they are.
+pub fn world_inputs(
+    sensors: &[Sensor],
+    (pose, ark): (Pose, &[f64]),
+    sites: &Sites,
+    inputs: &mut [f64],
+) {
     let inside = || {
         (0..sites.specs.len()).find(|&k| {
             let s = &sites.specs[k];
@@ -65,6 +80,7 @@ pub fn world_inputs(sensors: &[Sensor], pose: Pose, sites: &Sites, inputs: &mut 
                     .get_or_insert_with(inside)
                     .map_or(0.0, |k| sites.specs[k].quality)
             }
+            Sensor::Ark(k) => *slot = ark.get(*k).copied().unwrap_or(0.0),
             _ => {}
         }
     }
@@ -80,6 +96,27 @@ mod tests {
         for i in crate::ir::catalogue::kilobot::INPUTS {
             assert!(Sensor::named(i.name).is_some(), "{}", i.name);
         }
+    }
+
+    /// The ARK-cycle rows start at `ARK_INPUTS_FROM` in the order of the buffer
+    /// `sense::sense` fills.
+    #[test]
+    fn ark_inputs_follow_the_buffer_positions() {
+        use crate::ir::catalogue::kilobot::input;
+        assert_eq!(
+            Sensor::named("ark_type"),
+            Some(Sensor::Ark(input::ARK_TYPE))
+        );
+        assert_eq!(Sensor::named("area"), Some(Sensor::Ark(input::AREA)));
+        assert_eq!(
+            Sensor::named("pheromone_sectors"),
+            Some(Sensor::Ark(input::PHEROMONE_SECTORS))
+        );
+        assert_eq!(
+            Sensor::named("led_blue"),
+            Some(Sensor::Ark(input::LED_RED + 2))
+        );
+        assert_eq!(Sensor::named("nothing"), None);
     }
 }
 
@@ -116,7 +153,7 @@ mod placed {
                 y: 0.5,
                 theta: 0.0,
             };
-            world_inputs(&sensors, pose, &sites, &mut inputs);
+            world_inputs(&sensors, (pose, &[]), &sites, &mut inputs);
             inputs
         };
         assert_eq!(read(0.8), [2.0, 7.0, 42.0]);

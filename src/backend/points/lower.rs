@@ -144,6 +144,11 @@ fn without_controller(
     let Some((what, span)) = p.controller_feature() else {
         return Some(p);
     };
+    // An input is blamed where it is first read: the program keeps only its name.
+    let span = span.or_else(|| {
+        let first = lw.inputs.first().filter(|_| !p.inputs.is_empty());
+        first.map(|(_, at)| *at)
+    });
     lw.error(
         Diagnostic::error("SW016", format!("the points back-end cannot run {what}"))
             .at(span.unwrap_or(experiment), "needs a robot controller")

@@ -4,6 +4,7 @@
 //! and run hooks) is registered in `backend::REGISTRY`, one row per catalogue row.
 //! May import: foundation (units, diagnostic).
 
+pub mod field;
 pub mod kilobot;
 pub mod points;
 pub mod ssa;
@@ -50,6 +51,9 @@ pub struct BackendInfo {
     pub records: &'static [(&'static str, Dim)],
     /// The per-robot inputs it provides (empty: its robots read none).
     pub inputs: &'static [Input],
+    /// The world entries of thesis ch. 6 it can run (`field`, `deposit`, `box`, `items`);
+    /// lowering rejects the others, naming the entry and the back-end.
+    pub world_parts: &'static [&'static str],
 }
 
 impl PartialEq for BackendInfo {
@@ -85,6 +89,7 @@ pub const SSA: BackendInfo = BackendInfo {
     settings: ssa::SETTINGS,
     records: &[],
     inputs: &[],
+    world_parts: &[],
 };
 
 pub const KILOBOT: BackendInfo = BackendInfo {
@@ -94,6 +99,7 @@ pub const KILOBOT: BackendInfo = BackendInfo {
     settings: kilobot::SETTINGS,
     records: kilobot::RECORDS,
     inputs: kilobot::INPUTS,
+    world_parts: &["field", "deposit", "box", "items"],
 };
 
 pub const POINTS: BackendInfo = BackendInfo {
@@ -103,6 +109,7 @@ pub const POINTS: BackendInfo = BackendInfo {
     settings: points::SETTINGS,
     records: &[],
     inputs: &[],
+    world_parts: &[],
 };
 
 /// Every back-end, in the order `swarm` lists them; the first is the default.
@@ -166,6 +173,15 @@ mod tests {
                     "{at} twice"
                 );
             }
+        }
+    }
+
+    /// Input names are unique over the catalogue: the checker resolves a name to one.
+    #[test]
+    fn input_names_are_unique() {
+        let names: Vec<&str> = super::input_names().collect();
+        for (k, n) in names.iter().enumerate() {
+            assert!(!names[..k].contains(n), "{n} twice");
         }
     }
 }
