@@ -31,5 +31,5 @@ mod stdlib;
 mod thesis;
 mod tools;
 mod validation;
-mod yield_model;
 mod worlds;
+mod yield_model;
