@@ -284,6 +284,13 @@ pub struct World {
     pub items: Option<Items>,
 }
 
+/// `world { arena ..., site ..., box ... }`: the world a module describes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct WorldItem {
+    pub world: World,
+    pub span: Span,
+}
+
 /// `field pheromone { cells = 150 /m, ... }`
 #[derive(Clone, Debug, PartialEq)]
 pub struct FieldDecl {
@@ -367,6 +374,13 @@ pub enum Placement {
     /// `place uniform [margin d]`: uniform in the arena (keeping `d` from the walls), random
     /// headings.
     Uniform { margin: Option<Expr>, span: Span },
+    /// `place uniform in (x0, y0) to (x1, y1)`: uniform over a box of the arena (the disc
+    /// centres), random headings.
+    Within {
+        from: (Expr, Expr),
+        to: (Expr, Expr),
+        span: Span,
+    },
     /// `place rings [4, 8, ...] radius r`: concentric polygons around the arena centre,
     /// radii doubling from `r`, facing the centre.
     Rings {
@@ -704,6 +718,8 @@ pub enum AfterAction {
 #[derive(Clone, Debug, PartialEq)]
 pub enum Item {
     Import(Import),
+    /// `world { ... }`: world entries merged into the importing scenario's experiment.
+    World(Box<WorldItem>),
     Param(Assign),
     Let {
         name: Ident,

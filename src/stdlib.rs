@@ -26,6 +26,14 @@ pub const FILES: &[(&str, &str)] = &[
         "adaptation/weighted_voter.swarm",
         include_str!("../stdlib/adaptation/weighted_voter.swarm"),
     ),
+    (
+        "foraging/forager.swarm",
+        include_str!("../stdlib/foraging/forager.swarm"),
+    ),
+    (
+        "foraging/two_sources.swarm",
+        include_str!("../stdlib/foraging/two_sources.swarm"),
+    ),
 ];
 
 /// The embedded text of `stdlib/<path>`.

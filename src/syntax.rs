@@ -329,6 +329,11 @@ impl Cx {
                 })
             }
             Rule::experiment => Item::Experiment(Box::new(self.experiment(inner, span))),
+            // A world's entries are experiment entries; the grammar admits only world ones.
+            Rule::world => Item::World(Box::new(WorldItem {
+                world: self.experiment(inner, span).world,
+                span,
+            })),
             Rule::behaviour => Item::Behaviour(Box::new(self.behaviour(inner))),
             r => unreachable!("grammar produced an unexpected item {r:?}"),
         }
@@ -887,6 +892,11 @@ impl Cx {
                 radius,
                 span,
             }
+        } else if rule == Rule::place_within {
+            let mut next = || self.expr(inner.next().unwrap());
+            let from = (next(), next());
+            let to = (next(), next());
+            Placement::Within { from, to, span }
         } else {
             let margin = inner.next().map(|e| self.expr(e));
             Placement::Uniform { margin, span }

@@ -15,10 +15,17 @@ pub fn collect(loaded: &Loaded) -> (Model, Vec<Diagnostic>) {
     let mut defined_at: std::collections::BTreeMap<String, Span> = Default::default();
     // Modules before the files importing them (reverse load order), so that a scenario
     // redefining a module's name is the one told "second definition".
+    let mut worlds = Vec::new();
     for (unit_index, unit) in loaded.units.iter().enumerate().rev() {
         for item in &unit.ast.items {
-            add_item(&mut m, item, unit_index == 0, &mut defined_at, &mut errors);
+            match item {
+                Item::World(w) => worlds.push(&w.world),
+                _ => add_item(&mut m, item, unit_index == 0, &mut defined_at, &mut errors),
+            }
         }
+    }
+    for w in worlds {
+        merge_world(&mut m.experiment.world, w);
     }
     for unit in &loaded.units {
         apply_overrides(&mut m, &unit.overrides, &mut errors);
@@ -154,6 +161,48 @@ fn add_item(
         }
         Item::Behaviour(b) => add_behaviour(m, b, at, errors),
         Item::Experiment(x) => add_experiment(m, x, is_root, at, errors),
+        Item::World(_) => {} // merged after every unit is collected
+    }
+}
+
+/// Merge a `world { ... }` into the experiment's world: the experiment's own single
+/// entries win, its lists follow the world's, and a settings block of the same back-end
+/// takes the world's keys the experiment does not set. Worlds arrive in reverse load
+/// order and each is put before the last, so their lists end up in import order.
+fn merge_world(x: &mut ast::World, w: &ast::World) {
+    fn first<T: Clone>(own: &mut Option<T>, world: &Option<T>) {
+        if own.is_none() {
+            own.clone_from(world);
+        }
+    }
+    fn before<T: Clone>(own: &mut Vec<T>, world: &[T]) {
+        let mine = std::mem::take(own);
+        own.extend(world.iter().cloned());
+        own.extend(mine);
+    }
+    first(&mut x.arena, &w.arena);
+    first(&mut x.robots, &w.robots);
+    first(&mut x.place, &w.place);
+    first(&mut x.motion, &w.motion);
+    first(&mut x.track, &w.track);
+    first(&mut x.rotate, &w.rotate);
+    first(&mut x.items, &w.items);
+    before(&mut x.sites, &w.sites);
+    before(&mut x.walls, &w.walls);
+    before(&mut x.changes, &w.changes);
+    before(&mut x.fields, &w.fields);
+    before(&mut x.deposits, &w.deposits);
+    before(&mut x.boxes, &w.boxes);
+    for block in &w.settings {
+        match x.settings.iter_mut().find(|b| b.name.node == block.name.node) {
+            Some(own) => {
+                let set: Vec<String> = own.entries.iter().map(|a| a.name.node.clone()).collect();
+                let inherited = block.entries.iter().filter(|a| !set.contains(&a.name.node));
+                let mine = std::mem::take(&mut own.entries);
+                own.entries = inherited.cloned().chain(mine).collect();
+            }
+            None => x.settings.push(block.clone()),
+        }
     }
 }
 

@@ -215,9 +215,11 @@ impl<'a> Inferer<'a> {
             inferer.species_target(&sa.state);
             for a in &sa.actions {
                 match a {
+                    // An action's channels may read the robot's context (`led rgb(led_red,
+                    // led_green, led_blue)` keeps the colour the ARK saw).
                     Action::Led(crate::ast::LedColour::Rgb(ch), _) => {
                         for c in ch.iter() {
-                            inferer.constant(c, Want::Num(Dim::NONE), "an LED channel");
+                            inferer.expect(c, Want::Num(Dim::NONE), "an LED channel");
                         }
                     }
                     Action::Led(..) => {}
@@ -344,6 +346,12 @@ impl<'a> Inferer<'a> {
                 margin: Some(m), ..
             }) => {
                 self.constant(m, length, "the placement margin");
+            }
+            Some(Placement::Within { from, to, .. }) => {
+                for (x, y) in [from, to] {
+                    self.constant(x, length, "a placement corner's x");
+                    self.constant(y, length, "a placement corner's y");
+                }
             }
             Some(Placement::Rings { counts, radius, .. }) => {
                 for c in counts {

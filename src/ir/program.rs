@@ -74,6 +74,10 @@ pub const RETURN: u32 = u32::MAX;
 pub enum Action {
     /// Show this colour until the robot changes state.
     Led(Rgb),
+    /// Show the colour these channels give, evaluated over the robot's context when the
+    /// action runs (rounded, clamped to 0..3): `led rgb(led_red, led_green, led_blue)`
+    /// keeps the colour the ARK last saw.
+    LedOf(Box<[Ex; 3]>),
     /// Memory k becomes the value (over the robot's context).
     Set(u32, Ex),
     /// Enter this state (its entry actions start).

@@ -73,6 +73,21 @@ fn list(lw: &mut Lowerer, actions: &[ast::Action]) -> Option<Vec<Action>> {
 
 fn action(lw: &mut Lowerer, a: &ast::Action) -> Option<Action> {
     Some(match a {
+        ast::Action::Led(ast::LedColour::Rgb(ch), _) => {
+            let [r, g, b] = &**ch;
+            let channels = [
+                robot_ex(lw, r, None)?,
+                robot_ex(lw, g, None)?,
+                robot_ex(lw, b, None)?,
+            ];
+            // Constant channels are checked against 0..3 now; others the robot evaluates
+            // when the action runs.
+            if channels.iter().all(|c| c.constant().is_some()) {
+                Action::Led(colour(lw, &ast::LedColour::Rgb(ch.clone()))?)
+            } else {
+                Action::LedOf(Box::new(channels))
+            }
+        }
         ast::Action::Led(c, _) => Action::Led(colour(lw, c)?),
         ast::Action::Set(name, value) => {
             let Some(crate::check::Symbol::Memory(k)) = lw.model.symbols.get(&name.node).copied()

@@ -117,6 +117,12 @@ impl Robot {
                 self.led_override = Some(*c);
                 self.running = next(run);
             }
+            Action::LedOf(channels) => {
+                let (c, len) = self.context();
+                let channel = |e: &crate::ir::Ex| e.eval_f(&c[..len], ctx.t).round().clamp(0.0, 3.0) as u8;
+                self.led_override = Some([channel(&channels[0]), channel(&channels[1]), channel(&channels[2])]);
+                self.running = next(run);
+            }
             Action::Set(k, value) => {
                 let (c, len) = self.context();
                 self.memory[*k as usize] = value.eval_f(&c[..len], ctx.t);

@@ -112,14 +112,24 @@ pub fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
             .map_or(exp_span, |a| a.name.span.to(a.value.span));
         rand_soft_durations(lw, &mut motion, at)?;
     }
-    if let Placement::Uniform { margin } = placement {
-        let usable = (width - 2.0 * margin) * (height - 2.0 * margin);
+    let box_area = match &placement {
+        Placement::Uniform { margin } => Some((
+            (width - 2.0 * margin) * (height - 2.0 * margin),
+            format!("a {width} m x {height} m arena with a {margin} m margin"),
+        )),
+        Placement::Within { x, y } => Some((
+            (x.1.min(width) - x.0.max(0.0)).max(0.0) * (y.1.min(height) - y.0.max(0.0)).max(0.0),
+            format!("the box ({}, {}) to ({}, {}) m", x.0, y.0, x.1, y.1),
+        )),
+        Placement::Rings(_) => None,
+    };
+    if let Some((usable, place)) = box_area {
         // Random sequential packing of discs jams near 55 % of the area: ask for less.
         let needed = robots as f64 * std::f64::consts::PI * PACKING_RADIUS.powi(2);
         if usable <= 0.0 || needed > 0.4 * usable {
             let d = Diagnostic::error(
                 "SW017",
-                format!("{robots} robots do not fit in a {width} m x {height} m arena with a {margin} m margin"),
+                format!("{robots} robots do not fit in {place}"),
             )
             .at(exp_span, "too crowded to place")
             .help("use fewer robots, a larger arena or a smaller margin");
@@ -229,6 +239,23 @@ fn placement(lw: &mut Lowerer) -> Option<Placement> {
                 None => 0.0,
             },
         }),
+        Some(AstPlacement::Within { from, to, span }) => {
+            let mut corner = |e: &ast::Expr, what| lw.constant(e, what);
+            let (x0, y0) = (corner(&from.0, "a placement corner's x")?, corner(&from.1, "a placement corner's y")?);
+            let (x1, y1) = (corner(&to.0, "a placement corner's x")?, corner(&to.1, "a placement corner's y")?);
+            if x1 <= x0 || y1 <= y0 {
+                lw.error(
+                    Diagnostic::error(
+                        "SW017",
+                        format!("the placement box ({x0}, {y0}) to ({x1}, {y1}) m is empty"),
+                    )
+                    .at(span, "no room to place")
+                    .help("write the lower-left corner first: `place uniform in (x0, y0) to (x1, y1)` with x0 < x1, y0 < y1"),
+                );
+                return None;
+            }
+            Some(Placement::Within { x: (x0, x1), y: (y0, y1) })
+        }
         Some(AstPlacement::Rings { counts, radius, .. }) => {
             let r0 = positive(lw, &radius, "the inner ring radius")?;
             let mut rings = Vec::new();

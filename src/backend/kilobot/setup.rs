@@ -45,6 +45,9 @@ pub enum Placement {
     /// Uniform in the arena, keeping `margin` (plus a body radius) from the walls, random
     /// headings, no two bodies overlapping.
     Uniform { margin: f64 },
+    /// Uniform disc centres in the box [x0, x1] x [y0, y1] (kept a body radius from the
+    /// arena's walls), random headings, no two bodies overlapping.
+    Within { x: (f64, f64), y: (f64, f64) },
     /// Concentric polygons around the arena centre: (robots, radius) per ring.
     Rings(Vec<(usize, f64)>),
 }

@@ -69,14 +69,26 @@ pub fn place(setup: &Setup, rng: &mut Stream) -> Result<Vec<Pose>, RunError> {
                 rings,
             ))
         }
-        Placement::Uniform { margin } => uniform(setup, *margin, rng),
+        Placement::Uniform { margin } => {
+            let lo = margin + BODY_RADIUS;
+            let (hx, hy) = (setup.width - lo, setup.height - lo);
+            uniform(setup, (lo, hx), (lo, hy), rng)
+        }
+        Placement::Within { x, y } => {
+            let (w, h) = (setup.width - BODY_RADIUS, setup.height - BODY_RADIUS);
+            let clip = |(a, b): (f64, f64), hi: f64| (a.max(BODY_RADIUS), b.min(hi));
+            uniform(setup, clip(*x, w), clip(*y, h), rng)
+        }
     }
 }
 
 /// Uniform positions and headings, by rejection: no disc overlaps another or a wall.
-fn uniform(setup: &Setup, margin: f64, rng: &mut Stream) -> Result<Vec<Pose>, RunError> {
-    let lo = margin + BODY_RADIUS;
-    let (hx, hy) = (setup.width - lo, setup.height - lo);
+fn uniform(
+    setup: &Setup,
+    (x0, x1): (f64, f64),
+    (y0, y1): (f64, f64),
+    rng: &mut Stream,
+) -> Result<Vec<Pose>, RunError> {
     let mut poses: Vec<Pose> = Vec::with_capacity(setup.robots);
     let gap = 2.0 * BODY_RADIUS;
     // Placed disc centres binned in cells of one diameter: an overlapping disc lies in
@@ -91,8 +103,8 @@ fn uniform(setup: &Setup, margin: f64, rng: &mut Stream) -> Result<Vec<Pose>, Ru
             return Err(error("could not place the swarm without overlaps"));
         }
         let (disc_x, disc_y) = (
-            lo + rng.uniform() * (hx - lo),
-            lo + rng.uniform() * (hy - lo),
+            x0 + rng.uniform() * (x1 - x0),
+            y0 + rng.uniform() * (y1 - y0),
         );
         let theta = rng.uniform() * std::f64::consts::TAU;
         let on_wall = setup
