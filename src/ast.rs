@@ -199,6 +199,8 @@ pub struct Expectation {
     pub target: SpeciesRef,
     /// `mean(x at T)`: the observable on the sampling grid at time T.
     pub at: Option<Expr>,
+    /// `mean(x at T1 - y at T2)`: what is subtracted from the target in each run.
+    pub minus: Option<(SpeciesRef, Option<Expr>)>,
     pub claim: Claim,
     pub when: Option<Expr>,
     pub span: Span,

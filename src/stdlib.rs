@@ -31,6 +31,10 @@ pub const FILES: &[(&str, &str)] = &[
         include_str!("../stdlib/foraging/forager.swarm"),
     ),
     (
+        "foraging/double_bridge.swarm",
+        include_str!("../stdlib/foraging/double_bridge.swarm"),
+    ),
+    (
         "foraging/two_sources.swarm",
         include_str!("../stdlib/foraging/two_sources.swarm"),
     ),

@@ -454,12 +454,20 @@ impl Cx {
             next = ei.next().unwrap();
             t
         });
+        let minus = (next.as_rule() == Rule::expect_minus).then(|| {
+            let mut mi = next.clone().into_inner();
+            let target = self.species_ref(mi.next().unwrap());
+            let at = mi.next().map(|a| self.expr(a.into_inner().next().unwrap()));
+            next = ei.next().unwrap();
+            (target, at)
+        });
         let claim = self.claim(next);
         let when = ei.next().map(|w| self.expr(w.into_inner().next().unwrap()));
         Expectation {
             stat,
             target,
             at,
+            minus,
             claim,
             when,
             span,

@@ -3,6 +3,7 @@
 //! truth value, ...). User functions are checked at each call with the argument types.
 
 mod expect;
+pub use expect::subtracted as subtracted_expectation;
 mod plot;
 mod world_parts;
 

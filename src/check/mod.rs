@@ -7,6 +7,7 @@ mod collect;
 mod infer;
 pub mod model;
 
+pub use infer::subtracted_expectation;
 pub use model::{Model, Symbol, Ty};
 
 use crate::diagnostic::{self, Diagnostic};

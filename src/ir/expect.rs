@@ -17,6 +17,8 @@ pub enum Quantity {
     Final(usize),
     /// The mean of observable k at the sampling time with this index.
     Sampled { observable: usize, sample: usize },
+    /// The mean of each run's first value minus its second (neither a share).
+    Difference(Box<Quantity>, Box<Quantity>),
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]

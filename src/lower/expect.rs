@@ -35,7 +35,12 @@ fn expectation(
     e: &ast::Expectation,
     entry: usize,
 ) -> Option<Expectation> {
-    let (quantity, target) = quantity(lw, plan, e)?;
+    let (mut quantity, mut target) = quantity(lw, plan, e)?;
+    if let Some(minus) = crate::check::subtracted_expectation(e) {
+        let (other, shown) = self::quantity(lw, plan, &minus)?;
+        quantity = Quantity::Difference(Box::new(quantity), Box::new(other));
+        target = format!("{target} - {shown}");
+    }
     let bound = bound(lw, e)?;
     if matches!(quantity, Quantity::Share(_)) && !share_bound_fits(bound) {
         lw.error(

@@ -3,6 +3,7 @@
 //! target's unit, `at T` is a time on the sampling grid the experiment declares, and
 //! `when` is a truth value of the parameters.
 
+use crate::ir::catalogue::kilobot::item_record;
 use super::{Inferer, Want};
 use crate::ast::{Claim, ExpectStat, Expectation};
 use crate::check::model::Symbol;
@@ -12,12 +13,15 @@ use crate::units::Dim;
 
 impl Inferer<'_> {
     pub(super) fn expectation(&mut self, e: &Expectation) {
-        let dim = match e.stat {
+        let mut dim = match e.stat {
             ExpectStat::Share => self.share_target(e).map(|_| Dim::NONE),
             ExpectStat::Mean => self.mean_target(e),
         };
         if let Some(at) = &e.at {
             self.sampled_at(at);
+        }
+        if let Some(minus) = subtracted(e) {
+            dim = self.difference(e, &minus, dim);
         }
         if let Some(when) = &e.when {
             self.constant(when, Want::Bool, "the condition of an expectation");
@@ -31,6 +35,39 @@ impl Inferer<'_> {
                 self.constant(centre, Want::Num(dim), "the claimed value");
                 self.constant(tolerance, Want::Num(dim), "the claimed tolerance");
             }
+        }
+    }
+
+    /// `mean(a - b)`: b is checked as a target of its own and must have a's unit.
+    fn difference(&mut self, e: &Expectation, minus: &Expectation, dim: Option<Dim>) -> Option<Dim> {
+        if e.stat == ExpectStat::Share {
+            let d = Diagnostic::error("SW009", "a share of an outcome has no difference")
+                .at(minus.target.span, "subtracted from a share")
+                .help("differences are of means: `mean(a at T - b at T)`");
+            self.errors.push(d);
+            return None;
+        }
+        let other = self.mean_target(minus);
+        if let Some(at) = &minus.at {
+            self.sampled_at(at);
+        }
+        match (dim, other) {
+            (Some(a), Some(b)) if a != b => {
+                let d = Diagnostic::error(
+                    "SW005",
+                    format!(
+                        "`{}` and `{}` have different units",
+                        e.target.name.node, minus.target.name.node
+                    ),
+                )
+                .at(e.target.span, "this unit")
+                .at(minus.target.span, "subtracted from it")
+                .help("a difference needs two values of the same unit");
+                self.errors.push(d);
+                None
+            }
+            (Some(a), Some(_)) => Some(a),
+            _ => None,
         }
     }
 
@@ -93,6 +130,11 @@ impl Inferer<'_> {
         {
             return Some(d);
         }
+        // The item counters (their indices are checked against the sources and paths
+        // when the world is lowered).
+        if x.world.items.is_some() && item_record(name, !e.target.indices.is_empty()) {
+            return Some(Dim::NONE);
+        }
         self.errors.push(self.not_recorded(e));
         None
     }
@@ -143,4 +185,16 @@ impl Inferer<'_> {
             self.errors.push(d);
         }
     }
+}
+
+/// The subtracted part of `mean(a - b)` as an expectation of its own (for checking and
+/// lowering it like a target).
+pub fn subtracted(e: &Expectation) -> Option<Expectation> {
+    let (target, at) = e.minus.clone()?;
+    Some(Expectation {
+        target,
+        at,
+        minus: None,
+        ..e.clone()
+    })
 }

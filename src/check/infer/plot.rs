@@ -139,8 +139,10 @@ impl Inferer<'_> {
         let observable = x.observables.iter().any(|o| o.name.node == *name);
         let species = matches!(self.m.symbols.get(name), Some(Symbol::Species(_)))
             && x.observables.is_empty();
-        let column =
-            r.indices.is_empty() && self.backend().and_then(|b| b.recorded(name)).is_some();
+        let column = (r.indices.is_empty()
+            && self.backend().and_then(|b| b.recorded(name)).is_some())
+            || (x.world.items.is_some()
+                && crate::ir::catalogue::kilobot::item_record(name, !r.indices.is_empty()));
         if observable || species || column {
             if species {
                 self.used.insert(name.clone());

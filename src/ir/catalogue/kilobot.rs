@@ -20,6 +20,20 @@ pub const PER_METRE: Dim = Dim {
 /// `msd`: the robots' mean squared displacement from t = 0 (m^2), always recorded.
 pub const RECORDS: &[(&str, Dim)] = &[("msd", Dim { time: 0, length: 2 })];
 
+/// The columns a world with `items` records (plain numbers): items collected per source
+/// (`collected[j]`, cumulative), robots per path (`on_path[k]`) and the best delivered
+/// quality; whether each is indexed.
+pub const ITEM_RECORDS: &[(&str, bool)] = &[
+    ("collected", true),
+    ("on_path", true),
+    ("best_quality", false),
+];
+
+/// Whether a world with `items` records the column `name` (indexed or not).
+pub fn item_record(name: &str, indexed: bool) -> bool {
+    ITEM_RECORDS.iter().any(|&(n, i)| n == name && i == indexed)
+}
+
 /// The per-robot inputs a kilobot behaviour may read (see `backend::kilobot::sensors`, which
 /// computes each): the site the robot's origin is in and its quality, as the ARK tracks
 /// it every control step, the robot's own clocks, then (from [`ARK_INPUTS_FROM`]) the
