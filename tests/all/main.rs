@@ -9,6 +9,7 @@ mod determinism;
 mod diagnostics;
 mod editors;
 mod expect;
+mod foraging;
 mod fmt;
 mod golden;
 mod graph;

@@ -83,6 +83,7 @@ pub fn sectors(grid: &impl SectorGrid, pose: Pose, window: Window) -> u8 {
     if !grid.any_in(span(ci, nx), span(cj, ny)) {
         return 0;
     }
+    let (sin, cos) = pose.theta.sin_cos();
     let mut mask = 0u8;
     for dj in window.from..=window.to {
         for di in window.from..=window.to {
@@ -92,12 +93,39 @@ pub fn sectors(grid: &impl SectorGrid, pose: Pose, window: Window) -> u8 {
                 continue;
             }
             let centre = ((i as f64 + 0.5) / c, (j as f64 + 0.5) / c);
-            if let Some(bit) = sector_of(pose, centre) {
+            if let Some(bit) = sector_fast(pose, (sin, cos), centre) {
                 mask |= 1 << bit;
+                if mask == 0b1111 {
+                    return mask;
+                }
             }
         }
     }
     mask
+}
+
+/// [`sector_of`] without an `atan2` where the answer is clear: a point well behind, or
+/// well inside one sector (by its components along and across the heading), is decided
+/// by comparisons; within a relative 1e-9 of a sector's edge (far above rounding error)
+/// the exact angle decides, so the mask is the same as [`sector_of`]'s.
+fn sector_fast(pose: Pose, (sin, cos): (f64, f64), (x, y): (f64, f64)) -> Option<u8> {
+    let (dx, dy) = (x - pose.x, y - pose.y);
+    let ahead = dx * cos + dy * sin;
+    let left = dy * cos - dx * sin;
+    let margin = 1e-9 * (dx.abs() + dy.abs());
+    if ahead < -margin {
+        return None;
+    }
+    let clear = ahead > margin && left.abs() > margin && (left.abs() - ahead).abs() > margin;
+    if !clear {
+        return sector_of(pose, (x, y));
+    }
+    Some(match (left > 0.0, left.abs() > ahead) {
+        (true, true) => 3,
+        (true, false) => 2,
+        (false, false) => 1,
+        (false, true) => 0,
+    })
 }
 
 /// The sector (0..3) of a point seen from `pose`, or `None` outside the front half-plane.
@@ -282,6 +310,29 @@ mod tests {
         let mut f = field();
         f.add((150 + di) as usize, (150 + dj) as usize, 250.0);
         sectors(&f, pose(150.5 / 128.0, 150.5 / 128.0, heading), ANTENNA)
+    }
+
+    /// The comparison shortcut gives exactly the angle's sector, including points on the
+    /// edges (exactly ahead, at 45 degrees, sideways) and behind.
+    #[test]
+    fn the_fast_sector_test_agrees_with_the_angle() {
+        let mut rng = crate::rng::Stream::new(3, 0, 0);
+        for k in 0..200_000 {
+            let heading = if k % 4 == 0 { (k % 16) as f64 * std::f64::consts::FRAC_PI_4 } else { rng.uniform() * 7.0 - 0.5 };
+            let p = pose(0.3 + rng.uniform() * 0.01, 0.4, heading.to_degrees());
+            let (dx, dy) = if k % 3 == 0 {
+                let n = |r: &mut crate::rng::Stream| (r.uniform() * 9.0).floor() - 4.0;
+                (n(&mut rng) * 0.005, n(&mut rng) * 0.005)
+            } else {
+                (rng.uniform() * 0.06 - 0.03, rng.uniform() * 0.06 - 0.03)
+            };
+            let point = (p.x + dx, p.y + dy);
+            assert_eq!(
+                super::sector_fast(p, p.theta.sin_cos(), point),
+                sector_of(p, point),
+                "heading {heading}, offset ({dx}, {dy})"
+            );
+        }
     }
 
     #[test]
