@@ -53,6 +53,10 @@ pub struct RunArgs {
     /// After the run, draw the scenario's plots into DIR/plots/ (needs --out)
     #[arg(long, requires = "out")]
     pub plot: bool,
+    /// Track every robot's pose (and the fields) on this grid, e.g. `--track 1s`, as a
+    /// `track every` in the experiment would (agent back-ends; replaces the file's)
+    #[arg(long, value_name = "INTERVAL", conflicts_with = "shard")]
+    pub track: Option<String>,
 }
 
 /// A checked scenario with the command line's overrides, and its sources; or the exit
@@ -103,10 +107,15 @@ pub(super) fn prepare(
 }
 
 pub fn execute(a: RunArgs) -> i32 {
-    let (sources, model, overrides) = match load_sweep(&a.sweep) {
+    let (mut sources, mut model, overrides) = match load_sweep(&a.sweep) {
         Ok(l) => l,
         Err(code) => return code,
     };
+    if let Some(every) = &a.track
+        && let Err(code) = track_override(&mut sources, &mut model, &overrides, every)
+    {
+        return code;
+    }
     if a.threads > 1024 {
         eprintln!("error: --threads {} is more than 1024", a.threads);
         return EXIT_USAGE;
@@ -223,6 +232,47 @@ fn run_shard(
             EXIT_FAILURE
         }
     }
+}
+
+/// `--track INTERVAL`: the experiment's `track every`, as if the file said it. The value
+/// becomes a source of its own (`--track`), so the limits lowering applies to a tracking
+/// interval point at it.
+fn track_override(
+    sources: &mut crate::source::SourceMap,
+    model: &mut Model,
+    overrides: &Overrides,
+    every: &str,
+) -> Result<(), i32> {
+    let usage = |msg: String| {
+        eprintln!("error: {msg}");
+        EXIT_USAGE
+    };
+    let backend = overrides
+        .backend
+        .or_else(|| catalogue::find(model.experiment.backend.as_ref()?.node.as_str()))
+        .unwrap_or(&catalogue::SSA);
+    if !backend.agents {
+        return Err(usage(format!(
+            "--track: back-end `{}` has no robots to track (tracking needs `backend kilobot` or `backend points`)",
+            backend.name
+        )));
+    }
+    match parse_value(every) {
+        Some((v, dim)) if dim == crate::units::Dim::TIME || (v == 0.0 && dim == crate::units::Dim::NONE) => {}
+        _ => {
+            return Err(usage(format!(
+                "--track: `{every}` is not a time (e.g. 1s, 500 ms, 2 min)"
+            )));
+        }
+    }
+    let file = sources.add(
+        "--track".into(),
+        std::path::PathBuf::from("--track"),
+        every.to_string(),
+    );
+    let e = crate::syntax::parse_expr(file, every).map_err(|e| fail(sources, &e))?;
+    model.experiment.world.track = Some(e);
+    Ok(())
 }
 
 /// `name=value` pairs -> parameter overrides in base units, with clear errors.

@@ -29,15 +29,13 @@ fn temp(name: &str) -> PathBuf {
     dir
 }
 
-/// The tracked test scenario run into `out`, and its replay page.
-fn tracked_run(out: &Path) -> PathBuf {
-    let file = common::root().join("tests/replay/tracked.swarm");
-    let (ok, _, err) = swarm(&[
-        "run",
-        file.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+/// `file` (from the repository's root) run into `out` with `extra` arguments, and its
+/// replay page, which must say it holds `frames` of 50 robots.
+fn tracked_run(file: &str, extra: &[&str], out: &Path, frames: &str) -> PathBuf {
+    let file = common::root().join(file);
+    let mut args = vec!["run", file.to_str().unwrap(), "--out", out.to_str().unwrap()];
+    args.extend_from_slice(extra);
+    let (ok, _, err) = swarm(&args);
     assert!(ok, "{err}");
     let page = out.join("replay.html");
     let (ok, stdout, err) = swarm(&[
@@ -47,7 +45,7 @@ fn tracked_run(out: &Path) -> PathBuf {
         page.to_str().unwrap(),
     ]);
     assert!(ok, "{err}");
-    assert!(stdout.contains("50 robots, 25 frames"), "{stdout}");
+    assert!(stdout.contains(&format!("50 robots, {frames}")), "{stdout}");
     page
 }
 
@@ -172,18 +170,37 @@ fn clear(robots: &[Pose], k: usize, d: f64) -> bool {
 fn robots_are_drawn_where_positions_csv_puts_them_and_the_slider_moves_them() {
     let chromium = tools::require("chromium", "chromium");
     let out = temp("browser");
-    let page = tracked_run(&out);
-    let html = std::fs::read_to_string(&page).unwrap();
+    let page = tracked_run("tests/replay/tracked.swarm", &[], &out, "25 frames");
+    robots_follow_positions_csv(&chromium, &out, &page);
+}
+
+/// The shipped Fig 5.15 scenario, which tracks nothing itself, replayed as a user would:
+/// one condition and one run of it (`--set`, `--replicates`) tracked from the command line
+/// (`--track 1 min`: the hour's 61 frames).
+#[test]
+fn the_shipped_fig5_15_tracked_from_the_command_line_plays_in_chromium() {
+    let chromium = tools::require("chromium", "chromium");
+    let out = temp("fig5_15");
+    let extra = ["--set", "rule_used=0", "--replicates", "1", "--track", "1 min"];
+    let page = tracked_run("scenarios/ch5/fig5_15.swarm", &extra, &out, "61 frames");
+    robots_follow_positions_csv(&chromium, &out, &page);
+}
+
+/// Screenshots of `page` at its first and last frames: every robot standing clear of the
+/// others is drawn in its state's colour where `positions.csv` puts it, and the places
+/// robots left show no disc at the end.
+fn robots_follow_positions_csv(chromium: &str, out: &Path, page: &Path) {
+    let html = std::fs::read_to_string(page).unwrap();
     assert!(
         !html.contains("http://") && !html.contains("https://"),
         "the page must not fetch anything"
     );
-    let frames = frames(&out);
-    let colours = state_colours(&out);
+    let frames = frames(out);
+    let colours = state_colours(out);
     let last = frames.len() - 1;
     let shots = [
-        (0, screenshot(&chromium, &page, 0, &out.join("a.png"))),
-        (last, screenshot(&chromium, &page, last, &out.join("b.png"))),
+        (0, screenshot(chromium, page, 0, &out.join("a.png"))),
+        (last, screenshot(chromium, page, last, &out.join("b.png"))),
     ];
     let body = 0.0165;
     for (frame, img) in &shots {
@@ -228,7 +245,7 @@ fn robots_are_drawn_where_positions_csv_puts_them_and_the_slider_moves_them() {
         );
     }
     assert!(vacated >= 10, "only {vacated} robots left their place");
-    std::fs::remove_dir_all(&out).unwrap();
+    std::fs::remove_dir_all(out).unwrap();
 }
 
 #[test]

@@ -7,6 +7,9 @@ use std::process::Command;
 
 /// The path of `program`, installing Debian package `package` if it is missing.
 pub fn require(program: &str, package: &str) -> String {
+    // Tests run in parallel: two installing at once would meet dpkg's lock, and one fail.
+    static INSTALLING: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    let _one_at_a_time = INSTALLING.lock().unwrap_or_else(|e| e.into_inner());
     if let Some(p) = which(program) {
         return p;
     }
