@@ -1,6 +1,7 @@
 //! A run's output folder as `swarm plot` reads it: `manifest.json` (the swept parameters'
 //! declared plots), `conditions.csv` (outcome shares and times per condition) and
-//! `series.csv` (each sampled series' mean and 95 % interval). A missing file is reported
+//! `series.csv` (each sampled series' mean and 95 % interval, with the per-source
+//! collection rates `super::rates` derives from `trajectories.csv`). A missing file is reported
 //! with the scenario entry that makes a run write it.
 
 use crate::diagnostic::Diagnostic;
@@ -55,10 +56,17 @@ impl Folder {
             .unwrap_or_default();
         let text = read_text(dir, "conditions.csv", "any `swarm run FILE --out DIR`")?;
         let (swept, outcomes) = outcomes(dir, &text)?;
-        let series = match std::fs::read_to_string(dir.join("series.csv")) {
+        let mut series = match std::fs::read_to_string(dir.join("series.csv")) {
             Ok(text) => Some(series(dir, &text)?),
             Err(_) => None,
         };
+        if let Some(rows) = &mut series
+            && let Ok(text) = std::fs::read_to_string(dir.join("trajectories.csv"))
+        {
+            let rates = super::rates::rates(&text)
+                .map_err(|why| unreadable(dir, "trajectories.csv", &why))?;
+            rows.extend(rates);
+        }
         Ok(Folder {
             dir: dir.to_path_buf(),
             swept,

@@ -1,7 +1,8 @@
 //! `swarm plot DIR`: figures from a run's output folder, written to `DIR/plots/` as SVG and
 //! PNG. The plots the scenario declares (`plot ...`, kept in `manifest.json`), or without
-//! any, the default set: every outcome's share over the swept parameters and every
-//! sampled series over time with its 95 % band.
+//! any, the default set: every outcome's share over the swept parameters, every
+//! sampled series over time with its 95 % band, and with `items` each source's
+//! collection rate (items per minute) with its band.
 //! Top layer: reads the run's files, never a back-end; may import every layer below `cli`
 //! (here: foundation, `ir`).
 
@@ -9,6 +10,7 @@ mod draw;
 mod figure;
 mod figures;
 mod folder;
+mod rates;
 
 pub use figure::{Figure, Line, Spread};
 pub use folder::Folder;
@@ -77,8 +79,9 @@ fn write_figures(dir: &Path, figures: &[Figure]) -> Result<Vec<PathBuf>, String>
 }
 
 /// Without declared plots: each outcome's share over the first swept parameter (a line
-/// per value of the second), and each sampled series (family) over time with its band.
-fn default_plots(folder: &Folder) -> Vec<Plot> {
+/// per value of the second), and each sampled series (family) over time with its band
+/// (the collection rates among them).
+pub fn default_plots(folder: &Folder) -> Vec<Plot> {
     let axis = |name: &str, unit: &str| Axis {
         name: name.to_string(),
         unit: unit.to_string(),
@@ -113,10 +116,10 @@ fn default_plots(folder: &Folder) -> Vec<Plot> {
             y: PlotY::Series {
                 name: name.to_string(),
                 family: false,
-                unit: if name == "msd" {
-                    "m^2".into()
-                } else {
-                    String::new()
+                unit: match name {
+                    "msd" => "m^2".into(),
+                    "collection_rate" => "items/min".into(),
+                    _ => String::new(),
                 },
             },
             over: axis("t", "s"),

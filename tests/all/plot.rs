@@ -203,3 +203,72 @@ fn without_declarations_the_default_figures_are_drawn() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A run with `items` (tests/worlds/forage.swarm: two sources, two runs sampled every
+/// minute): the default figures include each source's collection rate, items per minute
+/// over each sampling interval, one line per source with its 95 % band, at the values
+/// trajectories.csv's cumulative `collected[j]` give.
+#[test]
+fn default_figures_show_each_sources_collection_rate_with_a_band() {
+    let out = temp("rates");
+    let file = common::root().join("tests/worlds/forage.swarm");
+    let args = ["run", file.to_str().unwrap(), "--out", out.to_str().unwrap()];
+    let (ok, _, err) = swarm(&[&args[..], &["--plot"]].concat());
+    assert!(ok, "{err}");
+    let svg = std::fs::read_to_string(out.join("plots/collection_rate_over_t_with_band.svg"))
+        .expect("the rate figure is written");
+    let doc = roxmltree::Document::parse(&svg).unwrap();
+    let words = texts(&doc);
+    for w in ["collection_rate[1]", "collection_rate[2]", "t (s)"] {
+        assert!(words.iter().any(|t| t == w), "{w} missing from {words:?}");
+    }
+    assert!(
+        words.iter().any(|t| t.contains("items/min") && t.contains("95 % band")),
+        "{words:?}"
+    );
+    // The figure's points against the rates computed here from trajectories.csv.
+    let folder = swarmlang::plot::Folder::read(&out).unwrap();
+    let plots = swarmlang::plot::default_plots(&folder);
+    let figures = swarmlang::plot::figures_of(&folder, &plots).unwrap();
+    let rate = figures
+        .iter()
+        .find(|f| f.stem == "collection_rate_over_t_with_band")
+        .unwrap();
+    let text = std::fs::read_to_string(out.join("trajectories.csv")).unwrap();
+    let rows: Vec<Vec<f64>> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').map(|v| v.parse().unwrap()).collect())
+        .collect();
+    // condition, replicate, time, walk, home, collected[1], collected[2], ...
+    let mut delivered = 0.0;
+    for (j, column) in [(1, 5), (2, 6)] {
+        let line = rate
+            .lines
+            .iter()
+            .find(|l| l.label == format!("collection_rate[{j}]"))
+            .unwrap();
+        assert_eq!(line.points.len(), 4, "one point per interval of 4 min");
+        for (k, &(t, mean, ci)) in line.points.iter().enumerate() {
+            let per_run: Vec<f64> = [0.0, 1.0]
+                .iter()
+                .map(|&rep| {
+                    let at = |i: usize| {
+                        rows.iter()
+                            .find(|r| r[1] == rep && r[2] == 60.0 * i as f64)
+                            .unwrap()[column]
+                    };
+                    at(k + 1) - at(k)
+                })
+                .collect();
+            assert_eq!(t, 60.0 * (k + 1) as f64);
+            let expected = (per_run[0] + per_run[1]) / 2.0;
+            assert!((mean - expected).abs() < 1e-12, "{j} at {t}: {mean} {expected}");
+            let (lo, hi) = ci.expect("two runs give a band");
+            assert!(lo <= mean && mean <= hi);
+            delivered += per_run[0] + per_run[1];
+        }
+    }
+    assert!(delivered > 0.0, "some item was delivered: the rates are not all 0");
+    std::fs::remove_dir_all(&out).unwrap();
+}
