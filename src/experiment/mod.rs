@@ -250,7 +250,11 @@ fn result_bytes(plan: &Plan, replicates: u64) -> f64 {
         .backend
         .as_ref()
         .map_or(0.0, |b| b.tracked_per_run(plan.horizon));
-    let tracks = poses * size_of::<TrackedRobot>() as f64;
+    let cells = plan
+        .backend
+        .as_ref()
+        .map_or(0.0, |b| b.tracked_field_cells(plan.horizon));
+    let tracks = poses * size_of::<TrackedRobot>() as f64 + cells;
     let run = (size_of::<RunResult>() + size_of::<(usize, u64)>()) as f64
         + 8.0 * (observables + plan.net.species.len() as f64);
     replicates as f64 * (run + samples * per_sample + tracks)

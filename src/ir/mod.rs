@@ -21,4 +21,4 @@ pub mod time_grid;
 
 pub use ex::Ex;
 pub use plan::{BackendPlan, Law, LoweredReaction, Plan, ReactionSet, TimedChange};
-pub use result::{RunEnd, RunError, RunResult, TrackedRobot};
+pub use result::{FieldFrame, RunEnd, RunError, RunResult, TrackedRobot};

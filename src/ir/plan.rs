@@ -107,6 +107,11 @@ pub trait BackendPlan: std::fmt::Debug + Send + Sync + Any {
         let _ = horizon;
         0.0
     }
+    /// How many tracked field cells (bytes) a run ending by `horizon` keeps at most.
+    fn tracked_field_cells(&self, horizon: f64) -> f64 {
+        let _ = horizon;
+        0.0
+    }
     /// The arena, walls and sites as a picture of a run shows them (agent back-ends).
     fn scene(&self) -> Option<super::scene::Scene> {
         None

@@ -24,6 +24,8 @@ pub struct RunResult {
     /// Robot poses on the tracking grid (kilobot back-end with `track every`): per time,
     /// per robot (x, y, heading, state, LED).
     pub tracks: Vec<(f64, Vec<TrackedRobot>)>,
+    /// The fields on the same grid (kilobot `field` entries with `track every`), coarsened.
+    pub fields: Vec<FieldFrame>,
 }
 
 /// How a replicate ended: what a back-end knows at its stop.
@@ -59,8 +61,29 @@ impl RunResult {
             samples,
             final_state: end.state,
             tracks,
+            fields: vec![],
         }
     }
+
+    /// The result with the fields it tracked.
+    pub fn with_fields(mut self, fields: Vec<FieldFrame>) -> RunResult {
+        self.fields = fields;
+        self
+    }
+}
+
+/// One field at one tracked time, on the coarse grid the scene gives
+/// ([`super::scene::FieldGrid`]): each coarse cell holds the largest value of its block of
+/// the field's cells, as a level 0-255 of `max` (the frame's largest value; level 0 only
+/// where the whole block is 0, so a faint trail still shows).
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct FieldFrame {
+    pub time: f64,
+    /// The field's index in the scene's `fields`.
+    pub field: u32,
+    pub max: f64,
+    /// Row-major from the south-west corner: `levels[row * columns + column]`.
+    pub levels: Vec<u8>,
 }
 
 /// One robot's tracked pose and state.

@@ -18,6 +18,20 @@ pub struct Scene {
     /// The sites as declared (a site placed at random or rotated per run is drawn where
     /// it is declared, flagged by `random`).
     pub sites: Vec<SiteSpec>,
+    /// The fields a tracked run records (kilobot `field` entries), as their coarse grids.
+    pub fields: Vec<FieldGrid>,
+}
+
+/// The coarse grid a tracked field is recorded on: `columns` x `rows` cells of
+/// `cell_width` x `cell_height` m from the arena's south-west corner (the last ones may
+/// reach past the arena, as the field's own cells do).
+#[derive(Clone, Debug, PartialEq)]
+pub struct FieldGrid {
+    pub name: String,
+    pub columns: usize,
+    pub rows: usize,
+    pub cell_width: f64,
+    pub cell_height: f64,
 }
 
 impl Scene {
@@ -38,9 +52,19 @@ impl Scene {
             .iter()
             .map(|(a, b)| json!([a.0, a.1, b.0, b.1]))
             .collect();
+        let fields: Vec<_> = self
+            .fields
+            .iter()
+            .map(|f| {
+                json!({
+                    "name": f.name, "columns": f.columns, "rows": f.rows,
+                    "cell_width": f.cell_width, "cell_height": f.cell_height,
+                })
+            })
+            .collect();
         json!({
             "width": self.width, "height": self.height, "torus": self.torus,
-            "body_radius": self.body_radius, "walls": walls, "sites": sites,
+            "body_radius": self.body_radius, "walls": walls, "sites": sites, "fields": fields,
         })
     }
 }

@@ -1,15 +1,17 @@
 //! `swarm replay DIR [--condition C] [--replicate K] -o replay.html`: one tracked run of an
 //! output folder as a self-contained HTML page that animates it (arena, walls, sites with
-//! their qualities, each robot as a disc with its heading and its LED or state colour;
+//! their qualities, each robot as a disc with its heading and its LED or state colour,
+//! the tracked fields as a colour layer under the robots;
 //! play/pause, a time slider, speed, the time and per-state counts).
-//! Top layer: reads the run's files (`positions.csv`, `world.json`); may import every layer
+//! Top layer: reads the run's files (`positions.csv`, `world.json`, `fields.csv`); may import every layer
 //! below `cli` (here: foundation, `ir`).
 
+mod fields;
 mod pack;
 mod page;
 mod track;
 
-pub use page::{CANVAS, PAD, STATE_COLOURS};
+pub use page::{CANVAS, FIELD_ALPHA, FIELD_COLOURS, PAD, STATE_COLOURS};
 pub use track::Track;
 
 use crate::diagnostic::Diagnostic;

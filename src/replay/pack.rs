@@ -2,6 +2,7 @@
 //! than 30 m so that a step fits 16 bits) and delta-encoded per robot frame to frame,
 //! headings in 256 steps, state and LED indices in a byte each; planes laid one after the
 //! other (x deltas, y deltas, headings, states, LEDs), gzip-compressed and base64-encoded.
+//! The fields' levels (a byte per coarse cell and frame) are packed the same way apart.
 //! The browser undoes it with its own `DecompressionStream` (no library, no network).
 
 use super::track::Track;
@@ -14,6 +15,15 @@ pub struct Packed {
     pub base64: String,
     /// Bytes before compression.
     pub raw: usize,
+    /// The fields' levels (every layer's frames one after the other), gzip and base64.
+    pub fields_base64: String,
+}
+
+fn gzip_base64(raw: &[u8]) -> String {
+    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
+    gz.write_all(raw).expect("writing to memory");
+    let zipped = gz.finish().expect("writing to memory");
+    base64::engine::general_purpose::STANDARD.encode(zipped)
 }
 
 pub fn pack(t: &Track) -> Packed {
@@ -44,12 +54,11 @@ pub fn pack(t: &Track) -> Packed {
         ls.push(l);
     }
     let raw: Vec<u8> = [xs, ys, hs, ss, ls].concat();
-    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
-    gz.write_all(&raw).expect("writing to memory");
-    let zipped = gz.finish().expect("writing to memory");
+    let fields: Vec<u8> = t.fields.iter().flat_map(|f| f.levels.iter().copied()).collect();
     Packed {
         quantum,
-        base64: base64::engine::general_purpose::STANDARD.encode(zipped),
-        raw: raw.len(),
+        base64: gzip_base64(&raw),
+        raw: raw.len() + fields.len(),
+        fields_base64: gzip_base64(&fields),
     }
 }

@@ -15,6 +15,12 @@ pub const STATE_COLOURS: [&str; 10] = [
     "#000000", "#882255",
 ];
 
+/// Each field's colour, in the order of `world.json`'s fields: a cell is drawn over the
+/// arena in it with opacity `FIELD_ALPHA.0 + FIELD_ALPHA.1 * level / 255` (no cell at
+/// level 0), so a faint trail still shows.
+pub const FIELD_COLOURS: [&str; 3] = ["#7b1fa2", "#00838f", "#c62828"];
+pub const FIELD_ALPHA: (f64, f64) = (0.15, 0.85);
+
 const SCRIPT: &str = include_str!("replay.js");
 
 /// An LED colour name (`yellow`, `rgb(1 2 3)`) as CSS (the ring of a lit LED).
@@ -45,6 +51,12 @@ pub fn meta(t: &Track, p: &Packed, time_unit: &str) -> serde_json::Value {
         "state_colours": (0..t.states.len()).map(|k| STATE_COLOURS[k % STATE_COLOURS.len()]).collect::<Vec<_>>(),
         "led_colours": t.leds.iter().map(|l| led_css(l)).collect::<Vec<_>>(),
         "time_unit": time_unit,
+        "fields": t.fields.iter().enumerate().map(|(k, f)| serde_json::json!({
+            "name": f.name, "columns": f.columns, "rows": f.rows, "cell_width": f.cell_width,
+            "cell_height": f.cell_height, "max": f.max,
+            "colour": FIELD_COLOURS[k % FIELD_COLOURS.len()],
+        })).collect::<Vec<_>>(),
+        "field_alpha": [FIELD_ALPHA.0, FIELD_ALPHA.1],
     })
 }
 
@@ -74,14 +86,17 @@ td {{ padding: 1px 8px 1px 0; }}
 <p id="time"></p>
 <table><thead><tr><th>state</th><th>robots</th></tr></thead><tbody id="counts"></tbody></table>
 <p id="legend-note">{note}</p>
+<table id="field-legend"></table>
 </div>
 <script id="meta" type="application/json">{meta}</script>
 <script id="track" type="application/octet-stream">{data}</script>
+<script id="fields" type="application/octet-stream">{fields}</script>
 <script>{SCRIPT}</script>
 </body></html>
 "#,
         note = "Each disc is a robot in its state's colour; a ring shows a lit LED in its colour; the dot marks the heading.",
         data = p.base64,
+        fields = p.fields_base64,
     )
 }
 

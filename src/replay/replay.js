@@ -2,7 +2,8 @@
 // Layout contract the browser test relies on: the canvas sits at the page's top-left corner;
 // a point (x, y) in metres is drawn at pixel (PAD + x * scale, PAD + (H - y) * scale) with
 // scale = (SIZE - 2 PAD) / max(W, H); `#frame=K` opens the page paused at frame K by
-// moving the slider.
+// moving the slider. A field's cell (i, j) of level L > 0 covers [i w, (i+1) w) x
+// [j h, (j+1) h) of the arena in its colour at opacity field_alpha[0] + field_alpha[1] L / 255.
 "use strict";
 const META = JSON.parse(document.getElementById("meta").textContent);
 const SIZE = META.canvas, PAD = META.pad;
@@ -14,15 +15,26 @@ const ctx = canvas.getContext("2d");
 const slider = document.getElementById("slider");
 const play = document.getElementById("play");
 const speed = document.getElementById("speed");
-let X, Y, HD, ST, LD, frame = 0, playing = false, last = null;
+let X, Y, HD, ST, LD, FL = [], frame = 0, playing = false, last = null;
 
 function px(x) { return PAD + x * SCALE; }
 function py(y) { return PAD + (H - y) * SCALE; }
 
-async function unpack() {
-  const bytes = Uint8Array.from(atob(document.getElementById("track").textContent.trim()), c => c.charCodeAt(0));
+async function inflate(id) {
+  const bytes = Uint8Array.from(atob(document.getElementById(id).textContent.trim()), c => c.charCodeAt(0));
   const stream = new Blob([bytes]).stream().pipeThrough(new DecompressionStream("gzip"));
-  const buf = await new Response(stream).arrayBuffer();
+  return new Response(stream).arrayBuffer();
+}
+
+async function unpack() {
+  const buf = await inflate("track");
+  // The fields' levels: each layer's frames one after the other.
+  const fbuf = await inflate("fields");
+  let at = 0;
+  for (const f of META.fields) {
+    const n = F * f.columns * f.rows;
+    FL.push(new Uint8Array(fbuf, at, n)); at += n;
+  }
   const n = F * N;
   const dx = new Int16Array(buf, 0, n), dy = new Int16Array(buf, 2 * n, n);
   HD = new Uint8Array(buf, 4 * n, n); ST = new Uint8Array(buf, 5 * n, n); LD = new Uint8Array(buf, 6 * n, n);
@@ -62,8 +74,35 @@ function drawScene() {
   }
 }
 
+// Each field's cells over the arena, under the robots: its colour, more opaque the higher
+// the cell (levels of the run's largest value).
+function drawFields() {
+  const [a0, a1] = META.field_alpha;
+  META.fields.forEach((f, k) => {
+    const cells = f.columns * f.rows, base = frame * cells;
+    ctx.fillStyle = f.colour;
+    for (let c = 0; c < cells; c++) {
+      const level = FL[k][base + c];
+      if (level === 0) continue;
+      const i = c % f.columns, j = Math.floor(c / f.columns);
+      const x0 = i * f.cell_width, y1 = Math.min(H, (j + 1) * f.cell_height);
+      const w = Math.min(W - x0, f.cell_width), h = y1 - j * f.cell_height;
+      if (w <= 0 || h <= 0) continue;
+      ctx.globalAlpha = a0 + a1 * level / 255;
+      ctx.fillRect(px(x0), py(y1), w * SCALE, h * SCALE);
+    }
+    ctx.globalAlpha = 1;
+  });
+}
+
+function fieldLegend() {
+  const rows = META.fields.map(f => "<tr><td><span class=sw style='background:" + f.colour + "'></span>" + f.name + "</td><td>up to " + (+f.max.toPrecision(3)) + "</td></tr>");
+  document.getElementById("field-legend").innerHTML = rows.join("");
+}
+
 function draw() {
   drawScene();
+  drawFields();
   const radius = Math.max(3, META.scene.body_radius * SCALE || 4);
   const counts = new Array(META.states.length).fill(0);
   for (let r = 0; r < N; r++) {
@@ -110,6 +149,6 @@ function fromHash() {
 }
 
 unpack().then(() => {
-  draw(); fromHash(); window.addEventListener("hashchange", fromHash);
+  fieldLegend(); draw(); fromHash(); window.addEventListener("hashchange", fromHash);
   document.body.dataset.ready = "1";
 });

@@ -1,6 +1,7 @@
 //! One tracked run as `swarm replay` reads it: `positions.csv` rows of one condition and
 //! replicate, as frames of every robot's pose, state and LED; and `world.json`'s scene and
-//! state names for that condition. A missing file names the entry that writes it.
+//! state names for that condition; the run's fields from `fields.csv` when it has them. A
+//! missing file names the entry that writes it.
 
 use crate::diagnostic::Diagnostic;
 use std::path::Path;
@@ -19,6 +20,23 @@ pub struct Track {
     pub scene: serde_json::Value,
     /// `name = value` of the condition's swept parameters.
     pub condition: String,
+    /// The tracked fields (`fields.csv`), when the run recorded any.
+    pub fields: Vec<FieldLayer>,
+}
+
+/// One field of the run on its coarse grid, every frame's levels relative to the largest
+/// value the field reached in the run.
+#[derive(Clone, Debug, Default)]
+pub struct FieldLayer {
+    pub name: String,
+    pub columns: usize,
+    pub rows: usize,
+    pub cell_width: f64,
+    pub cell_height: f64,
+    /// The largest value of the run (level 255).
+    pub max: f64,
+    /// Frame-major: `levels[frame * columns * rows + row * columns + column]`.
+    pub levels: Vec<u8>,
 }
 
 fn missing(dir: &Path, name: &str, entry: &str) -> Diagnostic {
@@ -81,6 +99,10 @@ pub fn read(dir: &Path, condition: usize, replicate: usize) -> Result<Track, Dia
             "positions.csv",
             format!("no rows for condition {condition}, replicate {replicate}"),
         ));
+    }
+    if let Ok(text) = std::fs::read_to_string(dir.join("fields.csv")) {
+        track.fields = super::fields::read(&cond["scene"]["fields"], &text, (condition, replicate), &track.times)
+            .map_err(|why| bad(dir, "fields.csv", why))?;
     }
     Ok(track)
 }

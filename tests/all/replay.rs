@@ -30,8 +30,8 @@ fn temp(name: &str) -> PathBuf {
 }
 
 /// `file` (from the repository's root) run into `out` with `extra` arguments, and its
-/// replay page, which must say it holds `frames` of 50 robots.
-fn tracked_run(file: &str, extra: &[&str], out: &Path, frames: &str) -> PathBuf {
+/// replay page, whose writing `says` how many robots and frames it holds.
+fn tracked_run(file: &str, extra: &[&str], out: &Path, says: &str) -> PathBuf {
     let file = common::root().join(file);
     let mut args = vec!["run", file.to_str().unwrap(), "--out", out.to_str().unwrap()];
     args.extend_from_slice(extra);
@@ -45,7 +45,7 @@ fn tracked_run(file: &str, extra: &[&str], out: &Path, frames: &str) -> PathBuf 
         page.to_str().unwrap(),
     ]);
     assert!(ok, "{err}");
-    assert!(stdout.contains(&format!("50 robots, {frames}")), "{stdout}");
+    assert!(stdout.contains(says), "{stdout}");
     page
 }
 
@@ -170,7 +170,7 @@ fn clear(robots: &[Pose], k: usize, d: f64) -> bool {
 fn robots_are_drawn_where_positions_csv_puts_them_and_the_slider_moves_them() {
     let chromium = tools::require("chromium", "chromium");
     let out = temp("browser");
-    let page = tracked_run("tests/replay/tracked.swarm", &[], &out, "25 frames");
+    let page = tracked_run("tests/replay/tracked.swarm", &[], &out, "50 robots, 25 frames");
     robots_follow_positions_csv(&chromium, &out, &page);
 }
 
@@ -182,7 +182,7 @@ fn the_shipped_fig5_15_tracked_from_the_command_line_plays_in_chromium() {
     let chromium = tools::require("chromium", "chromium");
     let out = temp("fig5_15");
     let extra = ["--set", "rule_used=0", "--replicates", "1", "--track", "1 min"];
-    let page = tracked_run("scenarios/ch5/fig5_15.swarm", &extra, &out, "61 frames");
+    let page = tracked_run("scenarios/ch5/fig5_15.swarm", &extra, &out, "50 robots, 61 frames");
     robots_follow_positions_csv(&chromium, &out, &page);
 }
 
@@ -270,5 +270,93 @@ fn a_folder_without_tracks_names_the_entry_that_writes_them() {
         err.contains("SW022") && err.contains("has no `world.json`") && err.contains("track every"),
         "{err}"
     );
+    std::fs::remove_dir_all(&out).unwrap();
+}
+
+/// `fields.csv` of run (1, 0): (time, field) -> row -> levels, with each row's max.
+fn field_rows(dir: &Path) -> HashMap<(String, usize), (f64, Vec<u8>)> {
+    let text = std::fs::read_to_string(dir.join("fields.csv")).unwrap();
+    let mut out = HashMap::new();
+    for line in text.lines().skip(1) {
+        let c: Vec<&str> = line.split(',').collect();
+        assert_eq!((c[0], c[1], c[3]), ("1", "0", "pheromone"), "{line}");
+        let levels = c[6].split(' ').map(|v| v.parse().unwrap()).collect();
+        out.insert(
+            (c[2].to_string(), c[5].parse().unwrap()),
+            (c[4].parse().unwrap(), levels),
+        );
+    }
+    out
+}
+
+/// A tracked run with a field (tests/replay/field.swarm: 10 robots depositing at their
+/// origins into 2 cm cells): every robot's cell holds pheromone at every tracked time
+/// after the start (the deposit lands where positions.csv puts the robot), and the page
+/// draws each cell of fields.csv in the field's colour at the opacity its level gives,
+/// under the robots (cells away from every robot checked), and nothing where the field
+/// is 0; the slider changes the layer with the frame.
+#[test]
+fn tracked_fields_are_a_colour_layer_at_the_cells_fields_csv_gives() {
+    let chromium = tools::require("chromium", "chromium");
+    let out = temp("field");
+    let page = tracked_run("tests/replay/field.swarm", &[], &out, "10 robots, 4 frames");
+    let world: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("world.json")).unwrap()).unwrap();
+    let grid = &world["conditions"][0]["scene"]["fields"][0];
+    let (columns, rows) = (grid["columns"].as_u64().unwrap() as usize, grid["rows"].as_u64().unwrap() as usize);
+    let cell = grid["cell_width"].as_f64().unwrap();
+    assert_eq!((columns, rows, cell), (50, 50, 0.02), "2 cm cells, one block each");
+    let fields = field_rows(&out);
+    let frames = frames(&out);
+    let times = ["0", "10", "20", "30"];
+    let level = |t: &str, i: usize, j: usize| fields.get(&(t.to_string(), j)).map_or(0, |r| r.1[i]);
+    for (f, t) in times.iter().enumerate().skip(1) {
+        for r in &frames[f] {
+            let (i, j) = ((r.x / cell) as usize, (r.y / cell) as usize);
+            assert!(level(t, i, j) > 0, "t = {t}: no pheromone under the robot at {r:?}");
+        }
+    }
+    assert!(times.iter().all(|t| *t != "0" || !fields.keys().any(|k| k.0 == *t)), "nothing at t = 0");
+    let run_max = fields.values().map(|r| r.0).fold(0.0, f64::max);
+    let colour = {
+        let hex = swarmlang::replay::FIELD_COLOURS[0];
+        let ch = |i: usize| u8::from_str_radix(&hex[i..i + 2], 16).unwrap() as f64;
+        [ch(1), ch(3), ch(5)]
+    };
+    let (a0, a1) = swarmlang::replay::FIELD_ALPHA;
+    let mut shots = vec![];
+    for f in [1, 3] {
+        let img = screenshot(&chromium, &page, f, &out.join(format!("f{f}.png")));
+        let (mut lit, mut bare) = (0, 0);
+        for j in 1..rows - 1 {
+            for i in 1..columns - 1 {
+                let (x, y) = ((i as f64 + 0.5) * cell, (j as f64 + 0.5) * cell);
+                if frames[f].iter().any(|r| (r.x - x).hypot(r.y - y) < 0.035) {
+                    continue;
+                }
+                let (px, py) = pixel(x, y);
+                let k = ((py * img.0 as i64 + px) * 3) as usize;
+                let got = [img.2[k], img.2[k + 1], img.2[k + 2]];
+                let l = level(times[f], i, j);
+                let want = if l == 0 {
+                    bare += 1;
+                    [255, 255, 255]
+                } else {
+                    lit += 1;
+                    let row_max = fields[&(times[f].to_string(), j)].0;
+                    let on_page = (l as f64 * row_max / run_max).ceil().clamp(1.0, 255.0);
+                    let a = a0 + a1 * on_page / 255.0;
+                    colour.map(|c| (255.0 * (1.0 - a) + c * a).round() as u8)
+                };
+                assert!(
+                    got.iter().zip(want).all(|(g, w)| (*g as i32 - w as i32).abs() <= 6),
+                    "frame {f}: cell ({i}, {j}) of level {l} shows {got:?}, not {want:?}"
+                );
+            }
+        }
+        assert!(lit >= 40 && bare >= 1000, "frame {f}: {lit} lit and {bare} bare cells checked");
+        shots.push(img);
+    }
+    assert_ne!(shots[0].2, shots[1].2, "the slider changes the picture");
     std::fs::remove_dir_all(&out).unwrap();
 }

@@ -19,6 +19,9 @@
 //! [0, W] x [0, H], h = 1 / cells per metre. A point outside the grid reads and writes the
 //! nearest cell (indices clamped, as the real ARK does).
 
+use crate::ir::FieldFrame;
+use crate::ir::scene::FieldGrid;
+
 /// What happens at the grid's edge.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Border {
@@ -52,6 +55,35 @@ impl FieldSpec {
     pub fn stability(&self) -> f64 {
         4.0 * self.diffusion * self.period
     }
+}
+
+/// A tracked field is recorded on at most this many coarse cells along a side (a block of
+/// the field's cells each): the thesis's 300 x 300 field becomes 60 x 60 cells of 3.3 cm,
+/// about a robot's width, so a trail shows, and 2 hours tracked every second keep about
+/// 26 MB of levels.
+pub const TRACKED_SIDE: usize = 64;
+
+impl FieldSpec {
+    /// The coarse grid a tracked run records this field on, over a `width` x `height`
+    /// arena: blocks of b x b cells, b the smallest with at most [`TRACKED_SIDE`] blocks
+    /// along either side.
+    pub fn tracked_grid(&self, width: f64, height: f64) -> FieldGrid {
+        let nx = cells_along(width, self.cells_per_metre);
+        let ny = cells_along(height, self.cells_per_metre);
+        let b = block(nx, ny);
+        let side = b as f64 / self.cells_per_metre;
+        FieldGrid {
+            name: self.name.clone(),
+            columns: nx.div_ceil(b),
+            rows: ny.div_ceil(b),
+            cell_width: side,
+            cell_height: side,
+        }
+    }
+}
+
+fn block(nx: usize, ny: usize) -> usize {
+    nx.max(ny).div_ceil(TRACKED_SIDE).max(1)
 }
 
 /// The largest number of cells one field may have (see `docs/language.md`, Limits): 16 M
@@ -129,6 +161,35 @@ impl Field {
     pub fn deposit(&mut self, x: f64, y: f64, amount: f64) {
         let (i, j) = self.cell_of(x, y);
         self.add(i, j, amount);
+    }
+
+    /// The field now on its tracked grid ([`FieldSpec::tracked_grid`]): each coarse cell
+    /// the largest value of its block, as a level of the largest value of all.
+    pub fn snapshot(&self, time: f64, field: u32) -> FieldFrame {
+        let b = block(self.nx, self.ny);
+        let columns = self.nx.div_ceil(b);
+        let mut coarse = vec![0.0f64; columns * self.ny.div_ceil(b)];
+        for (j, span) in self.span.iter().enumerate() {
+            let row = &self.values[j * self.nx..(j + 1) * self.nx];
+            for i in span.0..span.1.min(self.nx) {
+                let c = &mut coarse[(j / b) * columns + i / b];
+                *c = c.max(row[i]);
+            }
+        }
+        let max = coarse.iter().fold(0.0f64, |m, v| m.max(*v));
+        let level = |v: f64| {
+            if v > 0.0 {
+                (v / max * 255.0).ceil().clamp(1.0, 255.0) as u8
+            } else {
+                0
+            }
+        };
+        FieldFrame {
+            time,
+            field,
+            max,
+            levels: coarse.into_iter().map(level).collect(),
+        }
     }
 
     /// The sum of every cell.
@@ -375,6 +436,26 @@ mod tests {
         c.add(150, 150, 250.0);
         c.update();
         assert!(c.get(150, 150) <= 100.0);
+    }
+
+    /// The thesis's 300 x 300 field is tracked on 60 x 60 blocks of 5 cells: a deposit
+    /// shows in its block at the top level, a smaller one at its share of it.
+    #[test]
+    fn a_snapshot_keeps_each_blocks_largest_value_as_a_level() {
+        let mut f = thesis(0.5, 0.5);
+        let grid = f.spec.tracked_grid(2.0, 2.0);
+        assert_eq!((grid.columns, grid.rows), (60, 60));
+        assert!((grid.cell_width - 5.0 / 150.0).abs() < 1e-12);
+        f.add(151, 152, 100.0);
+        f.add(150, 150, 20.0);
+        f.add(7, 299, 1e-3);
+        let s = f.snapshot(3.0, 0);
+        assert_eq!((s.time, s.field, s.max), (3.0, 0, 100.0));
+        assert_eq!(s.levels.len(), 3600);
+        assert_eq!(s.levels[30 * 60 + 30], 255, "block (30, 30) holds 100");
+        assert_eq!(s.levels[59 * 60 + 1], 1, "a faint cell still shows");
+        assert_eq!(s.levels.iter().filter(|l| **l > 0).count(), 2);
+        assert!(thesis(0.5, 0.5).snapshot(0.0, 0).levels.iter().all(|l| *l == 0));
     }
 
     #[test]

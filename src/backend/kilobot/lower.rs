@@ -96,6 +96,9 @@ pub fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
             setting: &get,
         },
     )?;
+    if let (Some(every), Some(e)) = (track_every, &w.track) {
+        tracked_fields_fit(lw, &env, (width, height), (every, plan.horizon), e)?;
+    }
     // The world's conditions (`deposit ... while`, `paths by`) read inputs over the same
     // slots as the program, the ones only they read after the program's.
     let sensors = sensors(lw)?;
@@ -150,6 +153,49 @@ pub fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
         rotate_sites,
         env,
     })
+}
+
+/// The most coarse field cells (one byte each) a tracked run may keep: 64 MB, two hours
+/// of a thesis-sized field tracked every second (26 MB) with room to spare.
+pub const MAX_TRACKED_FIELD_CELLS: f64 = 64_000_000.0;
+
+/// Tracking `every` s up to `horizon` keeps each field's coarse grid at every point: at
+/// most [`MAX_TRACKED_FIELD_CELLS`] in all, or a diagnostic at the tracking interval.
+fn tracked_fields_fit(
+    lw: &mut Lowerer,
+    env: &super::env::EnvSpec,
+    (width, height): (f64, f64),
+    (every, horizon): (f64, f64),
+    at: &crate::ast::Expr,
+) -> Option<()> {
+    let grids: Vec<_> = env
+        .fields
+        .iter()
+        .map(|f| f.tracked_grid(width, height))
+        .collect();
+    let per_point: usize = grids.iter().map(|g| g.columns * g.rows).sum();
+    let cells = crate::ir::time_grid::most_points(Some(every), horizon) * per_point as f64;
+    if cells <= MAX_TRACKED_FIELD_CELLS {
+        return Some(());
+    }
+    let sizes: Vec<String> = grids
+        .iter()
+        .map(|g| format!("`{}` ({} x {})", g.name, g.columns, g.rows))
+        .collect();
+    lw.error(
+        Diagnostic::error(
+            "SW008",
+            format!(
+                "tracking the fields {} every {every} s up to t = {horizon} s keeps {} cells per run; the limit is {}",
+                sizes.join(", "),
+                crate::diagnostic::format_count(cells),
+                crate::diagnostic::format_count(MAX_TRACKED_FIELD_CELLS)
+            ),
+        )
+        .at(at.span, "too many field cells")
+        .help("track less often (a larger `track every`) or stop earlier"),
+    );
+    None
 }
 
 fn walls(lw: &mut Lowerer) -> Option<Vec<Wall>> {

@@ -68,7 +68,16 @@ impl BackendPlan for setup::Setup {
             body_radius: world::BODY_RADIUS,
             walls: self.walls.iter().map(|w| (w.from, w.to)).collect(),
             sites: self.sites.clone(),
+            fields: self.tracked_fields(),
         })
+    }
+    fn tracked_field_cells(&self, horizon: f64) -> f64 {
+        let cells: usize = self
+            .tracked_fields()
+            .iter()
+            .map(|g| g.columns * g.rows)
+            .sum();
+        crate::ir::time_grid::most_points(self.track_every, horizon) * cells as f64
     }
     fn as_any(&self) -> &dyn std::any::Any {
         self

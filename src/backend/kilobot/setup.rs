@@ -184,3 +184,14 @@ mod tests {
         );
     }
 }
+
+impl Setup {
+    /// The coarse grids a tracked run records its fields on (see `super::field`).
+    pub fn tracked_fields(&self) -> Vec<crate::ir::scene::FieldGrid> {
+        self.env
+            .fields
+            .iter()
+            .map(|f| f.tracked_grid(self.width, self.height))
+            .collect()
+    }
+}

@@ -29,7 +29,8 @@ use crate::agents::record::Recorder;
 use crate::agents::sites::{self, Sites};
 use crate::ir::Plan;
 use crate::ir::program::CONTEXT;
-use crate::ir::{RunError, RunResult, TrackedRobot};
+use crate::ir::time_grid::{Rounding, Series};
+use crate::ir::{FieldFrame, RunError, RunResult, TrackedRobot};
 use crate::rng::Stream;
 use crate::units::TICKS_PER_SECOND;
 
@@ -148,6 +149,8 @@ struct Sim<'a> {
     step: u64,
     t: f64,
     recorder: Recorder<'a>,
+    /// The fields on the tracking grid (when the run tracks and has fields).
+    field_frames: Series<Vec<FieldFrame>>,
     /// Fields, items and the ARK cycle of thesis ch. 6, when the scenario has them.
     env: Option<Env>,
     /// The observable columns the back-end fills, and with what.
@@ -233,6 +236,11 @@ impl<'a> Sim<'a> {
             step: 0,
             t: 0.0,
             recorder: Recorder::new(plan, setup.track_every),
+            field_frames: Series::new(
+                setup.track_every.filter(|_| !setup.env.fields.is_empty()),
+                plan.horizon,
+                Rounding::StepTolerant,
+            ),
             env,
             columns,
         })
@@ -465,6 +473,13 @@ impl<'a> Sim<'a> {
     fn record_tracks(&mut self) {
         let (poses, robots) = (&self.poses, &self.robots);
         self.recorder.track(self.t, || tracked(poses, robots));
+        if let Some(env) = &self.env {
+            let t = self.t;
+            self.field_frames.record(t, || {
+                let frames = env.fields.iter().enumerate();
+                frames.map(|(k, f)| f.snapshot(t, k as u32)).collect()
+            });
+        }
     }
 
     fn msd(&self) -> f64 {
@@ -485,7 +500,14 @@ impl<'a> Sim<'a> {
             .collect();
         let extra = |k: usize| values.iter().find(|(c, _)| *c == k).map(|(_, v)| *v);
         let events = self.step * self.robots.len() as u64;
-        self.recorder.finish(self.counts, self.t, events, extra)
+        // Each point's frames carry the grid time, as the poses do.
+        let fields = self.field_frames.into_points().into_iter();
+        let fields = fields
+            .flat_map(|(t, frames)| frames.into_iter().map(move |f| FieldFrame { time: t, ..f }))
+            .collect();
+        self.recorder
+            .finish(self.counts, self.t, events, extra)
+            .with_fields(fields)
     }
 }
 

@@ -43,6 +43,7 @@ impl BackendPlan for setup::PointsSetup {
             body_radius: 0.0,
             walls: vec![],
             sites: self.sites.clone(),
+            fields: vec![],
         })
     }
     fn as_any(&self) -> &dyn std::any::Any {

@@ -5,6 +5,7 @@
 //! May import: everything below `experiment`, and `experiment`'s own results.
 
 mod conditions;
+mod fields;
 mod invocation;
 mod manifest;
 mod positions;
@@ -61,6 +62,11 @@ pub const FILES: &[OutputFile] = &[
         write: positions::write,
     },
     OutputFile {
+        name: "fields.csv",
+        wanted: fields_tracked,
+        write: fields::write,
+    },
+    OutputFile {
         name: "world.json",
         wanted: tracked,
         write: world::write,
@@ -97,6 +103,15 @@ fn tracked(o: &Inputs) -> bool {
         .iter()
         .flatten()
         .any(|run| !run.tracks.is_empty())
+}
+
+/// Some run tracked a field.
+fn fields_tracked(o: &Inputs) -> bool {
+    o.results
+        .runs
+        .iter()
+        .flatten()
+        .any(|run| !run.fields.is_empty())
 }
 
 pub struct Provenance {

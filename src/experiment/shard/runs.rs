@@ -38,6 +38,12 @@ mod tests {
             samples: vec![(0.30000000000000004, vec![f64::NEG_INFINITY])],
             final_state: vec![-3, i64::MAX],
             tracks: vec![(1.5, vec![robot])],
+            fields: vec![crate::ir::FieldFrame {
+                time: 1.5,
+                field: 0,
+                max: 1.0 / 3.0,
+                levels: vec![0, 255],
+            }],
         };
         let back = decode_runs(&encode_runs(std::slice::from_ref(&run))).unwrap();
         let bits = |r: &RunResult| {
@@ -51,6 +57,7 @@ mod tests {
         assert_eq!(bits(&back[0]), bits(&run));
         assert_eq!(back[0].final_state, run.final_state);
         assert_eq!(back[0].tracks[0].1[0].led, [255, 0, 7]);
+        assert_eq!(back[0].fields, run.fields);
         assert!(decode_runs(&[0xff, 0xff]).is_err());
     }
 }
