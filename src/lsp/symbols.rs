@@ -1,7 +1,11 @@
 //! Names in the parse trees: which constructs define a name ([`DEFINERS`]), where each name
-//! is defined and used, across the document and everything it imports. A name is resolved
-//! first to the index or function parameter of an enclosing construct, then to the first
-//! global definition of that name (the document before its imports).
+//! is defined and used, across the document and everything it imports. A name resolves as
+//! the checker's scopes do: first to the index or function parameter of an enclosing
+//! construct, then to a state of the enclosing motion machine (a motion state is seen only
+//! inside its machine, so it may share a name with a behaviour's state), then to the global
+//! definition of that name (one namespace over the document and its imports: the checker
+//! rejects a second definition); a key of `import ... with { k = ... }` names the imported
+//! module's own `k`.
 
 use super::analysis::Analysis;
 use crate::span::FileId;
@@ -37,7 +41,12 @@ pub struct Def {
     pub node_end: usize,
     /// The rule that defines it.
     pub rule: String,
+    /// Where it can be seen when not everywhere: the byte range of its motion machine.
+    pub scope: Option<(usize, usize)>,
 }
+
+/// The rule whose definitions are seen only inside it, with the rule they define.
+const SCOPES: &[(&str, &str)] = &[("motion_machine", "motion_state")];
 
 /// What a name refers to.
 #[derive(Clone, Debug, PartialEq, Eq)]
@@ -60,10 +69,22 @@ pub fn definitions(a: &Analysis) -> Vec<Def> {
     let mut out = vec![];
     for (file, tree) in a.trees.iter().enumerate() {
         let Some(tree) = tree else { continue };
-        for n in tree.descendants() {
+        let nodes = tree.descendants();
+        let scopes: Vec<(&str, usize, usize)> = nodes
+            .iter()
+            .filter_map(|n| {
+                let (_, inner) = SCOPES.iter().find(|(outer, _)| *outer == n.rule)?;
+                Some((*inner, n.start, n.end))
+            })
+            .collect();
+        for n in nodes {
             let (Some(kind), Some(id)) = (kind_of(&n.rule), first_ident(n)) else {
                 continue;
             };
+            let scope = scopes
+                .iter()
+                .find(|(inner, s, e)| *inner == n.rule && *s <= n.start && n.end <= *e)
+                .map(|(_, s, e)| (*s, *e));
             out.push(Def {
                 name: id.text(a.text(file)).to_string(),
                 kind,
@@ -73,6 +94,7 @@ pub fn definitions(a: &Analysis) -> Vec<Def> {
                 node_start: n.start,
                 node_end: n.end,
                 rule: n.rule.clone(),
+                scope,
             });
         }
     }
@@ -96,10 +118,40 @@ pub fn resolve(a: &Analysis, defs: &[Def], file: FileId, path: &[&Node]) -> Opti
     if let Some((s, e)) = local_binding(a.text(file), path, name) {
         return Some(Target::Local(file, s, e));
     }
-    defs.iter()
-        .find(|d| d.name == name)
+    if let Some(module) = override_key(a, file, path) {
+        return defs
+            .iter()
+            .find(|d| d.name == name && d.file == module && d.scope.is_none())
+            .cloned()
+            .map(Target::Global);
+    }
+    let here = ident.start;
+    let inside = |d: &&Def| {
+        d.scope
+            .is_some_and(|(s, e)| d.file == file && s <= here && here < e)
+    };
+    let named = || defs.iter().filter(|d| d.name == name);
+    named()
+        .find(inside)
+        .or_else(|| named().find(|d| d.scope.is_none()))
         .cloned()
         .map(Target::Global)
+}
+
+/// The module imported by the `import` whose `with { ... }` key is the name at the end of
+/// `path` (the key's own name, not its value).
+fn override_key(a: &Analysis, file: FileId, path: &[&Node]) -> Option<FileId> {
+    let [.., import, overrides, assign, ident] = path else {
+        return None;
+    };
+    let key = first_ident(assign)?;
+    if import.rule != "import" || overrides.rule != "overrides" || key.start != ident.start {
+        return None;
+    }
+    let module_path = import.nodes().find(|c| c.rule == "module_path")?;
+    (0..a.imported_at.len()).find(|&f| {
+        a.imported_at[f].is_some_and(|s| s.file == file && s.start == module_path.start)
+    })
 }
 
 /// The enclosing index binder or function parameter named `name`.

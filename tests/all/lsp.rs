@@ -1,6 +1,7 @@
 //! `swarm lsp` as an editor starts it: a process speaking JSON-RPC over stdio (initialize,
 //! a document with an error, its diagnostics, hover, definition into a stdlib module,
-//! completion, shutdown and exit), and the mutation corpus through an in-process server,
+//! completion, shutdown and exit), definitions and references through the checker's scopes,
+//! and the mutation corpus through an in-process server,
 //! which must answer every request after every edit.
 
 use serde_json::{Value, json};
@@ -280,6 +281,8 @@ fn malformed_edits_never_stop_the_server() {
     let thread =
         std::thread::spawn(move || swarmlang::lsp::serve(&server).map_err(|e| e.to_string()));
     let send = |m: Message| client.sender.send(m).unwrap();
+    // Diagnostics published so far: each edit's come before the answer to the next request.
+    let published = std::cell::Cell::new(0);
     let mut id = 0;
     let mut ask = |method: &str, params: Value| -> lsp_server::Response {
         id += 1;
@@ -291,6 +294,9 @@ fn malformed_edits_never_stop_the_server() {
         loop {
             match client.receiver.recv().unwrap() {
                 Message::Response(r) => return r,
+                Message::Notification(n) if n.method == "textDocument/publishDiagnostics" => {
+                    published.set(published.get() + 1);
+                }
                 _ => continue,
             }
         }
@@ -302,7 +308,7 @@ fn malformed_edits_never_stop_the_server() {
         json!({}),
     )));
     let mut g = crate::robustness::Gen(2026);
-    let mut answered = 0;
+    let (mut answered, mut opened) = (0, 0);
     for path in crate::robustness::corpus().into_iter().step_by(3) {
         let uri = format!("file://{}", path.display());
         let text = std::fs::read_to_string(&path).unwrap();
@@ -314,6 +320,7 @@ fn malformed_edits_never_stop_the_server() {
                 "textDocument/didOpen".into(),
                 json!({"textDocument": doc}),
             )));
+            opened += 1;
             let lines = mutated.lines().count().max(1) as u64;
             let line = (g.next() % lines) as u32;
             let character = (g.next() % 60) as u32;
@@ -330,6 +337,11 @@ fn malformed_edits_never_stop_the_server() {
         }
     }
     assert!(answered > 100);
+    assert!(
+        published.get() >= opened,
+        "{} publishes for {opened} edits: every edit gets its diagnostics",
+        published.get()
+    );
     assert!(ask("shutdown", json!(null)).response_result.is_ok());
     send(Message::Notification(Notification::new(
         "exit".into(),
@@ -337,4 +349,106 @@ fn malformed_edits_never_stop_the_server() {
     )));
     drop(client);
     thread.join().unwrap().unwrap();
+}
+
+/// Names the checker's scopes separate: a function's parameter and an index shadow the
+/// parameter `m`; a motion state `walk` is seen only inside its machine, beside the let
+/// `walk`; a key of `with { ... }` names the imported module's parameter.
+const SCOPED: &str = "import stdlib/adaptation/weighted_voter with { n = 4, S = 20 }
+
+param m = 2
+fn twice(m) = 2 * m
+let walk = 3
+let w[m in 1..3] = m * walk
+
+experiment {
+  backend kilobot
+  arena 1 m by 1 m
+  motion {
+    walk: forward for 10 s then spin
+    spin: turn either for uniform(0 s, 4 s) then walk
+  }
+  observe doubled = twice(m) + w[1]
+  site option[i in 1..4] at (if i <= 2 then 25 cm else 75 cm, 50 cm) radius 10 cm quality v[i]
+  stop when t >= 1 s
+}
+";
+
+/// Go to definition (and find references) at each probe: where it lands, as
+/// `line:character` in the document or `module line` in a library module.
+#[test]
+fn definitions_follow_the_checkers_scopes() {
+    let dir = std::env::temp_dir().join(format!("swarm-lsp-scopes-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("scoped.swarm");
+    std::fs::write(&file, SCOPED).unwrap();
+    let check = Command::new(env!("CARGO_BIN_EXE_swarm"))
+        .args(["check", file.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&check.stderr);
+    assert!(check.status.success(), "the probe file checks clean: {err}");
+    let mut c = Client::start(&dir.join("cache"));
+    c.request("initialize", json!({"capabilities": {}}));
+    c.notify("initialized", json!({}));
+    let uri = format!("file://{}", file.display());
+    let doc = json!({"uri": uri, "languageId": "swarm", "version": 1, "text": SCOPED});
+    c.notify("textDocument/didOpen", json!({"textDocument": doc}));
+    let probes: [&str; 8] = [
+        "m = 2\n",              // the parameter's own name
+        "m) = 2",               // the function's parameter
+        "m\nlet walk",          // its use in the body
+        "m * walk",             // the index
+        "walk\n\nexperiment",   // the let `walk`, not the motion state
+        "spin\n",               // a motion state, from `then spin`
+        "walk\n  }",            // `then walk`: the motion state, not the let
+        "n = 4",                // the module's own `n`
+    ];
+    let mut landed = serde_json::Map::new();
+    for needle in probes {
+        let pos = json!({"textDocument": {"uri": uri}, "position": position_of(SCOPED, needle)});
+        let def = c.request("textDocument/definition", pos.clone());
+        let line = def["range"]["start"]["line"].as_u64().unwrap() as usize;
+        let character = def["range"]["start"]["character"].as_u64().unwrap();
+        let target = def["uri"].as_str().unwrap();
+        let place = if target == uri {
+            format!("{}:{character}: {}", line + 1, SCOPED.lines().nth(line).unwrap().trim())
+        } else {
+            let module = target.rsplit("stdlib/").next().unwrap().to_string();
+            let text = std::fs::read_to_string(target.strip_prefix("file://").unwrap()).unwrap();
+            format!("{module} {}: {}", line + 1, text.lines().nth(line).unwrap().trim())
+        };
+        let mut refs_params = pos.clone();
+        refs_params["context"] = json!({"includeDeclaration": true});
+        let refs = c.request("textDocument/references", refs_params);
+        let mut lines: Vec<String> = refs
+            .as_array()
+            .unwrap()
+            .iter()
+            .filter(|r| r["uri"] == json!(uri))
+            .map(|r| {
+                let s = &r["range"]["start"];
+                format!("{}:{}", s["line"].as_u64().unwrap() + 1, s["character"])
+            })
+            .collect();
+        lines.sort();
+        landed.insert(
+            needle.replace('\n', "\\n"),
+            json!({"definition": place, "references in the document": lines}),
+        );
+    }
+    snapshot("lsp_scopes", &Value::Object(landed.clone()), &dir);
+    // The shadowing the snapshot shows, stated: the function's `m` is its parameter...
+    assert!(landed["m) = 2"]["definition"].as_str().unwrap().starts_with("4:"));
+    assert!(landed["m\\nlet walk"]["definition"].as_str().unwrap().starts_with("4:9"));
+    // ... `then walk` is the motion state on line 12, the let's use is the let on line 5 ...
+    assert!(landed["walk\\n  }"]["definition"].as_str().unwrap().starts_with("12:"));
+    assert!(landed["walk\\n\\nexperiment"]["definition"].as_str().unwrap().starts_with("5:"));
+    // ... and `n` in `with` is the module's.
+    assert!(landed["n = 4"]["definition"].as_str().unwrap().starts_with("adaptation/weighted_voter.swarm"));
+    assert_eq!(c.request("shutdown", json!(null)), json!(null));
+    c.notify("exit", json!(null));
+    assert!(c.child.wait().unwrap().success());
+    std::fs::remove_dir_all(&dir).unwrap();
 }
