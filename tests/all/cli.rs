@@ -217,3 +217,26 @@ fn a_closed_pipe_ends_the_output_without_a_panic() {
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert_eq!(out.status.signal(), Some(libc::SIGPIPE), "{:?}", out.status);
 }
+
+/// `swarm run --track`: a time on an agent back-end, checked as `track every` is (its
+/// limits point at the option's value); nothing to track on the SSA; not with --shard.
+#[test]
+fn track_from_the_command_line_is_checked_like_track_every() {
+    let fig = "scenarios/ch5/fig5_15.swarm";
+    let (code, _, err) = swarm(&["run", fig, "--replicates", "1", "--track", "2 m"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--track: `2 m` is not a time"), "{err}");
+    let (code, _, err) = swarm(&["run", fig, "--replicates", "1", "--track", "1 ms"]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("SW008") && err.contains("--track:1:1") && err.contains("too many poses"),
+        "{err}"
+    );
+    let ssa = "scenarios/ch4/fig4_7.swarm";
+    let (code, _, err) = swarm(&["run", ssa, "--track", "1 s"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("back-end `ssa` has no robots to track"), "{err}");
+    let (code, _, err) = swarm(&["run", fig, "--track", "1 s", "--shard", "1/2", "--out", "x"]);
+    assert_eq!(code, 2);
+    assert!(err.contains("--shard"), "{err}");
+}
