@@ -76,3 +76,29 @@ fn the_textmate_grammar_has_every_unit_and_builtin() {
         );
     }
 }
+
+/// The VS Code extension holds together: its JSON files parse, the manifest's entry point,
+/// grammar and language configuration exist, the grammar's scope is the manifest's, and the
+/// client starts `swarm lsp` for the language the manifest declares.
+#[test]
+fn the_vscode_extension_files_agree() {
+    let dir = common::root().join("editors/vscode");
+    let json = |name: &str| -> Value {
+        let text = std::fs::read_to_string(dir.join(name)).unwrap();
+        serde_json::from_str(&text).unwrap_or_else(|e| panic!("{name}: {e}"))
+    };
+    let package = json("package.json");
+    let language = &package["contributes"]["languages"][0];
+    let grammar = &package["contributes"]["grammars"][0];
+    assert_eq!(language["extensions"], serde_json::json!([".swarm"]));
+    assert_eq!(grammar["language"], language["id"]);
+    let config = json(language["configuration"].as_str().unwrap());
+    assert_eq!(config["comments"]["lineComment"], "#");
+    let tm = json(grammar["path"].as_str().unwrap());
+    assert_eq!(tm["scopeName"], grammar["scopeName"]);
+    let main = std::fs::read_to_string(dir.join(package["main"].as_str().unwrap())).unwrap();
+    assert!(main.contains(r#"args: ["lsp"]"#), "the client starts `swarm lsp`");
+    let id = language["id"].as_str().unwrap();
+    assert!(main.contains(&format!(r#"language: "{id}""#)), "{main}");
+    assert!(package["dependencies"]["vscode-languageclient"].is_string());
+}
