@@ -45,8 +45,11 @@ fn two_publishes(c: &Connection, start: Instant) -> (Duration, Duration) {
     (got[0], got[1])
 }
 
-/// One round on `path`: (open: checker, lint), (change: checker, lint).
-fn round(path: &Path, text: &str) -> [(Duration, Duration); 2] {
+/// One round: (open: checker, lint), (change: checker, lint).
+type Round = [(Duration, Duration); 2];
+
+/// One round on `path`.
+fn round(path: &Path, text: &str) -> Round {
     let (server, client) = Connection::memory();
     let serving = std::thread::spawn(move || swarmlang::lsp::serve(&server).unwrap());
     let init = Request::new(1.into(), "initialize".into(), json!({ "capabilities": {} }));
@@ -56,7 +59,11 @@ fn round(path: &Path, text: &str) -> [(Duration, Duration); 2] {
     let uri = format!("file://{}", path.display());
     let start = Instant::now();
     let item = json!({ "uri": uri, "languageId": "swarm", "version": 1, "text": text });
-    notify(&client, "textDocument/didOpen", json!({ "textDocument": item }));
+    notify(
+        &client,
+        "textDocument/didOpen",
+        json!({ "textDocument": item }),
+    );
     let open = two_publishes(&client, start);
     // An edit as typed: one digit of the first number changed.
     let at = text.find(|c: char| c.is_ascii_digit()).unwrap_or(0);
@@ -94,8 +101,8 @@ fn main() {
     for file in FILES {
         let path = root.join(file);
         let text = std::fs::read_to_string(&path).unwrap();
-        let runs: Vec<[(Duration, Duration); 2]> = (0..rounds).map(|_| round(&path, &text)).collect();
-        let column = |f: &dyn Fn(&[(Duration, Duration); 2]) -> Duration| {
+        let runs: Vec<Round> = (0..rounds).map(|_| round(&path, &text)).collect();
+        let column = |f: &dyn Fn(&Round) -> Duration| {
             let (m, s) = spread(runs.iter().map(|r| ms(f(r))).collect());
             format!("{m:.1} / {s:.1}")
         };

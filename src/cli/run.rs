@@ -258,7 +258,8 @@ fn track_override(
         )));
     }
     match parse_value(every) {
-        Some((v, dim)) if dim == crate::units::Dim::TIME || (v == 0.0 && dim == crate::units::Dim::NONE) => {}
+        Some((v, dim))
+            if dim == crate::units::Dim::TIME || (v == 0.0 && dim == crate::units::Dim::NONE) => {}
         _ => {
             return Err(usage(format!(
                 "--track: `{every}` is not a time (e.g. 1s, 500 ms, 2 min)"

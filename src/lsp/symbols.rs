@@ -149,9 +149,8 @@ fn override_key(a: &Analysis, file: FileId, path: &[&Node]) -> Option<FileId> {
         return None;
     }
     let module_path = import.nodes().find(|c| c.rule == "module_path")?;
-    (0..a.imported_at.len()).find(|&f| {
-        a.imported_at[f].is_some_and(|s| s.file == file && s.start == module_path.start)
-    })
+    (0..a.imported_at.len())
+        .find(|&f| a.imported_at[f].is_some_and(|s| s.file == file && s.start == module_path.start))
 }
 
 /// The enclosing index binder or function parameter named `name`.

@@ -162,11 +162,18 @@ mod tests {
         assert_eq!(rows[0].swept, vec![5.0]);
         // sd of (4, 8) is 2 sqrt 2; half-width 1.96 * 2 sqrt 2 / sqrt 2 = 3.92.
         let (lo, hi) = rows[0].ci.unwrap();
-        assert!((lo - 2.08).abs() < 1e-12 && (hi - 9.92).abs() < 1e-12, "{lo} {hi}");
+        assert!(
+            (lo - 2.08).abs() < 1e-12 && (hi - 9.92).abs() < 1e-12,
+            "{lo} {hi}"
+        );
     }
 
     #[test]
     fn a_file_without_collected_columns_has_no_rates() {
-        assert!(rates("condition,replicate,time,x\n1,0,0,1\n").unwrap().is_empty());
+        assert!(
+            rates("condition,replicate,time,x\n1,0,0,1\n")
+                .unwrap()
+                .is_empty()
+        );
     }
 }

@@ -127,7 +127,9 @@ fn rows(
         out.push(Row {
             frame,
             field: f,
-            max: num(max).filter(|m| *m > 0.0).ok_or_else(|| bad("no positive max"))?,
+            max: num(max)
+                .filter(|m| *m > 0.0)
+                .ok_or_else(|| bad("no positive max"))?,
             row: j as usize,
             levels: cells,
         });

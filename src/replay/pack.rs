@@ -54,7 +54,11 @@ pub fn pack(t: &Track) -> Packed {
         ls.push(l);
     }
     let raw: Vec<u8> = [xs, ys, hs, ss, ls].concat();
-    let fields: Vec<u8> = t.fields.iter().flat_map(|f| f.levels.iter().copied()).collect();
+    let fields: Vec<u8> = t
+        .fields
+        .iter()
+        .flat_map(|f| f.levels.iter().copied())
+        .collect();
     Packed {
         quantum,
         base64: gzip_base64(&raw),

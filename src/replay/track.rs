@@ -101,8 +101,13 @@ pub fn read(dir: &Path, condition: usize, replicate: usize) -> Result<Track, Dia
         ));
     }
     if let Ok(text) = std::fs::read_to_string(dir.join("fields.csv")) {
-        track.fields = super::fields::read(&cond["scene"]["fields"], &text, (condition, replicate), &track.times)
-            .map_err(|why| bad(dir, "fields.csv", why))?;
+        track.fields = super::fields::read(
+            &cond["scene"]["fields"],
+            &text,
+            (condition, replicate),
+            &track.times,
+        )
+        .map_err(|why| bad(dir, "fields.csv", why))?;
     }
     Ok(track)
 }

@@ -235,7 +235,10 @@ fn track_from_the_command_line_is_checked_like_track_every() {
     let ssa = "scenarios/ch4/fig4_7.swarm";
     let (code, _, err) = swarm(&["run", ssa, "--track", "1 s"]);
     assert_eq!(code, 2);
-    assert!(err.contains("back-end `ssa` has no robots to track"), "{err}");
+    assert!(
+        err.contains("back-end `ssa` has no robots to track"),
+        "{err}"
+    );
     let (code, _, err) = swarm(&["run", fig, "--track", "1 s", "--shard", "1/2", "--out", "x"]);
     assert_eq!(code, 2);
     assert!(err.contains("--shard"), "{err}");

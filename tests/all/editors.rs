@@ -97,7 +97,10 @@ fn the_vscode_extension_files_agree() {
     let tm = json(grammar["path"].as_str().unwrap());
     assert_eq!(tm["scopeName"], grammar["scopeName"]);
     let main = std::fs::read_to_string(dir.join(package["main"].as_str().unwrap())).unwrap();
-    assert!(main.contains(r#"args: ["lsp"]"#), "the client starts `swarm lsp`");
+    assert!(
+        main.contains(r#"args: ["lsp"]"#),
+        "the client starts `swarm lsp`"
+    );
     let id = language["id"].as_str().unwrap();
     assert!(main.contains(&format!(r#"language: "{id}""#)), "{main}");
     assert!(package["dependencies"]["vscode-languageclient"].is_string());

@@ -396,14 +396,14 @@ fn definitions_follow_the_checkers_scopes() {
     let doc = json!({"uri": uri, "languageId": "swarm", "version": 1, "text": SCOPED});
     c.notify("textDocument/didOpen", json!({"textDocument": doc}));
     let probes: [&str; 8] = [
-        "m = 2\n",              // the parameter's own name
-        "m) = 2",               // the function's parameter
-        "m\nlet walk",          // its use in the body
-        "m * walk",             // the index
-        "walk\n\nexperiment",   // the let `walk`, not the motion state
-        "spin\n",               // a motion state, from `then spin`
-        "walk\n  }",            // `then walk`: the motion state, not the let
-        "n = 4",                // the module's own `n`
+        "m = 2\n",            // the parameter's own name
+        "m) = 2",             // the function's parameter
+        "m\nlet walk",        // its use in the body
+        "m * walk",           // the index
+        "walk\n\nexperiment", // the let `walk`, not the motion state
+        "spin\n",             // a motion state, from `then spin`
+        "walk\n  }",          // `then walk`: the motion state, not the let
+        "n = 4",              // the module's own `n`
     ];
     let mut landed = serde_json::Map::new();
     for needle in probes {
@@ -413,11 +413,19 @@ fn definitions_follow_the_checkers_scopes() {
         let character = def["range"]["start"]["character"].as_u64().unwrap();
         let target = def["uri"].as_str().unwrap();
         let place = if target == uri {
-            format!("{}:{character}: {}", line + 1, SCOPED.lines().nth(line).unwrap().trim())
+            format!(
+                "{}:{character}: {}",
+                line + 1,
+                SCOPED.lines().nth(line).unwrap().trim()
+            )
         } else {
             let module = target.rsplit("stdlib/").next().unwrap().to_string();
             let text = std::fs::read_to_string(target.strip_prefix("file://").unwrap()).unwrap();
-            format!("{module} {}: {}", line + 1, text.lines().nth(line).unwrap().trim())
+            format!(
+                "{module} {}: {}",
+                line + 1,
+                text.lines().nth(line).unwrap().trim()
+            )
         };
         let mut refs_params = pos.clone();
         refs_params["context"] = json!({"includeDeclaration": true});
@@ -440,13 +448,38 @@ fn definitions_follow_the_checkers_scopes() {
     }
     snapshot("lsp_scopes", &Value::Object(landed.clone()), &dir);
     // The shadowing the snapshot shows, stated: the function's `m` is its parameter...
-    assert!(landed["m) = 2"]["definition"].as_str().unwrap().starts_with("4:"));
-    assert!(landed["m\\nlet walk"]["definition"].as_str().unwrap().starts_with("4:9"));
+    assert!(
+        landed["m) = 2"]["definition"]
+            .as_str()
+            .unwrap()
+            .starts_with("4:")
+    );
+    assert!(
+        landed["m\\nlet walk"]["definition"]
+            .as_str()
+            .unwrap()
+            .starts_with("4:9")
+    );
     // ... `then walk` is the motion state on line 12, the let's use is the let on line 5 ...
-    assert!(landed["walk\\n  }"]["definition"].as_str().unwrap().starts_with("12:"));
-    assert!(landed["walk\\n\\nexperiment"]["definition"].as_str().unwrap().starts_with("5:"));
+    assert!(
+        landed["walk\\n  }"]["definition"]
+            .as_str()
+            .unwrap()
+            .starts_with("12:")
+    );
+    assert!(
+        landed["walk\\n\\nexperiment"]["definition"]
+            .as_str()
+            .unwrap()
+            .starts_with("5:")
+    );
     // ... and `n` in `with` is the module's.
-    assert!(landed["n = 4"]["definition"].as_str().unwrap().starts_with("adaptation/weighted_voter.swarm"));
+    assert!(
+        landed["n = 4"]["definition"]
+            .as_str()
+            .unwrap()
+            .starts_with("adaptation/weighted_voter.swarm")
+    );
     assert_eq!(c.request("shutdown", json!(null)), json!(null));
     c.notify("exit", json!(null));
     assert!(c.child.wait().unwrap().success());

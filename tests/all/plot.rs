@@ -212,7 +212,12 @@ fn without_declarations_the_default_figures_are_drawn() {
 fn default_figures_show_each_sources_collection_rate_with_a_band() {
     let out = temp("rates");
     let file = common::root().join("tests/worlds/forage.swarm");
-    let args = ["run", file.to_str().unwrap(), "--out", out.to_str().unwrap()];
+    let args = [
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
     let (ok, _, err) = swarm(&[&args[..], &["--plot"]].concat());
     assert!(ok, "{err}");
     let svg = std::fs::read_to_string(out.join("plots/collection_rate_over_t_with_band.svg"))
@@ -223,7 +228,9 @@ fn default_figures_show_each_sources_collection_rate_with_a_band() {
         assert!(words.iter().any(|t| t == w), "{w} missing from {words:?}");
     }
     assert!(
-        words.iter().any(|t| t.contains("items/min") && t.contains("95 % band")),
+        words
+            .iter()
+            .any(|t| t.contains("items/min") && t.contains("95 % band")),
         "{words:?}"
     );
     // The figure's points against the rates computed here from trajectories.csv.
@@ -263,12 +270,18 @@ fn default_figures_show_each_sources_collection_rate_with_a_band() {
                 .collect();
             assert_eq!(t, 60.0 * (k + 1) as f64);
             let expected = (per_run[0] + per_run[1]) / 2.0;
-            assert!((mean - expected).abs() < 1e-12, "{j} at {t}: {mean} {expected}");
+            assert!(
+                (mean - expected).abs() < 1e-12,
+                "{j} at {t}: {mean} {expected}"
+            );
             let (lo, hi) = ci.expect("two runs give a band");
             assert!(lo <= mean && mean <= hi);
             delivered += per_run[0] + per_run[1];
         }
     }
-    assert!(delivered > 0.0, "some item was delivered: the rates are not all 0");
+    assert!(
+        delivered > 0.0,
+        "some item was delivered: the rates are not all 0"
+    );
     std::fs::remove_dir_all(&out).unwrap();
 }

@@ -33,7 +33,12 @@ fn temp(name: &str) -> PathBuf {
 /// replay page, whose writing `says` how many robots and frames it holds.
 fn tracked_run(file: &str, extra: &[&str], out: &Path, says: &str) -> PathBuf {
     let file = common::root().join(file);
-    let mut args = vec!["run", file.to_str().unwrap(), "--out", out.to_str().unwrap()];
+    let mut args = vec![
+        "run",
+        file.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ];
     args.extend_from_slice(extra);
     let (ok, _, err) = swarm(&args);
     assert!(ok, "{err}");
@@ -170,7 +175,12 @@ fn clear(robots: &[Pose], k: usize, d: f64) -> bool {
 fn robots_are_drawn_where_positions_csv_puts_them_and_the_slider_moves_them() {
     let chromium = tools::require("chromium", "chromium");
     let out = temp("browser");
-    let page = tracked_run("tests/replay/tracked.swarm", &[], &out, "50 robots, 25 frames");
+    let page = tracked_run(
+        "tests/replay/tracked.swarm",
+        &[],
+        &out,
+        "50 robots, 25 frames",
+    );
     robots_follow_positions_csv(&chromium, &out, &page);
 }
 
@@ -181,8 +191,20 @@ fn robots_are_drawn_where_positions_csv_puts_them_and_the_slider_moves_them() {
 fn the_shipped_fig5_15_tracked_from_the_command_line_plays_in_chromium() {
     let chromium = tools::require("chromium", "chromium");
     let out = temp("fig5_15");
-    let extra = ["--set", "rule_used=0", "--replicates", "1", "--track", "1 min"];
-    let page = tracked_run("scenarios/ch5/fig5_15.swarm", &extra, &out, "50 robots, 61 frames");
+    let extra = [
+        "--set",
+        "rule_used=0",
+        "--replicates",
+        "1",
+        "--track",
+        "1 min",
+    ];
+    let page = tracked_run(
+        "scenarios/ch5/fig5_15.swarm",
+        &extra,
+        &out,
+        "50 robots, 61 frames",
+    );
     robots_follow_positions_csv(&chromium, &out, &page);
 }
 
@@ -303,9 +325,16 @@ fn tracked_fields_are_a_colour_layer_at_the_cells_fields_csv_gives() {
     let world: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("world.json")).unwrap()).unwrap();
     let grid = &world["conditions"][0]["scene"]["fields"][0];
-    let (columns, rows) = (grid["columns"].as_u64().unwrap() as usize, grid["rows"].as_u64().unwrap() as usize);
+    let (columns, rows) = (
+        grid["columns"].as_u64().unwrap() as usize,
+        grid["rows"].as_u64().unwrap() as usize,
+    );
     let cell = grid["cell_width"].as_f64().unwrap();
-    assert_eq!((columns, rows, cell), (50, 50, 0.02), "2 cm cells, one block each");
+    assert_eq!(
+        (columns, rows, cell),
+        (50, 50, 0.02),
+        "2 cm cells, one block each"
+    );
     let fields = field_rows(&out);
     let frames = frames(&out);
     let times = ["0", "10", "20", "30"];
@@ -313,10 +342,18 @@ fn tracked_fields_are_a_colour_layer_at_the_cells_fields_csv_gives() {
     for (f, t) in times.iter().enumerate().skip(1) {
         for r in &frames[f] {
             let (i, j) = ((r.x / cell) as usize, (r.y / cell) as usize);
-            assert!(level(t, i, j) > 0, "t = {t}: no pheromone under the robot at {r:?}");
+            assert!(
+                level(t, i, j) > 0,
+                "t = {t}: no pheromone under the robot at {r:?}"
+            );
         }
     }
-    assert!(times.iter().all(|t| *t != "0" || !fields.keys().any(|k| k.0 == *t)), "nothing at t = 0");
+    assert!(
+        times
+            .iter()
+            .all(|t| *t != "0" || !fields.keys().any(|k| k.0 == *t)),
+        "nothing at t = 0"
+    );
     let run_max = fields.values().map(|r| r.0).fold(0.0, f64::max);
     let colour = {
         let hex = swarmlang::replay::FIELD_COLOURS[0];
@@ -349,12 +386,17 @@ fn tracked_fields_are_a_colour_layer_at_the_cells_fields_csv_gives() {
                     colour.map(|c| (255.0 * (1.0 - a) + c * a).round() as u8)
                 };
                 assert!(
-                    got.iter().zip(want).all(|(g, w)| (*g as i32 - w as i32).abs() <= 6),
+                    got.iter()
+                        .zip(want)
+                        .all(|(g, w)| (*g as i32 - w as i32).abs() <= 6),
                     "frame {f}: cell ({i}, {j}) of level {l} shows {got:?}, not {want:?}"
                 );
             }
         }
-        assert!(lit >= 40 && bare >= 1000, "frame {f}: {lit} lit and {bare} bare cells checked");
+        assert!(
+            lit >= 40 && bare >= 1000,
+            "frame {f}: {lit} lit and {bare} bare cells checked"
+        );
         shots.push(img);
     }
     assert_ne!(shots[0].2, shots[1].2, "the slider changes the picture");

@@ -455,7 +455,13 @@ mod tests {
         assert_eq!(s.levels[30 * 60 + 30], 255, "block (30, 30) holds 100");
         assert_eq!(s.levels[59 * 60 + 1], 1, "a faint cell still shows");
         assert_eq!(s.levels.iter().filter(|l| **l > 0).count(), 2);
-        assert!(thesis(0.5, 0.5).snapshot(0.0, 0).levels.iter().all(|l| *l == 0));
+        assert!(
+            thesis(0.5, 0.5)
+                .snapshot(0.0, 0)
+                .levels
+                .iter()
+                .all(|l| *l == 0)
+        );
     }
 
     #[test]

@@ -136,6 +136,17 @@ impl Default for Noise {
     }
 }
 
+impl Setup {
+    /// The coarse grids a tracked run records its fields on (see `super::field`).
+    pub fn tracked_fields(&self) -> Vec<crate::ir::scene::FieldGrid> {
+        self.env
+            .fields
+            .iter()
+            .map(|f| f.tracked_grid(self.width, self.height))
+            .collect()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::DurationDraw;
@@ -182,16 +193,5 @@ mod tests {
             (q - 105.0 / 149.0).abs() < 4.0 * se,
             "uniform P(<= 106) = {q}"
         );
-    }
-}
-
-impl Setup {
-    /// The coarse grids a tracked run records its fields on (see `super::field`).
-    pub fn tracked_fields(&self) -> Vec<crate::ir::scene::FieldGrid> {
-        self.env
-            .fields
-            .iter()
-            .map(|f| f.tracked_grid(self.width, self.height))
-            .collect()
     }
 }
