@@ -56,7 +56,11 @@ fn series(backend: &BackendInfo, r: &ast::SpeciesRef) -> PlotY {
             _ => None,
         })
         .collect();
-    let unit = backend.recorded(name).map(unit_text).unwrap_or_default();
+    let items = crate::ir::catalogue::kilobot::ITEM_SERIES.iter();
+    let unit = match items.clone().find(|s| s.0 == name) {
+        Some((_, unit)) if backend.name == "kilobot" => unit.to_string(),
+        _ => backend.recorded(name).map(unit_text).unwrap_or_default(),
+    };
     match literal {
         Some(ix) if !ix.is_empty() => PlotY::Series {
             name: format!("{name}[{}]", ix.join(", ")),

@@ -285,3 +285,68 @@ fn default_figures_show_each_sources_collection_rate_with_a_band() {
     );
     std::fs::remove_dir_all(&out).unwrap();
 }
+
+/// With `items`, a scenario may declare plots of `collection_rate[j]` and `collected[j]`,
+/// labelled in items per minute and items; a misspelt one gets a did-you-mean, and without
+/// `items` neither is recorded.
+#[test]
+fn item_series_can_be_declared_where_the_scenario_has_items() {
+    let dir = temp("declared-items");
+    std::fs::create_dir_all(&dir).unwrap();
+    let forage = std::fs::read_to_string(common::root().join("tests/worlds/forage.swarm")).unwrap();
+    let with = |plots: &str, keep_items: bool| {
+        let text: String = forage
+            .lines()
+            .filter(|l| keep_items || !l.trim_start().starts_with("items "))
+            .map(|l| match l {
+                "  replicates 2" => format!("{l}\n{plots}\n"),
+                _ => format!("{l}\n"),
+            })
+            .collect();
+        let file = dir.join(format!("f{}.swarm", text.len()));
+        std::fs::write(&file, text).unwrap();
+        file
+    };
+    let good = with(
+        "  plot collection_rate[j] over t with band\n  plot collected[1] over t",
+        true,
+    );
+    let out = dir.join("out");
+    let (ok, _, err) = swarm(&[
+        "run",
+        good.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--plot",
+    ]);
+    assert!(ok, "{err}");
+    let svg =
+        std::fs::read_to_string(out.join("plots/collection_rate_i_over_t_with_band.svg")).unwrap();
+    let words = texts(&roxmltree::Document::parse(&svg).unwrap());
+    assert!(
+        words
+            .iter()
+            .any(|t| t == "collection_rate (items/min, mean, 95 % band)"),
+        "{words:?}"
+    );
+    assert!(words.iter().any(|t| t == "collection_rate[2]"), "{words:?}");
+    let svg = std::fs::read_to_string(out.join("plots/collected_1_over_t.svg")).unwrap();
+    let words = texts(&roxmltree::Document::parse(&svg).unwrap());
+    assert!(
+        words.iter().any(|t| t == "collected[1] (items, mean)"),
+        "{words:?}"
+    );
+    let misspelt = with("  plot collection_rates over t", true);
+    let (ok, _, err) = swarm(&["check", misspelt.to_str().unwrap()]);
+    assert!(
+        !ok && err.contains("did you mean `collection_rate`?"),
+        "{err}"
+    );
+    let without = with("  plot collection_rate[j] over t", false);
+    let (ok, _, err) = swarm(&["check", without.to_str().unwrap()]);
+    assert!(
+        !ok && err.contains("`collection_rate` is not recorded by the run"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).unwrap();
+}

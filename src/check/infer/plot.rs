@@ -1,7 +1,8 @@
 //! Checking `plot` entries: `share(o)` names an outcome and `mean(...)` the decision time,
 //! both over a swept parameter (and `by` another one); a series names something the run
 //! records (an observable, a species without `observe`, a back-end's column such as
-//! `msd`) over `t`, on a sampling grid. Every name gets a did-you-mean.
+//! `msd`, with `items` the per-source `collected[j]` and `collection_rate[j]`) over `t`,
+//! on a sampling grid. Every name gets a did-you-mean.
 
 use super::Inferer;
 use crate::ast::{ExpectStat, Ident, PlotEntry, PlotY, SpeciesRef};
@@ -131,6 +132,14 @@ impl Inferer<'_> {
         }
     }
 
+    /// The per-source series of an experiment with `items` (kilobot).
+    fn item_series(&self) -> impl Iterator<Item = &'static str> + use<> {
+        let kilobot = self.backend().is_some_and(|b| b.name == "kilobot");
+        let items = kilobot && self.m.experiment.world.items.is_some();
+        let series = crate::ir::catalogue::kilobot::ITEM_SERIES;
+        series.iter().filter(move |_| items).map(|s| s.0)
+    }
+
     /// A series must be recorded: an observable, a species (without `observe`), or a
     /// column the back-end always records.
     fn plot_series(&mut self, r: &SpeciesRef) {
@@ -141,7 +150,8 @@ impl Inferer<'_> {
             && x.observables.is_empty();
         let column =
             r.indices.is_empty() && self.backend().and_then(|b| b.recorded(name)).is_some();
-        if observable || species || column {
+        let items = self.item_series().any(|s| s == name);
+        if observable || species || column || items {
             if species {
                 self.used.insert(name.clone());
             }
@@ -156,6 +166,9 @@ impl Inferer<'_> {
                 .into_iter()
                 .flat_map(|b| b.records.iter().map(|c| c.0)),
         );
+        for s in self.item_series() {
+            names.push(s);
+        }
         let mut d = Diagnostic::error("SW021", format!("`{name}` is not recorded by the run"))
             .at(r.name.span, "nothing to plot");
         d = match suggest(name, names.iter().copied()) {

@@ -20,6 +20,16 @@ pub const PER_METRE: Dim = Dim {
 /// `msd`: the robots' mean squared displacement from t = 0 (m^2), always recorded.
 pub const RECORDS: &[(&str, Dim)] = &[("msd", Dim { time: 0, length: 2 })];
 
+/// The series a run with `items` records per source (`collected[j]`, cumulative; the
+/// plots' `collection_rate[j]`, derived from it by `swarm plot`), per path (`on_path[k]`)
+/// and the best quality delivered, with the unit a plot labels them in.
+pub const ITEM_SERIES: &[(&str, &str)] = &[
+    ("collected", "items"),
+    ("collection_rate", "items/min"),
+    ("on_path", "robots"),
+    ("best_quality", ""),
+];
+
 /// The per-robot inputs a kilobot behaviour may read (see `backend::kilobot::sensors`, which
 /// computes each): the site the robot's origin is in and its quality, as the ARK tracks
 /// it every control step, the robot's own clocks, then (from [`ARK_INPUTS_FROM`]) the
