@@ -20,7 +20,7 @@ use std::path::Path;
 /// What was written: the page's size and the packed track's.
 pub struct Written {
     pub bytes: usize,
-    /// The packed track before compression, bytes.
+    /// The packed track and fields before compression, bytes.
     pub raw: usize,
     pub frames: usize,
     pub robots: usize,
