@@ -600,6 +600,8 @@ pub struct RobotBlock {
     pub leds: Vec<Led>,
     /// `quantise percent`: probabilities drawn as `P * 100 > rand() % 100`.
     pub quantise_percent: bool,
+    /// `quantise percent when C`: only when the constant C holds (a profile switch).
+    pub quantise_when: Option<Expr>,
     /// `entry S: ...` and `while S: ...`: a state's actions.
     pub actions: Vec<StateActions>,
     pub span: Span,

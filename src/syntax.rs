@@ -1097,6 +1097,7 @@ impl Cx {
                         self.duplicate(espan, "`quantise percent`");
                     }
                     r.quantise_percent = true;
+                    r.quantise_when = ei.next().map(|e| self.expr(e));
                 }
                 Rule::r_entry | Rule::r_while => {
                     let (binders, next) = self.optional_binders(&mut ei);

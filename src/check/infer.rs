@@ -507,6 +507,9 @@ impl<'a> Inferer<'a> {
         if let Some(e) = &r.scale {
             self.constant(e, Want::AnyNum, "the probability scale");
         }
+        if let Some(e) = &r.quantise_when {
+            self.constant(e, Want::Bool, "the condition of `quantise percent`");
+        }
         if let Some(est) = &r.estimate {
             self.used.insert(est.name.node.clone());
             match self.m.symbols.get(&est.name.node) {

@@ -453,6 +453,12 @@ pub fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Option<Prog
         }
     }
     let inputs = lw.inputs.iter().map(|(n, _)| n.clone()).collect();
+    // `quantise percent when C`: a profile switch over the parameters.
+    let percent = robot.quantise_percent
+        && match &robot.quantise_when {
+            Some(c) => lw.constant(c, "the condition of `quantise percent`")? != 0.0,
+            None => true,
+        };
     Some(Program {
         rules_from,
         initial: plan.net.initial.clone(),
@@ -470,7 +476,7 @@ pub fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Option<Prog
         leds,
         memory,
         inputs,
-        percent: robot.quantise_percent,
+        percent,
         entry,
         during,
     })
