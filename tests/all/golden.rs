@@ -5,7 +5,8 @@
 //!   `experiment::snapshot::compare` tests every outcome count (Fisher) and mean (Welch),
 //!   Holm at alpha = 0.01. A change of random streams passes; a change of the model's
 //!   distributions fails, naming the condition and quantity. Run counts: 100 per condition
-//!   on ssa (50 for Fig 4.5b), 40-100 of one pinned condition on points, 6-50 on kilobot (reduced to keep CI
+//!   on ssa (50 for Fig 4.5b), 40-100 of one pinned condition on points, 6-50 on kilobot (Fig 6.7:
+//!   8 one-hour foraging runs at alpha = 10, d2 = 0.6 m; reduced to keep CI
 //!   within minutes). Refresh after an intended change with
 //!   `swarm test --snapshot --update scenarios/chN/NAME.swarm` and review the diff.
 //! - **One exact fingerprint per back-end** (insta snapshots `summary_*`), for the
@@ -131,4 +132,9 @@ fn fig5_14_statistics() {
 #[test]
 fn fig5_15_statistics() {
     statistical("ch5", "fig5_15.swarm");
+}
+
+#[test]
+fn fig6_7_statistics() {
+    statistical("ch6", "fig6_7.swarm");
 }
