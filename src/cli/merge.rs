@@ -20,8 +20,8 @@ pub struct MergeArgs {
 }
 
 pub fn execute(a: MergeArgs) -> i32 {
-    let out = match output::check_destination(&a.out, a.force) {
-        Ok(out) => out,
+    let (out, _lock) = match output::claim_destination(&a.out, a.force) {
+        Ok(claimed) => claimed,
         Err(msg) => {
             eprintln!("error: {msg}");
             return EXIT_USAGE;

@@ -118,13 +118,25 @@ pub fn execute(a: RunArgs) -> i32 {
             return EXIT_USAGE;
         }
     };
-    if shard.is_none()
-        && let Some(dir) = &a.out
-        && let Err(msg) = output::check_destination(dir, a.force)
-    {
-        eprintln!("error: {msg}");
-        return EXIT_USAGE;
-    }
+    // Held until the results are written: a second run to the same directory is refused
+    // now, not after computing everything.
+    let _lock = match (&shard, &a.out) {
+        (None, Some(dir)) => match output::claim_destination(dir, a.force) {
+            Ok((_, lock)) => Some(lock),
+            Err(msg) => {
+                eprintln!("error: {msg}");
+                return EXIT_USAGE;
+            }
+        },
+        (Some(_), Some(dir)) => match output::lock_destination(dir) {
+            Ok(lock) => Some(lock),
+            Err(msg) => {
+                eprintln!("error: {msg}");
+                return EXIT_USAGE;
+            }
+        },
+        _ => None,
+    };
     let x = match prepare(&sources, &model, &overrides) {
         Ok(x) => x,
         Err(code) => return code,

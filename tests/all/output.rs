@@ -141,3 +141,48 @@ fn a_single_run_has_an_empty_spread_in_series_csv() {
     assert!(row.ends_with(",,,"), "no sd, ci_low or ci_high: {row}");
     std::fs::remove_dir_all(&dest).unwrap();
 }
+
+fn swarm_run_out(dir: &std::path::Path) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_swarm"))
+        .args(["run", "tests/validation/immigration_death.swarm"])
+        .args(["--replicates", "2", "--out"])
+        .arg(dir)
+        .current_dir(common::root())
+        .output()
+        .unwrap()
+}
+
+/// A second run to a directory another run is writing is refused before it runs, naming
+/// the holder; once the lock is released the same command succeeds and removes the
+/// temporary directories interrupted runs left beside the destination.
+#[test]
+fn a_second_run_to_the_same_directory_is_refused_at_once() {
+    let base = std::env::temp_dir().join(format!("swarm-lock-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&base);
+    std::fs::create_dir_all(&base).unwrap();
+    let dest = base.join("results");
+    let lock = output::lock_destination(&dest).unwrap();
+    let out = swarm_run_out(&dest);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    let want = format!(
+        "error: `{}` is being written by another run: process {} (`",
+        dest.display(),
+        std::process::id()
+    );
+    assert!(err.starts_with(&want), "{err}");
+    assert!(out.stdout.is_empty(), "nothing ran");
+    assert!(!dest.exists());
+    drop(lock);
+    let left = base.join(".results.partial-4000000");
+    std::fs::create_dir_all(left.join("sub")).unwrap();
+    let out = swarm_run_out(&dest);
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(!left.exists(), "an interrupted run's partial directory is removed");
+    let names: Vec<String> = std::fs::read_dir(&base)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .collect();
+    assert_eq!(names, ["results"], "no lock or partial file is left");
+    std::fs::remove_dir_all(&base).unwrap();
+}

@@ -6,6 +6,7 @@
 
 mod conditions;
 mod invocation;
+mod lock;
 mod manifest;
 mod positions;
 mod replicates;
@@ -16,6 +17,8 @@ mod world;
 use super::summary::{ConditionSummary, num};
 use super::{Experiment, Results};
 use std::path::{Path, PathBuf};
+
+pub use lock::DirLock;
 
 /// What every output file is written from.
 pub struct Inputs<'a> {
@@ -199,6 +202,24 @@ pub fn check_destination(dir: &Path, force: bool) -> Result<PathBuf, String> {
     Ok(abs)
 }
 
+/// Check `dir` as [`check_destination`] does and lock it for this process (see
+/// [`DirLock`]): a second run to the same directory is refused now, naming the first, and
+/// what interrupted runs left beside it is removed. Hold the lock until the results are
+/// written.
+pub fn claim_destination(dir: &Path, force: bool) -> Result<(PathBuf, DirLock), String> {
+    let abs = check_destination(dir, force)?;
+    let lock = DirLock::take(&abs)?;
+    // Checked again under the lock: a run that held it may have just written `dir`.
+    check_destination(dir, force).map(|abs| (abs, lock))
+}
+
+/// Lock `dir` without checking it (a shard's checks depend on `--resume` and come later).
+pub fn lock_destination(dir: &Path) -> Result<DirLock, String> {
+    let abs =
+        std::path::absolute(dir).map_err(|e| format!("cannot resolve `{}`: {e}", dir.display()))?;
+    DirLock::take(&normalise(&abs))
+}
+
 /// The first entry of `dir` that is not one of swarm's output files, if any (a directory
 /// without a swarmlang manifest counts as foreign too).
 fn not_written_by_swarm(dir: &Path) -> Option<String> {
@@ -274,11 +295,7 @@ pub fn write_atomically(
 
 /// A hidden sibling of the (absolute, normalised) destination.
 fn temp_sibling(dir: &Path) -> PathBuf {
-    let name = dir
-        .file_name()
-        .map(|n| n.to_string_lossy().to_string())
-        .unwrap_or_else(|| "out".into());
-    dir.with_file_name(format!(".{name}.partial-{}", std::process::id()))
+    lock::sibling(dir, &format!("partial-{}", std::process::id()))
 }
 
 fn replace(tmp: &Path, dir: &Path) -> Result<(), String> {
