@@ -72,6 +72,9 @@ pub fn execute(a: MergeArgs) -> i32 {
         }
     };
     let summaries = summary::summarise_all(&x, &results);
+    for w in summary::warnings(&x, &results) {
+        eprintln!("warning: {w}");
+    }
     print!("{}", summary::render(&prov.scenario, &x, &summaries));
     if let Err(msg) = output::write_all(&out, a.force, &x, &results, &summaries, &prov) {
         eprintln!("error: {msg}");

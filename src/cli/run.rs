@@ -173,6 +173,9 @@ fn run_all(a: &RunArgs, x: &experiment::Experiment, prov: &output::Provenance) -
         }
     };
     let summaries = summary::summarise_all(x, &results);
+    for w in summary::warnings(x, &results) {
+        eprintln!("warning: {w}");
+    }
     print!(
         "{}",
         summary::render(&a.sweep.file.display().to_string(), x, &summaries)

@@ -22,28 +22,79 @@ pub struct ConditionSummary {
     pub replicates: usize,
     pub rows: Vec<OutcomeRow>,
     pub mean_events: f64,
-    /// Mean over runs of each observable at each sampling time, when the experiment
-    /// samples (runs that stopped earlier drop out of later rows).
+    /// Mean over all runs of each observable at each sampling time, when the experiment
+    /// samples (a run that stopped earlier counts with its final state).
     pub series: Vec<(f64, Vec<f64>)>,
     pub observable_names: Vec<String>,
     /// Outcome times are measured from here (`times from`).
     pub times_from: f64,
 }
 
-/// The mean of each observable over the runs still going at each sampling time.
+/// The sampling times of a condition: those of its longest run.
+pub fn grid_times(runs: &[RunResult]) -> Vec<f64> {
+    runs.iter()
+        .max_by_key(|r| r.samples.len())
+        .map(|r| r.samples.iter().map(|(t, _)| *t).collect())
+        .unwrap_or_default()
+}
+
+/// A run's observables at the `k`-th sampling time: what it sampled there, or, when it
+/// had stopped before, its final state (a stopped run stays as it ended).
+pub fn sampled_or_final(run: &RunResult, k: usize) -> &[f64] {
+    run.samples
+        .get(k)
+        .map_or(run.final_values.as_slice(), |(_, v)| v.as_slice())
+}
+
+/// The mean of each observable over all runs at each sampling time (runs that stopped
+/// earlier with their final state; non-finite values left out).
 fn mean_series(runs: &[RunResult], width: usize) -> Vec<(f64, Vec<f64>)> {
-    let longest = runs.iter().map(|r| r.samples.len()).max().unwrap_or(0);
-    (0..longest)
-        .filter_map(|k| {
-            let rows: Vec<&(f64, Vec<f64>)> =
-                runs.iter().filter_map(|r| r.samples.get(k)).collect();
-            let time = rows.first()?.0;
+    grid_times(runs)
+        .into_iter()
+        .enumerate()
+        .map(|(k, time)| {
             let means = (0..width)
-                .map(|j| rows.iter().map(|(_, v)| v[j]).sum::<f64>() / rows.len() as f64)
+                .map(|j| {
+                    let values: Vec<f64> = runs
+                        .iter()
+                        .map(|r| sampled_or_final(r, k)[j])
+                        .filter(|v| v.is_finite())
+                        .collect();
+                    values.iter().sum::<f64>() / values.len() as f64
+                })
                 .collect();
-            Some((time, means))
+            (time, means)
         })
         .collect()
+}
+
+/// What a user should know about the numbers written: observables that were not finite
+/// numbers (written as empty cells and left out of the means) and conditions of a single
+/// run (no spread: empty sd and interval), one line each.
+pub fn warnings(x: &Experiment, r: &Results) -> Vec<String> {
+    let mut out = vec![];
+    for (c, runs) in x.conditions.iter().zip(&r.runs) {
+        for (j, (name, _)) in c.plan.observables.iter().enumerate() {
+            let bad = runs
+                .iter()
+                .filter(|run| {
+                    !run.final_values[j].is_finite()
+                        || run.samples.iter().any(|(_, v)| !v[j].is_finite())
+                })
+                .count();
+            if bad > 0 {
+                out.push(format!(
+                    "observable `{name}` is not a finite number (NaN or infinite) in {bad} of {} runs of condition {}; those values are empty cells, left out of the means",
+                    runs.len(),
+                    c.index + 1
+                ));
+            }
+        }
+    }
+    if x.settings.replicates == 1 {
+        out.push("one run per condition: standard deviations and intervals need two or more, so they are left empty (set `replicates` or --replicates)".into());
+    }
+    out
 }
 
 /// Outcome names of a plan; a plan without outcomes has the single class `done`.

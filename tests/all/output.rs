@@ -138,7 +138,7 @@ fn a_single_run_has_an_empty_spread_in_series_csv() {
     output::write_all(&dest, false, &x, &r, &summaries, &prov).unwrap();
     let series = std::fs::read_to_string(dest.join("series.csv")).unwrap();
     let row = series.lines().nth(2).unwrap();
-    assert!(row.ends_with(",,,"), "no sd, ci_low or ci_high: {row}");
+    assert!(row.ends_with(",,,,1"), "no sd, ci_low or ci_high; 1 running: {row}");
     std::fs::remove_dir_all(&dest).unwrap();
 }
 
@@ -185,4 +185,49 @@ fn a_second_run_to_the_same_directory_is_refused_at_once() {
         .collect();
     assert_eq!(names, ["results"], "no lock or partial file is left");
     std::fs::remove_dir_all(&base).unwrap();
+}
+
+/// A run that stopped keeps its final state: series.csv and the summary's means at later
+/// grid times are over all runs, and `running` counts those still going.
+#[test]
+fn a_stopped_run_counts_in_later_means_with_its_final_state() {
+    let dir = std::env::temp_dir().join(format!("swarm-stopped-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("stops.swarm");
+    std::fs::write(
+        &file,
+        "species X = 0\nreaction birth: 0 -> X rate 1\nexperiment {\n  replicates 40\n  seed 3\n  stop when X >= 3 or t >= 10 s\n  observe x = X\n  sample every 1 s\n}\n",
+    )
+    .unwrap();
+    let (x, r) = common::run(&file, &[], None, 1);
+    let runs = &r.runs[0];
+    let summaries = summary::summarise_all(&x, &r);
+    let prov = output::Provenance {
+        scenario: "s".into(),
+        scenario_hash: "h".into(),
+        sources: vec![],
+        command: vec![],
+        threads: 1,
+    };
+    let dest = dir.join("out");
+    output::write_all(&dest, false, &x, &r, &summaries, &prov).unwrap();
+    let series = std::fs::read_to_string(dest.join("series.csv")).unwrap();
+    assert!(series.starts_with("condition,time,observable,runs,mean,sd,ci_low,ci_high,running\n"));
+    let longest = runs.iter().map(|r| r.samples.len()).max().unwrap();
+    assert!(runs.iter().any(|r| r.samples.len() < longest), "some runs stop early");
+    for (k, line) in series.lines().skip(1).enumerate() {
+        let f: Vec<&str> = line.split(',').collect();
+        let value = |r: &swarmlang::ir::RunResult| match r.samples.get(k) {
+            Some((_, v)) => v[0],
+            None => r.final_values[0],
+        };
+        let mean = runs.iter().map(value).sum::<f64>() / runs.len() as f64;
+        let running = runs.iter().filter(|r| r.samples.len() > k).count();
+        assert_eq!(f[3], "40", "{line}");
+        assert!((f[4].parse::<f64>().unwrap() - mean).abs() < 1e-12, "{line}");
+        assert_eq!(f[8], running.to_string(), "{line}");
+        assert!((summaries[0].series[k].1[0] - mean).abs() < 1e-12);
+    }
+    assert_eq!(series.lines().count(), longest + 1);
+    std::fs::remove_dir_all(&dir).unwrap();
 }
