@@ -24,6 +24,26 @@ pub struct Loaded {
     pub sources: SourceMap,
     /// Root first, then imports in the order they were first reached.
     pub units: Vec<Unit>,
+    /// The folders imports may read from (canonical): the project root and a library
+    /// named by `$SWARMLANG_STDLIB`. Empty while the root file is loaded from text with
+    /// no folder of its own.
+    roots: Vec<PathBuf>,
+}
+
+/// The project root of a scenario at `path`: `$SWARMLANG_PROJECT` when the user sets it,
+/// else the folder holding the scenario. Imports (other than the built-in library) must
+/// resolve, symlinks followed, to a `.swarm` file inside it, so a scenario cannot read, or
+/// have a diagnostic show, a file elsewhere on disk unless the user widens the root.
+fn project_roots(path: &Path) -> Vec<PathBuf> {
+    let project = std::env::var_os("SWARMLANG_PROJECT")
+        .map(PathBuf::from)
+        .unwrap_or_else(|| match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
+            _ => PathBuf::from("."),
+        });
+    let mut roots = vec![canonical(&project)];
+    roots.extend(stdlib_roots().iter().map(|r| canonical(r)));
+    roots
 }
 
 /// Where `stdlib/...` imports are looked up on disk: only in `$SWARMLANG_STDLIB`, when the
@@ -52,7 +72,10 @@ fn resolve(importer: &Path, module: &str) -> Vec<PathBuf> {
 
 /// Load `path` from disk. An unreadable root file is reported as a diagnostic with no span.
 pub fn load(path: &Path) -> Result<Loaded, (Loaded, Vec<Diagnostic>)> {
-    let mut loaded = Loaded::default();
+    let mut loaded = Loaded {
+        roots: project_roots(path),
+        ..Loaded::default()
+    };
     let text = match std::fs::read_to_string(path) {
         Ok(t) => t,
         Err(e) => {
@@ -83,7 +106,10 @@ pub fn load(path: &Path) -> Result<Loaded, (Loaded, Vec<Diagnostic>)> {
 
 /// Load a scenario given as text (tests, `--set` checks); imports resolve from `path`.
 pub fn load_source(path: &Path, text: String) -> Result<Loaded, (Loaded, Vec<Diagnostic>)> {
-    let mut loaded = Loaded::default();
+    let mut loaded = Loaded {
+        roots: project_roots(path),
+        ..Loaded::default()
+    };
     let mut errors = Vec::new();
     load_text(
         &mut loaded,
@@ -111,8 +137,9 @@ fn load_text(
     overrides: Vec<ast::Assign>,
     imported_at: Option<Span>,
     errors: &mut Vec<Diagnostic>,
-    stack: &mut Vec<PathBuf>,
+    stack: &mut Vec<(PathBuf, String)>,
 ) {
+    let shown = name.clone();
     let file = loaded.sources.add(name, path.clone(), text);
     let ast = match syntax::parse_file(file, &loaded.sources.file(file).text) {
         Ok(ast) => ast,
@@ -138,7 +165,7 @@ fn load_text(
         overrides,
         imported_at,
     });
-    stack.push(canonical(&path));
+    stack.push((canonical(&path), shown));
     for imp in imports {
         load_import(loaded, &path, imp, errors, stack);
     }
@@ -167,12 +194,69 @@ fn canonical(p: &Path) -> PathBuf {
     p.canonicalize().unwrap_or_else(|_| p.to_path_buf())
 }
 
+/// An import that resolves (symlinks followed) outside every allowed root, or to a file
+/// that is not a scenario, is refused before it is read.
+fn inside_project(
+    roots: &[PathBuf],
+    found: &Path,
+    key: &Path,
+    imp: &ast::Import,
+) -> Result<(), Diagnostic> {
+    if key.extension().is_none_or(|e| e != "swarm") {
+        return Err(Diagnostic::error(
+            "SW011",
+            format!("module `{}` is not a scenario file", imp.path.node),
+        )
+        .at(imp.path.span, "not a .swarm file")
+        .help(format!(
+            "`{}` leads to `{}`; an import reads only `.swarm` files",
+            found.display(),
+            key.display()
+        )));
+    }
+    if roots.is_empty() || roots.iter().any(|r| key.starts_with(r)) {
+        return Ok(());
+    }
+    Err(Diagnostic::error(
+        "SW011",
+        format!(
+            "module `{}` is outside the project `{}`",
+            imp.path.node,
+            roots[0].display()
+        ),
+    )
+    .at(imp.path.span, "outside the project")
+    .help(format!(
+        "it resolves to `{}`; imports stay inside the folder of the scenario (the project root). Set SWARMLANG_PROJECT=DIR to name a wider root that holds both",
+        key.display()
+    )))
+}
+
+/// `a` imports `b`, which imports `a`: the chain from the first file of the cycle.
+fn cycle(chain: &[(PathBuf, String)], imp: &ast::Import) -> Diagnostic {
+    if chain.len() == 1 {
+        return Diagnostic::error(
+            "SW012",
+            format!("module `{}` imports itself", imp.path.node),
+        )
+        .at(imp.path.span, "import cycle");
+    }
+    let mut text = format!("import cycle: `{}`", chain[0].1);
+    for (_, name) in &chain[1..] {
+        text += &format!(" imports `{name}`, which");
+    }
+    text += &format!(" imports `{}`", imp.path.node);
+    Diagnostic::error("SW012", text)
+    .at(imp.path.span, "closes the cycle")
+    .help("modules may not import each other in a circle: move what both need into a third module")
+}
+
 fn load_import(
     loaded: &mut Loaded,
     importer: &Path,
     imp: ast::Import,
     errors: &mut Vec<Diagnostic>,
-    stack: &mut Vec<PathBuf>,
+    stack: &mut Vec<(PathBuf, String)>,
 ) {
     let candidates = resolve(importer, &imp.path.node);
     let Some(found) = candidates
@@ -191,14 +275,14 @@ fn load_import(
     };
     let found = &found;
     let key = canonical(found);
-    if stack.contains(&key) {
-        errors.push(
-            Diagnostic::error(
-                "SW012",
-                format!("module `{}` imports itself", imp.path.node),
-            )
-            .at(imp.path.span, "import cycle"),
-        );
+    if embedded_text(found).is_none()
+        && let Err(d) = inside_project(&loaded.roots, found, &key, &imp)
+    {
+        errors.push(d);
+        return;
+    }
+    if let Some(at) = stack.iter().position(|(p, _)| *p == key) {
+        errors.push(cycle(&stack[at..], &imp));
         return;
     }
     if loaded

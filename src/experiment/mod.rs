@@ -33,16 +33,27 @@ pub struct Condition {
     pub swept: Vec<(String, f64)>,
     pub params: ParamValues,
     pub plan: Plan,
-    /// Identifies the condition's random streams: a hash of every resolved parameter
-    /// value, so a condition pinned with `--set` draws exactly what it drew in the sweep.
+    /// Identifies the condition's random streams: a hash of the values of the parameters
+    /// the model reads (and those the file sweeps), so a condition pinned with `--set`
+    /// draws exactly what it drew in the sweep, and an unused parameter changes no draw.
     pub key: u64,
 }
 
-/// SplitMix64-fold of the parameter values' bit patterns.
-fn condition_key(params: &[f64]) -> u64 {
-    params.iter().fold(0x5157_4152_4D4C_414E, |h, v| {
-        crate::rng::mix(h ^ v.to_bits())
-    })
+/// SplitMix64-fold of the bit patterns of the values the plan was lowered from (its
+/// `params_read`) and of the swept parameters, in declaration order. A swept parameter
+/// counts even when nothing reads it, so its conditions stay independent samples; the
+/// file's sweep list, not the one `--set` shortened, decides, so pinning a swept value
+/// keeps its key. When every parameter is read this is the fold over all of them.
+fn condition_key(model: &Model, plan: &Plan, params: &[f64]) -> u64 {
+    let swept = |i: usize| {
+        let name = &model.params[i].name.node;
+        model.experiment.sweeps.iter().any(|s| s.name.node == *name)
+    };
+    (0..params.len())
+        .filter(|i| plan.params_read.binary_search(i).is_ok() || swept(*i))
+        .fold(0x5157_4152_4D4C_414E, |h, i| {
+            crate::rng::mix(h ^ params[i].to_bits())
+        })
 }
 
 #[derive(Clone, Debug)]
@@ -116,7 +127,7 @@ pub fn prepare(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<D
                     .map(|a| a.name.clone())
                     .zip(swept)
                     .collect();
-                let key = condition_key(&params);
+                let key = condition_key(model, &plan, &params);
                 conditions.push(Condition {
                     index,
                     swept,

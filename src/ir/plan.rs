@@ -73,6 +73,9 @@ pub struct Plan {
     /// Trailing averages `average(x, W)` that stop, outcomes and observables read (agent
     /// back-ends): x over the last W seconds, read as the species after the real ones.
     pub averages: Vec<(Ex, f64)>,
+    /// The parameters (indices) whose values the plan was lowered from, ascending: what
+    /// keys the condition's random streams, so an unused parameter changes no draw.
+    pub params_read: Vec<usize>,
 }
 
 impl Plan {

@@ -89,6 +89,8 @@ pub fn lower(
         );
     }
     plan.backend = world(&mut lw, &mut plan);
+    // Before the expectations, whose `when` reads parameters without changing the runs.
+    plan.params_read = (0..lw.read.len()).filter(|i| lw.read[*i]).collect();
     // After the world: a back-end adds the columns it always records (kilobot: `msd`).
     plan.expectations = expect::expectations(&mut lw, &plan);
     if lw.errors.is_empty() {
@@ -240,6 +242,9 @@ pub struct Lowerer<'a> {
     /// A back-end's world conditions lowered after the program (kilobot's `deposit ...
     /// while`, `paths by`) continue the list.
     pub inputs: Vec<(String, Span)>,
+    /// Which parameters this lowering read (directly, or through a `let`, an observable, a
+    /// setting): what the plan depends on, which keys its random streams.
+    read: Vec<bool>,
 }
 
 /// While lowering a robot's rate: the estimated `let` family, and the context slot each of
@@ -273,6 +278,7 @@ impl<'a> Lowerer<'a> {
             memory: false,
             averages: vec![],
             inputs: vec![],
+            read: vec![false; model.params.len()],
         }
     }
 
@@ -281,6 +287,9 @@ impl<'a> Lowerer<'a> {
     }
 
     fn param(&mut self, i: usize) -> Option<f64> {
+        if let Some(r) = self.read.get_mut(i) {
+            *r = true;
+        }
         if let Some(v) = self.params[i] {
             return Some(v);
         }

@@ -92,6 +92,7 @@ pub(super) fn build(lw: &mut Lowerer, robots: bool) -> Plan {
         times_from,
         backend: None,
         expectations: vec![],
+        params_read: vec![],
     }
 }
 

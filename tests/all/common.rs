@@ -60,6 +60,16 @@ pub fn run(
 }
 
 /// Load, check and prepare a scenario given as text, as if it were `scenarios/NAME`.
+/// The checked model of a scenario given as text (no errors allowed).
+pub fn model_text(name: &str, text: &str) -> swarmlang::check::Model {
+    let path = root().join("scenarios").join(name);
+    let loaded = swarmlang::loader::load_source(&path, text.to_string())
+        .unwrap_or_else(|(_, e)| panic!("{e:?}"));
+    let checked = swarmlang::check::check(&loaded);
+    assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
+    checked.model
+}
+
 pub fn prepare_text(name: &str, text: &str) -> Experiment {
     let path = root().join("scenarios").join(name);
     let loaded = swarmlang::loader::load_source(&path, text.to_string())

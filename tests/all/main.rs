@@ -12,6 +12,7 @@ mod expect;
 mod fmt;
 mod golden;
 mod graph;
+mod hostile;
 mod invariants;
 mod kilobot;
 mod kilobot_motion;

@@ -1,0 +1,147 @@
+//! Regression inputs of issue 13 (trustworthy under hostile input): for each class of
+//! problem found, an input and the exact diagnostic or behaviour expected.
+
+use crate::common;
+use std::path::{Path, PathBuf};
+
+/// A fresh scratch folder for one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("swarm-hostile-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn write(path: &Path, text: &str) {
+    std::fs::create_dir_all(path.parent().unwrap()).unwrap();
+    std::fs::write(path, text).unwrap();
+}
+
+/// `swarm ARGS` in `dir`: exit code, stdout, stderr.
+pub(crate) fn swarm_in(dir: &Path, args: &[&str]) -> (i32, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_swarm"))
+        .args(args)
+        .current_dir(dir)
+        .env_remove("SWARMLANG_PROJECT")
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).to_string(),
+        String::from_utf8_lossy(&out.stderr).to_string(),
+    )
+}
+
+const TAIL: &str = "species X = 0\nexperiment {\n  stop when t >= 1 s\n}\n";
+
+/// The first line of each diagnostic message `swarm check` printed (after the code line).
+fn messages(stderr: &str) -> Vec<String> {
+    stderr
+        .lines()
+        .filter_map(|l| l.trim_start().strip_prefix("× "))
+        .map(str::to_string)
+        .collect()
+}
+
+#[test]
+fn an_import_outside_the_project_is_refused() {
+    let dir = scratch("outside");
+    write(&dir.join("lib/secret.swarm"), "param zz = 1\n");
+    write(
+        &dir.join("proj/main.swarm"),
+        &format!("import ../lib/secret\n{TAIL}"),
+    );
+    let (code, _, err) = swarm_in(&dir.join("proj"), &["check", "main.swarm"]);
+    assert_eq!(code, 1, "{err}");
+    assert_eq!(
+        messages(&err),
+        [format!(
+            "module `../lib/secret` is outside the project `{}`",
+            dir.join("proj").canonicalize().unwrap().display()
+        )],
+        "{err}"
+    );
+    assert!(err.contains("SWARMLANG_PROJECT"), "{err}");
+    // Named explicitly, the wider root allows it.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_swarm"))
+        .args(["check", "proj/main.swarm"])
+        .current_dir(&dir)
+        .env("SWARMLANG_PROJECT", &dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A symlink to a file that is not a scenario is refused before it is read: nothing of
+/// its text is shown.
+#[cfg(unix)]
+#[test]
+fn a_symlink_to_a_system_file_is_never_echoed() {
+    let dir = scratch("symlink");
+    let secret = dir.join("outside/passwd");
+    write(&secret, "root:x:0:0:root:/root:/bin/bash\n");
+    std::fs::create_dir_all(dir.join("proj")).unwrap();
+    std::os::unix::fs::symlink(&secret, dir.join("proj/pw.swarm")).unwrap();
+    write(&dir.join("proj/main.swarm"), &format!("import pw\n{TAIL}"));
+    let (code, out, err) = swarm_in(&dir.join("proj"), &["check", "main.swarm"]);
+    assert_eq!(code, 1, "{err}");
+    assert_eq!(messages(&err), ["module `pw` is not a scenario file"], "{err}");
+    assert!(!err.contains("root:x") && !out.contains("root:x"), "{err}");
+    // A symlinked .swarm file outside the project is refused the same way.
+    let elsewhere = dir.join("outside/other.swarm");
+    write(&elsewhere, "root:x:0:0\n");
+    std::os::unix::fs::symlink(&elsewhere, dir.join("proj/other.swarm")).unwrap();
+    write(&dir.join("proj/main.swarm"), &format!("import other\n{TAIL}"));
+    let (_, _, err) = swarm_in(&dir.join("proj"), &["check", "main.swarm"]);
+    assert!(messages(&err)[0].starts_with("module `other` is outside the project"), "{err}");
+    assert!(!err.contains("root:x"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+#[test]
+fn a_two_file_import_cycle_names_both_files() {
+    let dir = scratch("cycle");
+    write(&dir.join("a.swarm"), &format!("import b\n{TAIL}"));
+    write(&dir.join("b.swarm"), "import a\n");
+    let (code, _, err) = swarm_in(&dir, &["check", "a.swarm"]);
+    assert_eq!(code, 1, "{err}");
+    assert_eq!(
+        messages(&err),
+        ["import cycle: `a.swarm` imports `b`, which imports `a`"],
+        "{err}"
+    );
+    write(&dir.join("c.swarm"), &format!("import c\n{TAIL}"));
+    let (_, _, err) = swarm_in(&dir, &["check", "c.swarm"]);
+    assert_eq!(messages(&err), ["module `c` imports itself"], "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+const SWEEP: &str = "param k = 1\nparam n = 3\nspecies C[i in 1..n] = 0\n\
+    reaction r[i in 1..n]: 0 -> C[i] rate k / 1 s\n\
+    experiment {\n  replicates 5\n  seed 9\n  sweep k in [0.5, 2]\n  stop when t >= 3 s\n}\n";
+
+/// Adding a parameter nothing reads changes no draw; `--set` of a swept value draws what
+/// that condition drew in the sweep.
+#[test]
+fn an_unused_parameter_changes_no_run() {
+    let (x, r) = runs(SWEEP);
+    let (x2, r2) = runs(&format!("param unused = 42\n{SWEEP}"));
+    assert_eq!(r.runs, r2.runs);
+    assert_eq!(x.conditions[1].key, x2.conditions[1].key);
+    let m = common::model_text("pinned.swarm", SWEEP);
+    let o = common::overrides(&m, &[("k", 2.0)], None);
+    let pinned = swarmlang::experiment::prepare(&m, &o).unwrap();
+    let rp = swarmlang::experiment::run(&pinned, 1, false).unwrap();
+    assert_eq!(rp.runs[0], r.runs[1], "--set k=2 draws what the sweep's k = 2 drew");
+    // A parameter that is read does key the streams.
+    let (_, r3) = runs(&SWEEP.replace("param n = 3", "param n = 3\nparam s = 1")
+        .replace("rate k / 1 s", "rate k * s / 1 s"));
+    assert_ne!(r.runs, r3.runs, "a parameter the rates read keys the streams");
+}
+
+fn runs(text: &str) -> (swarmlang::experiment::Experiment, swarmlang::experiment::Results) {
+    let x = common::prepare_text("keys.swarm", text);
+    let r = swarmlang::experiment::run(&x, 1, false).unwrap();
+    (x, r)
+}
