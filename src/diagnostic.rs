@@ -447,7 +447,10 @@ pub fn format_count(v: f64) -> String {
 /// Format a number compactly and stably (at most 4 decimals, no trailing zeros), as
 /// summaries, output files and messages show values.
 pub fn format_number(v: f64) -> String {
-    if v == v.trunc() && v.abs() < 1e12 {
+    if v.is_finite() && v.abs() >= 1e12 {
+        // Past a trillion, digits are noise to a reader (1e308 has 309).
+        format!("{v:e}")
+    } else if v == v.trunc() && v.abs() < 1e12 {
         format!("{}", v as i64)
     } else {
         let s = format!("{v:.4}");

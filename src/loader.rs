@@ -76,7 +76,7 @@ pub fn load(path: &Path) -> Result<Loaded, (Loaded, Vec<Diagnostic>)> {
         roots: project_roots(path),
         ..Loaded::default()
     };
-    let text = match std::fs::read_to_string(path) {
+    let text = match read_scenario(path) {
         Ok(t) => t,
         Err(e) => {
             let d = Diagnostic::error(
@@ -87,10 +87,15 @@ pub fn load(path: &Path) -> Result<Loaded, (Loaded, Vec<Diagnostic>)> {
         }
     };
     let mut errors = Vec::new();
+    let name = if path.as_os_str() == "-" {
+        "<stdin>".to_string()
+    } else {
+        path.display().to_string()
+    };
     load_text(
         &mut loaded,
         path.to_path_buf(),
-        path.display().to_string(),
+        name,
         text,
         vec![],
         None,
@@ -101,6 +106,27 @@ pub fn load(path: &Path) -> Result<Loaded, (Loaded, Vec<Diagnostic>)> {
         Ok(loaded)
     } else {
         Err((loaded, errors))
+    }
+}
+
+/// A scenario's text: `-` is standard input; a UTF-8 byte-order mark (which some editors
+/// write) is dropped.
+fn read_scenario(path: &Path) -> std::io::Result<String> {
+    let text = if path.as_os_str() == "-" {
+        let mut text = String::new();
+        std::io::Read::read_to_string(&mut std::io::stdin(), &mut text)?;
+        text
+    } else {
+        std::fs::read_to_string(path)?
+    };
+    Ok(without_bom(text))
+}
+
+/// `text` without a leading byte-order mark.
+pub fn without_bom(text: String) -> String {
+    match text.strip_prefix('\u{feff}') {
+        Some(rest) => rest.to_string(),
+        None => text,
     }
 }
 
@@ -302,7 +328,7 @@ fn load_import(
     }
     let text = match embedded_text(found) {
         Some(text) => Ok(text.to_string()),
-        None => std::fs::read_to_string(found),
+        None => std::fs::read_to_string(found).map(without_bom),
     };
     match text {
         Ok(text) => load_text(

@@ -10,6 +10,7 @@ use pest::Parser;
 use pest::iterators::Pair;
 
 pub mod cst;
+mod recover;
 
 #[derive(pest_derive::Parser)]
 #[grammar = "../grammar/swarm.pest"]
@@ -17,10 +18,15 @@ struct SwarmParser;
 
 type P<'a> = Pair<'a, Rule>;
 
-/// Parse one file. Syntax errors stop at the first one (pest does not recover), but
-/// conversion problems (a malformed number) are all collected.
+/// Parse one file. After a syntax error, parsing resumes at the next item (a line that
+/// starts with `species`, `reaction`, ...; see [`recover`]), so every syntax error of a
+/// file is reported in one pass; conversion problems (a malformed number) are all
+/// collected.
 pub fn parse_file(file: FileId, text: &str) -> Result<File, Vec<Diagnostic>> {
-    parse_rule(file, text, Rule::file).and_then(|pair| {
+    let parsed = SwarmParser::parse(Rule::file, text)
+        .map(|mut pairs| pairs.next().expect("pest returns the requested rule"))
+        .map_err(|e| recover::all_errors(file, text, e));
+    parsed.and_then(|pair| {
         let mut cx = Cx {
             file,
             errors: vec![],
@@ -72,9 +78,20 @@ fn parse_rule(file: FileId, text: &str, rule: Rule) -> Result<P<'_>, Vec<Diagnos
 }
 
 fn syntax_error(file: FileId, text: &str, e: pest::error::Error<Rule>) -> Diagnostic {
+    syntax_error_at(file, text, 0, e)
+}
+
+/// The diagnostic of pest's error `e` in `text[offset..]` (the part of a file parsed
+/// after an earlier error), with spans in the whole `text`.
+fn syntax_error_at(
+    file: FileId,
+    text: &str,
+    offset: usize,
+    e: pest::error::Error<Rule>,
+) -> Diagnostic {
     let (start, end) = match e.location {
-        pest::error::InputLocation::Pos(p) => (p, next_char_end(text, p)),
-        pest::error::InputLocation::Span((a, b)) => (a, b),
+        pest::error::InputLocation::Pos(p) => (p + offset, next_char_end(text, p + offset)),
+        pest::error::InputLocation::Span((a, b)) => (a + offset, b + offset),
     };
     let (message, label) = match &e.variant {
         pest::error::ErrorVariant::ParsingError { positives, .. } => {
@@ -83,7 +100,7 @@ fn syntax_error(file: FileId, text: &str, e: pest::error::Error<Rule>) -> Diagno
             names.dedup();
             let found = found_text(text, start);
             let expected = if names.is_empty() {
-                "something else".to_string()
+                recover::ITEMS.to_string()
             } else {
                 names.join(", ")
             };
@@ -94,7 +111,8 @@ fn syntax_error(file: FileId, text: &str, e: pest::error::Error<Rule>) -> Diagno
         }
         pest::error::ErrorVariant::CustomError { message } => (message.clone(), message.clone()),
     };
-    Diagnostic::error("SW000", message).at(Span::new(file, start, end), label)
+    let d = Diagnostic::error("SW000", message);
+    recover::explain(d, file, text, start, end, label)
 }
 
 fn next_char_end(text: &str, p: usize) -> usize {

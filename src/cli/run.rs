@@ -19,10 +19,10 @@ pub struct SweepArgs {
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
     /// Replicates per condition (overrides the file)
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = whole("replicates"))]
     pub replicates: Option<u64>,
     /// Master seed (overrides the file)
-    #[arg(long)]
+    #[arg(long, allow_hyphen_values = true, value_parser = whole("seed"))]
     pub seed: Option<u64>,
     /// Back-end (overrides the file): `ssa`, `kilobot` or `points`
     #[arg(long)]
@@ -141,6 +141,9 @@ pub fn execute(a: RunArgs) -> i32 {
         Ok(x) => x,
         Err(code) => return code,
     };
+    for w in empty_families(&model, &x) {
+        eprintln!("warning: {w}");
+    }
     let threads = if a.threads == 0 {
         rayon::current_num_threads()
     } else {
@@ -240,6 +243,57 @@ fn run_shard(
     }
 }
 
+/// A parser for a whole-number option that says what it takes (`--seed -1` otherwise gets
+/// clap's tip to write `-- -1`, which does not work either).
+fn whole(what: &'static str) -> impl Fn(&str) -> Result<u64, String> + Clone {
+    move |s: &str| {
+        s.trim().parse::<u64>().map_err(|_| {
+            format!(
+                "the {what} is a whole number from 0 to {}, not `{s}`",
+                u64::MAX
+            )
+        })
+    }
+}
+
+/// Species families with no element in some condition (`C[i in 1..n]` at n = 0 or -1):
+/// legal, but almost always a mistaken value, so said once per family.
+pub(super) fn empty_families(model: &Model, x: &experiment::Experiment) -> Vec<String> {
+    let mut out = vec![];
+    for s in model.species.iter().filter(|s| !s.binders.vars.is_empty()) {
+        let name = &s.name.node;
+        let empty: Vec<&experiment::Condition> = x
+            .conditions
+            .iter()
+            .filter(|c| {
+                !c.plan.net.species.iter().any(|sp| {
+                    sp.strip_prefix(name.as_str())
+                        .is_some_and(|r| r.starts_with('['))
+                })
+            })
+            .collect();
+        if let Some(c) = empty.first() {
+            let values: Vec<String> = x
+                .pinned
+                .iter()
+                .chain(c.swept.iter())
+                .map(|(n, v)| format!("{n} = {}", crate::diagnostic::format_number(*v)))
+                .collect();
+            let at = if values.is_empty() {
+                String::new()
+            } else {
+                format!(" (at {})", values.join(", "))
+            };
+            out.push(format!(
+                "the species family `{name}` has no elements in {} of {} condition(s){at}: its index range is empty",
+                empty.len(),
+                x.conditions.len()
+            ));
+        }
+    }
+    out
+}
+
 /// `name=value` pairs -> parameter overrides in base units, with clear errors.
 pub fn parse_sets(
     model: &Model,
@@ -260,6 +314,18 @@ pub fn parse_sets(
                 "--set: the scenario has no parameter `{name}`{hint}"
             ));
         };
+        if out.contains_key(&i) {
+            return Err(format!(
+                "--set: `{name}` is given twice; pin each parameter once"
+            ));
+        }
+        if matches!(value.trim(), "true" | "false") {
+            return Err(format!(
+                "--set {name}: `{}` is a truth value, but `{name}` is {}",
+                value.trim(),
+                crate::check::Ty::Num(model.params[i].dim)
+            ));
+        }
         let (v, dim) = parse_value(value).ok_or_else(|| format!("--set {name}: `{value}` is not a number with an optional unit (e.g. 0.9, 5 s, 2min)"))?;
         let want = model.params[i].dim;
         if dim != want && v != 0.0 {

@@ -506,8 +506,21 @@ impl<'a> Lowerer<'a> {
         let v = self.constant(e, "an index")?;
         if v.fract() != 0.0 || v.abs() > 1e15 {
             self.error(
-                Diagnostic::error("SW008", format!("expected a whole number, found {v}"))
-                    .at(e.span, "not a whole number"),
+                Diagnostic::error(
+                    "SW008",
+                    if v.fract() == 0.0 {
+                        format!(
+                            "expected a whole number of at most 10^15, found {}",
+                            crate::diagnostic::format_number(v)
+                        )
+                    } else {
+                        format!(
+                            "expected a whole number, found {}",
+                            crate::diagnostic::format_number(v)
+                        )
+                    },
+                )
+                .at(e.span, "not a whole number"),
             );
             return None;
         }

@@ -69,7 +69,11 @@ fn an_import_outside_the_project_is_refused() {
         .env("SWARMLANG_PROJECT", &dir)
         .output()
         .unwrap();
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -86,15 +90,25 @@ fn a_symlink_to_a_system_file_is_never_echoed() {
     write(&dir.join("proj/main.swarm"), &format!("import pw\n{TAIL}"));
     let (code, out, err) = swarm_in(&dir.join("proj"), &["check", "main.swarm"]);
     assert_eq!(code, 1, "{err}");
-    assert_eq!(messages(&err), ["module `pw` is not a scenario file"], "{err}");
+    assert_eq!(
+        messages(&err),
+        ["module `pw` is not a scenario file"],
+        "{err}"
+    );
     assert!(!err.contains("root:x") && !out.contains("root:x"), "{err}");
     // A symlinked .swarm file outside the project is refused the same way.
     let elsewhere = dir.join("outside/other.swarm");
     write(&elsewhere, "root:x:0:0\n");
     std::os::unix::fs::symlink(&elsewhere, dir.join("proj/other.swarm")).unwrap();
-    write(&dir.join("proj/main.swarm"), &format!("import other\n{TAIL}"));
+    write(
+        &dir.join("proj/main.swarm"),
+        &format!("import other\n{TAIL}"),
+    );
     let (_, _, err) = swarm_in(&dir.join("proj"), &["check", "main.swarm"]);
-    assert!(messages(&err)[0].starts_with("module `other` is outside the project"), "{err}");
+    assert!(
+        messages(&err)[0].starts_with("module `other` is outside the project"),
+        "{err}"
+    );
     assert!(!err.contains("root:x"), "{err}");
     std::fs::remove_dir_all(&dir).unwrap();
 }
@@ -133,15 +147,109 @@ fn an_unused_parameter_changes_no_run() {
     let o = common::overrides(&m, &[("k", 2.0)], None);
     let pinned = swarmlang::experiment::prepare(&m, &o).unwrap();
     let rp = swarmlang::experiment::run(&pinned, 1, false).unwrap();
-    assert_eq!(rp.runs[0], r.runs[1], "--set k=2 draws what the sweep's k = 2 drew");
+    assert_eq!(
+        rp.runs[0], r.runs[1],
+        "--set k=2 draws what the sweep's k = 2 drew"
+    );
     // A parameter that is read does key the streams.
-    let (_, r3) = runs(&SWEEP.replace("param n = 3", "param n = 3\nparam s = 1")
-        .replace("rate k / 1 s", "rate k * s / 1 s"));
-    assert_ne!(r.runs, r3.runs, "a parameter the rates read keys the streams");
+    let (_, r3) = runs(
+        &SWEEP
+            .replace("param n = 3", "param n = 3\nparam s = 1")
+            .replace("rate k / 1 s", "rate k * s / 1 s"),
+    );
+    assert_ne!(
+        r.runs, r3.runs,
+        "a parameter the rates read keys the streams"
+    );
 }
 
-fn runs(text: &str) -> (swarmlang::experiment::Experiment, swarmlang::experiment::Results) {
+fn runs(
+    text: &str,
+) -> (
+    swarmlang::experiment::Experiment,
+    swarmlang::experiment::Results,
+) {
     let x = common::prepare_text("keys.swarm", text);
     let r = swarmlang::experiment::run(&x, 1, false).unwrap();
     (x, r)
+}
+
+const FAMILY: &str = "param kappa = 0.5\nparam n = 3\nspecies C[i in 1..n] = 0\n\
+    reaction r[i in 1..n]: 0 -> C[i] rate kappa / 1 s\n\
+    experiment {\n  replicates 2\n  stop when t >= 1 s\n}\n";
+
+/// Command-line values a new user gets wrong: each is refused (or warned about) with a
+/// message that says what is wrong, exit 2 for a usage error.
+#[test]
+fn command_line_mistakes_get_clear_messages() {
+    let dir = scratch("cli");
+    write(&dir.join("p.swarm"), FAMILY);
+    let cases: &[(&[&str], i32, &str)] = &[
+        (
+            &["--set", "kappa=1", "--set", "kappa=2"],
+            2,
+            "error: --set: `kappa` is given twice; pin each parameter once",
+        ),
+        (
+            &["--set", "kappa=true"],
+            2,
+            "error: --set kappa: `true` is a truth value, but `kappa` is a plain number",
+        ),
+        (
+            &["--seed", "-1"],
+            2,
+            "error: invalid value '-1' for '--seed <SEED>': the seed is a whole number from 0 to 18446744073709551615, not `-1`",
+        ),
+        (
+            &["--set", "n=0"],
+            0,
+            "warning: the species family `C` has no elements in 1 of 1 condition(s) (at n = 0): its index range is empty",
+        ),
+    ];
+    for (args, code, first) in cases {
+        let mut all = vec!["run", "p.swarm"];
+        all.extend_from_slice(args);
+        let (got, _, err) = swarm_in(&dir, &all);
+        assert_eq!(got, *code, "{args:?}: {err}");
+        assert_eq!(err.lines().next(), Some(*first), "{args:?}");
+    }
+    let (code, _, err) = swarm_in(&dir, &["check", "p.swarm"]);
+    assert_eq!(code, 0, "{err}");
+    // A huge value is shown in scientific notation, not as 309 digits.
+    let (_, _, err) = swarm_in(&dir, &["run", "p.swarm", "--set", "n=1e308"]);
+    let too_big = "expected a whole number of at most 10^15, found 1e308";
+    assert_eq!(messages(&err), [too_big, too_big], "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A byte-order mark is not a syntax error, and `-` reads the scenario from standard input.
+#[test]
+fn a_byte_order_mark_and_standard_input_are_read() {
+    let dir = scratch("bom");
+    write(&dir.join("bom.swarm"), &format!("\u{feff}{FAMILY}"));
+    let (code, out, err) = swarm_in(&dir, &["check", "bom.swarm"]);
+    assert_eq!((code, out.as_str()), (0, "bom.swarm: ok\n"), "{err}");
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_swarm"))
+        .args(["run", "-"])
+        .current_dir(&dir)
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    use std::io::Write as _;
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(FAMILY.as_bytes())
+        .unwrap();
+    let out = child.wait_with_output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stdout).contains("2 replicate(s)"));
+    std::fs::remove_dir_all(&dir).unwrap();
 }

@@ -138,7 +138,10 @@ fn a_single_run_has_an_empty_spread_in_series_csv() {
     output::write_all(&dest, false, &x, &r, &summaries, &prov).unwrap();
     let series = std::fs::read_to_string(dest.join("series.csv")).unwrap();
     let row = series.lines().nth(2).unwrap();
-    assert!(row.ends_with(",,,,1"), "no sd, ci_low or ci_high; 1 running: {row}");
+    assert!(
+        row.ends_with(",,,,1"),
+        "no sd, ci_low or ci_high; 1 running: {row}"
+    );
     std::fs::remove_dir_all(&dest).unwrap();
 }
 
@@ -177,8 +180,15 @@ fn a_second_run_to_the_same_directory_is_refused_at_once() {
     let left = base.join(".results.partial-4000000");
     std::fs::create_dir_all(left.join("sub")).unwrap();
     let out = swarm_run_out(&dest);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    assert!(!left.exists(), "an interrupted run's partial directory is removed");
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        !left.exists(),
+        "an interrupted run's partial directory is removed"
+    );
     let names: Vec<String> = std::fs::read_dir(&base)
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
@@ -214,7 +224,10 @@ fn a_stopped_run_counts_in_later_means_with_its_final_state() {
     let series = std::fs::read_to_string(dest.join("series.csv")).unwrap();
     assert!(series.starts_with("condition,time,observable,runs,mean,sd,ci_low,ci_high,running\n"));
     let longest = runs.iter().map(|r| r.samples.len()).max().unwrap();
-    assert!(runs.iter().any(|r| r.samples.len() < longest), "some runs stop early");
+    assert!(
+        runs.iter().any(|r| r.samples.len() < longest),
+        "some runs stop early"
+    );
     for (k, line) in series.lines().skip(1).enumerate() {
         let f: Vec<&str> = line.split(',').collect();
         let value = |r: &swarmlang::ir::RunResult| match r.samples.get(k) {
@@ -224,7 +237,10 @@ fn a_stopped_run_counts_in_later_means_with_its_final_state() {
         let mean = runs.iter().map(value).sum::<f64>() / runs.len() as f64;
         let running = runs.iter().filter(|r| r.samples.len() > k).count();
         assert_eq!(f[3], "40", "{line}");
-        assert!((f[4].parse::<f64>().unwrap() - mean).abs() < 1e-12, "{line}");
+        assert!(
+            (f[4].parse::<f64>().unwrap() - mean).abs() < 1e-12,
+            "{line}"
+        );
         assert_eq!(f[8], running.to_string(), "{line}");
         assert!((summaries[0].series[k].1[0] - mean).abs() < 1e-12);
     }

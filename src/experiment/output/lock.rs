@@ -35,7 +35,10 @@ impl DirLock {
                 return Ok(lock);
             }
         }
-        Err(format!("cannot lock `{}`: it keeps changing", path.display()))
+        Err(format!(
+            "cannot lock `{}`: it keeps changing",
+            path.display()
+        ))
     }
 }
 
