@@ -930,7 +930,12 @@ impl<'a> Inferer<'a> {
         }
         let mut d =
             Diagnostic::error("SW001", format!("`{name}` is not defined")).at(span, "unknown name");
-        if let Some(s) = suggest(name, globals.into_iter()) {
+        if crate::units::unit(name).is_some() {
+            // `rate v[i] / s`: a unit written after an expression, not after a number.
+            d = d.help(format!(
+                "`{name}` is a unit, and units follow a number: write `1 {name}` (`v[i] / 1 {name}`, `v[i] * 1 {name}`)"
+            ));
+        } else if let Some(s) = suggest(name, globals.into_iter()) {
             d = d.help(format!("did you mean `{s}`?"));
         }
         self.errors.push(d);

@@ -3,9 +3,11 @@
 //! **What it does.** Reports a species family none of whose members is ever increased (by a
 //! reaction or a timed change), or ever decreased by a reaction, in the default condition.
 //!
-//! **Why is this bad.** Often intended (a pure-death process), but as often a reaction
-//! written the wrong way round or a product forgotten. The warning names the species so the
-//! intent can be checked.
+//! **Why is this bad.** A species that starts at 0 and nothing produces stays 0 (what
+//! consumes it never fires); one that is produced, never consumed and read by nothing
+//! (no rate, stop, outcome or `observe`) piles up unseen: a reaction written the wrong way
+//! round or a product forgotten. A source that starts above 0 (S of an epidemic) and a
+//! sink that is recorded or read (R) are what textbook models do, and are not reported.
 //!
 //! **Example.** `reaction recruit[i in 1..n]: C[i] + U -> C[i] + U rate ...` changes nothing.
 //!
@@ -72,6 +74,7 @@ fn family_check(
             }
         }
     }
+    let read = read_species(c, model_observes(linted));
     let model = &linted.checked.model;
     model
         .species
@@ -82,10 +85,19 @@ fn family_check(
             let members: Vec<usize> = (0..net.species.len())
                 .filter(|&k| net.species[k] == s.name.node || net.species[k].starts_with(&prefix))
                 .collect();
-            let start_state = timed_counts
-                && is_behaviour_state(model, &s.name.node)
-                && members.iter().any(|&k| net.initial[k] > 0);
-            !start_state && !members.is_empty() && members.iter().all(|&k| !touched[k])
+            let state = is_behaviour_state(model, &s.name.node);
+            let start_state = timed_counts && state && members.iter().any(|&k| net.initial[k] > 0);
+            // A species that starts above 0 and is only consumed is a source (S of an
+            // epidemic), and one that is read (an output, a catalyst, a rate) is a sink
+            // on purpose (R): only one that can never change from 0, or that piles up
+            // unread, is reported.
+            let intended = !state
+                && if timed_counts {
+                    members.iter().any(|&k| net.initial[k] > 0)
+                } else {
+                    members.iter().any(|&k| read[k])
+                };
+            !start_state && !intended && !members.is_empty() && members.iter().all(|&k| !touched[k])
         })
         .map(|s| {
             if timed_counts && is_behaviour_state(model, &s.name.node) {
@@ -103,6 +115,43 @@ fn family_check(
                 .at(s.name.span, label.to_string())
         })
         .collect()
+}
+
+/// Whether the experiment names what it records (`observe`); without, every species is
+/// recorded, so every species is read as an output.
+fn model_observes(linted: &Context) -> bool {
+    !linted.checked.model.experiment.observables.is_empty()
+}
+
+/// Which species the condition reads: as a reactant (a catalyst too), in a rate or
+/// propensity, the stop condition, an outcome or an observable (every species when the
+/// experiment records all of them).
+fn read_species(c: &crate::experiment::Condition, observes: bool) -> Vec<bool> {
+    let plan = &c.plan;
+    let mut read = vec![!observes; plan.net.species.len()];
+    let mut mark = |ids: Vec<u32>| {
+        for s in ids {
+            if let Some(r) = read.get_mut(s as usize) {
+                *r = true;
+            }
+        }
+    };
+    for r in &plan.net.reactions {
+        mark(r.reactants.iter().map(|(s, _)| *s).collect());
+        mark(r.law.expr().species());
+    }
+    mark(plan.stop.species());
+    for (_, e) in plan
+        .outcomes
+        .iter()
+        .filter_map(|(n, e)| e.as_ref().map(|e| (n, e)))
+    {
+        mark(e.species());
+    }
+    for (_, e) in &plan.observables {
+        mark(e.species());
+    }
+    read
 }
 
 fn is_behaviour_state(model: &crate::check::Model, name: &str) -> bool {

@@ -253,3 +253,38 @@ fn a_byte_order_mark_and_standard_input_are_read() {
     assert!(String::from_utf8_lossy(&out.stdout).contains("2 replicate(s)"));
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A unit after an expression (`v / s`) says how to write it, not "did you mean `S`?".
+#[test]
+fn a_unit_after_an_expression_says_how_to_write_it() {
+    let text = "param v = 1\nspecies S = 9\nreaction d: S -> 0 rate v / s\nexperiment {\n  stop when t >= 1 s\n}\n";
+    let path = common::root().join("scenarios/unit.swarm");
+    let loaded = swarmlang::loader::load_source(&path, text.to_string()).unwrap();
+    let checked = swarmlang::check::check(&loaded);
+    let d: Vec<_> = checked
+        .diagnostics
+        .iter()
+        .filter(|d| d.code == "SW001")
+        .collect();
+    assert_eq!(d.len(), 1, "{:?}", checked.diagnostics);
+    assert_eq!(d[0].message, "`s` is not defined");
+    assert_eq!(
+        d[0].help.as_deref(),
+        Some("`s` is a unit, and units follow a number: write `1 s` (`v[i] / 1 s`, `v[i] * 1 s`)")
+    );
+}
+
+/// A textbook SIR model lints clean: its source S (starts above 0, only consumed) and its
+/// recorded sink R are not "never produced" / "never consumed"; `frac`, read by an initial
+/// count, is used.
+#[test]
+fn a_textbook_epidemic_lints_clean() {
+    let text = "param beta = 0.3\nparam gamma = 0.1\nparam N = 100\nparam frac = 0.05\n\
+        species I = round(N * frac)\nspecies S = N - round(N * frac)\nspecies R = 0\n\
+        reaction infect: S + I -> 2 I rate beta\nreaction recover: I -> R rate gamma\n\
+        experiment {\n  replicates 10\n  stop when I == 0 or t >= 100 s\n}\n";
+    let path = common::root().join("scenarios/sir.swarm");
+    let loaded = swarmlang::loader::load_source(&path, text.to_string()).unwrap();
+    let d = swarmlang::lint::lint(&swarmlang::check::check(&loaded));
+    assert!(d.is_empty(), "{d:?}");
+}

@@ -1,4 +1,4 @@
-//! The thesis's chapter-4 results (MODELS.md results table; issue: "at kappa = 0.9 and
+//! The thesis's chapter-4 results (the thesis: "at kappa = 0.9 and
 //! n >= 6, r = 1 ends in deadlock in most runs, r = 100 decides but picks a wrong option in
 //! more than half of the runs, r_step is correct in at least 95 % of runs"), shown at fixed
 //! seeds with the scenario files users run. Each claim is a one-sided test: the 95 % Wilson

@@ -1,4 +1,4 @@
-//! Distributions against closed forms (VALIDATION.md), with the DSMTS statistics: at every
+//! Distributions against closed forms, with the DSMTS statistics: at every
 //! grid time t = 0..50, Z_t = sqrt(n) (mean - mu) / sigma must satisfy |Z| < 3 and
 //! Y_t = sqrt(n/2) (S2 / sigma^2 - 1), S2 computed about the known mean, |Y| < 5.
 //! Each model is a scenario file in tests/validation/ run by the engine, 10,000 replicates.
