@@ -141,7 +141,10 @@ pub fn execute(a: RunArgs) -> i32 {
         Ok(x) => x,
         Err(code) => return code,
     };
-    for w in empty_families(&model, &x) {
+    for w in empty_families(&model, &x)
+        .into_iter()
+        .chain(still_robots(&model, &x))
+    {
         eprintln!("warning: {w}");
     }
     let threads = if a.threads == 0 {
@@ -254,6 +257,24 @@ fn whole(what: &'static str) -> impl Fn(&str) -> Result<u64, String> + Clone {
             )
         })
     }
+}
+
+/// A kilobot experiment without `motion` whose behaviour has no motor action: its robots
+/// stand still but for navigation after a transition (which, without exploring, often
+/// never comes: msd 0), which a user who forgot the entry would not guess from the results.
+fn still_robots(model: &Model, x: &experiment::Experiment) -> Option<String> {
+    use crate::ir::program::Action;
+    if x.settings.backend.name != "kilobot" || model.experiment.world.motion.is_some() {
+        return None;
+    }
+    let program = x.conditions.first()?.plan.program()?;
+    let drives = program
+        .entry
+        .iter()
+        .chain(&program.during)
+        .flatten()
+        .any(|a| matches!(a, Action::Move { .. }));
+    (!drives).then(|| "the kilobot experiment has no `motion` entry and its behaviour no motor action: robots stand still except while a transition's navigation (`after ... resample`, `go to`) drives them; add `motion random_walk(...)` (exploring, as in the thesis) or `motion straight`".to_string())
 }
 
 /// Species families with no element in some condition (`C[i in 1..n]` at n = 0 or -1):

@@ -288,3 +288,35 @@ fn a_textbook_epidemic_lints_clean() {
     let d = swarmlang::lint::lint(&swarmlang::check::check(&loaded));
     assert!(d.is_empty(), "{d:?}");
 }
+
+/// A point-agent scenario run on the kilobot back-end has no `motion` entry: the run says
+/// its robots stand still instead of reporting msd 0 without a word.
+#[test]
+fn robots_without_motion_are_warned_about() {
+    let (code, _, err) = swarm_in(
+        &common::root(),
+        &[
+            "run",
+            "scenarios/ch5/fig5_11.swarm",
+            "--backend",
+            "kilobot",
+            "--replicates",
+            "2",
+            "--set",
+            "k_used=0.1",
+            "--set",
+            "change=0",
+            "--set",
+            "dv=0",
+            "--set",
+            "T_end=1s",
+        ],
+    );
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.lines().next().unwrap().starts_with(
+            "warning: the kilobot experiment has no `motion` entry and its behaviour no motor action"
+        ),
+        "{err}"
+    );
+}
