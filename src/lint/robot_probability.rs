@@ -6,7 +6,8 @@
 //! breakpoint, with the robot's estimates at 9 values across the estimate's range, and
 //! reports the first value above 1 or below 0. Rates that read the robot's memory or
 //! inputs are not checked (their values are not known before the run), nor transitions
-//! given a `probability` (clipped to [0, 1] by definition).
+//! given a `probability` (clipped to [0, 1] by definition). A `share ... probability p`
+//! entry is checked the same way: p itself must lie in [0, 1].
 //!
 //! **Why is this bad.** The robot clamps the probability to [0, 1], so the transition fires
 //! less often than the rate says: the robot model and the ssa model drift apart silently.
@@ -24,6 +25,89 @@ const TIMES: usize = 64;
 const LEVELS: usize = 9;
 
 pub fn check(linted: &Context) -> Vec<Diagnostic> {
+    let mut out = rules(linted);
+    out.extend(shares(linted));
+    out
+}
+
+/// `share C[i] probability p` on robots: p (over the robot's own estimate) must be a
+/// probability, for every condition, time and estimate level. Not clipped by intent.
+fn shares(linted: &Context) -> Vec<Diagnostic> {
+    let Some(x) = linted.experiment else {
+        return vec![];
+    };
+    let entries: Vec<&crate::ast::Share> = linted
+        .checked
+        .model
+        .behaviours
+        .iter()
+        .filter_map(|b| b.robot.as_ref())
+        .flat_map(|r| &r.share)
+        .collect();
+    let mut out: Vec<Diagnostic> = Vec::new();
+    let mut reported = std::collections::BTreeSet::new();
+    for c in &x.conditions {
+        let Some(p) = c.plan.program() else {
+            continue;
+        };
+        let times = sample_times(c.plan.horizon, p);
+        let levels = estimate_levels(p);
+        for (state, ex) in p.share.iter().enumerate() {
+            let Some(ex) = ex else { continue };
+            let reads_memory = ex.context_slots().iter().any(|&k| k >= MEMORY_SLOTS_FROM);
+            let name = &p.states[state];
+            let Some(entry) = entries.iter().find(|e| {
+                let family = &e.state.name.node;
+                name == family
+                    || name
+                        .strip_prefix(family.as_str())
+                        .is_some_and(|r| r.starts_with('['))
+            }) else {
+                continue;
+            };
+            if reads_memory || reported.contains(&entry.span) {
+                continue;
+            }
+            let found = times.iter().find_map(|&t| {
+                levels.iter().find_map(|&own| {
+                    let prob = ex.eval_f(&[own, own], t);
+                    (!(0.0..=1.0 + 1e-12).contains(&prob)).then_some((t, prob))
+                })
+            });
+            let Some((t, prob)) = found else { continue };
+            reported.insert(entry.span);
+            out.push(
+                Diagnostic::warning(
+                    "SW109",
+                    format!(
+                        "on robots, a robot in {name} shares its message with probability {} at t = {} s{}",
+                        num(prob),
+                        num(t),
+                        when(c)
+                    ),
+                )
+                .at(entry.probability.span, "probability outside [0, 1]")
+                .help("robots clamp it to [0, 1]; scale the share probability into [0, 1]"),
+            );
+        }
+    }
+    out
+}
+
+/// ` when a = 1, b = 2` for a swept condition, empty otherwise.
+fn when(c: &crate::experiment::Condition) -> String {
+    if c.swept.is_empty() {
+        return String::new();
+    }
+    let values: Vec<String> = c
+        .swept
+        .iter()
+        .map(|(n, v)| format!("{n} = {}", num(*v)))
+        .collect();
+    format!(" when {}", values.join(", "))
+}
+
+fn rules(linted: &Context) -> Vec<Diagnostic> {
     let Some(x) = linted.experiment else {
         return vec![];
     };
@@ -58,16 +142,7 @@ pub fn check(linted: &Context) -> Vec<Diagnostic> {
                 continue;
             };
             reported.insert(r.span);
-            let when = if c.swept.is_empty() {
-                String::new()
-            } else {
-                let values: Vec<String> = c
-                    .swept
-                    .iter()
-                    .map(|(n, v)| format!("{n} = {}", num(*v)))
-                    .collect();
-                format!(" when {}", values.join(", "))
-            };
+            let when = when(c);
             out.push(
                 Diagnostic::warning(
                     "SW109",
