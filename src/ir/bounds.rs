@@ -64,10 +64,15 @@ fn binary(op: BinaryOp, a: Interval, b: Interval) -> Interval {
         BinaryOp::Pow => ANY,
         _ if a.is_point() && b.is_point() => Interval::point(apply_binary(op, a.lo, b.lo)),
         BinaryOp::Lt if a.hi < b.lo => Interval::point(1.0),
-        BinaryOp::Lt | BinaryOp::Le if a.lo > b.hi => Interval::point(0.0),
+        // `t < c` over [c, end) is false throughout (the window just after a timed change
+        // at c): bounding it as maybe made thinning use the old value's rate, so a run
+        // took time proportional to a changed-away rate constant.
+        BinaryOp::Lt if a.lo >= b.hi => Interval::point(0.0),
+        BinaryOp::Le if a.lo > b.hi => Interval::point(0.0),
         BinaryOp::Le if a.hi <= b.lo => Interval::point(1.0),
         BinaryOp::Gt if a.lo > b.hi => Interval::point(1.0),
-        BinaryOp::Gt | BinaryOp::Ge if a.hi < b.lo => Interval::point(0.0),
+        BinaryOp::Gt if a.hi <= b.lo => Interval::point(0.0),
+        BinaryOp::Ge if a.hi < b.lo => Interval::point(0.0),
         BinaryOp::Ge if a.lo >= b.hi => Interval::point(1.0),
         _ => BOOL,
     }
@@ -106,6 +111,29 @@ mod tests {
                 )],
             )),
         )
+    }
+
+    /// After a timed change at c (a parameter lowered to `if t < c then old else new`),
+    /// the window [c, end] sees only the new value: a point, so no thinning at the old
+    /// rate (a change of 1e12 at t = 0 took days).
+    #[test]
+    fn a_changed_parameter_is_exact_from_the_change_on() {
+        let changed = |op| {
+            Ex::If(
+                Box::new(Ex::Bin(op, Box::new(Ex::Time), Box::new(Ex::Const(2.0)))),
+                Box::new(Ex::Const(1e12)),
+                Box::new(Ex::Const(1.0)),
+            )
+        };
+        assert_eq!(
+            bounds(&changed(BinaryOp::Lt), &[], 2.0, 3.0),
+            Interval::point(1.0)
+        );
+        assert_eq!(
+            bounds(&changed(BinaryOp::Gt), &[], 1.0, 2.0),
+            Interval::point(1.0)
+        );
+        assert_eq!(bounds(&changed(BinaryOp::Le), &[], 2.0, 3.0).hi, 1e12);
     }
 
     #[test]

@@ -763,25 +763,40 @@ impl Lowerer<'_> {
     /// engine takes as exact breakpoints.
     fn param_over_time(&mut self, i: usize) -> Option<Ex> {
         let v0 = self.param(i)?;
-        let name = &self.model.params[i].name.node;
-        let mut steps: Vec<(f64, f64)> = Vec::new();
-        let events = self.model.events.clone();
-        for ev in &events {
+        let name = self.model.params[i].name.node.clone();
+        let span = self.model.params[i].name.span;
+        let mut changes: Vec<(f64, &Expr)> = Vec::new();
+        let model = self.model;
+        for ev in &model.events {
             for (target, value) in &ev.assignments {
-                if target.name.node != *name || !target.indices.is_empty() {
+                if target.name.node != name || !target.indices.is_empty() {
                     continue;
                 }
-                let (t, v) = self.scoped(vec![], |lw| {
-                    let t = lw.constant(&ev.time, "the time of a timed change");
-                    (t, lw.constant(value, "the new value of a parameter"))
+                let t = self.scoped(vec![], |lw| {
+                    lw.constant(&ev.time, "the time of a timed change")
                 });
-                steps.push((t?, v?));
+                changes.push((t?, value));
             }
         }
-        if steps.is_empty() {
+        if changes.is_empty() {
             return Some(Ex::Const(v0));
         }
-        steps.sort_by(|a, b| a.0.total_cmp(&b.0));
+        changes.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // Each new value reads the parameter as it was just before (`k = k * 2` doubles
+        // it); a change that reads another changing parameter nests, and the depth limit
+        // stops a circle of them (`a = b`, `b = a`) with a diagnostic, not a stack overflow.
+        let mut steps: Vec<(f64, f64)> = Vec::new();
+        let mut before = v0;
+        for (t, value) in changes {
+            let local = vec![(name.clone(), Ex::Const(before))];
+            let v = self.nested(span, |lw| {
+                lw.scoped(local, |lw| {
+                    lw.constant(value, "the new value of a parameter")
+                })
+            })?;
+            steps.push((t, v));
+            before = v;
+        }
         let mut e = Ex::Const(steps.last().expect("not empty").1);
         for k in (0..steps.len()).rev() {
             let before = if k == 0 { v0 } else { steps[k - 1].1 };

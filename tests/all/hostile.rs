@@ -320,3 +320,30 @@ fn robots_without_motion_are_warned_about() {
         "{err}"
     );
 }
+
+/// A timed change may read the parameter it changes (`k = k * 2` doubles it; it recursed
+/// until the stack overflowed, found by the grammar-aware fuzzer); a circle of changes is
+/// a diagnostic.
+#[test]
+fn a_timed_change_reading_its_own_parameter_doubles_it() {
+    let text = "param k = 1\nspecies X = 0\nreaction r: 0 -> X rate k\nat 1 s: k = k * 2\n\
+        at 2 s: k = k * 2\nexperiment {\n  replicates 400\n  seed 5\n  stop when t >= 3 s\n}\n";
+    let (x, r) = runs(text);
+    assert_eq!(x.conditions.len(), 1);
+    // X(3 s) is Poisson with mean 1 + 2 + 4 = 7: 400 runs put the mean within 0.53 (4 sd).
+    let mean = r.runs[0]
+        .iter()
+        .map(|run| run.final_state[0] as f64)
+        .sum::<f64>()
+        / 400.0;
+    assert!((mean - 7.0).abs() < 0.53, "mean {mean}");
+    let circle = "param a = 1\nparam b = 1\nspecies X = 0\nreaction r: 0 -> X rate a + b\n\
+        at 1 s: a = b, b = a\nexperiment {\n  stop when t >= 3 s\n}\n";
+    let path = common::root().join("scenarios/circle.swarm");
+    let loaded = swarmlang::loader::load_source(&path, circle.to_string()).unwrap();
+    let errors = swarmlang::experiment::check_errors(&swarmlang::check::check(&loaded));
+    assert!(
+        !errors.is_empty() && errors.iter().all(|d| d.code == "SW014"),
+        "{errors:?}"
+    );
+}

@@ -513,3 +513,127 @@ fn propensities_past_the_largest_float_are_an_error() {
     };
     assert!(err.contains("propensit"), "{err}");
 }
+
+/// Grammar-aware generation: random reaction-network scenarios built from the grammar's
+/// pieces (parameters with extreme values, families, coefficients, rate laws, timed
+/// changes, sweeps, sampling), each checked, linted, prepared and, when it prepares, run
+/// under a small event cap. None may panic; every run ends in results or a run error.
+#[test]
+fn generated_scenarios_never_panic() {
+    let mut g = Gen(13);
+    let mut ran = 0;
+    for case in 0..200 {
+        let text = generate(&mut g);
+        if std::env::var_os("SWARM_FUZZ_TRACE").is_some() {
+            eprintln!("case {case}:\n{text}");
+        }
+        let shown = text.clone();
+        let result = catch_unwind(AssertUnwindSafe(|| run_generated(case, text)));
+        match result {
+            Ok(true) => ran += 1,
+            Ok(false) => {}
+            Err(_) => panic!("panic on generated scenario {case}:\n{shown}"),
+        }
+    }
+    assert!(ran > 30, "only {ran} generated scenarios ran");
+}
+
+const VALUES: &[&str] = &[
+    "0", "1", "0.5", "2", "-1", "1e308", "1e-300", "3 s", "1e16", "100", "n", "k * 2",
+];
+const RATES: &[&str] = &[
+    "k",
+    "1",
+    "0",
+    "k / 1 s",
+    "1e16",
+    "max(k, 0.1)",
+    "if t < 1 s then 1 else k",
+    "step(t - 1 s) * k",
+    "1 / k",
+    "k ^ 2",
+    "floor(k)",
+];
+
+fn pick<'a>(g: &mut Gen, xs: &[&'a str]) -> &'a str {
+    xs[g.below(xs.len())]
+}
+
+/// One scenario: 1-3 parameters, a species family and a scalar, 1-4 reactions, maybe a
+/// timed change, an experiment with a small event cap.
+fn generate(g: &mut Gen) -> String {
+    let mut out = format!(
+        "param k = {}\nparam n = {}\n",
+        pick(g, VALUES),
+        1 + g.below(4)
+    );
+    if g.below(2) == 0 {
+        out += &format!("param extra = {}\n", pick(g, VALUES));
+    }
+    out += &format!(
+        "species X = {}\nspecies C[i in 1..n] = {}\n",
+        g.below(20),
+        g.below(5)
+    );
+    for r in 0..1 + g.below(4) {
+        let (lhs, rhs) = match g.below(5) {
+            0 => ("0".to_string(), "X".to_string()),
+            1 => ("X".to_string(), "0".to_string()),
+            2 => (format!("{} X", 1 + g.below(3)), "C[1]".to_string()),
+            3 => ("X + C[1]".to_string(), format!("{} C[1]", 1 + g.below(3))),
+            _ => ("C[1]".to_string(), "X".to_string()),
+        };
+        let law = if g.below(4) == 0 {
+            "propensity"
+        } else {
+            "rate"
+        };
+        out += &format!("reaction r{r}: {lhs} -> {rhs} {law} {}\n", pick(g, RATES));
+    }
+    if g.below(3) == 0 {
+        out += &format!("at {} s: k = {}\n", g.below(3), pick(g, VALUES));
+    }
+    out += &format!(
+        "experiment {{\n  replicates {}\n  seed {}\n  stop when X >= {} or t >= {} s\n",
+        1 + g.below(3),
+        g.below(1000),
+        1 + g.below(50),
+        1 + g.below(5)
+    );
+    if g.below(2) == 0 {
+        out += &format!("  sweep k in [{}, {}]\n", pick(g, VALUES), pick(g, VALUES));
+    }
+    if g.below(2) == 0 {
+        out += &format!(
+            "  sample every {}\n",
+            pick(g, &["0.5 s", "1 s", "0.1 s", "1e-9 s"])
+        );
+    }
+    if g.below(2) == 0 {
+        out += "  observe x = X\n  observe ratio = X / sum(C)\n";
+    }
+    out + "  ssa { max_events = 20000 }\n}\n"
+}
+
+/// Check, lint, prepare and run one generated file; whether it ran.
+fn run_generated(case: usize, text: String) -> bool {
+    let path = common::root().join(format!("scenarios/generated_{case}.swarm"));
+    let Ok(loaded) = swarmlang::loader::load_source(&path, text) else {
+        return false;
+    };
+    let checked = swarmlang::check::check(&loaded);
+    let linted = swarmlang::lint::lint(&checked);
+    let _ = swarmlang::diagnostic::render(&loaded.sources, &linted, false);
+    if checked.has_errors() {
+        return false;
+    }
+    let Ok(x) = swarmlang::experiment::prepare(&checked.model, &Default::default()) else {
+        return false;
+    };
+    if let Ok(r) = swarmlang::experiment::run(&x, 1, false) {
+        let s = swarmlang::experiment::summary::summarise_all(&x, &r);
+        let _ = swarmlang::experiment::summary::render("generated", &x, &s);
+        let _ = swarmlang::experiment::summary::warnings(&x, &r);
+    }
+    true
+}
