@@ -522,7 +522,12 @@ fn propensities_past_the_largest_float_are_an_error() {
 fn generated_scenarios_never_panic() {
     let mut g = Gen(13);
     let mut ran = 0;
-    for case in 0..200 {
+    // CI runs 200; a long run: SWARM_FUZZ_CASES=100000 cargo test --test all generated.
+    let cases = std::env::var("SWARM_FUZZ_CASES")
+        .ok()
+        .and_then(|n| n.parse().ok())
+        .unwrap_or(200);
+    for case in 0..cases {
         let text = generate(&mut g);
         if std::env::var_os("SWARM_FUZZ_TRACE").is_some() {
             eprintln!("case {case}:\n{text}");
@@ -535,7 +540,10 @@ fn generated_scenarios_never_panic() {
             Err(_) => panic!("panic on generated scenario {case}:\n{shown}"),
         }
     }
-    assert!(ran > 30, "only {ran} generated scenarios ran");
+    assert!(
+        ran > cases / 10,
+        "only {ran} of {cases} generated scenarios ran"
+    );
 }
 
 const VALUES: &[&str] = &[

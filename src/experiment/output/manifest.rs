@@ -30,7 +30,7 @@ fn manifest(x: &Experiment, prov: &Provenance) -> String {
         "backend": x.settings.backend.name,
         "seed": x.settings.seed,
         "replicates": x.settings.replicates,
-        "rng": "Xoshiro256++ per replicate, seeded by SplitMix64(seed, hash of the condition's parameter values, replicate)",
+        "rng": "Xoshiro256++ per replicate, seeded by SplitMix64(seed, hash of the values of the parameters the condition reads or sweeps, replicate)",
         "units": "time in seconds, length in metres",
         "conditions": conditions,
         // The declared figures, which `swarm plot DIR` draws from this folder.
