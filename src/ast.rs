@@ -379,8 +379,8 @@ pub enum Placement {
     /// `place uniform in (x0, y0) to (x1, y1)`: uniform over a box of the arena (the disc
     /// centres), random headings.
     Within {
-        from: (Expr, Expr),
-        to: (Expr, Expr),
+        from: Box<(Expr, Expr)>,
+        to: Box<(Expr, Expr)>,
         span: Span,
     },
     /// `place rings [4, 8, ...] radius r`: concentric polygons around the arena centre,

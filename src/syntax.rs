@@ -922,7 +922,11 @@ impl Cx {
             let mut next = || self.expr(inner.next().unwrap());
             let from = (next(), next());
             let to = (next(), next());
-            Placement::Within { from, to, span }
+            Placement::Within {
+                from: Box::new(from),
+                to: Box::new(to),
+                span,
+            }
         } else {
             let margin = inner.next().map(|e| self.expr(e));
             Placement::Uniform { margin, span }

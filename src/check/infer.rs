@@ -349,7 +349,7 @@ impl<'a> Inferer<'a> {
                 self.constant(m, length, "the placement margin");
             }
             Some(Placement::Within { from, to, .. }) => {
-                for (x, y) in [from, to] {
+                for (x, y) in [&**from, &**to] {
                     self.constant(x, length, "a placement corner's x");
                     self.constant(y, length, "a placement corner's y");
                 }
