@@ -119,7 +119,7 @@ mod tests {
     }
 
     /// Without congestion R is linear in each source's robots, so every worker goes to
-    /// the source with the larger q beta / d^2 (MODELS_CH6 5.1): the best quality at equal
+    /// the source with the larger q beta / d^2 (docs/yield.md): the best quality at equal
     /// distance, the nearest at equal quality.
     #[test]
     fn without_congestion_all_workers_go_to_the_best_source() {

@@ -129,7 +129,7 @@ mod tests {
         }
     }
 
-    /// The low-density slope 60 beta v0 / (2 d) of MODELS_CH6 5.2's table (0.518 items per
+    /// The low-density slope 60 beta v0 / (2 d) of docs/yield.md (0.518 items per
     /// minute per robot for Table 6.1 row 1, source 1).
     #[test]
     fn the_low_density_slope_is_ideal_shuttling_times_beta() {

@@ -300,7 +300,7 @@ impl Field {
 mod tests {
     use super::*;
 
-    /// The thesis's field (eq 6.1, MODELS_CH6 section 1) with update period `dt`, on a 2 m
+    /// The thesis's field (eq 6.1) with update period `dt`, on a 2 m
     /// arena (300 x 300 cells).
     fn thesis(dt: f64, threshold: f64) -> Field {
         let spec = FieldSpec {
@@ -360,7 +360,7 @@ mod tests {
         }
     }
 
-    /// MODELS_CH6 section 8: an isolated 250 drop falls below 0.5 everywhere at 48.5 s
+    /// Derived from eq 6.1: an isolated 250 drop falls below 0.5 everywhere at 48.5 s
     /// (dt 0.5 s) and 50 s (dt 1 s).
     #[test]
     fn an_isolated_drop_vanishes_at_the_derived_times() {
@@ -501,7 +501,7 @@ mod tests {
         out
     }
 
-    /// MODELS_CH6 section 8 derives a median trail lifetime of 84.6 s with either period
+    /// A reference model of eq 6.1 derives a median trail lifetime of 84.6 s with either period
     /// from a NumPy model whose order of deposit and update it does not state; this
     /// kernel, depositing after the update of a step, gives 84.1 s (dt 0.5) and 84.0 s
     /// (dt 1): within 1 s, and the same for both periods as the derivation says.

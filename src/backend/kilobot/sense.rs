@@ -1,5 +1,5 @@
-//! The ARK's virtual sensors of thesis ch. 6 (MODELS_CH6 section 2.2), computed from a
-//! robot's tracked pose: its origin (the axle midpoint, 9.2 mm behind the disc centre, as
+//! The ARK's virtual sensors of thesis ch. 6 (as its simulated ARK computes them), computed
+//! from a robot's tracked pose: its origin (the axle midpoint, 9.2 mm behind the disc centre, as
 //! the thesis's simulated ARK uses) and heading.
 //!
 //! - **Sector sensors** over a grid (a field, the wall raster): the square window of cells

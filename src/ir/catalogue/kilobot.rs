@@ -75,8 +75,8 @@ pub const INPUTS: &[Input] = &[
         what: "the time since the robot entered its current state (control-step resolution, 0.1 s)",
     },
     // From here on (`ARK_INPUTS_FROM`): the ARK's virtual sensors as a robot reads them
-    // (thesis ch. 6, MODELS_CH6 section 2.2), rewritten every ARK cycle (`ark_period`)
-    // from the tracked pose by `backend::kilobot::sense::sense`, in this order (positions
+    // (thesis ch. 6, as its simulated ARK computes them), rewritten every ARK cycle
+    // (`ark_period`) from the tracked pose by `backend::kilobot::sense::sense`, in this order (positions
     // in `input`). Angles are in the robot's frame, counter-clockwise; sector bits are
     // bit 0 = [-90, -45) degrees (right) .. bit 3 = [45, 90) (left), so a mask is 0..15.
     Input {
