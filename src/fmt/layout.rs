@@ -2,12 +2,22 @@
 //! separated in the source), entry starts, `{ ... }` blocks and lists, and the preferred
 //! wrap points.
 //!
-//! Wrapping a line wider than [`super::WIDTH`]: first at the construct's preferred points
-//! ([`WRAP_BEFORE`]: a reaction before its rate law; a transition before its rate law, then
-//! before its trigger, as far as needed for its first line to fit); then any line still too
-//! wide breaks before a binary operator or after a comma, choosing, among the points where
-//! the line would fit, the one nested in the fewest brackets (the last of those). Continuation
-//! lines are indented four spaces more than the entry.
+//! Wrapping a line wider than [`super::WIDTH`] (a comment after its code is not counted: it
+//! may run past the width, it never causes a break):
+//! 1. first at the construct's preferred points ([`WRAP_BEFORE`]: a reaction before its rate
+//!    law; a transition before its rate law, then before its trigger, as far as needed for
+//!    its first line to fit);
+//! 2. then, outermost first, at the points where a line may break: before a binary
+//!    operator, a keyword or `->`, after a comma or after the `=` of a definition
+//!    ([`BREAK_AFTER_EQUALS`]). Only the points nested in the fewest brackets (`( )`, `[ ]`,
+//!    an inline `{ }`) are tried: never a break inside brackets while one outside them
+//!    exists. Among those where the line fits, the one shallowest in the parse tree wins
+//!    (the last of those): after a definition's `=`, then before `else`/`then`, then before
+//!    the operator of lowest precedence (`or`, `and`, comparisons, `+ -`, `* /`); where
+//!    none fits, the first. A piece between two such breaks that is still too wide is
+//!    wrapped the same way by the points inside it.
+//!
+//! Continuation lines are indented four spaces more than the entry.
 
 use crate::syntax::cst::{Child, Node, Token, TokenKind, grammar};
 
@@ -15,6 +25,11 @@ use crate::syntax::cst::{Child, Node, Token, TokenKind, grammar};
 pub const WRAP_BEFORE: &[(&str, &[&str])] = &[
     ("reaction", &["rate_law"]),
     ("transition", &["trigger", "rate_law"]),
+];
+
+/// The definitions after whose `=` a line may break (`fn f(x) =`, then the body).
+pub const BREAK_AFTER_EQUALS: &[&str] = &[
+    "param", "let_def", "fn_def", "species", "observe", "r_memory",
 ];
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]

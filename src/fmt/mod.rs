@@ -13,8 +13,9 @@
 //!   `[ ]`, before `,` and `:`, after a unary minus and between a name and its `(` or `[`;
 //! - blank lines between entries are kept (at most one); comments stay where they are, a
 //!   comment after code is separated from it by two spaces (nothing is aligned);
-//! - a line wider than [`WIDTH`] columns is wrapped, continuation lines indented four spaces
-//!   more (the rule is documented in `fmt/layout.rs` and the README).
+//! - a line wider than [`WIDTH`] columns is wrapped outermost first (never inside brackets
+//!   while a break outside them exists), continuation lines indented four spaces more (the
+//!   rule is documented in `fmt/layout.rs` and the README).
 //!
 //! A construct the rules above do not name (one added to the grammar later) is formatted by
 //! the same generic rules. Front end: may import the foundation and `syntax`.
@@ -134,21 +135,52 @@ mod tests {
     }
 
     #[test]
-    fn long_expressions_break_at_the_shallowest_operator() {
+    fn long_expressions_break_after_the_definition_then_at_the_shallowest_operator() {
         let text = format!("let a = {}\n", ["(long_name_x + 1)"; 12].join(" * "));
         let out = fmt(&text);
-        assert!(
-            out.lines().count() > 1 && out.lines().all(|l| l.len() <= WIDTH),
-            "{out}"
+        let lines: Vec<&str> = out.lines().collect();
+        assert!(lines.iter().all(|l| l.len() <= WIDTH), "{out}");
+        assert_eq!(lines[0], "let a =", "{out}");
+        assert!(lines[1].starts_with("    (long_name_x + 1) *"), "{out}");
+        assert!(lines[2].starts_with("    * (long_name_x"), "{out}");
+        assert_eq!(fmt(&out), out);
+    }
+
+    #[test]
+    fn a_body_too_long_after_its_definition_breaks_before_else() {
+        let text = "fn h(i) = if schedule == 0 then r * k else if schedule == 1 then H_max * ramp(t / tau[i]) else H_max * step(t - tau[i])\n";
+        assert_eq!(
+            fmt(text),
+            "fn h(i) =\n    if schedule == 0 then r * k\n    else if schedule == 1 then H_max * ramp(t / tau[i]) else H_max * step(t - tau[i])\n"
         );
-        assert!(
-            out.lines()
-                .nth(1)
-                .unwrap()
-                .starts_with("    * (long_name_x"),
-            "{out}"
+    }
+
+    #[test]
+    fn no_break_inside_brackets_while_one_outside_them_exists() {
+        let text = "world {\n  site o[i in 1..4] at (if i == 1 or i == 3 then 25 cm else 75 cm, if i <= 2 then 25 cm else 75 cm) radius 20 cm quality v[i, i]\n}\n";
+        let out = fmt(text);
+        assert_eq!(
+            out,
+            "world {\n  site o[i in 1..4]\n      at (if i == 1 or i == 3 then 25 cm else 75 cm, if i <= 2 then 25 cm else 75 cm) radius 20 cm\n      quality v[i, i]\n}\n"
         );
         assert_eq!(fmt(&out), out);
+    }
+
+    #[test]
+    fn inside_brackets_the_outermost_points_come_first() {
+        // The call is the only thing after the `=`: its commas, not the sums inside its
+        // arguments' own parentheses, break it.
+        let arg = "(long_argument_name + other_long_name)";
+        let text = format!("let a = f({arg}, {arg}, {arg})\n");
+        let out = fmt(&text);
+        assert_eq!(out, format!("let a =\n    f({arg}, {arg},\n    {arg})\n"));
+    }
+
+    #[test]
+    fn a_comment_after_the_code_never_breaks_it() {
+        let comment = format!("# {}", "why ".repeat(25));
+        let text = format!("param t_max = 100 s  {comment}\n");
+        assert_eq!(fmt(&text), text);
     }
 
     #[test]

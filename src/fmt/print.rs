@@ -2,7 +2,7 @@
 //! wrapping rule is described in [`super::layout`]).
 
 use super::WIDTH;
-use super::layout::{Class, El, Mode, Tok};
+use super::layout::{BREAK_AFTER_EQUALS, Class, El, Mode, Tok};
 
 const INDENT: usize = 2;
 const CONTINUATION: usize = 4;
@@ -224,17 +224,28 @@ fn render(pieces: &[Piece]) -> String {
 /// Break a line's pieces into lines of at most [`WIDTH`] columns where it can (see
 /// [`super::layout`] for the rule); returns (indentation, text) per line.
 fn wrap(pieces: &[Piece], indent: usize, continuation: usize) -> Vec<(usize, String)> {
-    if indent + width(pieces) <= WIDTH {
+    // A comment after the code does not count: it may overflow, it never causes a break.
+    let (code, comment) = match pieces.split_last() {
+        Some((last, code)) if last.tok.class == Class::Comment && !code.is_empty() => {
+            (code, Some(last))
+        }
+        _ => (pieces, None),
+    };
+    if indent + width(code) <= WIDTH {
         return vec![(indent, render(pieces))];
     }
-    let mut starts = preferred_breaks(pieces, indent);
+    let mut starts = preferred_breaks(code, indent);
     starts.insert(0, 0);
-    starts.push(pieces.len());
+    starts.push(code.len());
     let mut lines = vec![];
     for w in starts.windows(2) {
         let first = lines.is_empty();
         let line_indent = if first { indent } else { continuation };
-        fill(&pieces[w[0]..w[1]], line_indent, continuation, &mut lines);
+        fill(&code[w[0]..w[1]], line_indent, continuation, &mut lines);
+    }
+    if let (Some(c), Some((_, last))) = (comment, lines.last_mut()) {
+        last.push_str(separator(&code[code.len() - 1].tok, &c.tok));
+        last.push_str(&c.tok.text);
     }
     lines
 }
@@ -261,24 +272,75 @@ fn preferred_breaks(pieces: &[Piece], indent: usize) -> Vec<usize> {
     chosen
 }
 
-/// Greedy filling of one segment: break at the shallowest point where the line fits.
+/// Fill one segment, outermost first: the break points nested in the fewest brackets are
+/// the only ones tried (among those where the line fits, the shallowest in the tree, the
+/// last of those; where none fits, the first); a piece between two of them that is still too
+/// wide is filled the same way with the points inside it.
 fn fill(pieces: &[Piece], indent: usize, continuation: usize, lines: &mut Vec<(usize, String)>) {
+    let outer = outer_points(pieces);
     let mut start = 0;
     let mut line_indent = indent;
     while line_indent + width(&pieces[start..]) > WIDTH {
-        let Some(at) = fill_break(&pieces[start..], line_indent) else {
+        let Some(at) = fill_break(&pieces[start..], &outer, start, line_indent) else {
             break;
         };
-        lines.push((line_indent, render(&pieces[start..start + at])));
+        fill_inner(&pieces[start..start + at], line_indent, continuation, lines);
         start += at;
         line_indent = continuation;
     }
-    lines.push((line_indent, render(&pieces[start..])));
+    fill_inner(&pieces[start..], line_indent, continuation, lines);
 }
 
-fn fill_break(pieces: &[Piece], indent: usize) -> Option<usize> {
-    let points: Vec<usize> = (1..pieces.len())
-        .filter(|&k| can_break_before(pieces, k))
+/// A piece of a segment between two outer points: one line if it fits or has no break point
+/// of its own, else filled by its own outermost points.
+fn fill_inner(
+    pieces: &[Piece],
+    indent: usize,
+    continuation: usize,
+    lines: &mut Vec<(usize, String)>,
+) {
+    if indent + width(pieces) <= WIDTH || outer_points(pieces).is_empty() {
+        lines.push((indent, render(pieces)));
+    } else {
+        fill(pieces, indent, continuation, lines);
+    }
+}
+
+/// The break points nested in the fewest brackets (`( )`, `[ ]`, an inline `{ }`).
+fn outer_points(pieces: &[Piece]) -> Vec<usize> {
+    let mut depth = 0i64;
+    let mut points: Vec<(i64, usize)> = vec![];
+    for k in 0..pieces.len() {
+        if k > 0 && can_break_before(pieces, k) {
+            points.push((depth, k));
+        }
+        depth += bracket(&pieces[k].tok);
+    }
+    let Some(outer) = points.iter().map(|(d, _)| *d).min() else {
+        return vec![];
+    };
+    points
+        .into_iter()
+        .filter(|(d, _)| *d == outer)
+        .map(|(_, k)| k)
+        .collect()
+}
+
+fn bracket(t: &Tok) -> i64 {
+    match (t.class, t.text.as_str()) {
+        (Class::Open, _) | (Class::Punct, "{") => 1,
+        (Class::Close, _) | (Class::Punct, "}") => -1,
+        _ => 0,
+    }
+}
+
+/// Where to break the rest of a segment that starts at piece `offset`: one of its outer
+/// points (given as indices into the whole segment).
+fn fill_break(pieces: &[Piece], outer: &[usize], offset: usize, indent: usize) -> Option<usize> {
+    let points: Vec<usize> = outer
+        .iter()
+        .filter(|&&k| k > offset && k < offset + pieces.len())
+        .map(|&k| k - offset)
         .collect();
     let fitting = points
         .iter()
@@ -300,12 +362,19 @@ fn can_break_before(pieces: &[Piece], k: usize) -> bool {
         || keyword
         || t.text == "->"
         || pieces[k - 1].tok.class == Class::Comma
+        || after_definition(&pieces[k - 1].tok)
         || pieces[k].wrap.is_some()
 }
 
-/// How deep in the parse tree a break before piece `k` cuts (after a comma: at the comma).
+/// The `=` of a definition (`fn f(x) = ...`, `let`, `param`, ...): a break may follow it.
+fn after_definition(t: &Tok) -> bool {
+    t.text == "=" && BREAK_AFTER_EQUALS.contains(&t.rule.as_str())
+}
+
+/// How deep in the parse tree a break before piece `k` cuts (after a comma or a
+/// definition's `=`: at that token).
 fn break_level(pieces: &[Piece], k: usize) -> usize {
-    if pieces[k - 1].tok.class == Class::Comma {
+    if pieces[k - 1].tok.class == Class::Comma || after_definition(&pieces[k - 1].tok) {
         pieces[k - 1].tok.level
     } else {
         pieces[k].tok.level

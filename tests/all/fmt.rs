@@ -88,6 +88,18 @@ fn shipped_scenarios_and_stdlib_are_formatted() {
 }
 
 #[test]
+fn a_long_fn_definition_wraps_outside_its_parameter_list() {
+    let text = "fn pick(m, d, l) = if is_top(m, 3, d, l) then 3 else if is_top(m, 2, d, l) then 2 else low(m, d, l, 0)\nfn dodge(m) = 1 deg * (if m == 2 or m == 3 then 45 else if m == 4 or m == 12 then -45 else wide(m, 0))\n";
+    let out = swarmlang::fmt::format(text).unwrap();
+    assert_eq!(
+        out,
+        "fn pick(m, d, l) =\n    if is_top(m, 3, d, l) then 3 else if is_top(m, 2, d, l) then 2 else low(m, d, l, 0)\n\
+         fn dodge(m) =\n    1 deg * (if m == 2 or m == 3 then 45 else if m == 4 or m == 12 then -45 else wide(m, 0))\n"
+    );
+    assert_eq!(swarmlang::fmt::format(&out).unwrap(), out);
+}
+
+#[test]
 fn mutated_files_are_formatted_or_refused_never_mangled() {
     let mut g = crate::robustness::Gen(18);
     for path in crate::robustness::corpus() {
