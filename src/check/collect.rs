@@ -194,7 +194,11 @@ fn merge_world(x: &mut ast::World, w: &ast::World) {
     before(&mut x.deposits, &w.deposits);
     before(&mut x.boxes, &w.boxes);
     for block in &w.settings {
-        match x.settings.iter_mut().find(|b| b.name.node == block.name.node) {
+        match x
+            .settings
+            .iter_mut()
+            .find(|b| b.name.node == block.name.node)
+        {
             Some(own) => {
                 let set: Vec<String> = own.entries.iter().map(|a| a.name.node.clone()).collect();
                 let inherited = block.entries.iter().filter(|a| !set.contains(&a.name.node));

@@ -118,14 +118,18 @@ fn test(condition: usize, e: &Expectation, runs: &[RunResult], times_from: f64) 
 /// value there and are left out).
 /// Each run's value of the quantity (a run stopped before a sampling time has none).
 fn values(q: &Quantity, runs: &[RunResult], times_from: f64) -> Vec<f64> {
-    runs.iter().filter_map(|r| value(q, r, times_from)).collect()
+    runs.iter()
+        .filter_map(|r| value(q, r, times_from))
+        .collect()
 }
 
 fn value(q: &Quantity, r: &RunResult, times_from: f64) -> Option<f64> {
     match q {
         Quantity::DecisionTime => Some(r.stop_time - times_from),
         Quantity::Final(k) => Some(r.final_values[*k]),
-        Quantity::Sampled { observable, sample } => r.samples.get(*sample).map(|(_, v)| v[*observable]),
+        Quantity::Sampled { observable, sample } => {
+            r.samples.get(*sample).map(|(_, v)| v[*observable])
+        }
         Quantity::Difference(a, b) => Some(value(a, r, times_from)? - value(b, r, times_from)?),
         Quantity::Share(_) => unreachable!("shares count outcomes"),
     }

@@ -32,7 +32,11 @@ fn a_library_world_merges_into_the_importing_experiment() {
         .iter()
         .find(|b| b.name.node == "kilobot")
         .unwrap();
-    let keys: Vec<&str> = kilobot.entries.iter().map(|a| a.name.node.as_str()).collect();
+    let keys: Vec<&str> = kilobot
+        .entries
+        .iter()
+        .map(|a| a.name.node.as_str())
+        .collect();
     assert_eq!(
         keys,
         ["ark_period", "wall_cells", "wall_inflation", "collisions"]

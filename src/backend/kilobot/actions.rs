@@ -119,8 +119,13 @@ impl Robot {
             }
             Action::LedOf(channels) => {
                 let (c, len) = self.context();
-                let channel = |e: &crate::ir::Ex| e.eval_f(&c[..len], ctx.t).round().clamp(0.0, 3.0) as u8;
-                self.led_override = Some([channel(&channels[0]), channel(&channels[1]), channel(&channels[2])]);
+                let channel =
+                    |e: &crate::ir::Ex| e.eval_f(&c[..len], ctx.t).round().clamp(0.0, 3.0) as u8;
+                self.led_override = Some([
+                    channel(&channels[0]),
+                    channel(&channels[1]),
+                    channel(&channels[2]),
+                ]);
                 self.running = next(run);
             }
             Action::Set(k, value) => {

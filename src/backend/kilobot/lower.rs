@@ -130,12 +130,9 @@ pub fn build(lw: &mut Lowerer, plan: &Plan) -> Option<Setup> {
         // Random sequential packing of discs jams near 55 % of the area: ask for less.
         let needed = robots as f64 * std::f64::consts::PI * PACKING_RADIUS.powi(2);
         if usable <= 0.0 || needed > 0.4 * usable {
-            let d = Diagnostic::error(
-                "SW017",
-                format!("{robots} robots do not fit in {place}"),
-            )
-            .at(exp_span, "too crowded to place")
-            .help("use fewer robots, a larger arena or a smaller margin");
+            let d = Diagnostic::error("SW017", format!("{robots} robots do not fit in {place}"))
+                .at(exp_span, "too crowded to place")
+                .help("use fewer robots, a larger arena or a smaller margin");
             lw.error(d);
             return None;
         }
@@ -287,8 +284,14 @@ fn placement(lw: &mut Lowerer) -> Option<Placement> {
         }),
         Some(AstPlacement::Within { from, to, span }) => {
             let mut corner = |e: &ast::Expr, what| lw.constant(e, what);
-            let (x0, y0) = (corner(&from.0, "a placement corner's x")?, corner(&from.1, "a placement corner's y")?);
-            let (x1, y1) = (corner(&to.0, "a placement corner's x")?, corner(&to.1, "a placement corner's y")?);
+            let (x0, y0) = (
+                corner(&from.0, "a placement corner's x")?,
+                corner(&from.1, "a placement corner's y")?,
+            );
+            let (x1, y1) = (
+                corner(&to.0, "a placement corner's x")?,
+                corner(&to.1, "a placement corner's y")?,
+            );
             if x1 <= x0 || y1 <= y0 {
                 lw.error(
                     Diagnostic::error(
@@ -300,7 +303,10 @@ fn placement(lw: &mut Lowerer) -> Option<Placement> {
                 );
                 return None;
             }
-            Some(Placement::Within { x: (x0, x1), y: (y0, y1) })
+            Some(Placement::Within {
+                x: (x0, x1),
+                y: (y0, y1),
+            })
         }
         Some(AstPlacement::Rings { counts, radius, .. }) => {
             let r0 = positive(lw, &radius, "the inner ring radius")?;

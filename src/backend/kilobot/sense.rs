@@ -318,7 +318,11 @@ mod tests {
     fn the_fast_sector_test_agrees_with_the_angle() {
         let mut rng = crate::rng::Stream::new(3, 0, 0);
         for k in 0..200_000 {
-            let heading = if k % 4 == 0 { (k % 16) as f64 * std::f64::consts::FRAC_PI_4 } else { rng.uniform() * 7.0 - 0.5 };
+            let heading = if k % 4 == 0 {
+                (k % 16) as f64 * std::f64::consts::FRAC_PI_4
+            } else {
+                rng.uniform() * 7.0 - 0.5
+            };
             let p = pose(0.3 + rng.uniform() * 0.01, 0.4, heading.to_degrees());
             let (dx, dy) = if k % 3 == 0 {
                 let n = |r: &mut crate::rng::Stream| (r.uniform() * 9.0).floor() - 4.0;

@@ -3,11 +3,11 @@
 //! target's unit, `at T` is a time on the sampling grid the experiment declares, and
 //! `when` is a truth value of the parameters.
 
-use crate::ir::catalogue::kilobot::item_record;
 use super::{Inferer, Want};
 use crate::ast::{Claim, ExpectStat, Expectation};
 use crate::check::model::Symbol;
 use crate::diagnostic::{Diagnostic, suggest};
+use crate::ir::catalogue::kilobot::item_record;
 use crate::ir::expect::DECISION_TIME;
 use crate::units::Dim;
 
@@ -39,7 +39,12 @@ impl Inferer<'_> {
     }
 
     /// `mean(a - b)`: b is checked as a target of its own and must have a's unit.
-    fn difference(&mut self, e: &Expectation, minus: &Expectation, dim: Option<Dim>) -> Option<Dim> {
+    fn difference(
+        &mut self,
+        e: &Expectation,
+        minus: &Expectation,
+        dim: Option<Dim>,
+    ) -> Option<Dim> {
         if e.stat == ExpectStat::Share {
             let d = Diagnostic::error("SW009", "a share of an outcome has no difference")
                 .at(minus.target.span, "subtracted from a share")
