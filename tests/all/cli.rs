@@ -1,21 +1,6 @@
 //! The `swarm` binary as users run it: exit codes, messages, output files.
 
-use crate::common;
-
-use std::process::Command;
-
-fn swarm(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_swarm"))
-        .args(args)
-        .current_dir(common::root())
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
+use crate::common::{self, swarm};
 
 #[test]
 fn check_exits_zero_on_a_clean_file_and_one_on_errors() {

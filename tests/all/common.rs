@@ -68,3 +68,60 @@ pub fn prepare_text(name: &str, text: &str) -> Experiment {
     assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
     experiment::prepare(&checked.model, &Overrides::default()).unwrap_or_else(|e| panic!("{e:?}"))
 }
+
+/// Run the `swarm` binary in the repository's root: (exit code, -1 if a signal ended it;
+/// stdout; stderr).
+pub fn swarm<I, S>(args: I) -> (i32, String, String)
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<std::ffi::OsStr>,
+{
+    swarm_in(&root(), args)
+}
+
+/// [`swarm`] in `dir`.
+pub fn swarm_in<I, S>(dir: &Path, args: I) -> (i32, String, String)
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<std::ffi::OsStr>,
+{
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_swarm"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    outcome(out)
+}
+
+/// [`swarm`] with `stdin` written to its standard input.
+pub fn swarm_stdin<I, S>(args: I, stdin: &str) -> (i32, String, String)
+where
+    I: IntoIterator<Item = S>,
+    S: AsRef<std::ffi::OsStr>,
+{
+    use std::io::Write;
+    use std::process::Stdio;
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_swarm"))
+        .args(args)
+        .current_dir(root())
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(stdin.as_bytes())
+        .unwrap();
+    outcome(child.wait_with_output().unwrap())
+}
+
+fn outcome(out: std::process::Output) -> (i32, String, String) {
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}

@@ -3,7 +3,6 @@
 //! `swarm test` exits as documented.
 
 use crate::common;
-use std::process::Command;
 use swarmlang::experiment::expect::{Verdict, decide};
 use swarmlang::experiment::{self, Overrides};
 
@@ -82,17 +81,10 @@ fn swarm_test(text: &str, args: &[&str]) -> (i32, String) {
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join(format!("t{}.swarm", text.len()));
     std::fs::write(&file, text).unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_swarm"))
-        .arg("test")
-        .arg(&file)
-        .args(args)
-        .output()
-        .unwrap();
+    let (code, out, _) =
+        crate::common::swarm([&["test", file.to_str().unwrap()][..], args].concat());
     let _ = std::fs::remove_file(&file);
-    (
-        out.status.code().unwrap(),
-        String::from_utf8_lossy(&out.stdout).to_string(),
-    )
+    (code, out)
 }
 
 #[test]

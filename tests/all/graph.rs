@@ -6,17 +6,8 @@ use std::io::Write;
 use std::process::{Command, Stdio};
 
 fn graph(file: &str, args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_swarm"))
-        .arg("graph")
-        .arg(common::root().join(file))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.success(),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
+    let (code, out, err) = common::swarm([&["graph", file][..], args].concat());
+    (code == 0, out, err)
 }
 
 fn snapshot(name: &str, text: &str) {
@@ -106,13 +97,8 @@ fn a_file_without_behaviour_or_reaction_says_so() {
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("params.swarm");
     std::fs::write(&file, "param n = 3\n").unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_swarm"))
-        .args(["graph"])
-        .arg(&file)
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1));
+    let (code, _, err) = common::swarm(["graph", file.to_str().unwrap()]);
+    assert_eq!(code, 1);
     assert!(
         err.contains("SW022") && err.contains("no behaviour, motion or reaction"),
         "{err}"

@@ -87,25 +87,17 @@ fn csv_fields(line: &str) -> usize {
 #[test]
 fn csv_files_stay_tidy_when_a_sweep_changes_a_family_size() {
     let dir = std::env::temp_dir().join(format!("swarm-tidy-{}", std::process::id()));
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_swarm"))
-        .args([
-            "run",
-            "scenarios/ch4/fig4_7.swarm",
-            "--replicates",
-            "2",
-            "--set",
-            "strategy=3",
-        ])
-        .arg("--out")
-        .arg(&dir)
-        .current_dir(common::root())
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let (code, _, err) = common::swarm([
+        "run",
+        "scenarios/ch4/fig4_7.swarm",
+        "--replicates",
+        "2",
+        "--set",
+        "strategy=3",
+        "--out",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
     let text = std::fs::read_to_string(dir.join("replicates.csv")).unwrap();
     let mut lines = text.lines();
     let header = lines.next().unwrap();

@@ -3,21 +3,8 @@
 //! snapshot of one small figure, the default figures without declarations, and missing
 //! files reported with the entry that writes them.
 
-use crate::common;
+use crate::common::{self, swarm};
 use std::path::{Path, PathBuf};
-use std::process::Command;
-
-fn swarm(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_swarm"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.success(),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
 
 /// A fresh directory under the system's temporary folder (removed first if it is there).
 fn temp(name: &str) -> PathBuf {
@@ -29,14 +16,14 @@ fn temp(name: &str) -> PathBuf {
 /// `tests/plots/small.swarm` run with `--plot` into `out`.
 fn small_run(out: &Path) {
     let file = common::root().join("tests/plots/small.swarm");
-    let (ok, stdout, err) = swarm(&[
+    let (code, stdout, err) = swarm(&[
         "run",
         file.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
         "--plot",
     ]);
-    assert!(ok, "{err}");
+    assert_eq!(code, 0, "{err}");
     assert!(stdout.contains("wrote 3 figures"), "{stdout}");
 }
 
@@ -134,8 +121,8 @@ fn missing_files_name_the_entry_that_writes_them() {
     let out = temp("missing");
     small_run(&out);
     std::fs::remove_file(out.join("series.csv")).unwrap();
-    let (ok, _, err) = swarm(&["plot", out.to_str().unwrap()]);
-    assert!(!ok);
+    let (code, _, err) = swarm(&["plot", out.to_str().unwrap()]);
+    assert_ne!(code, 0);
     assert!(
         err.contains("SW022") && err.contains("has no `series.csv`"),
         "{err}"
@@ -180,8 +167,8 @@ fn without_declarations_the_default_figures_are_drawn() {
         out.to_str().unwrap(),
         "--plot",
     ];
-    let (ok, _, err) = swarm(&args);
-    assert!(ok, "{err}");
+    let (code, _, err) = swarm(&args);
+    assert_eq!(code, 0, "{err}");
     let mut names: Vec<String> = std::fs::read_dir(out.join("plots"))
         .unwrap()
         .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -196,9 +183,9 @@ fn without_declarations_the_default_figures_are_drawn() {
             "share_short_over_k_by_m.svg"
         ]
     );
-    let (ok, _, err) = swarm(&[&args[..], &["--force"]].concat());
+    let (code, _, err) = swarm(&[&args[..], &["--force"]].concat());
     assert!(
-        ok,
+        code == 0,
         "a rerun with --force replaces an output folder with its figures: {err}"
     );
     std::fs::remove_dir_all(&dir).unwrap();
@@ -218,8 +205,8 @@ fn default_figures_show_each_sources_collection_rate_with_a_band() {
         "--out",
         out.to_str().unwrap(),
     ];
-    let (ok, _, err) = swarm(&[&args[..], &["--plot"]].concat());
-    assert!(ok, "{err}");
+    let (code, _, err) = swarm(&[&args[..], &["--plot"]].concat());
+    assert_eq!(code, 0, "{err}");
     let svg = std::fs::read_to_string(out.join("plots/collection_rate_over_t_with_band.svg"))
         .expect("the rate figure is written");
     let doc = roxmltree::Document::parse(&svg).unwrap();
@@ -312,14 +299,14 @@ fn item_series_can_be_declared_where_the_scenario_has_items() {
         true,
     );
     let out = dir.join("out");
-    let (ok, _, err) = swarm(&[
+    let (code, _, err) = swarm(&[
         "run",
         good.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
         "--plot",
     ]);
-    assert!(ok, "{err}");
+    assert_eq!(code, 0, "{err}");
     let svg =
         std::fs::read_to_string(out.join("plots/collection_rate_i_over_t_with_band.svg")).unwrap();
     let words = texts(&roxmltree::Document::parse(&svg).unwrap());
@@ -337,15 +324,15 @@ fn item_series_can_be_declared_where_the_scenario_has_items() {
         "{words:?}"
     );
     let misspelt = with("  plot collection_rates over t", true);
-    let (ok, _, err) = swarm(&["check", misspelt.to_str().unwrap()]);
+    let (code, _, err) = swarm(&["check", misspelt.to_str().unwrap()]);
     assert!(
-        !ok && err.contains("did you mean `collection_rate`?"),
+        code != 0 && err.contains("did you mean `collection_rate`?"),
         "{err}"
     );
     let without = with("  plot collection_rate[j] over t", false);
-    let (ok, _, err) = swarm(&["check", without.to_str().unwrap()]);
+    let (code, _, err) = swarm(&["check", without.to_str().unwrap()]);
     assert!(
-        !ok && err.contains("`collection_rate` is not recorded by the run"),
+        code != 0 && err.contains("`collection_rate` is not recorded by the run"),
         "{err}"
     );
     std::fs::remove_dir_all(&dir).unwrap();

@@ -5,23 +5,12 @@
 //! moving the discs away from where they were. Also: the page needs no network, and a
 //! folder without tracks says which entry writes them.
 
-use crate::{common, tools};
+use crate::common::{self, swarm};
+use crate::tools;
 use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use swarmlang::replay::{CANVAS, PAD, STATE_COLOURS};
-
-fn swarm(args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_swarm"))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.success(),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
-}
 
 fn temp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("swarm-replay-{}-{name}", std::process::id()));
@@ -40,16 +29,16 @@ fn tracked_run(file: &str, extra: &[&str], out: &Path, says: &str) -> PathBuf {
         out.to_str().unwrap(),
     ];
     args.extend_from_slice(extra);
-    let (ok, _, err) = swarm(&args);
-    assert!(ok, "{err}");
+    let (code, _, err) = swarm(&args);
+    assert_eq!(code, 0, "{err}");
     let page = out.join("replay.html");
-    let (ok, stdout, err) = swarm(&[
+    let (code, stdout, err) = swarm(&[
         "replay",
         out.to_str().unwrap(),
         "-o",
         page.to_str().unwrap(),
     ]);
-    assert!(ok, "{err}");
+    assert_eq!(code, 0, "{err}");
     assert!(stdout.contains(says), "{stdout}");
     page
 }
@@ -274,20 +263,20 @@ fn robots_follow_positions_csv(chromium: &str, out: &Path, page: &Path) {
 fn a_folder_without_tracks_names_the_entry_that_writes_them() {
     let out = temp("untracked");
     let file = common::root().join("tests/plots/small.swarm");
-    let (ok, _, err) = swarm(&[
+    let (code, _, err) = swarm(&[
         "run",
         file.to_str().unwrap(),
         "--out",
         out.to_str().unwrap(),
     ]);
-    assert!(ok, "{err}");
-    let (ok, _, err) = swarm(&[
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = swarm(&[
         "replay",
         out.to_str().unwrap(),
         "-o",
         out.join("r.html").to_str().unwrap(),
     ]);
-    assert!(!ok);
+    assert_ne!(code, 0);
     assert!(
         err.contains("SW022") && err.contains("has no `world.json`") && err.contains("track every"),
         "{err}"

@@ -216,13 +216,9 @@ fn lint_goes_on_to_the_next_file() {
     let far = dir.join("far.swarm");
     std::fs::write(&far, format!("param a = {}zz\n", " ".repeat(70_000))).unwrap();
     let ok = common::root().join("scenarios/ch3/fig3_7b.swarm");
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_swarm"))
-        .arg("lint")
-        .args([&far, &ok, &far])
-        .output()
-        .unwrap();
-    let stdout = String::from_utf8_lossy(&out.stdout);
-    assert_eq!(out.status.code(), Some(1), "{stdout}");
+    let (far, ok) = (far.to_str().unwrap(), ok.to_str().unwrap());
+    let (code, stdout, _) = common::swarm(["lint", far, ok, far]);
+    assert_eq!(code, 1, "{stdout}");
     assert_eq!(
         stdout.matches("far.swarm: 1 error(s)").count(),
         2,

@@ -4,23 +4,9 @@
 //! `--resume` skips a complete shard and redoes a damaged one; the scripts `swarm slurm`
 //! writes run the same sweep when bash runs them task by task.
 
-use crate::common;
+use crate::common::{self, swarm_in};
 use std::path::{Path, PathBuf};
 use std::process::Command;
-
-/// Run `swarm` in `dir`: (exit code, stdout, stderr).
-fn swarm_in(dir: &Path, args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_swarm"))
-        .args(args)
-        .current_dir(dir)
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
 
 /// A fresh scratch directory for one test.
 fn scratch(name: &str) -> PathBuf {

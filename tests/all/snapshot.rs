@@ -3,7 +3,6 @@
 //! documented.
 
 use crate::common;
-use std::process::Command;
 use swarmlang::experiment::snapshot::{self, Snapshot};
 use swarmlang::experiment::{self, Overrides};
 
@@ -82,14 +81,10 @@ fn a_ten_percent_change_of_the_interaction_rate_is_caught() {
     }
 }
 
+/// `swarm ARGS`: its exit code and its stdout followed by its stderr.
 fn swarm(args: &[&str]) -> (i32, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_swarm"))
-        .args(args)
-        .output()
-        .unwrap();
-    let text =
-        String::from_utf8_lossy(&out.stdout).to_string() + &String::from_utf8_lossy(&out.stderr);
-    (out.status.code().unwrap(), text)
+    let (code, out, err) = crate::common::swarm(args);
+    (code, out + &err)
 }
 
 #[test]

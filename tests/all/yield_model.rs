@@ -3,28 +3,14 @@
 //! diagnostics it must produce in a `# expect: CODE@LINE ...` line, checked both ways, and
 //! its rendered report is a snapshot.
 
-use crate::common;
+use crate::common::{self, swarm};
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
-use std::process::Command;
 use swarmlang::rng::Stream;
 use swarmlang::source::SourceMap;
 use swarmlang::yield_model::data::SeriesLayout;
 use swarmlang::yield_model::params::{Fill, PerSource};
 use swarmlang::yield_model::source::items_per_minute;
-
-fn swarm(args: &[&str]) -> (i32, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_swarm"))
-        .args(args)
-        .current_dir(common::root())
-        .output()
-        .unwrap();
-    (
-        out.status.code().unwrap_or(-1),
-        String::from_utf8_lossy(&out.stdout).into(),
-        String::from_utf8_lossy(&out.stderr).into(),
-    )
-}
 
 fn snapshot(name: &str, text: &str) {
     insta::with_settings!({ snapshot_path => "../../snapshots", prepend_module_to_snapshot => false }, {
