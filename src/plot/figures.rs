@@ -124,14 +124,7 @@ fn per_condition(plot: &Plot, folder: &Folder) -> Result<Vec<Figure>, Diagnostic
         .filter(|i| *i != over && Some(*i) != by)
         .collect();
     let mut figures: Vec<Figure> = vec![];
-    let mut conditions: Vec<usize> = folder.outcomes.iter().map(|r| r.condition).collect();
-    conditions.dedup();
-    for c in conditions {
-        let rows: Vec<&OutcomeRow> = folder
-            .outcomes
-            .iter()
-            .filter(|r| r.condition == c)
-            .collect();
+    for rows in by_condition(folder) {
         let values = &rows[0].swept;
         let Some((y, ci)) = statistic(plot, &rows) else {
             continue;
@@ -139,16 +132,7 @@ fn per_condition(plot: &Plot, folder: &Folder) -> Result<Vec<Figure>, Diagnostic
         let facet = describe(&folder.swept, &rest, values);
         let figure = facet_figure(&mut figures, plot, &facet);
         let label = by.map_or_else(|| plot.y_name(), |b| describe(&folder.swept, &[b], values));
-        let line = match figure.lines.iter().position(|l| l.label == label) {
-            Some(k) => &mut figure.lines[k],
-            None => {
-                figure.lines.push(Line {
-                    label,
-                    points: vec![],
-                });
-                figure.lines.last_mut().expect("just pushed")
-            }
-        };
+        let line = line_for(figure, label);
         line.points.push((values[over], y, ci));
     }
     for f in &mut figures {
@@ -167,14 +151,7 @@ fn heat_maps(plot: &Plot, folder: &Folder, across: &Axis) -> Result<Vec<Figure>,
         .filter(|i| *i != over && *i != up)
         .collect();
     let mut figures: Vec<Figure> = vec![];
-    let mut conditions: Vec<usize> = folder.outcomes.iter().map(|r| r.condition).collect();
-    conditions.dedup();
-    for c in conditions {
-        let rows: Vec<&OutcomeRow> = folder
-            .outcomes
-            .iter()
-            .filter(|r| r.condition == c)
-            .collect();
+    for rows in by_condition(folder) {
         let values = &rows[0].swept;
         let Some((v, _)) = statistic(plot, &rows) else {
             continue;
@@ -190,7 +167,38 @@ fn heat_maps(plot: &Plot, folder: &Folder, across: &Axis) -> Result<Vec<Figure>,
     Ok(figures)
 }
 
-/// The figure of one combination of the other swept parameters, made on first use.
+/// The outcome rows of each condition, in the file's order.
+fn by_condition(folder: &Folder) -> Vec<Vec<&OutcomeRow>> {
+    let mut conditions: Vec<usize> = folder.outcomes.iter().map(|r| r.condition).collect();
+    conditions.dedup();
+    conditions
+        .into_iter()
+        .map(|c| {
+            folder
+                .outcomes
+                .iter()
+                .filter(|r| r.condition == c)
+                .collect()
+        })
+        .collect()
+}
+
+/// The line labelled `label` of `figure`, made on first use.
+fn line_for(figure: &mut Figure, label: String) -> &mut Line {
+    match figure.lines.iter().position(|l| l.label == label) {
+        Some(k) => &mut figure.lines[k],
+        None => {
+            figure.lines.push(Line {
+                label,
+                points: vec![],
+            });
+            figure.lines.last_mut().expect("just pushed")
+        }
+    }
+}
+
+/// The figure of one facet (a combination of the other swept parameters, or for a family's
+/// series one condition), made on first use.
 fn facet_figure<'a>(figures: &'a mut Vec<Figure>, plot: &Plot, facet: &str) -> &'a mut Figure {
     let title = match facet {
         "" => plot.title(),
@@ -207,7 +215,11 @@ fn facet_figure<'a>(figures: &'a mut Vec<Figure>, plot: &Plot, facet: &str) -> &
         title,
         x_label: axis_label(&plot.over),
         y_label: plot.y_label(),
-        spread: Spread::Bars,
+        spread: match plot.y {
+            PlotY::Series { .. } if plot.band => Spread::Band,
+            PlotY::Series { .. } => Spread::None,
+            _ => Spread::Bars,
+        },
         unit_interval: matches!(plot.y, PlotY::Share(_)),
         lines: vec![],
         heat: None,
@@ -268,49 +280,12 @@ fn over_time(
         } else {
             (String::new(), where_)
         };
-        let figure = series_figure(&mut figures, plot, &facet);
-        let line = match figure.lines.iter().position(|l| l.label == label) {
-            Some(k) => &mut figure.lines[k],
-            None => {
-                figure.lines.push(Line {
-                    label,
-                    points: vec![],
-                });
-                figure.lines.last_mut().expect("just pushed")
-            }
-        };
+        let figure = facet_figure(&mut figures, plot, &facet);
+        let line = line_for(figure, label);
         line.points
             .push((r.time, r.mean, if plot.band { r.ci } else { None }));
     }
     Ok(figures)
-}
-
-fn series_figure<'a>(figures: &'a mut Vec<Figure>, plot: &Plot, facet: &str) -> &'a mut Figure {
-    let title = match facet {
-        "" => plot.title(),
-        f => format!("{} ({f})", plot.title()),
-    };
-    if let Some(k) = figures.iter().position(|f| f.title == title) {
-        return &mut figures[k];
-    }
-    figures.push(Figure {
-        stem: stem(&format!(
-            "{} {facet}",
-            plot.entry().trim_start_matches("plot ")
-        )),
-        title,
-        x_label: axis_label(&plot.over),
-        y_label: plot.y_label(),
-        spread: if plot.band {
-            Spread::Band
-        } else {
-            Spread::None
-        },
-        unit_interval: false,
-        lines: vec![],
-        heat: None,
-    });
-    figures.last_mut().expect("just pushed")
 }
 
 /// Titles and labels from the names in the file.

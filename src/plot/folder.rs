@@ -111,78 +111,145 @@ fn unreadable(dir: &Path, name: &str, why: &str) -> Diagnostic {
     .help("the folder should hold the files of one `swarm run --out DIR`, unchanged")
 }
 
-/// A CSV reader over `text` and its header.
-fn reader(text: &str) -> (csv::Reader<&[u8]>, Vec<String>) {
+/// One data row of a CSV file being read: its fields, and how to report a bad one.
+struct Row<'a> {
+    rec: csv::StringRecord,
+    /// The row's line in the file (the header is line 1).
+    line: usize,
+    bad: &'a dyn Fn(&str) -> Diagnostic,
+}
+
+impl Row<'_> {
+    fn num(&self, i: usize) -> Option<f64> {
+        self.rec.get(i).and_then(|v| v.parse::<f64>().ok())
+    }
+
+    /// The number in column `i`, or a diagnostic naming the row and the column.
+    fn need(&self, i: usize) -> Result<f64, Diagnostic> {
+        self.num(i).ok_or_else(|| {
+            (self.bad)(&format!(
+                "row {} has no number in column {}",
+                self.line,
+                i + 1
+            ))
+        })
+    }
+
+    fn text(&self, i: usize) -> String {
+        self.rec.get(i).unwrap_or_default().to_string()
+    }
+
+    /// The values of the `k` swept parameters (the columns after `condition`).
+    fn swept(&self, k: usize) -> Result<Vec<f64>, Diagnostic> {
+        (1..=k).map(|i| self.need(i)).collect()
+    }
+}
+
+/// The rows of `name` (in `dir`, text `text`), each read by `read` with the number of
+/// swept parameters; also returns those parameters: the columns between `condition` and
+/// `first_fixed`.
+fn rows<T>(
+    dir: &Path,
+    name: &str,
+    text: &str,
+    first_fixed: &str,
+    read: impl Fn(&Row, usize) -> Result<T, Diagnostic>,
+) -> Result<(Vec<String>, Vec<T>), Diagnostic> {
     let mut r = csv::ReaderBuilder::new().from_reader(text.as_bytes());
-    let header = r
+    let header: Vec<String> = r
         .headers()
         .map(|h| h.iter().map(str::to_string).collect())
         .unwrap_or_default();
-    (r, header)
-}
-
-/// The swept parameters: the columns between `condition` and `first_fixed`.
-fn swept_columns(header: &[String], first_fixed: &str) -> Vec<String> {
     let end = header.iter().position(|h| h == first_fixed).unwrap_or(1);
-    header.get(1..end).unwrap_or_default().to_vec()
+    let swept = header.get(1..end).unwrap_or_default().to_vec();
+    let bad = |why: &str| unreadable(dir, name, why);
+    let mut out = vec![];
+    for (i, rec) in r.records().enumerate() {
+        let rec = rec.map_err(|e| bad(&e.to_string()))?;
+        let row = Row {
+            rec,
+            line: i + 2,
+            bad: &bad,
+        };
+        out.push(read(&row, swept.len())?);
+    }
+    Ok((swept, out))
 }
 
 fn outcomes(dir: &Path, text: &str) -> Result<(Vec<String>, Vec<OutcomeRow>), Diagnostic> {
-    let (mut r, header) = reader(text);
-    let swept = swept_columns(&header, "replicates");
-    let k = swept.len();
-    let bad = |why: &str| unreadable(dir, "conditions.csv", why);
-    let mut rows = vec![];
-    for rec in r.records() {
-        let rec = rec.map_err(|e| bad(&e.to_string()))?;
-        let num = |i: usize| rec.get(i).and_then(|v| v.parse::<f64>().ok());
-        let need = |i: usize| {
-            num(i).ok_or_else(|| {
-                bad(&format!(
-                    "row {} has no number in column {}",
-                    rows.len() + 2,
-                    i + 1
-                ))
-            })
-        };
-        rows.push(OutcomeRow {
-            condition: need(0)? as usize,
-            swept: (1..=k).map(need).collect::<Result<_, _>>()?,
-            outcome: rec.get(k + 2).unwrap_or_default().to_string(),
-            count: need(k + 3)?,
-            fraction: need(k + 4)?,
-            ci: (need(k + 5)?, need(k + 6)?),
-            time: num(k + 7).zip(num(k + 8)),
-        });
-    }
-    Ok((swept, rows))
+    rows(dir, "conditions.csv", text, "replicates", |row, k| {
+        Ok(OutcomeRow {
+            condition: row.need(0)? as usize,
+            swept: row.swept(k)?,
+            outcome: row.text(k + 2),
+            count: row.need(k + 3)?,
+            fraction: row.need(k + 4)?,
+            ci: (row.need(k + 5)?, row.need(k + 6)?),
+            time: row.num(k + 7).zip(row.num(k + 8)),
+        })
+    })
 }
 
 fn series(dir: &Path, text: &str) -> Result<Vec<SeriesRow>, Diagnostic> {
-    let (mut r, header) = reader(text);
-    let k = swept_columns(&header, "time").len();
-    let bad = |why: &str| unreadable(dir, "series.csv", why);
-    let mut rows = vec![];
-    for rec in r.records() {
-        let rec = rec.map_err(|e| bad(&e.to_string()))?;
-        let num = |i: usize| rec.get(i).and_then(|v| v.parse::<f64>().ok());
-        let need = |i: usize| {
-            num(i).ok_or_else(|| {
-                bad(&format!(
-                    "row {} has no number in column {}",
-                    rows.len() + 2,
-                    i + 1
-                ))
-            })
-        };
-        rows.push(SeriesRow {
-            condition: need(0)? as usize,
-            swept: (1..=k).map(need).collect::<Result<_, _>>()?,
-            time: need(k + 1)?,
-            name: rec.get(k + 2).unwrap_or_default().to_string(),
-            mean: need(k + 4)?,
-            ci: num(k + 6).zip(num(k + 7)),
-        });
-    }
+    let (_, rows) = rows(dir, "series.csv", text, "time", |row, k| {
+        Ok(SeriesRow {
+            condition: row.need(0)? as usize,
+            swept: row.swept(k)?,
+            time: row.need(k + 1)?,
+            name: row.text(k + 2),
+            mean: row.need(k + 4)?,
+            ci: row.num(k + 6).zip(row.num(k + 7)),
+        })
+    })?;
     Ok(rows)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const CONDITIONS: &str = "condition,n,k,replicates,outcome,count,fraction,lo,hi,t,sd\n\
+        1,3,0.5,10,correct,7,0.7,0.4,0.9,12.5,2\n\
+        2,6,0.5,10,correct,4,0.4,0.1,0.7,,\n";
+    const SERIES: &str = "condition,n,time,name,runs,mean,sd,lo,hi\n\
+        1,3,0,C[1],2,4.5,1,3,6\n\
+        1,3,1,C[1],1,5,,,\n";
+
+    #[test]
+    fn both_files_give_their_swept_columns_and_rows() {
+        let (swept, rows) = outcomes(Path::new("d"), CONDITIONS).unwrap();
+        assert_eq!(swept, ["n", "k"]);
+        assert_eq!(rows.len(), 2);
+        assert_eq!(
+            (rows[0].condition, &rows[0].swept[..]),
+            (1, &[3.0, 0.5][..])
+        );
+        assert_eq!((rows[0].outcome.as_str(), rows[0].count), ("correct", 7.0));
+        assert_eq!((rows[0].ci, rows[0].time), ((0.4, 0.9), Some((12.5, 2.0))));
+        assert_eq!(rows[1].time, None);
+        let rows = series(Path::new("d"), SERIES).unwrap();
+        assert_eq!((rows[0].swept.clone(), rows[0].time), (vec![3.0], 0.0));
+        assert_eq!((rows[0].name.as_str(), rows[0].mean), ("C[1]", 4.5));
+        assert_eq!((rows[0].ci, rows[1].ci), (Some((3.0, 6.0)), None));
+    }
+
+    #[test]
+    fn a_row_without_a_number_names_the_file_the_row_and_the_column() {
+        let bad = CONDITIONS.replace("2,6,0.5,10,correct,4,", "2,6,0.5,10,correct,four,");
+        let e = outcomes(Path::new("d"), &bad).unwrap_err();
+        assert!(e.message.contains("conditions.csv"), "{}", e.message);
+        assert!(
+            e.message.contains("row 3 has no number in column 6"),
+            "{}",
+            e.message
+        );
+        let bad = SERIES.replace("1,3,1,C[1],1,5,", "1,3,x,C[1],1,5,");
+        let e = series(Path::new("d"), &bad).unwrap_err();
+        assert!(e.message.contains("series.csv"), "{}", e.message);
+        assert!(
+            e.message.contains("row 3 has no number in column 3"),
+            "{}",
+            e.message
+        );
+    }
 }
