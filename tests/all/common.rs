@@ -99,11 +99,16 @@ where
     I: IntoIterator<Item = S>,
     S: AsRef<std::ffi::OsStr>,
 {
+    let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_swarm"));
+    piped(command.args(args).current_dir(root()), stdin)
+}
+
+/// Run `command` with `stdin` written to its standard input: (exit code, -1 if a signal
+/// ended it; stdout; stderr).
+pub fn piped(command: &mut std::process::Command, stdin: &str) -> (i32, String, String) {
     use std::io::Write;
     use std::process::Stdio;
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_swarm"))
-        .args(args)
-        .current_dir(root())
+    let mut child = command
         .stdin(Stdio::piped())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())

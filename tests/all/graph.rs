@@ -2,8 +2,7 @@
 //! Graphviz accepts, expanded families element by element, and a file with nothing to draw.
 
 use crate::{common, tools};
-use std::io::Write;
-use std::process::{Command, Stdio};
+use std::process::Command;
 
 fn graph(file: &str, args: &[&str]) -> (bool, String, String) {
     let (code, out, err) = common::swarm([&["graph", file][..], args].concat());
@@ -45,26 +44,9 @@ fn dot_renders_with_graphviz() {
     ] {
         let (ok, text, err) = graph(file, args);
         assert!(ok, "{file}: {err}");
-        let mut child = Command::new(&dot)
-            .arg("-Tsvg")
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        child
-            .stdin
-            .take()
-            .unwrap()
-            .write_all(text.as_bytes())
-            .unwrap();
-        let out = child.wait_with_output().unwrap();
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert!(
-            out.status.success() && stderr.is_empty(),
-            "{file} {args:?}: {stderr}"
-        );
-        assert!(String::from_utf8_lossy(&out.stdout).contains("<svg"));
+        let (code, svg, stderr) = common::piped(Command::new(&dot).arg("-Tsvg"), &text);
+        assert!(code == 0 && stderr.is_empty(), "{file} {args:?}: {stderr}");
+        assert!(svg.contains("<svg"));
     }
 }
 
