@@ -71,20 +71,12 @@ pub fn prepare_text(name: &str, text: &str) -> Experiment {
 
 /// Run the `swarm` binary in the repository's root: (exit code, -1 if a signal ended it;
 /// stdout; stderr).
-pub fn swarm<I, S>(args: I) -> (i32, String, String)
-where
-    I: IntoIterator<Item = S>,
-    S: AsRef<std::ffi::OsStr>,
-{
+pub fn swarm(args: &[&str]) -> (i32, String, String) {
     swarm_in(&root(), args)
 }
 
 /// [`swarm`] in `dir`.
-pub fn swarm_in<I, S>(dir: &Path, args: I) -> (i32, String, String)
-where
-    I: IntoIterator<Item = S>,
-    S: AsRef<std::ffi::OsStr>,
-{
+pub fn swarm_in(dir: &Path, args: &[&str]) -> (i32, String, String) {
     let out = std::process::Command::new(env!("CARGO_BIN_EXE_swarm"))
         .args(args)
         .current_dir(dir)
@@ -94,11 +86,7 @@ where
 }
 
 /// [`swarm`] with `stdin` written to its standard input.
-pub fn swarm_stdin<I, S>(args: I, stdin: &str) -> (i32, String, String)
-where
-    I: IntoIterator<Item = S>,
-    S: AsRef<std::ffi::OsStr>,
-{
+pub fn swarm_stdin(args: &[&str], stdin: &str) -> (i32, String, String) {
     let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_swarm"));
     piped(command.args(args).current_dir(root()), stdin)
 }

@@ -82,7 +82,7 @@ fn swarm_test(text: &str, args: &[&str]) -> (i32, String) {
     let file = dir.join(format!("t{}.swarm", text.len()));
     std::fs::write(&file, text).unwrap();
     let (code, out, _) =
-        crate::common::swarm([&["test", file.to_str().unwrap()][..], args].concat());
+        crate::common::swarm(&[&["test", file.to_str().unwrap()][..], args].concat());
     let _ = std::fs::remove_file(&file);
     (code, out)
 }

@@ -116,7 +116,7 @@ fn mutated_files_are_formatted_or_refused_never_mangled() {
 }
 
 fn swarm_fmt(args: &[&str], stdin: &str) -> (i32, String, String) {
-    common::swarm_stdin([&["fmt"][..], args].concat(), stdin)
+    common::swarm_stdin(&[&["fmt"][..], args].concat(), stdin)
 }
 
 #[test]

@@ -5,7 +5,7 @@ use crate::{common, tools};
 use std::process::Command;
 
 fn graph(file: &str, args: &[&str]) -> (bool, String, String) {
-    let (code, out, err) = common::swarm([&["graph", file][..], args].concat());
+    let (code, out, err) = common::swarm(&[&["graph", file][..], args].concat());
     (code == 0, out, err)
 }
 
@@ -79,7 +79,7 @@ fn a_file_without_behaviour_or_reaction_says_so() {
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("params.swarm");
     std::fs::write(&file, "param n = 3\n").unwrap();
-    let (code, _, err) = common::swarm(["graph", file.to_str().unwrap()]);
+    let (code, _, err) = common::swarm(&["graph", file.to_str().unwrap()]);
     assert_eq!(code, 1);
     assert!(
         err.contains("SW022") && err.contains("no behaviour, motion or reaction"),

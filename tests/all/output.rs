@@ -87,7 +87,7 @@ fn csv_fields(line: &str) -> usize {
 #[test]
 fn csv_files_stay_tidy_when_a_sweep_changes_a_family_size() {
     let dir = std::env::temp_dir().join(format!("swarm-tidy-{}", std::process::id()));
-    let (code, _, err) = common::swarm([
+    let (code, _, err) = common::swarm(&[
         "run",
         "scenarios/ch4/fig4_7.swarm",
         "--replicates",

@@ -217,7 +217,7 @@ fn lint_goes_on_to_the_next_file() {
     std::fs::write(&far, format!("param a = {}zz\n", " ".repeat(70_000))).unwrap();
     let ok = common::root().join("scenarios/ch3/fig3_7b.swarm");
     let (far, ok) = (far.to_str().unwrap(), ok.to_str().unwrap());
-    let (code, stdout, _) = common::swarm(["lint", far, ok, far]);
+    let (code, stdout, _) = common::swarm(&["lint", far, ok, far]);
     assert_eq!(code, 1, "{stdout}");
     assert_eq!(
         stdout.matches("far.swarm: 1 error(s)").count(),
