@@ -89,6 +89,8 @@ pub fn lower(
         );
     }
     plan.backend = world(&mut lw, &mut plan);
+    // Before the expectations, whose `when` reads parameters without changing the runs.
+    plan.params_read = (0..lw.read.len()).filter(|i| lw.read[*i]).collect();
     // After the world: a back-end adds the columns it always records (kilobot: `msd`).
     plan.expectations = expect::expectations(&mut lw, &plan);
     if lw.errors.is_empty() {
@@ -240,6 +242,9 @@ pub struct Lowerer<'a> {
     /// A back-end's world conditions lowered after the program (kilobot's `deposit ...
     /// while`, `paths by`) continue the list.
     pub inputs: Vec<(String, Span)>,
+    /// Which parameters this lowering read (directly, or through a `let`, an observable, a
+    /// setting): what the plan depends on, which keys its random streams.
+    read: Vec<bool>,
 }
 
 /// While lowering a robot's rate: the estimated `let` family, and the context slot each of
@@ -273,6 +278,7 @@ impl<'a> Lowerer<'a> {
             memory: false,
             averages: vec![],
             inputs: vec![],
+            read: vec![false; model.params.len()],
         }
     }
 
@@ -281,6 +287,9 @@ impl<'a> Lowerer<'a> {
     }
 
     fn param(&mut self, i: usize) -> Option<f64> {
+        if let Some(r) = self.read.get_mut(i) {
+            *r = true;
+        }
         if let Some(v) = self.params[i] {
             return Some(v);
         }
@@ -497,8 +506,21 @@ impl<'a> Lowerer<'a> {
         let v = self.constant(e, "an index")?;
         if v.fract() != 0.0 || v.abs() > 1e15 {
             self.error(
-                Diagnostic::error("SW008", format!("expected a whole number, found {v}"))
-                    .at(e.span, "not a whole number"),
+                Diagnostic::error(
+                    "SW008",
+                    if v.fract() == 0.0 {
+                        format!(
+                            "expected a whole number of at most 10^15, found {}",
+                            crate::diagnostic::format_number(v)
+                        )
+                    } else {
+                        format!(
+                            "expected a whole number, found {}",
+                            crate::diagnostic::format_number(v)
+                        )
+                    },
+                )
+                .at(e.span, "not a whole number"),
             );
             return None;
         }
@@ -741,25 +763,40 @@ impl Lowerer<'_> {
     /// engine takes as exact breakpoints.
     fn param_over_time(&mut self, i: usize) -> Option<Ex> {
         let v0 = self.param(i)?;
-        let name = &self.model.params[i].name.node;
-        let mut steps: Vec<(f64, f64)> = Vec::new();
-        let events = self.model.events.clone();
-        for ev in &events {
+        let name = self.model.params[i].name.node.clone();
+        let span = self.model.params[i].name.span;
+        let mut changes: Vec<(f64, &Expr)> = Vec::new();
+        let model = self.model;
+        for ev in &model.events {
             for (target, value) in &ev.assignments {
-                if target.name.node != *name || !target.indices.is_empty() {
+                if target.name.node != name || !target.indices.is_empty() {
                     continue;
                 }
-                let (t, v) = self.scoped(vec![], |lw| {
-                    let t = lw.constant(&ev.time, "the time of a timed change");
-                    (t, lw.constant(value, "the new value of a parameter"))
+                let t = self.scoped(vec![], |lw| {
+                    lw.constant(&ev.time, "the time of a timed change")
                 });
-                steps.push((t?, v?));
+                changes.push((t?, value));
             }
         }
-        if steps.is_empty() {
+        if changes.is_empty() {
             return Some(Ex::Const(v0));
         }
-        steps.sort_by(|a, b| a.0.total_cmp(&b.0));
+        changes.sort_by(|a, b| a.0.total_cmp(&b.0));
+        // Each new value reads the parameter as it was just before (`k = k * 2` doubles
+        // it); a change that reads another changing parameter nests, and the depth limit
+        // stops a circle of them (`a = b`, `b = a`) with a diagnostic, not a stack overflow.
+        let mut steps: Vec<(f64, f64)> = Vec::new();
+        let mut before = v0;
+        for (t, value) in changes {
+            let local = vec![(name.clone(), Ex::Const(before))];
+            let v = self.nested(span, |lw| {
+                lw.scoped(local, |lw| {
+                    lw.constant(value, "the new value of a parameter")
+                })
+            })?;
+            steps.push((t, v));
+            before = v;
+        }
         let mut e = Ex::Const(steps.last().expect("not empty").1);
         for k in (0..steps.len()).rev() {
             let before = if k == 0 { v0 } else { steps[k - 1].1 };

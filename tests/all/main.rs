@@ -13,6 +13,7 @@ mod fmt;
 mod foraging;
 mod golden;
 mod graph;
+mod hostile;
 mod invariants;
 mod kilobot;
 mod kilobot_motion;

@@ -130,6 +130,112 @@ fn a_single_run_has_an_empty_spread_in_series_csv() {
     output::write_all(&dest, false, &x, &r, &summaries, &prov).unwrap();
     let series = std::fs::read_to_string(dest.join("series.csv")).unwrap();
     let row = series.lines().nth(2).unwrap();
-    assert!(row.ends_with(",,,"), "no sd, ci_low or ci_high: {row}");
+    assert!(
+        row.ends_with(",,,,1"),
+        "no sd, ci_low or ci_high; 1 running: {row}"
+    );
     std::fs::remove_dir_all(&dest).unwrap();
+}
+
+fn swarm_run_out(dir: &std::path::Path) -> std::process::Output {
+    std::process::Command::new(env!("CARGO_BIN_EXE_swarm"))
+        .args(["run", "tests/validation/immigration_death.swarm"])
+        .args(["--replicates", "2", "--out"])
+        .arg(dir)
+        .current_dir(common::root())
+        .output()
+        .unwrap()
+}
+
+/// A second run to a directory another run is writing is refused before it runs, naming
+/// the holder; once the lock is released the same command succeeds and removes the
+/// temporary directories interrupted runs left beside the destination.
+#[test]
+fn a_second_run_to_the_same_directory_is_refused_at_once() {
+    let base = std::env::temp_dir().join(format!("swarm-lock-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&base);
+    std::fs::create_dir_all(&base).unwrap();
+    let dest = base.join("results");
+    let lock = output::lock_destination(&dest).unwrap();
+    let out = swarm_run_out(&dest);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    let want = format!(
+        "error: `{}` is being written by another run: process {} (`",
+        dest.display(),
+        std::process::id()
+    );
+    assert!(err.starts_with(&want), "{err}");
+    assert!(out.stdout.is_empty(), "nothing ran");
+    assert!(!dest.exists());
+    drop(lock);
+    let left = base.join(".results.partial-4000000");
+    std::fs::create_dir_all(left.join("sub")).unwrap();
+    let out = swarm_run_out(&dest);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        !left.exists(),
+        "an interrupted run's partial directory is removed"
+    );
+    let names: Vec<String> = std::fs::read_dir(&base)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+        .collect();
+    assert_eq!(names, ["results"], "no lock or partial file is left");
+    std::fs::remove_dir_all(&base).unwrap();
+}
+
+/// A run that stopped keeps its final state: series.csv and the summary's means at later
+/// grid times are over all runs, and `running` counts those still going.
+#[test]
+fn a_stopped_run_counts_in_later_means_with_its_final_state() {
+    let dir = std::env::temp_dir().join(format!("swarm-stopped-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("stops.swarm");
+    std::fs::write(
+        &file,
+        "species X = 0\nreaction birth: 0 -> X rate 1\nexperiment {\n  replicates 40\n  seed 3\n  stop when X >= 3 or t >= 10 s\n  observe x = X\n  sample every 1 s\n}\n",
+    )
+    .unwrap();
+    let (x, r) = common::run(&file, &[], None, 1);
+    let runs = &r.runs[0];
+    let summaries = summary::summarise_all(&x, &r);
+    let prov = output::Provenance {
+        scenario: "s".into(),
+        scenario_hash: "h".into(),
+        sources: vec![],
+        command: vec![],
+        threads: 1,
+    };
+    let dest = dir.join("out");
+    output::write_all(&dest, false, &x, &r, &summaries, &prov).unwrap();
+    let series = std::fs::read_to_string(dest.join("series.csv")).unwrap();
+    assert!(series.starts_with("condition,time,observable,runs,mean,sd,ci_low,ci_high,running\n"));
+    let longest = runs.iter().map(|r| r.samples.len()).max().unwrap();
+    assert!(
+        runs.iter().any(|r| r.samples.len() < longest),
+        "some runs stop early"
+    );
+    for (k, line) in series.lines().skip(1).enumerate() {
+        let f: Vec<&str> = line.split(',').collect();
+        let value = |r: &swarmlang::ir::RunResult| match r.samples.get(k) {
+            Some((_, v)) => v[0],
+            None => r.final_values[0],
+        };
+        let mean = runs.iter().map(value).sum::<f64>() / runs.len() as f64;
+        let running = runs.iter().filter(|r| r.samples.len() > k).count();
+        assert_eq!(f[3], "40", "{line}");
+        assert!(
+            (f[4].parse::<f64>().unwrap() - mean).abs() < 1e-12,
+            "{line}"
+        );
+        assert_eq!(f[8], running.to_string(), "{line}");
+        assert!((summaries[0].series[k].1[0] - mean).abs() < 1e-12);
+    }
+    assert_eq!(series.lines().count(), longest + 1);
+    std::fs::remove_dir_all(&dir).unwrap();
 }
