@@ -11,8 +11,7 @@ use crate::span::{FileId, Span};
 use pest::Parser;
 
 /// What may start a file's item, as the message lists it.
-pub const ITEMS: &str =
-    "an item (import, param, let, fn, size, species, reaction, at, behaviour, experiment, world, allow)";
+pub const ITEMS: &str = "an item (import, param, let, fn, size, species, reaction, at, behaviour, experiment, world, allow)";
 
 /// The words an item starts with (the grammar's rule `item`).
 const ITEM_WORDS: &[&str] = &[
