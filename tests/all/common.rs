@@ -78,3 +78,53 @@ pub fn prepare_text(name: &str, text: &str) -> Experiment {
     assert!(!checked.has_errors(), "{:?}", checked.diagnostics);
     experiment::prepare(&checked.model, &Overrides::default()).unwrap_or_else(|e| panic!("{e:?}"))
 }
+
+/// Run the `swarm` binary in the repository's root: (exit code, -1 if a signal ended it;
+/// stdout; stderr).
+pub fn swarm(args: &[&str]) -> (i32, String, String) {
+    swarm_in(&root(), args)
+}
+
+/// [`swarm`] in `dir`.
+pub fn swarm_in(dir: &Path, args: &[&str]) -> (i32, String, String) {
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_swarm"))
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    outcome(out)
+}
+
+/// [`swarm`] with `stdin` written to its standard input.
+pub fn swarm_stdin(args: &[&str], stdin: &str) -> (i32, String, String) {
+    let mut command = std::process::Command::new(env!("CARGO_BIN_EXE_swarm"));
+    piped(command.args(args).current_dir(root()), stdin)
+}
+
+/// Run `command` with `stdin` written to its standard input: (exit code, -1 if a signal
+/// ended it; stdout; stderr).
+pub fn piped(command: &mut std::process::Command, stdin: &str) -> (i32, String, String) {
+    use std::io::Write;
+    use std::process::Stdio;
+    let mut child = command
+        .stdin(Stdio::piped())
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    child
+        .stdin
+        .take()
+        .unwrap()
+        .write_all(stdin.as_bytes())
+        .unwrap();
+    outcome(child.wait_with_output().unwrap())
+}
+
+fn outcome(out: std::process::Output) -> (i32, String, String) {
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into(),
+        String::from_utf8_lossy(&out.stderr).into(),
+    )
+}

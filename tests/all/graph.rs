@@ -2,21 +2,11 @@
 //! Graphviz accepts, expanded families element by element, and a file with nothing to draw.
 
 use crate::{common, tools};
-use std::io::Write;
-use std::process::{Command, Stdio};
+use std::process::Command;
 
 fn graph(file: &str, args: &[&str]) -> (bool, String, String) {
-    let out = Command::new(env!("CARGO_BIN_EXE_swarm"))
-        .arg("graph")
-        .arg(common::root().join(file))
-        .args(args)
-        .output()
-        .unwrap();
-    (
-        out.status.success(),
-        String::from_utf8(out.stdout).unwrap(),
-        String::from_utf8(out.stderr).unwrap(),
-    )
+    let (code, out, err) = common::swarm(&[&["graph", file][..], args].concat());
+    (code == 0, out, err)
 }
 
 fn snapshot(name: &str, text: &str) {
@@ -54,26 +44,9 @@ fn dot_renders_with_graphviz() {
     ] {
         let (ok, text, err) = graph(file, args);
         assert!(ok, "{file}: {err}");
-        let mut child = Command::new(&dot)
-            .arg("-Tsvg")
-            .stdin(Stdio::piped())
-            .stdout(Stdio::piped())
-            .stderr(Stdio::piped())
-            .spawn()
-            .unwrap();
-        child
-            .stdin
-            .take()
-            .unwrap()
-            .write_all(text.as_bytes())
-            .unwrap();
-        let out = child.wait_with_output().unwrap();
-        let stderr = String::from_utf8_lossy(&out.stderr);
-        assert!(
-            out.status.success() && stderr.is_empty(),
-            "{file} {args:?}: {stderr}"
-        );
-        assert!(String::from_utf8_lossy(&out.stdout).contains("<svg"));
+        let (code, svg, stderr) = common::piped(Command::new(&dot).arg("-Tsvg"), &text);
+        assert!(code == 0 && stderr.is_empty(), "{file} {args:?}: {stderr}");
+        assert!(svg.contains("<svg"));
     }
 }
 
@@ -106,13 +79,8 @@ fn a_file_without_behaviour_or_reaction_says_so() {
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("params.swarm");
     std::fs::write(&file, "param n = 3\n").unwrap();
-    let out = Command::new(env!("CARGO_BIN_EXE_swarm"))
-        .args(["graph"])
-        .arg(&file)
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(1));
+    let (code, _, err) = common::swarm(&["graph", file.to_str().unwrap()]);
+    assert_eq!(code, 1);
     assert!(
         err.contains("SW022") && err.contains("no behaviour, motion or reaction"),
         "{err}"
