@@ -371,8 +371,6 @@ pub struct WallSpec {
     pub span: Span,
 }
 
-// One placement a scenario, read once: the size of its largest variant costs nothing.
-#[allow(clippy::large_enum_variant)]
 #[derive(Clone, Debug, PartialEq)]
 pub enum Placement {
     /// `place uniform [margin d]`: uniform in the arena (keeping `d` from the walls), random
