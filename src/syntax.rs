@@ -19,7 +19,7 @@ struct SwarmParser;
 type P<'a> = Pair<'a, Rule>;
 
 /// Parse one file. After a syntax error, parsing resumes at the next item (a line that
-/// starts with `species`, `reaction`, ...; see [`recover`]), so every syntax error of a
+/// starts with `species`, `reaction`, ...; see `syntax::recover`), so every syntax error of a
 /// file is reported in one pass; conversion problems (a malformed number) are all
 /// collected.
 pub fn parse_file(file: FileId, text: &str) -> Result<File, Vec<Diagnostic>> {
