@@ -188,22 +188,8 @@ fn keywords(a: &Analysis, offset: usize) -> Vec<CompletionItem> {
 /// typed): the first word of the line of the innermost unclosed `{`. None inside a list
 /// (`with { ... }`, a settings block), which starts no keyword.
 pub fn enclosing_block(text: &str, offset: usize) -> Option<&'static str> {
-    let mut open: Vec<usize> = vec![];
     let before = &text[..offset.min(text.len())];
-    for line_start in std::iter::once(0).chain(before.match_indices('\n').map(|(i, _)| i + 1)) {
-        let line = &before[line_start..];
-        let line = &line[..line.find('\n').unwrap_or(line.len())];
-        let code = &line[..line.find('#').unwrap_or(line.len())];
-        for (i, c) in code.char_indices() {
-            match c {
-                '{' => open.push(line_start + i),
-                '}' => {
-                    open.pop();
-                }
-                _ => {}
-            }
-        }
-    }
+    let open = crate::syntax::open_braces(before);
     let Some(&brace) = open.last() else {
         return Some("file");
     };

@@ -176,6 +176,12 @@ fn incomplete_line_end(text: &str, start: usize, word: &str, label: &str) -> Opt
 
 /// The innermost `{` never closed (comments skipped), if any.
 fn unclosed_brace(text: &str) -> Option<usize> {
+    open_braces(text).pop()
+}
+
+/// The offsets of every `{` of `text` not yet closed, outermost first (a `#` comment's
+/// braces are skipped): what recovery labels and what the language server completes in.
+pub fn open_braces(text: &str) -> Vec<usize> {
     let mut open = vec![];
     for line_start in std::iter::once(0).chain(text.match_indices('\n').map(|(i, _)| i + 1)) {
         let line = &text[line_start..];
@@ -191,7 +197,7 @@ fn unclosed_brace(text: &str) -> Option<usize> {
             }
         }
     }
-    open.pop()
+    open
 }
 
 #[cfg(test)]
