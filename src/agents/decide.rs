@@ -168,11 +168,13 @@ pub fn decide_step(p: &Program, v: &View, ark: bool, rng: &mut Stream) -> Option
     let mut candidates = p.rules_from[v.state as usize].iter().filter_map(|&k| {
         let r = &p.rules[k as usize];
         let considered = r.trigger == RuleTrigger::Step || (ark && r.trigger == RuleTrigger::Ark);
-        let holds = r
-            .condition
-            .as_ref()
-            .is_none_or(|c| c.eval_f(context, v.t) != 0.0);
-        let chance = (considered && holds).then(|| v.chance(p, r, r.rate.eval_f(context, v.t)));
+        // An `on ark message` rule without a message is not considered: its condition is
+        // not evaluated (conditions draw nothing, so this only saves the work).
+        let holds = considered
+            && r.condition
+                .as_ref()
+                .is_none_or(|c| c.eval_f(context, v.t) != 0.0);
+        let chance = holds.then(|| v.chance(p, r, r.rate.eval_f(context, v.t)));
         chance.filter(|c| *c > 0.0).map(|c| (k as usize, c))
     });
     let choice = |rule| Choice {

@@ -200,6 +200,15 @@ pub enum AfterSpec {
 }
 
 impl Program {
+    /// Whether a robot's messages can change anything: some rule is taken on a message
+    /// from another robot (its sender's state and estimate). Without one, robots need not
+    /// exchange messages at all.
+    pub fn listens(&self) -> bool {
+        self.rules
+            .iter()
+            .any(|r| matches!(r.trigger, RuleTrigger::Message(_)))
+    }
+
     /// The first thing a back-end without motors, inputs or step rules cannot run, named
     /// for its diagnostic, with the transition's span when one is to blame.
     pub fn controller_feature(&self) -> Option<(&'static str, Option<crate::span::Span>)> {

@@ -197,6 +197,11 @@ impl Field {
         self.values.iter().sum()
     }
 
+    /// Row `j`'s columns [lo, hi) outside which every cell is 0 (lo >= hi: all 0).
+    pub fn row_span(&self, j: usize) -> (usize, usize) {
+        self.span[j]
+    }
+
     /// Whether a cell of columns `i` and rows `j` may be non-zero (from the row spans).
     pub fn any_in(&self, i: std::ops::Range<usize>, j: std::ops::Range<usize>) -> bool {
         self.span[j]

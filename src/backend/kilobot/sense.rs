@@ -21,6 +21,7 @@ use super::env::Env;
 use super::motion::Pose;
 use crate::ir::catalogue::kilobot::input;
 use std::f64::consts::FRAC_PI_4;
+use std::ops::Range;
 
 /// A square window of a grid, in cells around the robot's cell (`-5..=4`: the thesis's
 /// pheromone antennae).
@@ -38,6 +39,11 @@ pub trait SectorGrid {
     /// Whether any cell of columns `i` and rows `j` may be set (a cheap, conservative test
     /// that lets a sensor far from any set cell skip its window).
     fn any_in(&self, i: std::ops::Range<usize>, j: std::ops::Range<usize>) -> bool;
+    /// The part of columns `cols` of row `j` outside which no cell is set (a grid that
+    /// keeps no such summary answers `cols`).
+    fn row_span(&self, _j: usize, cols: Range<usize>) -> Range<usize> {
+        cols
+    }
 }
 
 impl SectorGrid for super::field::Field {
@@ -52,6 +58,10 @@ impl SectorGrid for super::field::Field {
     }
     fn any_in(&self, i: std::ops::Range<usize>, j: std::ops::Range<usize>) -> bool {
         self.any_in(i, j)
+    }
+    fn row_span(&self, j: usize, cols: Range<usize>) -> Range<usize> {
+        let (lo, hi) = self.row_span(j);
+        cols.start.max(lo)..cols.end.min(hi)
     }
 }
 
@@ -85,14 +95,15 @@ pub fn sectors(grid: &impl SectorGrid, pose: Pose, window: Window) -> u8 {
     }
     let (sin, cos) = pose.theta.sin_cos();
     let mut mask = 0u8;
-    for dj in window.from..=window.to {
-        for di in window.from..=window.to {
-            let (i, j) = (ci + di, cj + dj);
-            let inside = i >= 0 && j >= 0 && (i as usize) < nx && (j as usize) < ny;
-            if (di, dj) == (0, 0) || !inside || !grid.is_set(i as usize, j as usize) {
+    let window_cols = span(ci, nx);
+    for j in span(cj, ny) {
+        let centre_y = (j as f64 + 0.5) / c;
+        let cols = front_columns(pose, (sin, cos), centre_y, c, window_cols.clone());
+        for i in grid.row_span(j, cols) {
+            if (i as i64, j as i64) == (ci, cj) || !grid.is_set(i, j) {
                 continue;
             }
-            let centre = ((i as f64 + 0.5) / c, (j as f64 + 0.5) / c);
+            let centre = ((i as f64 + 0.5) / c, centre_y);
             if let Some(bit) = sector_fast(pose, (sin, cos), centre) {
                 mask |= 1 << bit;
                 if mask == 0b1111 {
@@ -102,6 +113,33 @@ pub fn sectors(grid: &impl SectorGrid, pose: Pose, window: Window) -> u8 {
         }
     }
     mask
+}
+
+/// The columns of `cols` in row `centre_y` that may lie in the front half-plane: those
+/// more than one cell behind the line through the robot across its heading are left out
+/// (their cells are far behind the test's margin, so the mask is the same; half of a
+/// window is behind the robot).
+fn front_columns(
+    pose: Pose,
+    (sin, cos): (f64, f64),
+    centre_y: f64,
+    c: f64,
+    cols: Range<usize>,
+) -> Range<usize> {
+    if cos.abs() < 1e-3 {
+        return cols;
+    }
+    // ahead(i) = ((i + 0.5) / c - x) cos + (centre_y - y) sin is 0 at column `zero`.
+    let zero = (pose.x - (centre_y - pose.y) * (sin / cos)) * c - 0.5;
+    if !zero.is_finite() {
+        return cols;
+    }
+    let clamp = |v: f64| v.clamp(cols.start as f64, cols.end as f64) as usize;
+    if cos > 0.0 {
+        clamp(zero.floor() - 1.0)..cols.end
+    } else {
+        cols.start..clamp(zero.ceil() + 2.0)
+    }
 }
 
 /// [`sector_of`] without an `atan2` where the answer is clear: a point well behind, or
@@ -336,6 +374,59 @@ mod tests {
                 sector_of(p, point),
                 "heading {heading}, offset ({dx}, {dy})"
             );
+        }
+    }
+
+    /// The window scanned cell by cell with the exact angle, as the sensor is defined.
+    fn sectors_by_every_cell(f: &Field, p: Pose, window: Window) -> u8 {
+        let (ci, cj) = f.cell_of(p.x, p.y);
+        let mut mask = 0;
+        for dj in window.from..=window.to {
+            for di in window.from..=window.to {
+                let (i, j) = (ci as i64 + di, cj as i64 + dj);
+                let inside = i >= 0 && j >= 0 && i < f.nx as i64 && j < f.ny as i64;
+                if (di, dj) == (0, 0) || !inside || f.get(i as usize, j as usize) <= 0.0 {
+                    continue;
+                }
+                let centre = ((i as f64 + 0.5) / 128.0, (j as f64 + 0.5) / 128.0);
+                if let Some(bit) = sector_of(p, centre) {
+                    mask |= 1 << bit;
+                }
+            }
+        }
+        mask
+    }
+
+    /// Skipping the cells behind the robot and outside a row's non-zero span changes no
+    /// mask: random sparse fields, poses anywhere (edges and corners included) and headings
+    /// on and between the 45-degree lines, against the full scan.
+    #[test]
+    fn the_restricted_scan_equals_the_full_scan() {
+        let mut rng = crate::rng::Stream::new(4, 0, 0);
+        for k in 0..4000 {
+            let mut f = field();
+            let (x, y) = (rng.uniform() * 2.0, rng.uniform() * 2.0);
+            let (ci, cj) = f.cell_of(x, y);
+            for _ in 0..(k % 12) {
+                let near = |c: usize, r: &mut crate::rng::Stream| {
+                    (c as f64 + (r.uniform() * 13.0).floor() - 6.0).clamp(0.0, 255.0) as usize
+                };
+                let (i, j) = (near(ci, &mut rng), near(cj, &mut rng));
+                f.add(i, j, 1.0);
+            }
+            let heading = if k % 3 == 0 {
+                (k % 8) as f64 * 45.0
+            } else {
+                rng.uniform() * 720.0 - 360.0
+            };
+            let p = pose(x, y, heading);
+            for window in [ANTENNA, Window { from: -30, to: 30 }] {
+                assert_eq!(
+                    sectors(&f, p, window),
+                    sectors_by_every_cell(&f, p, window),
+                    "pose ({x}, {y}, {heading} deg), window {window:?}"
+                );
+            }
         }
     }
 

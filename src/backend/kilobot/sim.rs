@@ -167,6 +167,8 @@ struct Sim<'a> {
     env: Option<Env>,
     /// The observable columns the back-end fills, and with what.
     columns: Vec<(usize, Column)>,
+    /// Some rule is taken on another robot's message (else no infrared exchange runs).
+    listens: bool,
 }
 
 impl<'a> Sim<'a> {
@@ -255,6 +257,7 @@ impl<'a> Sim<'a> {
             ),
             env,
             columns,
+            listens: program.is_some_and(|p| p.listens()),
         })
     }
 
@@ -306,6 +309,12 @@ impl<'a> Sim<'a> {
 
     /// Messages that went out this step, per receiver.
     fn infrared(&mut self, rng: &mut Stream) -> Vec<Vec<Message>> {
+        if !self.listens {
+            // No rule reads another robot's message: the exchange (its losses draw random
+            // numbers) would change nothing.
+            self.robots.iter_mut().for_each(|r| r.tx = None);
+            return vec![Vec::new(); self.robots.len()];
+        }
         let origins: Vec<(f64, f64)> = self.poses.iter().map(|p| (p.x, p.y)).collect();
         let attempting: Vec<bool> = self.robots.iter().map(|r| r.tx.is_some()).collect();
         if !attempting.iter().any(|a| *a) {
