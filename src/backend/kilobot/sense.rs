@@ -96,9 +96,10 @@ pub fn sectors(grid: &impl SectorGrid, pose: Pose, window: Window) -> u8 {
     let (sin, cos) = pose.theta.sin_cos();
     let mut mask = 0u8;
     let window_cols = span(ci, nx);
+    let slope = sin / cos;
     for j in span(cj, ny) {
         let centre_y = (j as f64 + 0.5) / c;
-        let cols = front_columns(pose, (sin, cos), centre_y, c, window_cols.clone());
+        let cols = front_columns(pose, (cos, slope), centre_y, c, window_cols.clone());
         for i in grid.row_span(j, cols) {
             if (i as i64, j as i64) == (ci, cj) || !grid.is_set(i, j) {
                 continue;
@@ -119,9 +120,10 @@ pub fn sectors(grid: &impl SectorGrid, pose: Pose, window: Window) -> u8 {
 /// more than one cell behind the line through the robot across its heading are left out
 /// (their cells are far behind the test's margin, so the mask is the same; half of a
 /// window is behind the robot).
+#[inline]
 fn front_columns(
     pose: Pose,
-    (sin, cos): (f64, f64),
+    (cos, slope): (f64, f64),
     centre_y: f64,
     c: f64,
     cols: Range<usize>,
@@ -129,8 +131,9 @@ fn front_columns(
     if cos.abs() < 1e-3 {
         return cols;
     }
-    // ahead(i) = ((i + 0.5) / c - x) cos + (centre_y - y) sin is 0 at column `zero`.
-    let zero = (pose.x - (centre_y - pose.y) * (sin / cos)) * c - 0.5;
+    // ahead(i) = ((i + 0.5) / c - x) cos + (centre_y - y) sin is 0 at column `zero`
+    // (`slope` = sin / cos).
+    let zero = (pose.x - (centre_y - pose.y) * slope) * c - 0.5;
     if !zero.is_finite() {
         return cols;
     }
