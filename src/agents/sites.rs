@@ -100,9 +100,10 @@ pub fn place_random(
     torus: bool,
     rng: &mut Stream,
 ) -> Result<(), RunError> {
-    place_each(sites, width, height, torus, rng).ok_or_else(|| RunError {
-        message: "the sites placed `at random` do not fit in the arena without overlapping"
-            .to_string(),
+    place_each(sites, width, height, torus, rng).ok_or_else(|| {
+        RunError::new(
+            "the sites placed `at random` do not fit in the arena without overlapping".to_string(),
+        )
     })
 }
 

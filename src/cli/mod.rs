@@ -6,6 +6,7 @@
 mod check;
 mod fmt;
 mod graph;
+mod kept;
 mod lint;
 mod lsp;
 mod merge;

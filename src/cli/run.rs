@@ -1,11 +1,12 @@
 //! `swarm run FILE`: runs the declared experiment (its sweep and replicates), prints the
-//! summary, and with `--out DIR` writes CSV files and a manifest; with `--shard I/N` runs
-//! one shard of the sweep into `--out` for `swarm merge`.
+//! summary, and with `--out DIR` writes CSV files and a manifest, keeping each run on disk
+//! as it finishes (`experiment::keep`) so a failed or interrupted sweep continues with
+//! `--resume`; with `--shard I/N` runs one shard of the sweep into `--out` for `swarm merge`.
 
-use super::{EXIT_FAILURE, EXIT_OK, EXIT_USAGE, fail};
+use super::{EXIT_FAILURE, EXIT_OK, EXIT_USAGE, fail, kept};
 use crate::ast::{ExprKind, UnaryOp};
 use crate::check::Model;
-use crate::experiment::{self, Overrides, output, shard, summary};
+use crate::experiment::{self, Overrides, keep, output, shard, summary};
 use crate::ir::catalogue;
 use std::path::PathBuf;
 
@@ -46,10 +47,17 @@ pub struct RunArgs {
     /// and write its runs to --out for `swarm merge`
     #[arg(long, value_name = "I/N", requires = "out")]
     pub shard: Option<String>,
-    /// With --shard: skip the run when --out already holds this shard complete (verified
-    /// against its manifest); replace an unfinished or failed attempt
-    #[arg(long, requires = "shard")]
+    /// Continue a sweep that stopped (a failed replicate, an interruption): run only the
+    /// replicates whose runs it did not keep, then write --out. With --shard: skip the run
+    /// when --out already holds this shard complete (verified against its manifest);
+    /// replace an unfinished or failed attempt
+    #[arg(long, requires = "out")]
     pub resume: bool,
+    /// The ssa back-end's event cap for this run (its `max_events` setting, replacing the
+    /// file's): it decides only whether a run may finish, never what a finished run drew,
+    /// so runs kept under another cap are resumed with it
+    #[arg(long, value_name = "N")]
+    pub max_events: Option<String>,
     /// After the run, draw the scenario's plots into DIR/plots/ (needs --out)
     #[arg(long, requires = "out")]
     pub plot: bool,
@@ -116,6 +124,11 @@ pub fn execute(a: RunArgs) -> i32 {
     {
         return code;
     }
+    if let Some(cap) = &a.max_events
+        && let Err(code) = max_events_override(&mut sources, &mut model, &overrides, cap)
+    {
+        return code;
+    }
     if a.threads > 1024 {
         eprintln!("error: --threads {} is more than 1024", a.threads);
         return EXIT_USAGE;
@@ -129,9 +142,13 @@ pub fn execute(a: RunArgs) -> i32 {
     };
     // Held until the results are written: a second run to the same directory is refused
     // now, not after computing everything.
+    let mut out = None;
     let _lock = match (&shard, &a.out) {
         (None, Some(dir)) => match output::claim_destination(dir, a.force) {
-            Ok((_, lock)) => Some(lock),
+            Ok((abs, lock)) => {
+                out = Some(abs);
+                Some(lock)
+            }
             Err(msg) => {
                 eprintln!("error: {msg}");
                 return EXIT_USAGE;
@@ -167,9 +184,10 @@ pub fn execute(a: RunArgs) -> i32 {
         std::env::args().collect(),
         threads,
     );
-    match (shard, &a.out) {
-        (Some(s), Some(dir)) => run_shard(&a, &x, s, &prov, dir),
-        _ => run_all(&a, &x, &prov),
+    match (shard, &a.out, out) {
+        (Some(s), Some(dir), _) => run_shard(&a, &x, s, &prov, dir),
+        (None, Some(dir), Some(abs)) => run_kept(&a, &x, &prov, dir, &abs),
+        _ => run_in_memory(&a, &x),
     }
 }
 
@@ -178,34 +196,90 @@ fn show_progress() -> bool {
     std::io::stderr().is_terminal()
 }
 
-/// The whole sweep: summary on stdout, and with --out every output file.
-fn run_all(a: &RunArgs, x: &experiment::Experiment, prov: &output::Provenance) -> i32 {
-    let results = match experiment::run(x, a.threads, show_progress()) {
-        Ok(r) => r,
+/// The whole sweep without --out: the summary on stdout.
+fn run_in_memory(a: &RunArgs, x: &experiment::Experiment) -> i32 {
+    match experiment::run(x, a.threads, show_progress()) {
+        Ok(results) => {
+            print_summary(a, x, &results);
+            EXIT_OK
+        }
         Err(f) => {
             eprintln!("error: {}", shard::failure_text(&f));
+            EXIT_FAILURE
+        }
+    }
+}
+
+/// The whole sweep into `dir` (`abs` once resolved): every run kept in `.DIR.runs/` as it
+/// finishes, the summary and the output files written from the kept runs at the end and
+/// the kept folder removed then. A failure or an interruption leaves the folder for
+/// `--resume` and says so.
+fn run_kept(
+    a: &RunArgs,
+    x: &experiment::Experiment,
+    prov: &output::Provenance,
+    dir: &std::path::Path,
+    abs: &std::path::Path,
+) -> i32 {
+    let opts = keep::KeepOptions {
+        resume: a.resume,
+        force: a.force,
+    };
+    let mut kept = match kept::open(abs, x, prov, opts) {
+        Ok(k) => k,
+        Err(code) => return code,
+    };
+    let total = shard::total_jobs(x);
+    if a.resume {
+        kept::note_resumed(&kept, total);
+    }
+    experiment::interrupt::catch();
+    let missing = kept.missing(x);
+    let keep_run = |c: usize, k: u64, run: &crate::ir::RunResult| kept.keep(c, k, run);
+    if let Err(stop) = experiment::run_jobs_kept(x, &missing, a.threads, show_progress(), &keep_run)
+    {
+        return kept::report_stop(&mut kept, total, dir, &stop);
+    }
+    let results = match kept.results(x) {
+        Ok(r) => r,
+        Err(msg) => {
+            eprintln!("error: {msg}; pass --force to discard the kept runs and run again");
             return EXIT_FAILURE;
         }
     };
-    let summaries = summary::summarise_all(x, &results);
-    for w in summary::warnings(x, &results) {
+    let summaries = print_summary(a, x, &results);
+    if let Err(msg) = output::write_all(dir, a.force, x, &results, &summaries, prov) {
+        eprintln!(
+            "error: {msg}\nnote: the runs stay kept in `{}`: the same command with --resume writes them",
+            kept.folder().display()
+        );
+        return EXIT_FAILURE;
+    }
+    if let Err(msg) = kept.remove() {
+        eprintln!("warning: {msg}");
+    }
+    println!("\nwrote {}", dir.display());
+    if a.plot {
+        return super::plot::plot_into(dir);
+    }
+    EXIT_OK
+}
+
+/// Print the warnings and the summary of the runs; the summaries.
+fn print_summary(
+    a: &RunArgs,
+    x: &experiment::Experiment,
+    results: &experiment::Results,
+) -> Vec<summary::ConditionSummary> {
+    let summaries = summary::summarise_all(x, results);
+    for w in summary::warnings(x, results) {
         eprintln!("warning: {w}");
     }
     print!(
         "{}",
         summary::render(&a.sweep.file.display().to_string(), x, &summaries)
     );
-    if let Some(dir) = &a.out {
-        if let Err(msg) = output::write_all(dir, a.force, x, &results, &summaries, prov) {
-            eprintln!("error: {msg}");
-            return EXIT_FAILURE;
-        }
-        println!("\nwrote {}", dir.display());
-        if a.plot {
-            return super::plot::plot_into(dir);
-        }
-    }
-    EXIT_OK
+    summaries
 }
 
 /// One shard: its runs into `dir`, a line saying what it did (no summary: a shard holds
@@ -268,10 +342,7 @@ fn track_override(
         eprintln!("error: {msg}");
         EXIT_USAGE
     };
-    let backend = overrides
-        .backend
-        .or_else(|| catalogue::find(model.experiment.backend.as_ref()?.node.as_str()))
-        .unwrap_or(&catalogue::SSA);
+    let backend = backend_of(model, overrides);
     if !backend.agents {
         return Err(usage(format!(
             "--track: back-end `{}` has no robots to track (tracking needs `backend kilobot` or `backend points`)",
@@ -294,6 +365,60 @@ fn track_override(
     );
     let e = crate::syntax::parse_expr(file, every).map_err(|e| fail(sources, &e))?;
     model.experiment.world.track = Some(e);
+    Ok(())
+}
+
+/// The back-end the run uses: `--backend`, else the experiment's, else ssa.
+fn backend_of(model: &Model, overrides: &Overrides) -> &'static catalogue::BackendInfo {
+    overrides
+        .backend
+        .or_else(|| catalogue::find(model.experiment.backend.as_ref()?.node.as_str()))
+        .unwrap_or(&catalogue::SSA)
+}
+
+/// `--max-events N`: the ssa setting `max_events`, replacing the file's. The value becomes
+/// a source of its own (`--max-events`), so lowering's range check points at it; the
+/// provenance leaves it out (`output::NOT_RESULTS`): it changes no finished run.
+fn max_events_override(
+    sources: &mut crate::source::SourceMap,
+    model: &mut Model,
+    overrides: &Overrides,
+    cap: &str,
+) -> Result<(), i32> {
+    let usage = |msg: String| {
+        eprintln!("error: {msg}");
+        EXIT_USAGE
+    };
+    let backend = backend_of(model, overrides);
+    if backend.name != catalogue::SSA.name {
+        return Err(usage(format!(
+            "--max-events: only the ssa back-end caps a run's events; this run is on `{}`",
+            backend.name
+        )));
+    }
+    if !matches!(parse_value(cap), Some((_, dim)) if dim == crate::units::Dim::NONE) {
+        return Err(usage(format!(
+            "--max-events: `{cap}` is not a number of events (e.g. 1e10)"
+        )));
+    }
+    let file = sources.add(
+        "--max-events".into(),
+        PathBuf::from("--max-events"),
+        cap.to_string(),
+    );
+    let value = crate::syntax::parse_expr(file, cap).map_err(|e| fail(sources, &e))?;
+    let at = |text: &str| crate::span::Spanned::new(text.to_string(), value.span);
+    let settings = &mut model.experiment.world.settings;
+    for block in settings.iter_mut().filter(|b| b.name.node == "ssa") {
+        block.entries.retain(|e| e.name.node != "max_events");
+    }
+    settings.push(crate::ast::SettingsBlock {
+        name: at("ssa"),
+        entries: vec![crate::ast::Assign {
+            name: at("max_events"),
+            value,
+        }],
+    });
     Ok(())
 }
 

@@ -1,11 +1,14 @@
 //! The experiment runner: expands the sweep into conditions, lowers each, runs every
 //! replicate (in parallel, each on its own seeded stream) and gathers the results in a fixed
-//! order, so results are identical for any number of threads.
+//! order, so results are identical for any number of threads. With `--out`, runs are kept
+//! on disk as they finish (`keep`) instead of in memory.
 //! May import: everything below it (foundation to `backend`); runs through the back-end
 //! registry, never a back-end by name.
 
 mod diagnose;
 pub mod expect;
+pub mod interrupt;
+pub mod keep;
 pub mod merge;
 pub mod output;
 pub mod shard;
@@ -369,29 +372,79 @@ pub fn run_jobs(
     threads: usize,
     progress: bool,
 ) -> Result<Vec<RunResult>, RunFailure> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(threads)
-        .build()
-        .expect("a thread pool can be built");
     let backend = backend::get(x.settings.backend);
     let bar = progress_bar(jobs.len() as u64, progress);
-    let flat: Result<Vec<RunResult>, RunFailure> = pool.install(|| {
+    let flat = thread_pool(threads).install(|| {
         jobs.par_iter()
             .map(|&(c, k)| {
-                let mut rng = Stream::new(x.settings.seed, x.conditions[c].key, k);
-                let plan = &x.conditions[c].plan;
-                let r = (backend.run)(plan, &mut rng);
+                let r = run_job(x, backend, c, k);
                 bar.inc(1);
-                r.map_err(|error| RunFailure {
-                    condition: c,
-                    replicate: k,
-                    error,
-                })
+                r
             })
             .collect()
     });
     bar.finish_and_clear();
     flat
+}
+
+/// Why a sweep whose runs are kept as they finish stopped before its last job.
+#[derive(Debug)]
+pub enum Stopped {
+    /// A replicate failed (the jobs running beside it finished and were kept).
+    Failed(RunFailure),
+    /// A signal asked to stop ([`interrupt`]): no job was started after it.
+    Interrupted(i32),
+    /// A finished run could not be kept.
+    Keep(String),
+}
+
+/// Run the jobs as [`run_jobs`] does, handing each run to `keep` as it finishes (in any
+/// order) instead of collecting them, so no finished run waits in memory for the rest.
+/// Stops at the first failure, failure to keep, or request to stop ([`interrupt`]); the
+/// jobs running then still finish and are kept.
+pub fn run_jobs_kept(
+    x: &Experiment,
+    jobs: &[(usize, u64)],
+    threads: usize,
+    progress: bool,
+    keep: &(dyn Fn(usize, u64, &RunResult) -> Result<(), String> + Sync),
+) -> Result<(), Stopped> {
+    let backend = backend::get(x.settings.backend);
+    let bar = progress_bar(jobs.len() as u64, progress);
+    let done = thread_pool(threads).install(|| {
+        jobs.par_iter().try_for_each(|&(c, k)| {
+            if let Some(signal) = interrupt::requested() {
+                return Err(Stopped::Interrupted(signal));
+            }
+            let run = run_job(x, backend, c, k).map_err(Stopped::Failed)?;
+            bar.inc(1);
+            keep(c, k, &run).map_err(Stopped::Keep)
+        })
+    });
+    bar.finish_and_clear();
+    done
+}
+
+/// Replicate `k` of condition `c`, on its own stream.
+fn run_job(
+    x: &Experiment,
+    backend: &backend::Backend,
+    c: usize,
+    k: u64,
+) -> Result<RunResult, RunFailure> {
+    let mut rng = Stream::new(x.settings.seed, x.conditions[c].key, k);
+    (backend.run)(&x.conditions[c].plan, &mut rng).map_err(|error| RunFailure {
+        condition: c,
+        replicate: k,
+        error,
+    })
+}
+
+fn thread_pool(threads: usize) -> rayon::ThreadPool {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .expect("a thread pool can be built")
 }
 
 fn progress_bar(len: u64, show: bool) -> indicatif::ProgressBar {

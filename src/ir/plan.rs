@@ -104,6 +104,11 @@ pub trait BackendPlan: std::fmt::Debug + Send + Sync + Any {
     fn program(&self) -> Option<&Program> {
         None
     }
+    /// The most events one run may take, for back-ends that cap them: a run that finished
+    /// with more events than this would have failed under it.
+    fn event_cap(&self) -> Option<u64> {
+        None
+    }
     /// How many robot poses a run ending by `horizon` keeps at most (`track every`
     /// points x robots), for the estimate of what results take (0: it tracks nothing).
     fn tracked_per_run(&self, horizon: f64) -> f64 {

@@ -111,6 +111,27 @@ impl TrackedRobot {
 #[derive(Clone, Debug, PartialEq)]
 pub struct RunError {
     pub message: String,
+    /// The event cap the run reached, when that is why it stopped: the one failure a rerun
+    /// gets past without changing what any run draws (a larger cap lets it finish, and
+    /// changes no run that finished under the smaller one).
+    pub event_cap: Option<u64>,
+}
+
+impl RunError {
+    pub fn new(message: impl Into<String>) -> RunError {
+        RunError {
+            message: message.into(),
+            event_cap: None,
+        }
+    }
+
+    /// The run took `cap` events, the most it may take.
+    pub fn event_cap(message: impl Into<String>, cap: u64) -> RunError {
+        RunError {
+            message: message.into(),
+            event_cap: Some(cap),
+        }
+    }
 }
 
 /// The first outcome whose condition holds (the count of outcomes if none does);

@@ -49,9 +49,7 @@ pub fn run_replicate(plan: &Plan, rng: &mut Stream) -> Result<RunResult, RunErro
 }
 
 fn error(message: &str) -> RunError {
-    RunError {
-        message: message.to_string(),
-    }
+    RunError::new(message.to_string())
 }
 
 /// Initial poses of the swarm.

@@ -38,9 +38,9 @@ use crate::rng::Stream;
 use std::f64::consts::TAU;
 
 pub fn run_replicate(plan: &Plan, rng: &mut Stream) -> Result<RunResult, RunError> {
-    let setup = plan.world::<PointsSetup>().ok_or_else(|| RunError {
-        message: "the plan has no points world".to_string(),
-    })?;
+    let setup = plan
+        .world::<PointsSetup>()
+        .ok_or_else(|| RunError::new("the plan has no points world".to_string()))?;
     let mut sim = Sim::new(plan, setup, rng)?;
     sim.run(rng);
     Ok(sim.finish())

@@ -227,7 +227,7 @@ impl<'a> Engine<'a> {
             "the propensities sum past the largest number a float holds (about 1.8e308) at t = {}; a rate constant or count is too large to simulate",
             self.t
         );
-        RunError { message }
+        RunError::new(message)
     }
 
     #[cold]
@@ -247,7 +247,7 @@ impl<'a> Engine<'a> {
                 self.t
             )
         };
-        RunError { message }
+        RunError::new(message)
     }
 
     #[cold]
@@ -259,12 +259,10 @@ impl<'a> Engine<'a> {
         } else {
             format!("{v}")
         };
-        RunError {
-            message: format!(
-                "the propensity of reaction `{name}` is {what} at t = {}",
-                self.t
-            ),
-        }
+        RunError::new(format!(
+            "the propensity of reaction `{name}` is {what} at t = {}",
+            self.t
+        ))
     }
 
     /// Apply member m's change of state and refresh the channels that read it.
@@ -280,10 +278,10 @@ impl<'a> Engine<'a> {
         }
         if self.events >= net.max_events {
             let message = format!(
-                "the run reached {} events at t = {} s, the cap set by the ssa setting `max_events`; if it is meant to take that many (a long run near a steady state), raise it: `ssa {{ max_events = 1e10 }}` in the experiment; if a species grows without bound, the run would never end",
+                "the run reached {} events at t = {} s, the cap set by the ssa setting `max_events`; if it is meant to take that many (a long run near a steady state), raise it (`ssa {{ max_events = 1e10 }}` in the experiment, or `--max-events 1e10` on the command line); if a species grows without bound, the run would never end",
                 net.max_events, self.t
             );
-            return Err(RunError { message });
+            return Err(RunError::event_cap(message, net.max_events));
         }
         self.events += 1;
         let mut change = 0.0;
@@ -362,7 +360,7 @@ impl<'a> Engine<'a> {
                 })
                 .unwrap_or_else(|| "a time-varying rate".into());
             let message = format!("cannot bound the propensity of {name} near t = {}", self.t);
-            return Err(RunError { message });
+            return Err(RunError::new(message));
         }
         if hi < 0.0 {
             // Negative over the whole window: reported when the reaction is checked.
@@ -471,7 +469,7 @@ impl<'a> Engine<'a> {
                         "a timed change at t = {t} sets {} to {v}, which is not a count",
                         self.plan.net.species[*s as usize]
                     );
-                    return Err(RunError { message });
+                    return Err(RunError::new(message));
                 }
                 self.x[*s as usize] = v as i64;
                 self.xf[*s as usize] = v;

@@ -28,6 +28,9 @@ impl BackendPlan for Network {
     fn as_any(&self) -> &dyn std::any::Any {
         self
     }
+    fn event_cap(&self) -> Option<u64> {
+        Some(self.max_events)
+    }
 }
 
 /// The world of the ssa back-end: the compiled network, carrying the `ssa { ... }`
@@ -42,8 +45,8 @@ fn lower(lw: &mut Lowerer, plan: &mut Plan) -> Option<Arc<dyn BackendPlan>> {
 
 /// Run one replicate of a condition lowered for this back-end.
 pub fn run_replicate(plan: &Plan, rng: &mut Stream) -> Result<RunResult, RunError> {
-    let net = plan.world::<Network>().ok_or_else(|| RunError {
-        message: "the plan has no compiled reaction network".to_string(),
-    })?;
+    let net = plan
+        .world::<Network>()
+        .ok_or_else(|| RunError::new("the plan has no compiled reaction network".to_string()))?;
     Engine::new(plan, net).run(rng)
 }

@@ -116,7 +116,7 @@ impl Drop for DirLock {
 }
 
 /// `.NAME.SUFFIX` beside `dir`.
-pub(super) fn sibling(dir: &Path, suffix: &str) -> PathBuf {
+pub fn sibling(dir: &Path, suffix: &str) -> PathBuf {
     let name = dir
         .file_name()
         .map(|n| n.to_string_lossy().to_string())

@@ -19,7 +19,7 @@ use super::summary::{ConditionSummary, num};
 use super::{Experiment, Results};
 use std::path::{Path, PathBuf};
 
-pub use lock::DirLock;
+pub use lock::{DirLock, sibling};
 
 /// What every output file is written from.
 pub struct Inputs<'a> {
@@ -140,9 +140,7 @@ impl Provenance {
         Provenance {
             scenario: scenario.to_string(),
             scenario_hash: hash_sources(sources),
-            sources: sources
-                .files()
-                .iter()
+            sources: result_sources(sources)
                 .map(|f| (f.path.display().to_string(), sha256(f.text.as_bytes())))
                 .collect(),
             command,
@@ -161,11 +159,28 @@ fn hex(bytes: &[u8]) -> String {
     bytes.iter().map(|b| format!("{b:02x}")).collect()
 }
 
-/// One hash over every source file's name and text, in load order.
+/// Sources the command line adds that decide only whether a run may finish, never what a
+/// finished run holds (`--max-events`, the ssa event cap): they are left out of the hash
+/// and the manifest, so runs made under another value are the same runs and `--resume`
+/// and `swarm merge` take them together.
+pub const NOT_RESULTS: &[&str] = &["--max-events"];
+
+/// The sources that decide the results: all but [`NOT_RESULTS`].
+fn result_sources(
+    sources: &crate::source::SourceMap,
+) -> impl Iterator<Item = &crate::source::SourceFile> {
+    sources
+        .files()
+        .iter()
+        .filter(|f| !NOT_RESULTS.contains(&f.name.as_str()))
+}
+
+/// One hash over every source file's name and text that decides the results, in load
+/// order.
 pub fn hash_sources(sources: &crate::source::SourceMap) -> String {
     use sha2::{Digest, Sha256};
     let mut h = Sha256::new();
-    for f in sources.files() {
+    for f in result_sources(sources) {
         h.update(f.name.as_bytes());
         h.update([0]);
         h.update(f.text.as_bytes());

@@ -10,7 +10,7 @@ mod manifest;
 mod runs;
 
 pub use manifest::{Pinned, ShardManifest, Status, SweepIdentity};
-pub use runs::{decode_runs, encode_runs};
+pub use runs::{decode_job, decode_runs, encode_job, encode_runs};
 
 use super::output::{self, Provenance};
 use super::{Experiment, RunFailure};

@@ -1,6 +1,8 @@
 //! `runs.bin`: a shard's runs, in the order of its jobs, as postcard bytes. Floating-point
 //! values are stored as their exact bits (NaN and -0 included), so the merge rebuilds every
-//! output file byte for byte; text formats would round or drop them.
+//! output file byte for byte; text formats would round or drop them. The same encoding of
+//! one run with its (condition, replicate) is the record `experiment::keep` appends for
+//! each run of an unfinished `swarm run --out` as it finishes.
 
 use crate::ir::RunResult;
 
@@ -12,6 +14,16 @@ pub fn encode_runs(runs: &[RunResult]) -> Vec<u8> {
 /// The runs of `bytes`, or what is wrong with them.
 pub fn decode_runs(bytes: &[u8]) -> Result<Vec<RunResult>, String> {
     postcard::from_bytes(bytes).map_err(|e| format!("runs.bin cannot be read: {e}"))
+}
+
+/// The bytes of one run with the job it ran: (condition, replicate, run).
+pub fn encode_job(condition: usize, replicate: u64, run: &RunResult) -> Vec<u8> {
+    postcard::to_allocvec(&(condition as u64, replicate, run)).expect("run results serialise")
+}
+
+/// The (condition, replicate, run) of [`encode_job`]'s bytes, or what is wrong with them.
+pub fn decode_job(bytes: &[u8]) -> Result<(u64, u64, RunResult), String> {
+    postcard::from_bytes(bytes).map_err(|e| format!("a kept run cannot be read: {e}"))
 }
 
 #[cfg(test)]
@@ -59,5 +71,8 @@ mod tests {
         assert_eq!(back[0].tracks[0].1[0].led, [255, 0, 7]);
         assert_eq!(back[0].fields, run.fields);
         assert!(decode_runs(&[0xff, 0xff]).is_err());
+        let (c, k, one) = decode_job(&encode_job(3, 7, &run)).unwrap();
+        assert_eq!((c, k), (3, 7));
+        assert_eq!(bits(&one), bits(&run));
     }
 }
