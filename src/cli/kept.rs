@@ -10,7 +10,9 @@ use std::path::Path;
 pub fn note_resumed(kept: &keep::KeptRuns, total: u64) {
     let n = kept.resumed();
     if n == 0 {
-        eprintln!("note: --resume: no runs were kept for this sweep; running all {total}");
+        eprintln!(
+            "note: --resume: none of the sweep's {total} runs is kept for it; running all {total}"
+        );
     } else {
         eprintln!(
             "note: resuming: {n} of the sweep's {total} runs are kept in `{}`; running the other {}",

@@ -128,3 +128,43 @@ fn outcome(out: std::process::Output) -> (i32, String, String) {
         String::from_utf8_lossy(&out.stderr).into(),
     )
 }
+
+/// Every file of `a` is in `b` with the same bytes, and `b` has no others, except
+/// `invocation.json`: the command that made each (and the threads it ran on).
+pub fn assert_same_outputs(a: &Path, b: &Path) {
+    let names = |d: &Path| {
+        let mut v: Vec<String> = std::fs::read_dir(d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
+            .collect();
+        v.sort();
+        v
+    };
+    assert_eq!(names(a), names(b), "{} vs {}", a.display(), b.display());
+    for name in names(a) {
+        let (x, y) = (
+            std::fs::read(a.join(&name)).unwrap(),
+            std::fs::read(b.join(&name)).unwrap(),
+        );
+        if name == "invocation.json" {
+            let keys = |bytes: &[u8]| {
+                let v: serde_json::Value = serde_json::from_slice(bytes).unwrap();
+                v.as_object().unwrap().keys().cloned().collect::<Vec<_>>()
+            };
+            assert_eq!(
+                keys(&x),
+                ["command", "threads"],
+                "{name} of {}",
+                a.display()
+            );
+            assert_eq!(keys(&x), keys(&y));
+        } else {
+            assert!(
+                x == y,
+                "{name} of {} differs from {}'s",
+                b.display(),
+                a.display()
+            );
+        }
+    }
+}

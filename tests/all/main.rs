@@ -26,6 +26,7 @@ mod output;
 mod plot;
 mod points;
 mod replay;
+mod resume;
 mod robustness;
 mod shards;
 mod snapshot;

@@ -4,7 +4,7 @@
 //! `--resume` skips a complete shard and redoes a damaged one; the scripts `swarm slurm`
 //! writes run the same sweep when bash runs them task by task.
 
-use crate::common::{self, swarm_in};
+use crate::common::{self, assert_same_outputs, swarm_in};
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -43,45 +43,6 @@ fn summary(stdout: &str) -> &str {
         .trim_end()
         .rsplit_once('\n')
         .map_or(stdout, |(s, _)| s)
-}
-
-/// Every file of `a` is in `b` with the same bytes, and `b` has no others, except
-/// `invocation.json`: the command that made each (and the threads it ran on).
-fn assert_same_outputs(a: &Path, b: &Path) {
-    let names = |d: &Path| {
-        let mut v: Vec<String> = std::fs::read_dir(d)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().to_string())
-            .collect();
-        v.sort();
-        v
-    };
-    assert_eq!(names(a), names(b), "{} vs {}", a.display(), b.display());
-    for name in names(a) {
-        let (x, y) = (
-            std::fs::read(a.join(&name)).unwrap(),
-            std::fs::read(b.join(&name)).unwrap(),
-        );
-        if name == "invocation.json" {
-            let keys = |bytes: &[u8]| {
-                let v: serde_json::Value = serde_json::from_slice(bytes).unwrap();
-                v.as_object().unwrap().keys().cloned().collect::<Vec<_>>()
-            };
-            assert_eq!(
-                keys(&x),
-                ["command", "threads"],
-                "{name} of {}",
-                a.display()
-            );
-            assert_eq!(keys(&x), keys(&y));
-        } else {
-            assert!(
-                x == y,
-                "{name} of {} differs from the single run's",
-                b.display()
-            );
-        }
-    }
 }
 
 /// The single run, then shard counts 1, 2, 3 and more shards than jobs: every merged
