@@ -44,7 +44,10 @@
 //! k of a condition draws only from its own stream `Stream::new(seed, key, k)`, where the
 //! key hashes the condition's resolved parameter values (so pinning one condition of a
 //! sweep with `--set` reproduces it exactly); conditions and reactions are iterated in
-//! source order, and results are gathered in (condition, replicate) order.
+//! source order, and results are gathered in (condition, replicate) order. The same holds
+//! for a sweep that stopped and was resumed (`swarm run --out DIR --resume`: each finished
+//! run is kept on disk bit for bit, `experiment::keep`) and for merged shards; the ssa
+//! event cap decides only whether a run may finish, never what a finished run drew.
 
 // Foundation: std and crates only (and each other, in this order).
 pub mod codes;

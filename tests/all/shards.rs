@@ -365,7 +365,7 @@ fn bad_shard_arguments_are_usage_errors() {
         (vec!["--shard", "0/3", "--out", "x"], "numbered 1 to 3"),
         (vec!["--shard", "3", "--out", "x"], "expected I/N"),
         (vec!["--shard", "1/3"], "--out"),
-        (vec!["--resume"], "--shard"),
+        (vec!["--resume"], "--out"),
     ] {
         let mut a = vec!["run", file.as_str()];
         a.extend(args);
