@@ -3,8 +3,9 @@
 //! says where its finished runs are and the command that continues it, and `--resume`
 //! runs only the missing replicates and writes the output of an uninterrupted run, byte
 //! for byte, on any thread count. Kept runs of another sweep, of an edited scenario, or
-//! met without `--resume` are refused (exit 2) unless `--force` discards them; a resume
-//! under a lower cap reruns the kept runs that took more events than it allows.
+//! met without `--resume` are refused (exit 2) unless `--force` discards them (never a file
+//! swarm did not write); a resume under a lower cap reruns the kept runs that took more
+//! events than it allows; a failure no cap causes is said to recur.
 
 use crate::common::{assert_same_outputs, swarm_in};
 use std::path::{Path, PathBuf};
@@ -171,7 +172,16 @@ fn kept_runs_are_resumed_only_by_their_own_sweep() {
     let (code, _, err) = run(&dir, &["--out", "o", "--resume"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("scenario (SHA-256 of its sources)"), "{err}");
-    // --force discards them and runs everything.
+    // --force discards them and runs everything, but never a file swarm did not write.
+    let notes = dir.join(".o.runs/notes.txt");
+    std::fs::write(&notes, "mine").unwrap();
+    let (code, _, err) = run(&dir, &["--out", "o", "--resume", "--force"]);
+    assert_eq!(code, 2, "{err}");
+    assert!(
+        err.contains("refusing to remove") && err.contains("`notes.txt`"),
+        "{err}"
+    );
+    std::fs::remove_file(&notes).unwrap();
     let (code, _, err) = run(&dir, &["--out", "o", "--resume", "--force"]);
     assert_eq!(code, 0, "{err}");
     assert!(err.contains("running all 6"), "{err}");
@@ -222,5 +232,25 @@ fn the_event_cap_option_is_checked() {
     let (code, _, err) = run(&dir, &["--max-events", "1e9", "--backend", "points"]);
     assert_eq!(code, 2, "{err}");
     assert!(err.contains("only the ssa back-end caps"), "{err}");
+    std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// A failure the cap does not cause (a negative propensity at a = 1) recurs on every
+/// attempt: the message says so, and that fixing it changes the results.
+#[test]
+fn a_failure_a_larger_cap_cannot_fix_is_said_to_recur() {
+    let dir = scratch("negative");
+    let text = "param a = 0\nspecies X = 0\nreaction r: 0 -> 3 X propensity 2 - a * X\nexperiment {\n  sweep a in [0, 1]\n  replicates 2\n  stop when t >= 5 s\n}\n";
+    std::fs::write(dir.join("f.swarm"), text).unwrap();
+    let (code, _, err) = run(&dir, &["--threads", "1", "--out", "o"]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("run failed in condition 2 replicate 0: the propensity of reaction `r` is -1")
+            && err.contains("2 of the sweep's 4 runs finished and are kept")
+            && err.contains("so resuming as it is fails the same way")
+            && err.contains("changes the results too")
+            && !err.contains("--max-events"),
+        "{err}"
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
