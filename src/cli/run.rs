@@ -37,7 +37,8 @@ pub struct RunArgs {
     /// Worker threads (0 = one per core); results do not depend on it
     #[arg(long, default_value_t = 0)]
     pub threads: usize,
-    /// Write replicates.csv, conditions.csv, trajectories.csv and manifest.json here
+    /// Write replicates.csv, conditions.csv, trajectories.csv and manifest.json here (each
+    /// run is kept in the hidden `.DIR.runs/` beside it as it finishes, until then)
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Replace a non-empty --out directory
