@@ -45,7 +45,7 @@ pub fn report_stop(kept: &mut keep::KeptRuns, total: u64, out: &Path, stop: &Sto
     );
     let missing = total - n;
     match stop {
-        Stopped::Failed(f) => eprintln!("{}", failure_help(f, missing)),
+        Stopped::Failed(f) => eprintln!("{}", failure_help(f, &format!("{missing} missing"))),
         _ => eprintln!(
             "help: to run only the {missing} missing and write `{}`:\n    {}",
             out.display(),
@@ -55,10 +55,32 @@ pub fn report_stop(kept: &mut keep::KeptRuns, total: u64, out: &Path, stop: &Sto
     code
 }
 
+/// After a shard stopped: where its finished runs are kept and how to continue; the exit
+/// code (the error itself is said by the caller).
+pub fn report_shard_stop(kept: &keep::KeptRuns, stop: &Stopped) -> i32 {
+    let code = match stop {
+        Stopped::Interrupted(signal) => interrupt::exit_code(*signal),
+        _ => EXIT_FAILURE,
+    };
+    eprintln!(
+        "note: {} finished run(s) of this shard are kept in `{}`",
+        kept.count(),
+        kept.folder().display()
+    );
+    match stop {
+        Stopped::Failed(f) => eprintln!("{}", failure_help(f, "missing runs of this shard")),
+        _ => eprintln!(
+            "help: to run only the shard's missing runs:\n    {}",
+            resume_command(None)
+        ),
+    }
+    code
+}
+
 /// What to do about a failed replicate. Every failure is deterministic (the replicate
 /// draws the same numbers on every attempt), so say so: only the event cap can be raised
 /// without changing any run.
-fn failure_help(f: &RunFailure, missing: u64) -> String {
+fn failure_help(f: &RunFailure, missing: &str) -> String {
     let who = format!(
         "replicate {} of condition {} draws the same numbers on every attempt",
         f.replicate,
@@ -67,12 +89,12 @@ fn failure_help(f: &RunFailure, missing: u64) -> String {
     if let Some(cap) = f.error.event_cap {
         let more = cap.saturating_mul(10).min(1_000_000_000_000_000_000);
         return format!(
-            "help: {who}, so resuming as it is reaches the cap of {cap} events again; a larger cap changes no run (the kept ones stay valid). To run only the {missing} missing with ten times the cap:\n    {}",
+            "help: {who}, so resuming as it is reaches the cap of {cap} events again; a larger cap changes no run (the kept ones stay valid). To run only the {missing} with ten times the cap:\n    {}",
             resume_command(Some(more))
         );
     }
     format!(
-        "help: {who}, so resuming as it is fails the same way; a change to the scenario that fixes it changes the results too, and then the kept runs are refused (`--force` discards them). To retry only the {missing} missing as they are:\n    {}",
+        "help: {who}, so resuming as it is fails the same way; a change to the scenario that fixes it changes the results too, and then the kept runs are refused (`--force` discards them). To retry only the {missing} as they are:\n    {}",
         resume_command(None)
     )
 }

@@ -284,7 +284,8 @@ fn print_summary(
 }
 
 /// One shard: its runs into `dir`, a line saying what it did (no summary: a shard holds
-/// only part of each condition).
+/// only part of each condition). Its runs are kept in `.DIR.runs/` as they finish, as a
+/// whole sweep's are, so a failed or interrupted shard keeps them for `--resume`.
 fn run_shard(
     a: &RunArgs,
     x: &experiment::Experiment,
@@ -300,31 +301,76 @@ fn run_shard(
     };
     let total = shard::total_jobs(x);
     let file = a.sweep.file.display();
-    match shard::run_shard(x, s, prov, dir, &opts) {
-        Ok(shard::ShardDone::Ran(n)) => {
+    let abs = match std::path::absolute(dir) {
+        Ok(p) => output::normalise(&p),
+        Err(e) => {
+            eprintln!("error: cannot resolve `{}`: {e}", dir.display());
+            return EXIT_USAGE;
+        }
+    };
+    let keep_opts = keep::KeepOptions {
+        resume: a.resume,
+        force: a.force,
+    };
+    let kept = match kept::open(&abs, x, prov, keep_opts) {
+        Ok(k) => k,
+        Err(code) => return code,
+    };
+    experiment::interrupt::catch();
+    let run = |jobs: &[u64]| {
+        let missing: Vec<(usize, u64)> = jobs
+            .iter()
+            .filter(|&&j| !kept.has(j))
+            .map(|&j| shard::job(x, j))
+            .collect();
+        if a.resume {
+            eprintln!(
+                "note: resuming: {} of this shard's {} runs are kept in `{}`; running the other {}",
+                jobs.len() - missing.len(),
+                jobs.len(),
+                kept.folder().display(),
+                missing.len()
+            );
+        }
+        let keep_run = |c: usize, k: u64, run: &crate::ir::RunResult| kept.keep(c, k, run);
+        experiment::run_jobs_kept(x, &missing, a.threads, opts.progress, &keep_run)?;
+        kept.runs_of(x, jobs).map_err(experiment::Stopped::Keep)
+    };
+    match shard::run_shard(x, s, prov, dir, &opts, run) {
+        Ok(done) => {
+            if let Err(msg) = kept.remove() {
+                eprintln!("warning: {msg}");
+            }
+            let what = match done {
+                shard::ShardDone::Ran(n) => format!("ran {n} of the sweep's {total} runs; wrote"),
+                shard::ShardDone::AlreadyComplete(n) => {
+                    format!("({n} of {total} runs) is already complete in")
+                }
+            };
+            let skipped = matches!(done, shard::ShardDone::AlreadyComplete(_));
             println!(
-                "{file}: shard {s} ran {n} of the sweep's {total} runs; wrote {}",
-                dir.display()
+                "{file}: shard {s} {what} {}{}",
+                dir.display(),
+                if skipped { "; skipped" } else { "" }
             );
             EXIT_OK
         }
-        Ok(shard::ShardDone::AlreadyComplete(n)) => {
-            println!(
-                "{file}: shard {s} ({n} of {total} runs) is already complete in {}; skipped",
-                dir.display()
-            );
-            EXIT_OK
-        }
-        Err(shard::ShardError::Run(f)) => {
+        Err(shard::ShardError::Stopped(stop)) => {
             eprintln!(
                 "error: {file}: shard {s}: {} (recorded in {})",
-                shard::failure_text(&f),
+                shard::stop_text(&stop),
                 dir.display()
             );
-            EXIT_FAILURE
+            kept::report_shard_stop(&kept, &stop)
         }
         Err(shard::ShardError::Output(msg)) => {
             eprintln!("error: {file}: shard {s}: {msg}");
+            // Refused before running: an empty kept folder is not left behind.
+            if kept.count() == 0
+                && let Err(e) = kept.remove()
+            {
+                eprintln!("warning: {e}");
+            }
             EXIT_FAILURE
         }
     }

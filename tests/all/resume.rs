@@ -254,3 +254,65 @@ fn a_failure_a_larger_cap_cannot_fix_is_said_to_recur() {
     );
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// A shard keeps its finished runs too: shard 1 of 2 reaches the event cap at its third
+/// job (condition 2) after two kept runs; resumed with the suggested cap it runs only that
+/// one, and the two shards merge to the single run's output, byte for byte.
+#[test]
+fn a_failed_shard_keeps_its_runs_and_resumes_to_the_merged_output() {
+    let dir = scratch("shard");
+    std::fs::write(dir.join("f.swarm"), SWEEP).unwrap();
+    let (code, _, err) = run(&dir, &["--out", "full"]);
+    assert_eq!(code, 0, "{err}");
+    let failing = [
+        "--threads",
+        "1",
+        "--shard",
+        "1/2",
+        "--out",
+        "s1",
+        "--max-events",
+        "2000",
+    ];
+    let (code, _, err) = run(&dir, &failing);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("shard 1/2: run failed in condition 2 replicate 1"),
+        "{err}"
+    );
+    assert!(
+        err.contains("2 finished run(s) of this shard are kept in `") && err.contains(".s1.runs`"),
+        "{err}"
+    );
+    assert!(
+        err.contains("--shard 1/2 --out s1 --resume --max-events 20000\n"),
+        "{err}"
+    );
+    let resume = [
+        "--shard",
+        "1/2",
+        "--out",
+        "s1",
+        "--resume",
+        "--max-events",
+        "20000",
+    ];
+    let (code, out, err) = run(&dir, &resume);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        err.contains("resuming: 2 of this shard's 3 runs are kept")
+            && err.contains("running the other 1"),
+        "{err}"
+    );
+    assert!(
+        out.contains("shard 1/2 ran 3 of the sweep's 6 runs"),
+        "{out}"
+    );
+    assert!(!dir.join(".s1.runs").exists(), "the kept runs are removed");
+    let (code, _, err) = run(&dir, &["--shard", "2/2", "--out", "s2"]);
+    assert_eq!(code, 0, "{err}");
+    let (code, _, err) = swarm_in(&dir, &["merge", "merged", "s1", "s2"]);
+    assert_eq!(code, 0, "{err}");
+    assert_same_outputs(&dir.join("full"), &dir.join("merged"));
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -125,6 +125,35 @@ impl KeptRuns {
             .collect()
     }
 
+    /// Whether flat job `j` had a kept run when the folder was opened.
+    pub fn has(&self, j: u64) -> bool {
+        self.kept.get(j as usize).copied().unwrap_or(false)
+    }
+
+    /// The runs of the flat jobs `jobs`, in that order, read back from the log once each
+    /// is kept (a shard's runs).
+    pub fn runs_of(&self, x: &Experiment, jobs: &[u64]) -> Result<Vec<RunResult>, String> {
+        let mut slots: Vec<Option<RunResult>> = vec![None; self.kept.len()];
+        read_kept(&self.folder, x, |j, run| {
+            slots[j].get_or_insert(run);
+        })?;
+        jobs.iter()
+            .map(|&j| {
+                slots
+                    .get_mut(j as usize)
+                    .and_then(Option::take)
+                    .ok_or_else(|| {
+                        let (c, k) = shard::job(x, j);
+                        format!(
+                            "`{}` lacks replicate {k} of condition {} that it had kept",
+                            self.folder.display(),
+                            c + 1
+                        )
+                    })
+            })
+            .collect()
+    }
+
     /// Keep replicate `k` of condition `c` (called from any worker thread).
     pub fn keep(&self, c: usize, k: u64, run: &RunResult) -> Result<(), String> {
         let payload = shard::encode_job(c, k, run);

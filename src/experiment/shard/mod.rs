@@ -13,7 +13,8 @@ pub use manifest::{Pinned, ShardManifest, Status, SweepIdentity};
 pub use runs::{decode_job, decode_runs, encode_job, encode_runs};
 
 use super::output::{self, Provenance};
-use super::{Experiment, RunFailure};
+use super::{Experiment, RunFailure, Stopped};
+use crate::ir::RunResult;
 use std::path::{Path, PathBuf};
 
 /// Shard `index` of `count`, counted from 1 as users write it (`--shard 3/8`).
@@ -119,18 +120,23 @@ pub enum ShardDone {
 /// names it) or the directory could not be used or written.
 #[derive(Debug)]
 pub enum ShardError {
-    Run(RunFailure),
+    /// The runs stopped (a failed replicate, an interruption, a run not kept).
+    Stopped(Stopped),
     Output(String),
 }
 
 /// Run shard `shard` of `x` and write it to `dir`. `prov` is the run's provenance and
-/// `cwd` the directory it was started in (merge loads the scenario from there).
+/// `cwd` the directory it was started in (merge loads the scenario from there). `run`
+/// runs the shard's flat jobs (given in order) and returns their runs in that order: the
+/// caller decides where finished runs wait (`swarm run` keeps them on disk as they
+/// finish, so a failed or interrupted shard loses none of them).
 pub fn run_shard(
     x: &Experiment,
     shard: Shard,
     prov: &Provenance,
     dir: &Path,
     opts: &ShardOptions,
+    run: impl FnOnce(&[u64]) -> Result<Vec<RunResult>, Stopped>,
 ) -> Result<ShardDone, ShardError> {
     let cwd = std::env::current_dir().map_err(|e| ShardError::Output(e.to_string()))?;
     let mut m = ShardManifest::new(x, shard, prov, &cwd);
@@ -138,20 +144,31 @@ pub fn run_shard(
         Destination::Write(dir) => dir,
         Destination::Complete => return Ok(ShardDone::AlreadyComplete(m.jobs.count)),
     };
-    let jobs: Vec<(usize, u64)> = m.jobs.indices().map(|j| job(x, j)).collect();
-    match super::run_jobs(x, &jobs, opts.threads, opts.progress) {
+    let jobs: Vec<u64> = m.jobs.indices().collect();
+    match run(&jobs) {
         Ok(runs) => {
             let bytes = encode_runs(&runs);
             m.runs_sha256 = Some(output::sha256(&bytes));
             write_shard(&dir, &m, Some(&bytes)).map_err(ShardError::Output)?;
             Ok(ShardDone::Ran(m.jobs.count))
         }
-        Err(f) => {
+        Err(stop) => {
             m.status = Status::Failed;
-            m.error = Some(failure_text(&f));
+            m.error = Some(stop_text(&stop));
             write_shard(&dir, &m, None).map_err(ShardError::Output)?;
-            Err(ShardError::Run(f))
+            Err(ShardError::Stopped(stop))
         }
+    }
+}
+
+/// Why the runs stopped, as the shard manifest and the merge report it.
+pub fn stop_text(stop: &Stopped) -> String {
+    match stop {
+        Stopped::Failed(f) => failure_text(f),
+        Stopped::Interrupted(signal) => {
+            format!("interrupted (signal {signal}) before every run finished")
+        }
+        Stopped::Keep(msg) => msg.clone(),
     }
 }
 
