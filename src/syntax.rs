@@ -1058,8 +1058,11 @@ impl Cx {
                         action: None,
                         sets: Vec::new(),
                     };
+                    // `after a, b, c set ...`: the same action and changes for each.
+                    let mut also = Vec::new();
                     for part in ei {
                         match part.as_rule() {
+                            Rule::ident => also.push(self.ident(part)),
                             Rule::go_away => {
                                 let d = self.expr(part.into_inner().next().unwrap());
                                 after.action = Some(AfterAction::GoAway(d));
@@ -1074,7 +1077,15 @@ impl Cx {
                             _ => after.sets = self.memory_sets(part),
                         }
                     }
+                    let same: Vec<After> = also
+                        .into_iter()
+                        .map(|transition| After {
+                            transition,
+                            ..after.clone()
+                        })
+                        .collect();
                     r.after.push(after);
+                    r.after.extend(same);
                 }
                 Rule::r_memory => {
                     let name = self.ident(ei.next().unwrap());

@@ -6,7 +6,7 @@
 //! may run past the width, it never causes a break):
 //! 1. first at the construct's preferred points ([`WRAP_BEFORE`]: a reaction before its rate
 //!    law; a transition before its rate law, then before its trigger, as far as needed for
-//!    its first line to fit);
+//!    its first line to fit; an `after` before its `set`);
 //! 2. then, outermost first, at the points where a line may break: before a binary
 //!    operator, a keyword or `->`, after a comma or after the `=` of a definition
 //!    ([`BREAK_AFTER_EQUALS`]). Only the points nested in the fewest brackets (`( )`, `[ ]`,
@@ -25,6 +25,7 @@ use crate::syntax::cst::{Child, Node, Token, TokenKind, grammar};
 pub const WRAP_BEFORE: &[(&str, &[&str])] = &[
     ("reaction", &["rate_law"]),
     ("transition", &["trigger", "rate_law"]),
+    ("r_after", &["after_set"]),
 ];
 
 /// The definitions after whose `=` a line may break (`fn f(x) =`, then the body).

@@ -167,3 +167,40 @@ fn tracked_memory_is_written_to_positions_csv() {
     assert_eq!(&last[last.len() - 3..][..1], ["3"]);
     std::fs::remove_dir_all(&dir).unwrap();
 }
+
+/// `after a, b set ...` is `after a set ...` and `after b set ...`: agents shuttle A -> B ->
+/// A, each trip counted, until `laps` reaches 6; either way every agent ends in B with
+/// laps = 7 (a list that dropped a transition's changes would stop at 6).
+#[test]
+fn one_after_for_several_transitions_is_one_for_each() {
+    let scenario = |after: &str| {
+        format!(
+            "param S = 20\nbehaviour laps {{\n  states A = S, B\n  transition g1: A -> B rate 0.5\n\
+             transition g2: B -> A rate if laps < 6 then 1 else 0\n  robot {{\n    update every 10 ticks\n\
+             memory laps = 0\n{after}  }}\n}}\nexperiment {{\n  backend points\n  arena 1 m by 1 m\n\
+             stop when t >= 30 s\n  track every 30 s\n  replicates 2\n  seed 4\n}}\n"
+        )
+    };
+    let laps = |text: String| {
+        let x = common::prepare_text("after_list.swarm", &text);
+        let r = experiment::run(&x, 1, false).unwrap();
+        r.runs[0]
+            .iter()
+            .flat_map(|run| {
+                run.tracks
+                    .last()
+                    .unwrap()
+                    .1
+                    .iter()
+                    .map(|a| (a.state, a.memory[0]))
+            })
+            .collect::<Vec<_>>()
+    };
+    let separate = laps(scenario(
+        "    after g1 set laps = laps + 1\n    after g2 set laps = laps + 1\n",
+    ));
+    let listed = laps(scenario("    after g1, g2 set laps = laps + 1\n"));
+    assert_eq!(listed, separate);
+    assert_eq!(listed.len(), 40);
+    assert!(listed.iter().all(|&(_, laps)| laps == 7.0), "{listed:?}");
+}
