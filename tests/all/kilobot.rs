@@ -8,28 +8,101 @@ use swarmlang::backend::kilobot::motion::{Drive, Motors, Pose, WheelBias, actual
 use swarmlang::backend::kilobot::setup::RuleTrigger;
 use swarmlang::backend::kilobot::world::{BODY_RADIUS, Physics, World, disc_centre};
 use swarmlang::experiment;
+use swarmlang::experiment::snapshot::{QuantityStats, fisher, welch};
 use swarmlang::ir::TrackedRobot;
 use swarmlang::rng::Stream;
 
 /// A small CDCI swarm on robots: 50 robots in 1 m x 1 m (the thesis's density), options
 /// of radius 12.5 cm on a 25 cm polygon, tau0 = 10 min, 40 min limit.
 fn small_cdci(strategy: u32, replicates: u32, seed: u32) -> String {
+    let schedule = if strategy == 3 { 2 } else { 0 };
+    small_cdci_with(
+        &SmallCdci {
+            schedule,
+            n: 3,
+            tau0_min: 10.0,
+            sigma2: 1.0,
+        },
+        replicates,
+        seed,
+    )
+}
+
+/// The settings of a small CDCI swarm that the reduced tests vary.
+struct SmallCdci {
+    /// 0 constant r = 100, 2 the step r_step(t).
+    schedule: u32,
+    n: u32,
+    tau0_min: f64,
+    /// The noise of the quality estimates, sigma^2.
+    sigma2: f64,
+}
+
+fn small_cdci_with(c: &SmallCdci, replicates: u32, seed: u32) -> String {
     format!(
         "import stdlib/decision/cdci_behaviour with {{\n\
-           S = 50, n = 3, kappa = 0.9, r = 100, H_max = 100, tau0 = 10 min,\n\
-           schedule = {schedule}, sigma = 1 }}\n\
-         let pi = 3.141592653589793\n\
-         experiment {{\n\
-           backend kilobot\n  arena 1 m by 1 m\n  place uniform margin 5 cm\n\
-           motion random_walk(300 ticks, 1 ticks to 150 ticks)\n\
-           site option[i in 1..n] at (0.5 m + 25 cm * cos(2 * pi * (i - 1) / n), 0.5 m + 25 cm * sin(2 * pi * (i - 1) / n)) radius 12.5 cm quality v[i]\n\
+           S = 50, n = {n}, kappa = 0.9, r = 100, H_max = 100, tau0 = {tau0} min,\n\
+           schedule = {schedule}, sigma = {sigma} }}\n{world}\
            replicates {replicates}\n  seed {seed}\n\
-           stop when max(C) >= 0.8 * S or t >= 40 min\n\
-           outcome correct when max(C) >= 0.8 * S and argmax(C) == 1\n\
-           outcome wrong when max(C) >= 0.8 * S\n  outcome undecided otherwise\n\
+           stop when max(C) >= 0.8 * S or t >= 40 min\n{outcomes}\
            sample every 2 min\n}}\n",
-        schedule = if strategy == 3 { 2 } else { 0 },
+        n = c.n,
+        tau0 = c.tau0_min,
+        schedule = c.schedule,
+        sigma = c.sigma2.sqrt(),
+        world = SMALL_WORLD,
+        outcomes = SMALL_OUTCOMES,
     )
+}
+
+/// Direct comparison on the small swarm's world (n options, kappa = 0.9).
+fn small_dc(n: u32, sigma2: f64, limit_min: u32, replicates: u32, seed: u32) -> String {
+    format!(
+        "import stdlib/decision/dc_behaviour with {{ S = 50, n = {n}, kappa = 0.9, sigma = {} }}\n\
+         {SMALL_WORLD}replicates {replicates}\n  seed {seed}\n\
+         stop when max(C) >= 0.8 * S or t >= {limit_min} min\n{SMALL_OUTCOMES}}}\n",
+        sigma2.sqrt()
+    )
+}
+
+/// The small swarm's world: 1 m x 1 m, the thesis's random walk, the options on a polygon.
+const SMALL_WORLD: &str = "let pi = 3.141592653589793\n\
+    experiment {\n  backend kilobot\n  arena 1 m by 1 m\n  place uniform margin 5 cm\n\
+    motion random_walk(300 ticks, 1 ticks to 150 ticks)\n\
+    site option[i in 1..n] at (0.5 m + 25 cm * cos(2 * pi * (i - 1) / n), 0.5 m + 25 cm * sin(2 * pi * (i - 1) / n)) radius 12.5 cm quality v[i]\n";
+
+/// Outcome 0 is a correct decision.
+const SMALL_OUTCOMES: &str = "outcome correct when max(C) >= 0.8 * S and argmax(C) == 1\n\
+    outcome wrong when max(C) >= 0.8 * S\n  outcome undecided otherwise\n";
+
+/// The runs of a one-condition reduced scenario.
+fn reduced_runs(name: &str, text: &str) -> Vec<swarmlang::ir::RunResult> {
+    let x = common::prepare_text(name, text);
+    let mut r = experiment::run(&x, 0, false).unwrap();
+    r.runs.swap_remove(0)
+}
+
+fn correct(runs: &[swarmlang::ir::RunResult]) -> usize {
+    runs.iter().filter(|r| r.outcome == 0).count()
+}
+
+/// The decision times (stop times of the runs that reached the quorum), for Welch's test.
+fn decision_times(runs: &[swarmlang::ir::RunResult]) -> QuantityStats {
+    let t: Vec<f64> = runs
+        .iter()
+        .filter(|r| r.outcome < 2)
+        .map(|r| r.stop_time)
+        .collect();
+    let n = t.len();
+    let mean = t.iter().sum::<f64>() / n.max(1) as f64;
+    let var = t.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / n.saturating_sub(1).max(1) as f64;
+    QuantityStats {
+        name: "decision_time".into(),
+        n,
+        mean,
+        sd: var.sqrt(),
+        quantiles: [0.0; 3],
+    }
 }
 
 #[test]
@@ -222,17 +295,12 @@ fn robot_rules_are_the_ssa_reactions() {
 #[test]
 fn fig4_8_reduced_step_beats_constant_high_interaction() {
     let runs = 30;
-    let outcomes = |strategy| {
-        let x = common::prepare_text("fig4_8_reduced.swarm", &small_cdci(strategy, runs, 2019));
-        let r = experiment::run(&x, 0, false).unwrap();
-        r.runs[0].clone()
-    };
+    let outcomes =
+        |strategy| reduced_runs("fig4_8_reduced.swarm", &small_cdci(strategy, runs, 2019));
     let high = outcomes(1);
     let step = outcomes(3);
-    let correct =
-        |runs: &[swarmlang::ir::RunResult]| runs.iter().filter(|r| r.outcome == 0).count() as f64;
     let n = runs as f64;
-    let (ps, ph) = (correct(&step) / n, correct(&high) / n);
+    let (ps, ph) = (correct(&step) as f64 / n, correct(&high) as f64 / n);
     let pooled = (ps + ph) / 2.0;
     let z = (ps - ph) / (2.0 * pooled * (1.0 - pooled) / n).sqrt();
     assert!(z > 2.0, "step {ps:.2} vs r = 100 {ph:.2} (z = {z:.2})");
@@ -252,19 +320,8 @@ fn fig4_8_reduced_step_beats_constant_high_interaction() {
 #[test]
 fn fig4_2_reduced_direct_comparison_suffers_from_noise() {
     let accuracy = |sigma2: f64| {
-        let text = format!(
-            "import stdlib/decision/dc_behaviour with {{ S = 50, n = 6, kappa = 0.9, sigma = {} }}\n\
-             let pi = 3.141592653589793\n\
-             experiment {{\n  backend kilobot\n  arena 1 m by 1 m\n  place uniform margin 5 cm\n\
-               motion random_walk(300 ticks, 1 ticks to 150 ticks)\n\
-               site option[i in 1..n] at (0.5 m + 25 cm * cos(2 * pi * (i - 1) / n), 0.5 m + 25 cm * sin(2 * pi * (i - 1) / n)) radius 12.5 cm quality v[i]\n\
-               replicates 20\n  seed 42\n  stop when max(C) >= 0.8 * S or t >= 20 min\n\
-               outcome correct when max(C) >= 0.8 * S and argmax(C) == 1\n  outcome other otherwise\n}}\n",
-            sigma2.sqrt()
-        );
-        let x = common::prepare_text("fig4_2_reduced.swarm", &text);
-        let r = experiment::run(&x, 0, false).unwrap();
-        r.runs[0].iter().filter(|r| r.outcome == 0).count() as f64 / 20.0
+        let runs = reduced_runs("fig4_2_reduced.swarm", &small_dc(6, sigma2, 20, 20, 42));
+        correct(&runs) as f64 / 20.0
     };
     let (clean, noisy) = (accuracy(0.0), accuracy(2.0));
     let pooled = (clean + noisy) / 2.0;
@@ -273,6 +330,68 @@ fn fig4_2_reduced_direct_comparison_suffers_from_noise() {
     assert!(
         z > 2.0,
         "accuracy {clean} without noise vs {noisy} with sigma^2 = 2 (z = {z:.2})"
+    );
+}
+
+/// Fig 4.2's two strategies at reduced size (50 robots in 1 m x 1 m, n = 3, kappa = 0.9,
+/// sigma^2 = 2, 40 min limit, 30 runs each): under noise the step r_step(t) (tau0 = 10
+/// min) is more accurate than direct comparison (one-sided: Fisher's exact test, p < 0.01,
+/// in the step's favour). Measured at 20 runs: 95 % against 50 %. (At this size, unlike the
+/// thesis's 200 robots, the step too loses accuracy at sigma^2 = 4: 55 % against 45 %.)
+#[test]
+fn fig4_2_reduced_step_beats_direct_comparison_under_noise() {
+    let runs = 30;
+    let step = SmallCdci {
+        schedule: 2,
+        n: 3,
+        tau0_min: 10.0,
+        sigma2: 2.0,
+    };
+    let step = reduced_runs("fig4_2_step.swarm", &small_cdci_with(&step, runs, 2019));
+    let dc = reduced_runs("fig4_2_dc.swarm", &small_dc(3, 2.0, 40, runs, 2019));
+    let (ks, kd, n) = (correct(&step), correct(&dc), runs as usize);
+    let p = fisher(ks, n, kd, n);
+    assert!(
+        ks > kd && p < 0.01,
+        "correct: step {ks} of {n}, direct comparison {kd} of {n} (Fisher p = {p:.2e})"
+    );
+}
+
+/// Fig 4.9 at reduced size (50 robots in 1 m x 1 m, n = 3, kappa = 0.9, sigma^2 = 1, 40
+/// min limit, 30 runs each): a step at tau0 = 0, before the options are discovered,
+/// decides faster but less accurately than one at tau0 = 10 min, after the exploration
+/// (Fisher's exact test of the correct shares and Welch's test of the decision times, both
+/// p < 0.01 in the claimed direction). Measured at 20 runs: 40 % correct after about 4
+/// min against 90 % after about 13 min.
+#[test]
+fn fig4_9_reduced_an_early_step_decides_faster_but_less_accurately() {
+    let runs = 30;
+    let step_at = |tau0_min| {
+        let c = SmallCdci {
+            schedule: 2,
+            n: 3,
+            tau0_min,
+            sigma2: 1.0,
+        };
+        reduced_runs("fig4_9_reduced.swarm", &small_cdci_with(&c, runs, 2019))
+    };
+    let (early, late) = (step_at(0.0), step_at(10.0));
+    let (ke, kl, n) = (correct(&early), correct(&late), runs as usize);
+    let p = fisher(ke, n, kl, n);
+    assert!(
+        ke < kl && p < 0.01,
+        "correct: tau0 = 0 {ke} of {n}, tau0 = 10 min {kl} of {n} (Fisher p = {p:.2e})"
+    );
+    let (te, tl) = (decision_times(&early), decision_times(&late));
+    let p = welch(&te, &tl);
+    assert!(
+        te.mean < tl.mean && p < 0.01,
+        "mean decision time: tau0 = 0 {:.0} s ({} runs), tau0 = 10 min {:.0} s ({} runs), \
+         Welch p = {p:.2e}",
+        te.mean,
+        te.n,
+        tl.mean,
+        tl.n
     );
 }
 
