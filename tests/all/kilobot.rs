@@ -336,7 +336,7 @@ fn fig4_2_reduced_direct_comparison_suffers_from_noise() {
 /// Fig 4.2's two strategies at reduced size (50 robots in 1 m x 1 m, n = 3, kappa = 0.9,
 /// sigma^2 = 2, 40 min limit, 30 runs each): under noise the step r_step(t) (tau0 = 10
 /// min) is more accurate than direct comparison (one-sided: Fisher's exact test, p < 0.01,
-/// in the step's favour). Measured at 20 runs: 95 % against 50 %. (At this size, unlike the
+/// in the step's favour). Here 28 of 30 against 10 of 30. (At this size, unlike the
 /// thesis's 200 robots, the step too loses accuracy at sigma^2 = 4: 55 % against 45 %.)
 #[test]
 fn fig4_2_reduced_step_beats_direct_comparison_under_noise() {
@@ -361,8 +361,8 @@ fn fig4_2_reduced_step_beats_direct_comparison_under_noise() {
 /// min limit, 30 runs each): a step at tau0 = 0, before the options are discovered,
 /// decides faster but less accurately than one at tau0 = 10 min, after the exploration
 /// (Fisher's exact test of the correct shares and Welch's test of the decision times, both
-/// p < 0.01 in the claimed direction). Measured at 20 runs: 40 % correct after about 4
-/// min against 90 % after about 13 min.
+/// p < 0.01 in the claimed direction). Here 13 of 30 correct, deciding after 4.5 min on
+/// average, against 28 of 30 after 14 min.
 #[test]
 fn fig4_9_reduced_an_early_step_decides_faster_but_less_accurately() {
     let runs = 30;
