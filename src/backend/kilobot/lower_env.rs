@@ -229,6 +229,11 @@ fn items(lw: &mut Lowerer, i: &ast::Items, sites: &[SiteSpec]) -> Option<ItemsSp
         .filter(|(_, s)| base(s) == i.source.node)
         .map(|(k, s)| (k, s.index.first().copied().unwrap_or(1)))
         .collect();
+    let depots = sites.iter().filter(|s| base(s) == i.depot.node).count();
+    if depot.is_some() && (depots > 1 || !sites[depot?].index.is_empty()) {
+        lw.error(depot_family(i, depots, sources.len()));
+        return None;
+    }
     let problem = if depot.is_none() || sources.is_empty() {
         None // the checker reported an unknown site
     } else if sources.iter().any(|(_, id)| *id < 1) || has_duplicates(&sources) {
@@ -259,6 +264,27 @@ fn items(lw: &mut Lowerer, i: &ast::Items, sites: &[SiteSpec]) -> Option<ItemsSp
         sources,
         paths,
     })
+}
+
+/// `items from A to B` where B is a site family: the depot must be one site (its area id
+/// is 0); the likely mistake is the order, sources first.
+fn depot_family(i: &ast::Items, depots: usize, sources: usize) -> Diagnostic {
+    let d = Diagnostic::error(
+        "SW023",
+        format!(
+            "the depot `{}` is a family of {depots} site(s); items go from a source site or family to one depot site",
+            i.depot.node
+        ),
+    )
+    .at(i.depot.span, "a site family");
+    if sources == 1 {
+        d.help(format!(
+            "the sources come first: `items from {} to {}`",
+            i.depot.node, i.source.node
+        ))
+    } else {
+        d.help("declare the depot as one site, e.g. `site depot at (1 m, 1 m) radius 10 cm quality 0`")
+    }
 }
 
 fn has_duplicates(sources: &[(usize, i64)]) -> bool {
