@@ -221,6 +221,12 @@ pub const CODES: &[Code] = &[
         summary: "on robots, scale x rate can leave [0, 1] for some value in the sweep",
     },
     Code {
+        code: "SW110",
+        name: Some("input-without-world"),
+        severity: Severity::Warning,
+        summary: "a kilobot input is read whose world part (a field, items) the experiment does not declare",
+    },
+    Code {
         code: "SW201",
         name: None,
         severity: Severity::Error,

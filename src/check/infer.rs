@@ -63,18 +63,35 @@ enum Want {
     AnyNum,
 }
 
-/// Returns the names used, the diagnostics, and each parameter's dimension.
-pub fn infer_model(m: &Model) -> (BTreeSet<String>, Vec<Diagnostic>, Vec<Dim>) {
+/// What inference found besides its diagnostics.
+pub struct Inferred {
+    /// The global names used (for the unused-definition lints).
+    pub used: BTreeSet<String>,
+    /// Each back-end input read, with the first place it is read (for the lints on inputs
+    /// whose world part is missing).
+    pub inputs_read: Vec<(String, Span)>,
+    /// Each parameter's dimension.
+    pub dims: Vec<Dim>,
+}
+
+/// What inference found, and its diagnostics.
+pub fn infer_model(m: &Model) -> (Inferred, Vec<Diagnostic>) {
     let mut inferer = Inferer::new(m);
     inferer.run();
     let dims = (0..m.params.len()).map(|i| inferer.param_dim(i)).collect();
-    (inferer.used, inferer.errors, dims)
+    let found = Inferred {
+        used: inferer.used,
+        inputs_read: inferer.inputs_read,
+        dims,
+    };
+    (found, inferer.errors)
 }
 
 struct Inferer<'a> {
     m: &'a Model,
     errors: Vec<Diagnostic>,
     used: BTreeSet<String>,
+    inputs_read: Vec<(String, Span)>,
     params: Vec<Option<Option<Info>>>,
     lets: Vec<Option<Option<Info>>>,
     observables: Vec<Option<Option<Info>>>,
@@ -89,6 +106,7 @@ impl<'a> Inferer<'a> {
             m,
             errors: vec![],
             used: BTreeSet::new(),
+            inputs_read: Vec::new(),
             params: vec![None; m.params.len()],
             lets: vec![None; m.lets.len()],
             observables: vec![None; m.experiment.observables.len()],
@@ -985,6 +1003,9 @@ impl<'a> Inferer<'a> {
         let Some(sym) = self.m.symbols.get(n).copied() else {
             // The scenario's own names win; then a back-end's per-robot input.
             if let Some(input) = crate::ir::catalogue::any_input(n) {
+                if !self.inputs_read.iter().any(|(name, _)| name == n) {
+                    self.inputs_read.push((n.to_string(), span));
+                }
                 return Some(Info {
                     input: true,
                     ..Info::num(input.dim)

@@ -20,6 +20,9 @@ pub struct Checked {
     pub model: Model,
     pub diagnostics: Vec<Diagnostic>,
     pub used: BTreeSet<String>,
+    /// Each back-end input the model reads (`pheromone_sectors`, `carrying`, ...), where it
+    /// is first read.
+    pub inputs_read: Vec<(String, crate::span::Span)>,
 }
 
 impl Checked {
@@ -30,8 +33,8 @@ impl Checked {
 
 pub fn check(loaded: &Loaded) -> Checked {
     let (mut model, mut diagnostics) = collect::collect(loaded);
-    let (used, mut more, dims) = infer::infer_model(&model);
-    for (p, d) in model.params.iter_mut().zip(dims) {
+    let (found, mut more) = infer::infer_model(&model);
+    for (p, d) in model.params.iter_mut().zip(found.dims) {
         p.dim = d;
     }
     diagnostics.append(&mut more);
@@ -39,7 +42,8 @@ pub fn check(loaded: &Loaded) -> Checked {
     Checked {
         model,
         diagnostics,
-        used,
+        used: found.used,
+        inputs_read: found.inputs_read,
     }
 }
 

@@ -9,6 +9,7 @@ mod production;
 mod robot_probability;
 mod stop_time;
 mod unused;
+mod world_inputs;
 
 use crate::check::Checked;
 use crate::diagnostic::{self, Diagnostic};
@@ -65,6 +66,10 @@ pub const REGISTRY: &[Rule] = &[
     Rule {
         code: "SW109",
         check: robot_probability::check,
+    },
+    Rule {
+        code: "SW110",
+        check: world_inputs::check,
     },
 ];
 

@@ -283,7 +283,9 @@ fn depot_family(i: &ast::Items, depots: usize, sources: usize) -> Diagnostic {
             i.depot.node, i.source.node
         ))
     } else {
-        d.help("declare the depot as one site, e.g. `site depot at (1 m, 1 m) radius 10 cm quality 0`")
+        d.help(
+            "declare the depot as one site, e.g. `site depot at (1 m, 1 m) radius 10 cm quality 0`",
+        )
     }
 }
 
