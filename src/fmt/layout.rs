@@ -5,8 +5,9 @@
 //! Wrapping a line wider than [`super::WIDTH`] (a comment after its code is not counted: it
 //! may run past the width, it never causes a break):
 //! 1. first at the construct's preferred points ([`WRAP_BEFORE`]: a reaction before its rate
-//!    law; a transition before its rate law, then before its trigger, as far as needed for
-//!    its first line to fit; an `after` before its `set`);
+//!    law; a transition before its rate law or probability, then before its `when`, then
+//!    before its trigger, as far as needed for its first line to fit; an `after` before its
+//!    `set`);
 //! 2. then, outermost first, at the points where a line may break: before a binary
 //!    operator, a keyword or `->`, after a comma or after the `=` of a definition
 //!    ([`BREAK_AFTER_EQUALS`]). Only the points nested in the fewest brackets (`( )`, `[ ]`,
@@ -24,7 +25,10 @@ use crate::syntax::cst::{Child, Node, Token, TokenKind, grammar};
 /// A construct's preferred wrap points: before these children, the last tried first.
 pub const WRAP_BEFORE: &[(&str, &[&str])] = &[
     ("reaction", &["rate_law"]),
-    ("transition", &["trigger", "rate_law"]),
+    (
+        "transition",
+        &["trigger", "t_when", "t_probability", "rate_law"],
+    ),
     ("r_after", &["after_set"]),
 ];
 
