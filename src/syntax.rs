@@ -11,7 +11,7 @@ use pest::iterators::Pair;
 
 pub mod cst;
 mod recover;
-pub use recover::open_braces;
+pub use recover::{ITEM_WORDS, open_braces};
 
 #[derive(pest_derive::Parser)]
 #[grammar = "../grammar/swarm.pest"]

@@ -9,22 +9,8 @@ use lsp_types::{CompletionItem, CompletionItemKind};
 
 /// The words that start an entry, per enclosing block (the file itself at the top).
 pub const BLOCKS: &[(&str, &[&str])] = &[
-    (
-        "file",
-        &[
-            "import",
-            "param",
-            "let",
-            "fn",
-            "size",
-            "species",
-            "reaction",
-            "at",
-            "behaviour",
-            "experiment",
-            "allow",
-        ],
-    ),
+    // The file itself: the words an item starts with, as syntax recovery knows them.
+    ("file", crate::syntax::ITEM_WORDS),
     ("behaviour", &["states", "transition", "robot"]),
     (
         "robot_block",

@@ -14,7 +14,7 @@ use pest::Parser;
 pub const ITEMS: &str = "an item (import, param, let, fn, size, species, reaction, at, behaviour, experiment, world, allow)";
 
 /// The words an item starts with (the grammar's rule `item`).
-const ITEM_WORDS: &[&str] = &[
+pub const ITEM_WORDS: &[&str] = &[
     "import",
     "param",
     "let",
