@@ -133,6 +133,18 @@ pub struct Assign {
 pub struct Import {
     pub path: Spanned<String>,
     pub overrides: Vec<Assign>,
+    /// `when p == v`: the module belongs to the scenario only where parameter `p` is `v`.
+    pub when: Option<ImportWhen>,
+}
+
+/// The condition of an `import ... when p == v`: a parameter of the importing scenario and
+/// one plain number.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ImportWhen {
+    pub param: Ident,
+    pub value: f64,
+    /// The whole `when p == v`.
+    pub span: Span,
 }
 
 #[derive(Clone, Debug, PartialEq)]

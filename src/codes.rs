@@ -167,6 +167,12 @@ pub const CODES: &[Code] = &[
         summary: "field, deposit, box or items problem (unknown key or name, unstable field, a back-end that cannot run it)",
     },
     Code {
+        code: "SW024",
+        name: None,
+        severity: Severity::Error,
+        summary: "import chosen by a parameter (`import ... when p == v`) problem: outside the scenario file, a parameter that is not one plain number, a value no import is chosen for",
+    },
+    Code {
         code: "SW101",
         name: Some("unused-parameter"),
         severity: Severity::Warning,

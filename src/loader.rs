@@ -17,6 +17,9 @@ pub struct Unit {
     pub overrides: Vec<ast::Assign>,
     /// The import statement that brought this unit in (None for the root).
     pub imported_at: Option<Span>,
+    /// `import ... when p == v` in the scenario file: this unit (and what it imports)
+    /// belongs to the scenario only where parameter `p` is `v`. None: in every condition.
+    pub chosen_when: Option<ast::ImportWhen>,
 }
 
 #[derive(Debug, Default)]
@@ -99,6 +102,7 @@ pub fn load(path: &Path) -> Result<Loaded, (Loaded, Vec<Diagnostic>)> {
         text,
         vec![],
         None,
+        None,
         &mut errors,
         &mut vec![],
     );
@@ -144,6 +148,7 @@ pub fn load_source(path: &Path, text: String) -> Result<Loaded, (Loaded, Vec<Dia
         text,
         vec![],
         None,
+        None,
         &mut errors,
         &mut vec![],
     );
@@ -162,6 +167,7 @@ fn load_text(
     text: String,
     overrides: Vec<ast::Assign>,
     imported_at: Option<Span>,
+    chosen_when: Option<ast::ImportWhen>,
     errors: &mut Vec<Diagnostic>,
     stack: &mut Vec<(PathBuf, String)>,
 ) {
@@ -185,15 +191,22 @@ fn load_text(
             }
         })
         .collect();
+    let is_root = loaded.units.is_empty();
     loaded.units.push(Unit {
         file,
         ast,
         overrides,
         imported_at,
+        chosen_when: chosen_when.clone(),
     });
     stack.push((canonical(&path), shown));
     for imp in imports {
-        load_import(loaded, &path, imp, errors, stack);
+        if let Some(w) = imp.when.as_ref().filter(|_| !is_root) {
+            errors.push(nested_choice(w));
+            continue;
+        }
+        let when = imp.when.clone().or_else(|| chosen_when.clone());
+        load_import(loaded, &path, imp, when, errors, stack);
     }
     stack.pop();
 }
@@ -277,10 +290,28 @@ fn cycle(chain: &[(PathBuf, String)], imp: &ast::Import) -> Diagnostic {
     .help("modules may not import each other in a circle: move what both need into a third module")
 }
 
+/// Only the scenario file chooses modules by a parameter: a module that did so would hide
+/// a second, nested choice that `swarm check` could not show in one list of variants.
+fn nested_choice(w: &ast::ImportWhen) -> Diagnostic {
+    Diagnostic::error(
+        "SW024",
+        "a module cannot choose its imports by a parameter; only the scenario file can",
+    )
+    .at(w.span, "chosen import inside a module")
+    .help("import this module unconditionally here, and write the `when` on the scenario's own import of the module that brings it in")
+}
+
+/// Two units of the same module clash unless they are never part of one condition: both
+/// chosen by the same parameter, for different values.
+fn exclusive(a: &Option<ast::ImportWhen>, b: &Option<ast::ImportWhen>) -> bool {
+    matches!((a, b), (Some(a), Some(b)) if a.param.node == b.param.node && a.value != b.value)
+}
+
 fn load_import(
     loaded: &mut Loaded,
     importer: &Path,
     imp: ast::Import,
+    when: Option<ast::ImportWhen>,
     errors: &mut Vec<Diagnostic>,
     stack: &mut Vec<(PathBuf, String)>,
 ) {
@@ -311,11 +342,9 @@ fn load_import(
         errors.push(cycle(&stack[at..], &imp));
         return;
     }
-    if loaded
-        .units
-        .iter()
-        .any(|u| canonical(&loaded.sources.file(u.file).path) == key)
-    {
+    if loaded.units.iter().any(|u| {
+        canonical(&loaded.sources.file(u.file).path) == key && !exclusive(&u.chosen_when, &when)
+    }) {
         errors.push(
             Diagnostic::error(
                 "SW013",
@@ -338,6 +367,7 @@ fn load_import(
             text,
             imp.overrides,
             Some(imp.path.span),
+            when,
             errors,
             stack,
         ),

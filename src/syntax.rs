@@ -271,6 +271,15 @@ impl Cx {
         Spanned::new(p.as_str().to_string(), self.span(&p))
     }
 
+    fn import_when(&self, p: P) -> ImportWhen {
+        let span = self.span(&p);
+        let mut inner = p.into_inner();
+        let param = self.ident(inner.next().unwrap());
+        // The grammar admits only an optionally negative decimal literal.
+        let value = inner.next().unwrap().as_str().parse().unwrap_or(f64::NAN);
+        ImportWhen { param, value, span }
+    }
+
     fn item(&mut self, p: P) -> Item {
         let span = self.span(&p);
         let rule = p.as_rule();
@@ -279,11 +288,21 @@ impl Cx {
             Rule::import => {
                 let path = inner.next().unwrap();
                 let path = Spanned::new(path.as_str().to_string(), self.span(&path));
-                let overrides = inner
-                    .next()
-                    .map(|o| o.into_inner().map(|a| self.assign(a)).collect())
-                    .unwrap_or_default();
-                Item::Import(Import { path, overrides })
+                let mut overrides = vec![];
+                let mut when = None;
+                for part in inner {
+                    match part.as_rule() {
+                        Rule::overrides => {
+                            overrides = part.into_inner().map(|a| self.assign(a)).collect()
+                        }
+                        _ => when = Some(self.import_when(part)),
+                    }
+                }
+                Item::Import(Import {
+                    path,
+                    overrides,
+                    when,
+                })
             }
             Rule::param => {
                 let name = self.ident(inner.next().unwrap());

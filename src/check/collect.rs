@@ -5,18 +5,18 @@ use super::model::*;
 use super::suggest;
 use crate::ast::{self, Item};
 use crate::diagnostic::Diagnostic;
-use crate::loader::Loaded;
+use crate::loader::Unit;
 use crate::span::Span;
 use crate::units::Dim;
 
-pub fn collect(loaded: &Loaded) -> (Model, Vec<Diagnostic>) {
+pub fn collect(units: &[Unit]) -> (Model, Vec<Diagnostic>) {
     let mut m = Model::default();
     let mut errors = Vec::new();
     let mut defined_at: std::collections::BTreeMap<String, Span> = Default::default();
     // Modules before the files importing them (reverse load order), so that a scenario
     // redefining a module's name is the one told "second definition".
     let mut worlds = Vec::new();
-    for (unit_index, unit) in loaded.units.iter().enumerate().rev() {
+    for (unit_index, unit) in units.iter().enumerate().rev() {
         for item in &unit.ast.items {
             match item {
                 Item::World(w) => worlds.push(&w.world),
@@ -27,7 +27,7 @@ pub fn collect(loaded: &Loaded) -> (Model, Vec<Diagnostic>) {
     for w in worlds {
         merge_world(&mut m.experiment.world, w);
     }
-    for unit in &loaded.units {
+    for unit in units {
         apply_overrides(&mut m, &unit.overrides, &mut errors);
     }
     (m, errors)

@@ -6,12 +6,13 @@ mod behaviour;
 mod collect;
 mod infer;
 pub mod model;
+mod variants;
 
 pub use infer::subtracted_expectation;
 pub use model::{Model, Symbol, Ty};
 
 use crate::diagnostic::{self, Diagnostic};
-use crate::loader::Loaded;
+use crate::loader::{Loaded, Unit};
 use std::collections::BTreeSet;
 
 /// The result of checking: the model (when there is one to lint or lower), every diagnostic,
@@ -31,8 +32,38 @@ impl Checked {
     }
 }
 
+/// Check a loaded scenario; one that chooses imports by a parameter is checked once per
+/// value ([`variants`]), its model the default's, carrying every variant.
 pub fn check(loaded: &Loaded) -> Checked {
-    let (mut model, mut diagnostics) = collect::collect(loaded);
+    match variants::choice(loaded) {
+        Ok(None) => check_units(&loaded.units),
+        Ok(Some(choice)) => variants::check_each(loaded, choice),
+        Err(mut errors) => {
+            // Checked with the imports chosen first, so the rest of the file still resolves.
+            let first = loaded.units.iter().find_map(|u| u.chosen_when.as_ref());
+            let units: Vec<Unit> = loaded
+                .units
+                .iter()
+                .filter(|u| {
+                    u.chosen_when
+                        .as_ref()
+                        .is_none_or(|w| first.is_some_and(|f| f.value == w.value))
+                })
+                .cloned()
+                .collect();
+            let mut checked = check_units(&units);
+            // The choosing parameters are read by the `when`s.
+            let choosers = loaded.units.iter().filter_map(|u| u.chosen_when.as_ref());
+            checked.used.extend(choosers.map(|w| w.param.node.clone()));
+            checked.diagnostics.append(&mut errors);
+            diagnostic::normalise(&mut checked.diagnostics);
+            checked
+        }
+    }
+}
+
+fn check_units(units: &[Unit]) -> Checked {
+    let (mut model, mut diagnostics) = collect::collect(units);
     let (found, mut more) = infer::infer_model(&model);
     for (p, d) in model.params.iter_mut().zip(found.dims) {
         p.dim = d;

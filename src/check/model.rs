@@ -88,9 +88,46 @@ pub struct Model {
     pub allowed: Vec<crate::span::Spanned<String>>,
     pub experiment: ast::Experiment,
     pub symbols: BTreeMap<String, Symbol>,
+    /// A scenario that chooses imports by a parameter (`import M when p == v`): this model
+    /// is its variant at the parameter's default, and here is every variant (this one too).
+    pub alternatives: Option<Alternatives>,
+}
+
+/// The variants of a scenario whose imports are chosen by the parameter `param`: one
+/// checked model per value some `import ... when param == value` names.
+#[derive(Clone, Debug)]
+pub struct Alternatives {
+    pub param: String,
+    pub variants: Vec<Variant>,
+}
+
+/// The scenario with the imports chosen where `param` is `value`.
+#[derive(Clone, Debug)]
+pub struct Variant {
+    pub value: f64,
+    pub model: Model,
+    /// The back-end inputs this variant reads, where first read (as `Checked::inputs_read`).
+    pub inputs_read: Vec<(String, crate::span::Span)>,
+}
+
+impl Alternatives {
+    pub fn variant(&self, value: f64) -> Option<&Variant> {
+        self.variants.iter().find(|v| v.value == value)
+    }
 }
 
 impl Model {
+    /// Apply `change` to this model and to every variant of it, as a command-line setting
+    /// (`--track`, `--max-events`) must hold in every condition.
+    pub fn change_every_variant(&mut self, mut change: impl FnMut(&mut Model)) {
+        if let Some(alt) = &mut self.alternatives {
+            for v in &mut alt.variants {
+                change(&mut v.model);
+            }
+        }
+        change(self);
+    }
+
     pub fn param_index(&self, name: &str) -> Option<usize> {
         match self.symbols.get(name) {
             Some(Symbol::Param(i)) => Some(*i),

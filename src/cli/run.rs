@@ -96,14 +96,15 @@ pub(super) fn load_sweep(
     if a.replicates == Some(0) {
         return Err(usage("--replicates must be at least 1".into()));
     }
-    let params = parse_sets(&checked.model, &a.set).map_err(usage)?;
+    let model = chosen_by_set(checked.model, &a.set);
+    let params = parse_sets(&model, &a.set).map_err(usage)?;
     let overrides = Overrides {
         params,
         replicates: a.replicates,
         seed: a.seed,
         backend,
     };
-    Ok((sources, checked.model, overrides))
+    Ok((sources, model, overrides))
 }
 
 /// Prepare the loaded sweep, reporting lowering errors against `sources`.
@@ -411,7 +412,7 @@ fn track_override(
         every.to_string(),
     );
     let e = crate::syntax::parse_expr(file, every).map_err(|e| fail(sources, &e))?;
-    model.experiment.world.track = Some(e);
+    model.change_every_variant(|m| m.experiment.world.track = Some(e.clone()));
     Ok(())
 }
 
@@ -455,16 +456,18 @@ fn max_events_override(
     );
     let value = crate::syntax::parse_expr(file, cap).map_err(|e| fail(sources, &e))?;
     let at = |text: &str| crate::span::Spanned::new(text.to_string(), value.span);
-    let settings = &mut model.experiment.world.settings;
-    for block in settings.iter_mut().filter(|b| b.name.node == "ssa") {
-        block.entries.retain(|e| e.name.node != "max_events");
-    }
-    settings.push(crate::ast::SettingsBlock {
-        name: at("ssa"),
-        entries: vec![crate::ast::Assign {
-            name: at("max_events"),
-            value,
-        }],
+    model.change_every_variant(|m| {
+        let settings = &mut m.experiment.world.settings;
+        for block in settings.iter_mut().filter(|b| b.name.node == "ssa") {
+            block.entries.retain(|e| e.name.node != "max_events");
+        }
+        settings.push(crate::ast::SettingsBlock {
+            name: at("ssa"),
+            entries: vec![crate::ast::Assign {
+                name: at("max_events"),
+                value: value.clone(),
+            }],
+        });
     });
     Ok(())
 }
@@ -509,6 +512,7 @@ pub(super) fn empty_families(model: &Model, x: &experiment::Experiment) -> Vec<S
         let empty: Vec<&experiment::Condition> = x
             .conditions
             .iter()
+            .filter(|c| experiment::model_of(model, c).symbols.contains_key(name))
             .filter(|c| {
                 !c.plan.net.species.iter().any(|sp| {
                     sp.strip_prefix(name.as_str())
@@ -538,6 +542,39 @@ pub(super) fn empty_families(model: &Model, x: &experiment::Experiment) -> Vec<S
     out
 }
 
+/// A scenario that chooses imports by a parameter, with `--set` pinning that parameter to a
+/// chosen value: that variant alone, so `--set` may name the parameters of its imports.
+fn chosen_by_set(model: Model, sets: &[String]) -> Model {
+    let Some(alt) = &model.alternatives else {
+        return model;
+    };
+    let value = sets.iter().find_map(|s| {
+        let (name, value) = s.split_once('=')?;
+        (name.trim() == alt.param).then(|| parse_value(value))?
+    });
+    match value.and_then(|(v, _)| alt.variant(v)) {
+        Some(v) => v.model.clone(),
+        None => model,
+    }
+}
+
+/// `--set name=...` for a parameter that only some chosen imports declare.
+fn parameter_of_a_variant(model: &Model, name: &str) -> Option<String> {
+    let alt = model.alternatives.as_ref()?;
+    let values: Vec<String> = alt
+        .variants
+        .iter()
+        .filter(|v| v.model.param_index(name).is_some())
+        .map(|v| crate::diagnostic::format_number(v.value))
+        .collect();
+    let first = values.first()?;
+    Some(format!(
+        "--set: `{name}` is a parameter only where `{p}` = {}, the imports chosen there; pin one of them too, e.g. --set {p}={first}",
+        values.join(" or "),
+        p = alt.param
+    ))
+}
+
 /// `name=value` pairs -> parameter overrides in base units, with clear errors.
 pub fn parse_sets(
     model: &Model,
@@ -550,6 +587,9 @@ pub fn parse_sets(
         };
         let name = name.trim();
         let Some(i) = model.param_index(name) else {
+            if let Some(msg) = parameter_of_a_variant(model, name) {
+                return Err(msg);
+            }
             let hint =
                 crate::diagnostic::suggest(name, model.params.iter().map(|p| p.name.node.as_str()))
                     .map(|s| format!("; did you mean `{s}`?"))

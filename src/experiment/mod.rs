@@ -6,6 +6,8 @@
 //! registry, never a back-end by name.
 
 mod diagnose;
+mod variants;
+pub use variants::{model_of, prepare_variant};
 pub mod expect;
 pub mod interrupt;
 pub mod keep;
@@ -35,6 +37,9 @@ pub struct Condition {
     /// The swept parameters and their values here (base units).
     pub swept: Vec<(String, f64)>,
     pub params: ParamValues,
+    /// The names of `params`, in order: the model's (a scenario that chooses imports by a
+    /// parameter has other parameters in other conditions).
+    pub param_names: std::sync::Arc<[String]>,
     pub plan: Plan,
     /// Identifies the condition's random streams: a hash of the values of the parameters
     /// the model reads (and those the file sweeps), so a condition pinned with `--set`
@@ -62,7 +67,6 @@ fn condition_key(model: &Model, plan: &Plan, params: &[f64]) -> u64 {
 #[derive(Clone, Debug)]
 pub struct Experiment {
     pub settings: Settings,
-    pub param_names: Vec<String>,
     pub conditions: Vec<Condition>,
     /// Parameters pinned with `--set` (name, value), shown in summaries.
     pub pinned: Vec<(String, f64)>,
@@ -80,7 +84,17 @@ pub struct Overrides {
 }
 
 /// Resolve settings and every condition's plan. All lowering errors are returned together.
+/// A scenario that chooses imports by a parameter is prepared variant by variant
+/// ([`variants`]).
 pub fn prepare(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<Diagnostic>> {
+    match &model.alternatives {
+        Some(alt) => variants::prepare(model, alt, overrides),
+        None => prepare_one(model, overrides),
+    }
+}
+
+/// [`prepare`] for one model (a variant, or a scenario that chooses nothing).
+fn prepare_one(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<Diagnostic>> {
     if model.experiment.span.is_none() {
         let d = Diagnostic::error("SW009", "the scenario declares no experiment, so there is nothing to run")
             .help("add an `experiment { ... stop when t >= T }` block, or import this file as a module from a scenario");
@@ -111,6 +125,8 @@ pub fn prepare(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<D
     let mut conditions = Vec::new();
     let mut errors = Vec::new();
     let mut elements = 0;
+    let param_names: std::sync::Arc<[String]> =
+        model.params.iter().map(|p| p.name.node.clone()).collect();
     for (index, swept) in grid(&settings).into_iter().enumerate() {
         let mut fixed = overrides.params.clone();
         for (axis, v) in settings.sweeps.iter().zip(&swept) {
@@ -135,6 +151,7 @@ pub fn prepare(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<D
                     index,
                     swept,
                     params,
+                    param_names: param_names.clone(),
                     plan,
                     key,
                 });
@@ -150,7 +167,6 @@ pub fn prepare(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<D
         return Err(errors);
     }
     check_results(model, &settings, &conditions)?;
-    let param_names = model.params.iter().map(|p| p.name.node.clone()).collect();
     let pinned = overrides
         .params
         .iter()
@@ -158,7 +174,6 @@ pub fn prepare(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<D
         .collect();
     Ok(Experiment {
         settings,
-        param_names,
         conditions,
         pinned,
     })

@@ -73,8 +73,44 @@ pub const REGISTRY: &[Rule] = &[
     },
 ];
 
-/// Checker errors plus every lint rule's findings, sorted.
+/// Checker errors plus every lint rule's findings, sorted. A scenario that chooses imports
+/// by a parameter is linted variant by variant, each against its own conditions.
 pub fn lint(checked: &Checked) -> Vec<Diagnostic> {
+    let Some(alt) = checked
+        .model
+        .alternatives
+        .as_ref()
+        .filter(|_| !checked.has_errors())
+    else {
+        return lint_one(checked, None);
+    };
+    let mut out = checked.diagnostics.clone();
+    for v in &alt.variants {
+        let one = Checked {
+            model: v.model.clone(),
+            diagnostics: vec![],
+            used: checked.used.clone(),
+            inputs_read: v.inputs_read.clone(),
+        };
+        let prepared = experiment::prepare_variant(&checked.model, alt, v);
+        out.extend(lint_one(&one, Some(prepared)));
+    }
+    dedup(&mut out);
+    diagnostic::normalise(&mut out);
+    out
+}
+
+/// The same finding from several variants, once.
+fn dedup(out: &mut Vec<Diagnostic>) {
+    let mut seen = std::collections::BTreeSet::new();
+    out.retain(|d| seen.insert((d.code, d.message.clone(), d.primary_span())));
+}
+
+/// [`lint`] of one model, against `prepared` when the caller prepared its conditions.
+fn lint_one(
+    checked: &Checked,
+    prepared: Option<Result<experiment::Experiment, Vec<Diagnostic>>>,
+) -> Vec<Diagnostic> {
     let mut out = checked.diagnostics.clone();
     // A module (no experiment block) is linted on its own definitions only.
     let is_module = checked.model.experiment.span.is_none();
@@ -84,7 +120,8 @@ pub fn lint(checked: &Checked) -> Vec<Diagnostic> {
     } else if is_module {
         None
     } else {
-        experiment::prepare(&checked.model, &Default::default())
+        prepared
+            .unwrap_or_else(|| experiment::prepare(&checked.model, &Default::default()))
             .map_err(|e| out.extend(e))
             .ok()
     };

@@ -34,5 +34,6 @@ mod stdlib;
 mod thesis;
 mod tools;
 mod validation;
+mod variants;
 mod worlds;
 mod yield_model;

@@ -17,7 +17,7 @@ fn manifest(x: &Experiment, prov: &Provenance) -> String {
         .conditions
         .iter()
         .map(|c| {
-            let params: serde_json::Map<String, serde_json::Value> = x.param_names.iter().cloned().zip(c.params.iter().map(|v| json!(v))).collect();
+            let params: serde_json::Map<String, serde_json::Value> = c.param_names.iter().cloned().zip(c.params.iter().map(|v| json!(v))).collect();
             json!({ "condition": c.index + 1, "swept": c.swept.iter().map(|(n, v)| json!({"name": n, "value": v})).collect::<Vec<_>>(), "parameters": params })
         })
         .collect();
