@@ -196,3 +196,30 @@ fn the_shipped_fig4_2_sweeps_both_strategies() {
     assert_eq!(tau0(&x.conditions[0]), None);
     assert_eq!(tau0(&x.conditions[36]), Some(3000.0));
 }
+
+#[test]
+fn graph_draws_the_variant_asked_for() {
+    let file = "scenarios/ch4/fig4_2.swarm";
+    let (code, dc, err) = common::swarm(&["graph", file, "--format", "mermaid"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(err.contains("`strategy` = 0 (the default)"), "{err}");
+    let (code, step, err) =
+        common::swarm(&["graph", file, "--format", "mermaid", "--variant", "1"]);
+    assert_eq!(code, 0, "{err}");
+    // DC's switch between options is not in the CDCI behaviour, whose cross-inhibition is
+    // not in DC.
+    assert!(
+        dc.contains("switch[") && !step.contains("switch["),
+        "{dc}\n{step}"
+    );
+    assert!(
+        step.contains("inhibit") && !dc.contains("inhibit"),
+        "{step}"
+    );
+    let (code, _, err) = common::swarm(&["graph", file, "--variant", "2"]);
+    assert_eq!(code, 2);
+    assert!(
+        err.contains("no import is chosen where `strategy` = 2"),
+        "{err}"
+    );
+}
