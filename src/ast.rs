@@ -404,6 +404,26 @@ pub enum Placement {
     },
 }
 
+impl Placement {
+    pub fn span(&self) -> Span {
+        match self {
+            Placement::Uniform { span, .. }
+            | Placement::Within { span, .. }
+            | Placement::Rings { span, .. } => *span,
+        }
+    }
+}
+
+impl MotionSpec {
+    pub fn span(&self) -> Span {
+        match self {
+            MotionSpec::Straight(span) => *span,
+            MotionSpec::RandomWalk(w) => w.span,
+            MotionSpec::Machine(m) => m.span,
+        }
+    }
+}
+
 #[derive(Clone, Debug, PartialEq)]
 pub enum MotionSpec {
     /// Both motors on for the whole run.

@@ -1339,7 +1339,7 @@ impl<'a> Inferer<'a> {
                         )
                         .at(a.span, format!("{}", ia.ty))
                         .at(b.span, format!("{}", ib.ty))
-                        .help(unit_help(da, db)),
+                        .help(unit_help(a, da, b, db)),
                     );
                     return None;
                 }
@@ -1412,11 +1412,25 @@ fn has_time_limit(e: &Expr) -> bool {
     }
 }
 
-fn unit_help(a: Dim, b: Dim) -> String {
-    if (a == Dim::TIME && b.is_none()) || (b == Dim::TIME && a.is_none()) {
+/// What to change when `a` (of unit `da`) and `b` (of `db`) differ: a literal written with
+/// a unit beside a plain quantity (`C >= 10 s`) most likely should lose it; a plain
+/// number beside a time most likely needs one.
+fn unit_help(a: &Expr, da: Dim, b: &Expr, db: Dim) -> String {
+    let literal_with_unit =
+        |e: &Expr, d: Dim| matches!(e.node, ExprKind::Number(_, u) if !u.is_none() && u == d);
+    let (unit_side, plain_side) = match (da.is_none(), db.is_none()) {
+        (false, true) => (a, b),
+        (true, false) => (b, a),
+        _ => return "both sides need the same unit".to_string(),
+    };
+    let unit = if da.is_none() { db } else { da };
+    if literal_with_unit(unit_side, unit) && !matches!(plain_side.node, ExprKind::Number(..)) {
+        return "the other side is a plain number (a count or a ratio): write this literal without its unit".to_string();
+    }
+    if unit == Dim::TIME {
         "give the plain number a time unit, e.g. `10 s`, `5 min` or `2 h`".to_string()
     } else {
-        "both sides need the same unit".to_string()
+        format!("give the plain number a unit of {unit}, or remove the unit from the other side")
     }
 }
 

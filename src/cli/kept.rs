@@ -62,11 +62,13 @@ pub fn report_shard_stop(kept: &keep::KeptRuns, stop: &Stopped) -> i32 {
         Stopped::Interrupted(signal) => interrupt::exit_code(*signal),
         _ => EXIT_FAILURE,
     };
-    eprintln!(
-        "note: {} finished run(s) of this shard are kept in `{}`",
-        kept.count(),
-        kept.folder().display()
-    );
+    match kept.count() {
+        0 => eprintln!("note: no run of this shard finished, so none is kept"),
+        n => eprintln!(
+            "note: {n} finished run(s) of this shard are kept in `{}`",
+            kept.folder().display()
+        ),
+    }
     match stop {
         Stopped::Failed(f) => eprintln!("{}", failure_help(f, "missing runs of this shard")),
         _ => eprintln!(

@@ -613,8 +613,17 @@ pub fn parse_sets(
         let (v, dim) = parse_value(value).ok_or_else(|| format!("--set {name}: `{value}` is not a number with an optional unit (e.g. 0.9, 5 s, 2min)"))?;
         let want = model.params[i].dim;
         if dim != want && v != 0.0 {
+            // A bare number for a quantity: show it in the base unit (`--set dist=40` ->
+            // `dist=40m`, which may not be what was meant, so the unit words are listed).
+            let hint = match (dim.is_none(), crate::units::base_symbol(want)) {
+                (true, unit) if !unit.is_empty() => format!(
+                    "; give it a unit, e.g. `--set {name}={}{unit}` (units: s, ms, min, h, steps, ticks, m, cm, mm, /s)",
+                    value.trim()
+                ),
+                _ => String::new(),
+            };
             return Err(format!(
-                "--set {name}: `{value}` is {}, but `{name}` is {}",
+                "--set {name}: `{value}` is {}, but `{name}` is {}{hint}",
                 crate::check::Ty::Num(dim),
                 crate::check::Ty::Num(want)
             ));

@@ -17,7 +17,7 @@ pub fn build(lw: &mut Lowerer, plan: &Plan) -> Option<PointsSetup> {
     let x = &lw.model.experiment;
     let w = x.world.clone();
     let exp_span = x.span.unwrap_or_default();
-    kilobot_only_entries(lw, &w, exp_span);
+    kilobot_only_entries(lw, &w);
     let (width, height) = match &w.arena {
         Some((wd, ht, _)) => (
             arena_side(lw, wd, "the arena width"),
@@ -104,34 +104,33 @@ pub fn build(lw: &mut Lowerer, plan: &Plan) -> Option<PointsSetup> {
 }
 
 /// Entries that only the kilobot back-end reads are errors here, not silently ignored.
-fn kilobot_only_entries(lw: &mut Lowerer, w: &crate::ast::World, exp_span: crate::span::Span) {
-    let mut found = vec![];
-    if w.place.is_some() {
-        found.push("`place`");
+fn kilobot_only_entries(lw: &mut Lowerer, w: &crate::ast::World) {
+    let mut found: Vec<(&str, crate::span::Span)> = vec![];
+    found.extend(w.place.as_ref().map(|p| ("`place`", p.span())));
+    found.extend(w.motion.as_ref().map(|m| ("`motion`", m.span())));
+    found.extend(w.walls.first().map(|wall| ("`wall`", wall.span)));
+    found.extend(w.rotate.as_ref().map(|r| ("`rotate sites`", r.0.span)));
+    if found.is_empty() {
+        return;
     }
-    if w.motion.is_some() {
-        found.push("`motion`");
-    }
-    if !w.walls.is_empty() {
-        found.push("`wall`");
-    }
-    if w.rotate.is_some() {
-        found.push("`rotate sites`");
-    }
-    if !found.is_empty() {
-        lw.error(
-            Diagnostic::error(
-                "SW017",
-                format!(
-                    "{} {} only to the kilobot back-end",
-                    found.join(", "),
-                    if found.len() == 1 { "applies" } else { "apply" }
-                ),
-            )
-            .at(exp_span, "this experiment runs on `points`")
-            .help("points move by `points { step_length = ..., straight_steps = ... }` and start uniformly placed; remove the kilobot entries or run `--backend kilobot`"),
+    let names: Vec<&str> = found.iter().map(|(n, _)| *n).collect();
+    let mut d = Diagnostic::error(
+        "SW017",
+        format!(
+            "{} {} only to the kilobot back-end",
+            names.join(", "),
+            if found.len() == 1 { "applies" } else { "apply" }
+        ),
+    );
+    for (name, span) in &found {
+        d = d.at(
+            *span,
+            format!("{name} is a kilobot entry; this experiment runs on `points`"),
         );
     }
+    lw.error(
+        d.help("points move by `points { step_length = ..., straight_steps = ... }` and start uniformly placed; remove the kilobot entries or run `--backend kilobot`"),
+    );
 }
 
 /// Point agents have no motors, no inputs and no control step apart from their decision
