@@ -37,14 +37,36 @@ pub fn execute(a: CheckArgs) -> i32 {
     }
     let file = a.file.expect("clap requires a file unless --explain");
     let (sources, checked) = crate::check::load_and_check(&file);
-    let diagnostics = match checked {
-        Ok(c) => crate::experiment::check_errors(&c),
-        Err(e) => e,
+    let (diagnostics, variants) = match checked {
+        Ok(c) => (
+            crate::experiment::check_errors(&c),
+            variants_checked(&c.model),
+        ),
+        Err(e) => (e, String::new()),
     };
     if report(&sources, &diagnostics) {
         EXIT_FAILURE
     } else {
-        println!("{}: ok", file.display());
+        println!("{}: ok{variants}", file.display());
         EXIT_OK
     }
+}
+
+/// ` (2 variants checked: strategy = 0, 1)` for a scenario that chooses imports by a
+/// parameter, so the user sees that every choice was checked; empty otherwise.
+fn variants_checked(model: &crate::check::Model) -> String {
+    let Some(alt) = &model.alternatives else {
+        return String::new();
+    };
+    let values: Vec<String> = alt
+        .variants
+        .iter()
+        .map(|v| crate::diagnostic::format_number(v.value))
+        .collect();
+    format!(
+        " ({} variants checked: {} = {})",
+        values.len(),
+        alt.param,
+        values.join(", ")
+    )
 }

@@ -223,3 +223,13 @@ fn graph_draws_the_variant_asked_for() {
         "{err}"
     );
 }
+
+#[test]
+fn check_says_every_variant_was_checked() {
+    let (code, out, err) = common::swarm(&["check", "scenarios/ch4/fig4_2.swarm"]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(
+        out,
+        "scenarios/ch4/fig4_2.swarm: ok (2 variants checked: strategy = 0, 1)\n"
+    );
+}
