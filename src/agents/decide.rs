@@ -89,23 +89,32 @@ pub fn decide(p: &Program, v: &View, rng: &mut Stream) -> Option<Choice> {
 /// it heard: message rules, one draw.
 pub fn decide_social(p: &Program, v: &View, rng: &mut Stream) -> Option<Choice> {
     v.heard?;
-    draw(p, v, rng, |t| matches!(t, RuleTrigger::Message(_)))
+    social(p, v, rng)
+}
+
+/// The message rules' draw.
+fn social(p: &Program, v: &View, rng: &mut Stream) -> Option<Choice> {
+    let rules = &p.by_trigger[v.state as usize].message;
+    draw(p, v, rng, rules, |t| matches!(t, RuleTrigger::Message(_)))
 }
 
 fn decide_in_order(p: &Program, v: &View, rng: &mut Stream) -> Option<Choice> {
-    let first = draw(p, v, rng, |t| {
+    let first = draw(p, v, rng, &p.rules_from[v.state as usize], |t| {
         matches!(t, RuleTrigger::Spontaneous | RuleTrigger::Arrival)
             || matches!((t, v.found), (RuleTrigger::Discovery(s), Some(f)) if s == f.site)
     });
     first.or_else(|| {
         v.heard?;
-        draw(p, v, rng, |t| matches!(t, RuleTrigger::Message(_)))
+        social(p, v, rng)
     })
 }
 
 fn decide_by_coin(p: &Program, v: &View, rng: &mut Stream) -> Option<Choice> {
+    let rules = &p.by_trigger[v.state as usize];
     let individual = match v.found {
-        Some(f) => draw(p, v, rng, |t| t == RuleTrigger::Discovery(f.site)),
+        Some(f) => draw(p, v, rng, &rules.discovery, |t| {
+            t == RuleTrigger::Discovery(f.site)
+        }),
         None => None,
     };
     let consider_social = match (individual, v.heard) {
@@ -114,12 +123,12 @@ fn decide_by_coin(p: &Program, v: &View, rng: &mut Stream) -> Option<Choice> {
         (Some(_), Some(_)) => rng.uniform() >= 0.5,
     };
     let changed = if consider_social {
-        draw(p, v, rng, |t| matches!(t, RuleTrigger::Message(_)))
+        social(p, v, rng)
     } else {
         individual
     };
     changed.or_else(|| {
-        draw(p, v, rng, |t| {
+        draw(p, v, rng, &rules.spontaneous, |t| {
             matches!(t, RuleTrigger::Spontaneous | RuleTrigger::Arrival)
         })
     })
@@ -127,14 +136,16 @@ fn decide_by_coin(p: &Program, v: &View, rng: &mut Stream) -> Option<Choice> {
 
 /// The first rule of the agent's state accepted by `select` whose cumulative probability
 /// passes a uniform draw. A message rule must match the sender's state. When no rule of
-/// the state that `select` takes can fire ([`applies`]), nothing is drawn.
+/// the state that `select` takes can fire ([`applies`]), nothing is drawn. `rules`: the
+/// state's rules (`Program::rules_from`) or a part of them in the same order that holds
+/// every rule `select` takes (a group of `Program::by_trigger`), which draws the same.
 fn draw(
     p: &Program,
     v: &View,
     rng: &mut Stream,
+    rules: &[u32],
     select: impl Fn(RuleTrigger) -> bool,
 ) -> Option<Choice> {
-    let rules = &p.rules_from[v.state as usize];
     let candidate = |&k: &u32| {
         let t = p.rules[k as usize].trigger;
         select(t) && applies(t, v)
@@ -142,7 +153,7 @@ fn draw(
     if !rules.iter().any(candidate) {
         return None;
     }
-    draw_at(p, v, rng.uniform(), select)
+    draw_at(p, v, rng.uniform(), rules, select)
 }
 
 /// Can a rule with this trigger fire at this update at all?
@@ -201,11 +212,17 @@ pub fn decide_step(p: &Program, v: &View, ark: bool, rng: &mut Stream) -> Option
 }
 
 /// [`draw`] with the uniform draw `u`.
-fn draw_at(p: &Program, v: &View, u: f64, select: impl Fn(RuleTrigger) -> bool) -> Option<Choice> {
+fn draw_at(
+    p: &Program,
+    v: &View,
+    u: f64,
+    rules: &[u32],
+    select: impl Fn(RuleTrigger) -> bool,
+) -> Option<Choice> {
     let mut cumulative = 0.0;
-    let mut context = [0.0; CONTEXT];
-    let len = fill(&mut context, v.memory, v.inputs);
-    for &k in &p.rules_from[v.state as usize] {
+    // Filled at the first rate that reads it (a constant rate, the usual case, does not).
+    let mut context: Option<([f64; CONTEXT], usize)> = None;
+    for &k in rules {
         let (k, r) = (k as usize, &p.rules[k as usize]);
         if !select(r.trigger) {
             continue;
@@ -221,8 +238,18 @@ fn draw_at(p: &Program, v: &View, u: f64, select: impl Fn(RuleTrigger) -> bool) 
             }
             _ => continue,
         };
-        context[..2].copy_from_slice(&estimates);
-        let rate = r.rate.eval_f(&context[..len], v.t);
+        let rate = match &r.rate {
+            Ex::Const(c) => *c,
+            e => {
+                let (context, len) = context.get_or_insert_with(|| {
+                    let mut context = [0.0; CONTEXT];
+                    let len = fill(&mut context, v.memory, v.inputs);
+                    (context, len)
+                });
+                context[..2].copy_from_slice(&estimates);
+                e.eval_f(&context[..*len], v.t)
+            }
+        };
         cumulative += v.chance(p, r, rate);
         if u < cumulative {
             return Some(Choice {
@@ -238,7 +265,10 @@ fn draw_at(p: &Program, v: &View, u: f64, select: impl Fn(RuleTrigger) -> bool) 
 /// Copies the memory and the inputs into their context slots; returns the context's
 /// length (without inputs, just past the memory, as before inputs existed).
 pub fn fill(context: &mut [f64; CONTEXT], memory: &[f64], inputs: &[f64]) -> usize {
-    context[2..2 + memory.len()].copy_from_slice(memory);
+    // (Without memory, no call to copy nothing.)
+    if !memory.is_empty() {
+        context[2..2 + memory.len()].copy_from_slice(memory);
+    }
     if inputs.is_empty() {
         return 2 + memory.len();
     }
@@ -261,10 +291,19 @@ pub fn shares(
         None => false,
         Some(Ex::Const(q)) if *q >= 1.0 => true,
         Some(e) => {
-            let mut context = [0.0; CONTEXT];
-            context[0] = estimate;
-            let len = fill(&mut context, memory, inputs);
-            let q = e.eval_f(&context[..len], t).clamp(0.0, 1.0);
+            // A constant or the own estimate (`share: C probability v`) without the
+            // context: the value the evaluation over it gives.
+            let q = match e {
+                Ex::Const(q) => *q,
+                Ex::Context(0) => estimate,
+                e => {
+                    let mut context = [0.0; CONTEXT];
+                    context[0] = estimate;
+                    let len = fill(&mut context, memory, inputs);
+                    e.eval_f(&context[..len], t)
+                }
+            }
+            .clamp(0.0, 1.0);
             q >= 1.0 || (q > 0.0 && rng.uniform() < q)
         }
     }

@@ -23,6 +23,8 @@ pub struct Program {
     /// Per state, the rules leaving it that can fire, in rule order (derived from `rules`;
     /// a rate that is a constant <= 0 is left out).
     pub rules_from: Vec<Vec<u32>>,
+    /// Per state, `rules_from` by trigger, in rule order (derived: see [`StateRules::of`]).
+    pub by_trigger: Vec<StateRules>,
     /// The site a state stands for (from the discovery rules into it), if any.
     pub state_site: Vec<Option<usize>>,
     /// Per state: the probability that a robot in it sends its message at a broadcast
@@ -51,6 +53,38 @@ pub struct Program {
     pub entry: Vec<Vec<Action>>,
     /// Per state, what it repeats while it stays (`while S: ...`), after its entry actions.
     pub during: Vec<Vec<Action>>,
+}
+
+/// The rules that can leave one state, by the trigger that lets them fire (each list in
+/// rule order), so that a decision update reads only the rules of the group it draws for.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct StateRules {
+    /// Spontaneous and `on arrival` rules.
+    pub spontaneous: Vec<u32>,
+    /// Rules taken on a discovery.
+    pub discovery: Vec<u32>,
+    /// Rules taken on a message.
+    pub message: Vec<u32>,
+}
+
+impl StateRules {
+    /// Per state, its rules of `rules_from` by trigger (step and ARK rules are in none).
+    pub fn of(rules: &[Rule], rules_from: &[Vec<u32>]) -> Vec<StateRules> {
+        let group = |from: &[u32], pick: fn(RuleTrigger) -> bool| -> Vec<u32> {
+            let keep = |k: &&u32| pick(rules[**k as usize].trigger);
+            from.iter().filter(keep).copied().collect()
+        };
+        rules_from
+            .iter()
+            .map(|from| StateRules {
+                spontaneous: group(from, |t| {
+                    matches!(t, RuleTrigger::Spontaneous | RuleTrigger::Arrival)
+                }),
+                discovery: group(from, |t| matches!(t, RuleTrigger::Discovery(_))),
+                message: group(from, |t| matches!(t, RuleTrigger::Message(_))),
+            })
+            .collect()
+    }
 }
 
 /// The most memory entries a behaviour may declare.

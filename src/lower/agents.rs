@@ -460,6 +460,7 @@ pub fn program(lw: &mut Lowerer, plan: &Plan, sites: &[SiteSpec]) -> Option<Prog
             None => true,
         };
     Some(Program {
+        by_trigger: StateRules::of(&rules, &rules_from),
         rules_from,
         initial: plan.net.initial.clone(),
         states,

@@ -17,6 +17,14 @@ const SCAN: usize = 32;
 /// at 10).
 const GATHER_FROM: usize = 4;
 
+/// A point of the last rebuild.
+struct Point {
+    x: f64,
+    y: f64,
+    cell: u32,
+    findable: bool,
+}
+
 pub struct Grid {
     width: f64,
     height: f64,
@@ -40,9 +48,7 @@ pub struct Grid {
     /// times per rebuild; otherwise reading the nine runs in place is cheaper.
     gather: bool,
     /// Every point of the last rebuild: position, cell and whether it can be found.
-    positions: Vec<(f64, f64)>,
-    cells: Vec<u32>,
-    findable: Vec<bool>,
+    points: Vec<Point>,
     /// Each cell's distinct neighbouring cells (itself included) as ranges of consecutive
     /// cells (first, last), computed once.
     around: Vec<([(u32, u32); 9], u8)>,
@@ -75,15 +81,13 @@ impl Grid {
             per_x: nx as f64 / width,
             per_y: ny as f64 / height,
             sorted: vec![],
-            positions: vec![],
-            findable: vec![],
+            points: vec![],
             blocks: vec![vec![]; nx * ny],
             gathered: vec![0; nx * ny],
             generation: 0,
             gather: points >= GATHER_FROM * nx * ny,
             start: vec![0; nx * ny + 1],
             around: vec![],
-            cells: vec![],
             fill: vec![],
         };
         g.around = (0..nx * ny)
@@ -112,9 +116,11 @@ impl Grid {
     }
 
     fn cell(&self, x: f64, y: f64) -> (usize, usize) {
-        let cell_x = ((x * self.per_x) as usize).min(self.nx - 1);
-        let cell_y = ((y * self.per_y) as usize).min(self.ny - 1);
-        (cell_x, cell_y)
+        // Through u32 (a grid has fewer cells per side): the same cell as through usize
+        // (both casts saturate, negatives and NaN to 0), in half the instructions.
+        let cell_x = ((x * self.per_x) as u32).min(self.nx as u32 - 1);
+        let cell_y = ((y * self.per_y) as u32).min(self.ny as u32 - 1);
+        (cell_x as usize, cell_y as usize)
     }
 
     /// Takes the points 0, 1, ... (position, and whether it is one of the points that
@@ -122,15 +128,16 @@ impl Grid {
     pub fn rebuild(&mut self, points: impl Iterator<Item = (f64, f64, bool)>) {
         self.generation += 1;
         self.start.iter_mut().for_each(|s| *s = 0);
-        self.cells.clear();
-        self.positions.clear();
-        self.findable.clear();
+        self.points.clear();
         for (x, y, findable) in points {
             let (cell_x, cell_y) = self.cell(x, y);
             let c = cell_y * self.nx + cell_x;
-            self.cells.push(c as u32);
-            self.positions.push((x, y));
-            self.findable.push(findable);
+            self.points.push(Point {
+                x,
+                y,
+                cell: c as u32,
+                findable,
+            });
             self.start[c + 1] += u32::from(findable);
         }
         for k in 1..self.start.len() {
@@ -141,11 +148,11 @@ impl Grid {
         self.sorted.clear();
         self.sorted
             .resize(self.start[self.start.len() - 1] as usize, (0.0, 0.0, 0));
-        for (i, &c) in self.cells.iter().enumerate() {
-            if self.findable[i] {
-                let (x, y) = self.positions[i];
-                self.sorted[self.fill[c as usize] as usize] = (x, y, i as u32);
-                self.fill[c as usize] += 1;
+        for (i, p) in self.points.iter().enumerate() {
+            if p.findable {
+                let c = p.cell as usize;
+                self.sorted[self.fill[c] as usize] = (p.x, p.y, i as u32);
+                self.fill[c] += 1;
             }
         }
     }
@@ -164,7 +171,7 @@ impl Grid {
 
     /// The cell ranges of the 3 x 3 block around point i.
     fn block(&self, i: u32) -> &[(u32, u32)] {
-        let (list, len) = &self.around[self.cells[i as usize] as usize];
+        let (list, len) = &self.around[self.points[i as usize].cell as usize];
         &list[..*len as usize]
     }
 
@@ -180,7 +187,8 @@ impl Grid {
         if out.len() < self.sorted.len() {
             out.resize(self.sorted.len(), 0);
         }
-        self.compact_near(self.positions[me as usize], me, self.block(me), out)
+        let p = &self.points[me as usize];
+        self.compact_near((p.x, p.y), me, self.block(me), out)
     }
 
     /// Branch-free compaction: write every candidate of the cells, keep it only if it is
@@ -213,8 +221,17 @@ impl Grid {
         if self.radius <= 0.0 {
             return None;
         }
-        let p = self.positions[me as usize];
-        let c = self.cells[me as usize] as usize;
+        let (p, c) = {
+            let p = &self.points[me as usize];
+            ((p.x, p.y), p.cell as usize)
+        };
+        let mut near = Near {
+            ids: [0; SCAN],
+            len: 0,
+        };
+        if !self.gather && self.scan_block(c, p, me, &mut near) {
+            return pick(near.as_slice(), &accept, rng);
+        }
         let mut runs: [&[(f64, f64, u32)]; 9] = [&[]; 9];
         let len = if self.gather {
             self.gather_block(c);
@@ -228,6 +245,32 @@ impl Grid {
             *len as usize
         };
         self.sample_among(&runs[..len], p, me, rng, accept)
+    }
+
+    /// Into `near`, the findable points within the radius of `p` (other than `me`) in
+    /// cell c's 3 x 3 block, read in place, in grid order; false (having drawn nothing)
+    /// when the block holds more than `SCAN` points. The same list, in the same order, as
+    /// [`Grid::sample_among`]'s exact scan, without first collecting the runs.
+    // Inlined: its one caller runs it for every listener at every step.
+    #[inline(always)]
+    fn scan_block(&self, c: usize, p: (f64, f64), me: u32, near: &mut Near) -> bool {
+        let (list, len) = &self.around[c];
+        let r2 = self.radius * self.radius;
+        let (mut total, mut n) = (0, 0);
+        for &(first, last) in &list[..*len as usize] {
+            let run = self.run((first, last));
+            total += run.len();
+            if total > SCAN {
+                return false;
+            }
+            // Branch-free compaction (see `compact_near`); `n < total <= SCAN`.
+            for &(x, y, j) in run {
+                near.ids[n % SCAN] = j;
+                n += usize::from((self.distance2(p, (x, y)) <= r2) & (j != me));
+            }
+        }
+        near.len = n;
+        true
     }
 
     /// [`Grid::sample_neighbour`] among the candidates in `runs`.
@@ -318,13 +361,26 @@ impl Grid {
     }
 }
 
+/// At most `SCAN` neighbours, found by [`Grid::scan_block`].
+struct Near {
+    ids: [u32; SCAN],
+    len: usize,
+}
+
+impl Near {
+    fn as_slice(&self) -> &[u32] {
+        &self.ids[..self.len]
+    }
+}
+
 /// A uniform choice among the near points that `accept` takes (all of them, in the
 /// usual case that it takes every one: no second pass).
 fn pick(near: &[u32], accept: &impl Fn(u32) -> bool, rng: &mut crate::rng::Stream) -> Option<u32> {
+    // The index through u32 (n <= SCAN): the same as through usize, with a cheaper cast.
     let choose = |from: &[u32], rng: &mut crate::rng::Stream| match from.len() {
         0 => None,
         1 => Some(from[0]),
-        n => Some(from[((rng.uniform() * n as f64) as usize).min(n - 1)]),
+        n => Some(from[((rng.uniform() * n as f64) as u32).min(n as u32 - 1) as usize]),
     };
     if near.iter().all(|&j| accept(j)) {
         return choose(near, rng);

@@ -8,12 +8,14 @@
 //!   [`setup::PointsSetup`].
 //! - [`setup`]: what one condition runs.
 //! - [`grid`]: neighbours within a radius on the torus.
+//! - [`site_cells`]: which sites a point may be inside.
 //! - [`sim`]: one replicate, step by step.
 
 pub mod grid;
 pub mod lower;
 pub mod setup;
 pub mod sim;
+pub mod site_cells;
 
 use super::Backend;
 use crate::ir::catalogue;

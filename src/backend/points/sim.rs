@@ -28,6 +28,7 @@
 
 use super::grid::Grid;
 use super::setup::PointsSetup;
+use super::site_cells::SiteCells;
 use crate::agents::decide::{self, Found, Message, View};
 use crate::agents::record::Recorder;
 use crate::agents::sites::{self, Sites};
@@ -78,8 +79,16 @@ struct Sim<'a> {
     /// Per agent, its memory (`memory x = ...`): agent i's is `memory[i * m..(i + 1) * m]`
     /// for the program's m entries.
     memory: Vec<f64>,
-    /// Per agent and site: is the agent inside the site (for first-entry sensing)?
+    /// Which sites a point may be inside (`None` with more sites than it holds).
+    site_cells: Option<SiteCells>,
+    /// With `site_cells`, per agent, the sites it is inside (bit k for site k), for
+    /// first-entry sensing ...
+    inside_bits: Vec<u64>,
+    /// ... and without, per agent and site: is the agent inside the site?
     inside: Vec<bool>,
+    /// The sites agents can sense now (present or gone), bit k for site k (with
+    /// `site_cells`).
+    visible: u64,
     /// The agents at their positions at the start of the step; those with a message out
     /// (from the last step) can be heard.
     grid: Grid,
@@ -127,7 +136,12 @@ impl<'a> Sim<'a> {
             .collect();
         let n = agents.len();
         // Nothing has been sensed yet: an agent that starts on a site finds it at step 1.
-        let inside = vec![false; n * sites.specs.len()];
+        let site_cells = SiteCells::new(&sites.specs, setup.width, setup.height, setup.torus);
+        let (inside_bits, inside) = match site_cells {
+            Some(_) => (vec![0; n], vec![]),
+            None => (vec![], vec![false; n * sites.specs.len()]),
+        };
+        let visible = visible_bits(&sites);
         let start: Vec<f64> = program.memory.iter().map(|m| m.1).collect();
         let memory = start.repeat(n);
         let mut sim = Sim {
@@ -137,7 +151,10 @@ impl<'a> Sim<'a> {
             sites,
             agents,
             memory,
+            site_cells,
+            inside_bits,
             inside,
+            visible,
             grid: Grid::new(setup.width, setup.height, setup.comm_radius, setup.torus, n),
             messages: vec![None; n],
             next_messages: vec![None; n],
@@ -161,7 +178,9 @@ impl<'a> Sim<'a> {
         }
         while self.step < steps {
             let t0 = self.step as f64;
-            self.sites.advance(t0);
+            if self.sites.advance(t0) {
+                self.visible = visible_bits(&self.sites);
+            }
             let agents = self.agents.iter().zip(&self.messages);
             self.grid
                 .rebuild(agents.map(|(a, m)| (a.x, a.y, m.is_some())));
@@ -225,8 +244,36 @@ impl<'a> Sim<'a> {
     }
 
     /// First-entry sensing: the own option refreshes the estimate, another present one is
-    /// returned as found (the first in site order, if several are entered at once).
+    /// returned as found (the first in site order, if several are entered at once). Only
+    /// the sites `site_cells` gives for the agent's position can hold it.
+    // Inlined: it runs for every agent at every step, and mostly tests one site or none.
+    #[inline(always)]
     fn sense(&mut self, i: usize, rng: &mut Stream) -> Option<Found> {
+        let Some(cells) = &self.site_cells else {
+            return self.sense_every_site(i, rng);
+        };
+        let a = &self.agents[i];
+        let mut near = cells.at(a.x, a.y) & self.visible;
+        let mut now = 0u64;
+        while near != 0 {
+            let k = near.trailing_zeros() as usize;
+            near &= near - 1;
+            now |= u64::from(in_site(self.setup, &self.sites, k, a.x, a.y)) << k;
+        }
+        let mut entered = now & !self.inside_bits[i];
+        self.inside_bits[i] = now;
+        let mut found = None;
+        while entered != 0 {
+            let k = entered.trailing_zeros() as usize;
+            entered &= entered - 1;
+            self.enter(i, k, &mut found, rng);
+        }
+        found
+    }
+
+    /// [`Sim::sense`] over every site, for more sites than `site_cells` holds.
+    #[inline(never)]
+    fn sense_every_site(&mut self, i: usize, rng: &mut Stream) -> Option<Found> {
         let ns = self.sites.specs.len();
         let mut found = None;
         for k in 0..ns {
@@ -237,23 +284,27 @@ impl<'a> Sim<'a> {
             let now = in_site(self.setup, &self.sites, k, a.x, a.y);
             let entered = now && !self.inside[i * ns + k];
             self.inside[i * ns + k] = now;
-            if !entered {
-                continue;
-            }
-            let own = self.program.state_site[a.state as usize] == Some(k);
-            let gone = self.sites.gone(k);
-            if own {
-                if self.program.reestimate {
-                    self.agents[i].estimate = self.estimate_of(k, rng);
-                }
-            } else if !gone && found.is_none() {
-                found = Some(Found {
-                    site: k,
-                    estimate: self.estimate_of(k, rng),
-                });
+            if entered {
+                self.enter(i, k, &mut found, rng);
             }
         }
         found
+    }
+
+    /// Agent i has just entered site k: its own option refreshes its estimate; another,
+    /// present, is what it found, unless it found one before in this step.
+    fn enter(&mut self, i: usize, k: usize, found: &mut Option<Found>, rng: &mut Stream) {
+        let own = self.program.state_site[self.agents[i].state as usize] == Some(k);
+        if own {
+            if self.program.reestimate {
+                self.agents[i].estimate = self.estimate_of(k, rng);
+            }
+        } else if !self.sites.gone(k) && found.is_none() {
+            *found = Some(Found {
+                site: k,
+                estimate: self.estimate_of(k, rng),
+            });
+        }
     }
 
     fn estimate_of(&self, k: usize, rng: &mut Stream) -> f64 {
@@ -437,13 +488,22 @@ fn tracked(agents: &[Agent], memory: &[f64], m: usize) -> Vec<TrackedRobot> {
         .collect()
 }
 
+/// The sites agents can sense (present or gone), bit k for site k (of the first 64).
+fn visible_bits(sites: &Sites) -> u64 {
+    (0..sites.specs.len().min(64))
+        .filter(|&k| sites.visible(k))
+        .fold(0, |bits, k| bits | 1 << k)
+}
+
 /// Is (x, y) within site k's radius (`<=`, wrapped on the torus)?
 fn in_site(setup: &PointsSetup, sites: &Sites, k: usize, x: f64, y: f64) -> bool {
     let s = &sites.specs[k];
     let (mut dx, mut dy) = ((x - s.x).abs(), (y - s.y).abs());
     if setup.torus {
-        dx = dx.min(setup.width - dx);
-        dy = dy.min(setup.height - dy);
+        // min without NaN handling (positions are never NaN): a plain minsd.
+        let fold = |d: f64, len: f64| if len - d < d { len - d } else { d };
+        dx = fold(dx, setup.width);
+        dy = fold(dy, setup.height);
     }
     s.contains(dx, dy, false)
 }
