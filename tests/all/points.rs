@@ -231,3 +231,37 @@ fn a_file_with_both_settings_blocks_runs_on_either_back_end() {
     assert_eq!(setup.comm_radius, 0.03);
     assert!(points.conditions[0].plan.world::<Setup>().is_none());
 }
+
+/// The decision update reads each state's rules by trigger (`Program::by_trigger`): every
+/// group is exactly the state's rules (`rules_from`) with those triggers, in rule order,
+/// so a group draws what the whole list with the group's filter draws. On the weighted
+/// voter model with Forget, where every committed state has all three kinds.
+#[test]
+fn rules_grouped_by_trigger_are_the_state_rules_in_order() {
+    use swarmlang::ir::program::RuleTrigger;
+    let m = common::model(&fig5_9());
+    let sets = [("rule_used", 1.0), ("change", 0.0), ("dv", 0.1)];
+    let x = experiment::prepare(&m, &common::overrides(&m, &sets, Some(1))).unwrap();
+    let p = x.conditions[0].plan.program().unwrap();
+    assert_eq!(p.by_trigger.len(), p.rules_from.len());
+    let mut kinds = [0; 3];
+    for (state, groups) in p.by_trigger.iter().enumerate() {
+        let of = |pick: fn(RuleTrigger) -> bool| -> Vec<u32> {
+            let from = &p.rules_from[state];
+            from.iter().copied().filter(|&k| pick(p.rules[k as usize].trigger)).collect()
+        };
+        let spontaneous = of(|t| matches!(t, RuleTrigger::Spontaneous | RuleTrigger::Arrival));
+        let discovery = of(|t| matches!(t, RuleTrigger::Discovery(_)));
+        let message = of(|t| matches!(t, RuleTrigger::Message(_)));
+        assert_eq!(groups.spontaneous, spontaneous, "state {state}");
+        assert_eq!(groups.discovery, discovery, "state {state}");
+        assert_eq!(groups.message, message, "state {state}");
+        let grouped = spontaneous.len() + discovery.len() + message.len();
+        assert_eq!(grouped, p.rules_from[state].len(), "state {state}");
+        for (k, g) in kinds.iter_mut().zip([&spontaneous, &discovery, &message]) {
+            *k += usize::from(!g.is_empty());
+        }
+    }
+    // Forget (spontaneous) from each C[i]; discovery and messages from every state.
+    assert_eq!(kinds, [3, 4, 4]);
+}
