@@ -248,7 +248,10 @@ fn rules_grouped_by_trigger_are_the_state_rules_in_order() {
     for (state, groups) in p.by_trigger.iter().enumerate() {
         let of = |pick: fn(RuleTrigger) -> bool| -> Vec<u32> {
             let from = &p.rules_from[state];
-            from.iter().copied().filter(|&k| pick(p.rules[k as usize].trigger)).collect()
+            from.iter()
+                .copied()
+                .filter(|&k| pick(p.rules[k as usize].trigger))
+                .collect()
         };
         let spontaneous = of(|t| matches!(t, RuleTrigger::Spontaneous | RuleTrigger::Arrival));
         let discovery = of(|t| matches!(t, RuleTrigger::Discovery(_)));
