@@ -6,6 +6,9 @@
 //! * `SSA_BENCH_ROUNDS` — rounds per row (default 3); the table shows the median round and
 //!   the fastest one.
 //! * `SSA_BENCH_FILTER` — only run rows whose label contains this text.
+//! * `SSA_BENCH_REPLICATES` — run exactly this many replicates per round instead of a time
+//!   budget: the same work on every run, for instruction counts under
+//!   `valgrind --tool=callgrind --toggle-collect='*swarm_round*'` (or `'*rebop_round*'`).
 //!
 //! Every row runs whole replicates, one seeded stream each, on one thread, and divides the
 //! wall time by the number of events fired. Setup (parsing, checking, lowering,
@@ -73,8 +76,26 @@ impl Round {
     }
 }
 
-/// Run replicates k = first, first + 1, ... until `budget` has passed.
-fn swarm_round(plan: &Plan, net: &Network, first: u64, budget: Duration) -> Round {
+/// How long a round lasts: a wall-time budget, or a fixed number of replicates.
+#[derive(Clone, Copy)]
+enum Budget {
+    Time(Duration),
+    Replicates(u64),
+}
+
+impl Budget {
+    fn more(self, start: Instant, done: u64) -> bool {
+        match self {
+            Budget::Time(d) => start.elapsed() < d,
+            Budget::Replicates(n) => done < n,
+        }
+    }
+}
+
+/// Run replicates k = first, first + 1, ... until the budget is spent. Never inlined, so
+/// callgrind can count exactly the timed region.
+#[inline(never)]
+fn swarm_round(plan: &Plan, net: &Network, first: u64, budget: Budget) -> Round {
     let mut r = Round {
         elapsed: Duration::ZERO,
         events: 0,
@@ -84,7 +105,7 @@ fn swarm_round(plan: &Plan, net: &Network, first: u64, budget: Duration) -> Roun
     };
     let start = Instant::now();
     let mut k = first;
-    while start.elapsed() < budget {
+    while budget.more(start, r.replicates) {
         let mut rng = Stream::new(2024, 0, k);
         let res = Engine::new(plan, net)
             .run(&mut rng)
@@ -237,8 +258,9 @@ fn rebop_seed(k: u64) -> u64 {
 }
 
 /// Timed round with the uncounted system; returns the round (events still 0) and the
-/// replicates' final states.
-fn rebop_round(stop: RebopStop, first: u64, budget: Duration) -> (Round, Vec<[isize; 7]>) {
+/// replicates' final states. Never inlined (see `swarm_round`).
+#[inline(never)]
+fn rebop_round(stop: RebopStop, first: u64, budget: Budget) -> (Round, Vec<[isize; 7]>) {
     let mut r = Round {
         elapsed: Duration::ZERO,
         events: 0,
@@ -250,7 +272,7 @@ fn rebop_round(stop: RebopStop, first: u64, budget: Duration) -> (Round, Vec<[is
     let mut calls = 0u64;
     let start = Instant::now();
     let mut k = first;
-    while start.elapsed() < budget {
+    while budget.more(start, r.replicates) {
         let mut p = rebop_setup!(CdciRebop, rebop_seed(k));
         let state = black_box(rebop_replicate!(p, stop, calls));
         r.time += p.t;
@@ -322,10 +344,17 @@ fn env_f64(name: &str, default: f64) -> f64 {
 
 fn main() {
     // `cargo bench` passes `--bench`; ignore arguments.
-    let budget = Duration::from_secs_f64(env_f64("SSA_BENCH_SECS", 1.0));
+    let secs = env_f64("SSA_BENCH_SECS", 1.0);
+    let budget = match env_f64("SSA_BENCH_REPLICATES", 0.0) as u64 {
+        0 => Budget::Time(Duration::from_secs_f64(secs)),
+        n => Budget::Replicates(n),
+    };
     let rounds = env_f64("SSA_BENCH_ROUNDS", 3.0).max(1.0) as usize;
     let filter = std::env::var("SSA_BENCH_FILTER").unwrap_or_default();
-    let warm = Duration::from_millis(150);
+    let warm = match budget {
+        Budget::Time(_) => Budget::Time(Duration::from_millis(150)),
+        Budget::Replicates(_) => Budget::Replicates(1),
+    };
 
     let mut rows: Vec<Row> = Vec::new();
 
@@ -401,9 +430,12 @@ fn main() {
         rows.push(summarise(label, rs, note));
     }
 
+    let each = match budget {
+        Budget::Time(d) => format!("{:.1} s", d.as_secs_f64()),
+        Budget::Replicates(n) => format!("{n} replicates"),
+    };
     println!(
-        "\nCDCI n = 6, S = 200, r = 100 (h = 100); {rounds} rounds of {:.1} s per row, one thread\n",
-        budget.as_secs_f64()
+        "\nCDCI n = 6, S = 200, r = 100 (h = 100); {rounds} rounds of {each} per row, one thread\n"
     );
     println!(
         "{:<32} {:>9} {:>9} {:>12} {:>8} {:>6} {:>7}  events",

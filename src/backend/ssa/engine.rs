@@ -9,7 +9,8 @@
 //! inexact reaction is accepted with probability a(t)/bound (Lewis-Shedler thinning), which
 //! is exact; a rejected candidate leaves the bounds valid, so nothing is recomputed.
 
-use super::network::{Network, Rate};
+use super::network::{Hot, Network, Rate};
+use super::program::EventStop;
 use crate::ir::bounds::bounds;
 use crate::ir::time_grid::{Rounding, Series};
 use crate::ir::{Plan, RunEnd, RunError, RunResult};
@@ -31,7 +32,8 @@ pub struct Engine<'a> {
     net: &'a Network,
     x: Vec<i64>,
     t: f64,
-    /// Bound of each propensity over the current window.
+    /// Bound of each propensity over the current window, then a NaN sentinel that stops
+    /// the selection scan (see [`Engine::select`]); only `a[..n]` are propensities.
     a: Vec<f64>,
     coef_exact: Vec<bool>,
     /// `[1.0, window bound of each distinct time-varying rate constant...]`: the
@@ -64,7 +66,7 @@ impl<'a> Engine<'a> {
             net,
             x: plan.net.initial.clone(),
             t: 0.0,
-            a: vec![0.0; n],
+            a: (0..n).map(|_| 0.0).chain([f64::NAN]).collect(),
             coef_exact: vec![true; net.coefficients.len()],
             slots: vec![1.0; net.coefficients.len() + 1],
             xf: plan
@@ -111,11 +113,24 @@ impl<'a> Engine<'a> {
 
     /// Events inside the current window. Returns true when the stop condition held.
     fn window(&mut self, rng: &mut Stream) -> Result<bool, RunError> {
+        // A local copy of the generator's state stays in registers through the event loop
+        // instead of being stored back after every draw; the draws are the same.
+        let mut local = rng.clone();
+        let out = self.window_events(&mut local);
+        *rng = local;
+        out
+    }
+
+    #[inline(always)]
+    fn window_events(&mut self, rng: &mut Stream) -> Result<bool, RunError> {
+        let checks_stop = !matches!(self.net.stop, EventStop::Never);
         loop {
             if self.total <= 0.0 {
                 return Ok(false);
             }
-            if self.total == f64::INFINITY {
+            // Not finite: an overflow, or NaN (which a finite sum of checked propensities
+            // cannot be; refused rather than drawn from).
+            if !(self.total < f64::INFINITY) {
                 return Err(self.overflowed());
             }
             let t_next = self.t + rng.exponential() / self.total;
@@ -126,8 +141,10 @@ impl<'a> Engine<'a> {
             let (j, rest) = self.select(rng.uniform() * self.total);
             // `rest / a[j]` is uniform in [0, 1) given j. It decides acceptance (thinning)
             // and, rescaled, which member fires: given acceptance, u / p is again uniform.
-            let mut u = rest / self.a[j];
-            if !self.exact[j] {
+            // SAFETY: `select` returns a channel index, below `a.len() - 1 == exact.len()`.
+            let (a_j, exact) = unsafe { (*self.a.get_unchecked(j), *self.exact.get_unchecked(j)) };
+            let mut u = rest / a_j;
+            if !exact {
                 let p = self.acceptance(j)?;
                 if u >= p {
                     continue;
@@ -136,7 +153,7 @@ impl<'a> Engine<'a> {
             }
             let m = self.member(j, u);
             self.fire(m)?;
-            if self.net.stop.holds(&self.x, self.t) {
+            if checks_stop && self.net.stop.holds(&self.x, self.t) {
                 return Ok(true);
             }
         }
@@ -145,15 +162,27 @@ impl<'a> Engine<'a> {
     /// The channel whose cumulative bound first exceeds `target` (in [0, total)), and what
     /// is left of `target` within it. Rounding can leave `target` just past the end; the
     /// last channel with a positive bound is then chosen.
+    ///
+    /// The scan has no index check: `a` ends in a NaN, and `!(target >= NaN)` holds for
+    /// every `target` (NaN and infinities included), so it stops there at the latest. For
+    /// the propensities, which are never NaN, `!(target >= a)` is `target < a`.
     #[inline]
     fn select(&self, mut target: f64) -> (usize, f64) {
-        for (j, &a) in self.a.iter().enumerate() {
-            if target < a {
-                return (j, target);
+        let mut j = 0;
+        loop {
+            // SAFETY: j only grows past an entry that is not the sentinel, so j <= n.
+            let a = unsafe { *self.a.get_unchecked(j) };
+            if !(target >= a) {
+                break;
             }
             target -= a;
+            j += 1;
         }
-        let j = self.a.iter().rposition(|a| *a > 0.0).unwrap_or(0);
+        let n = self.a.len() - 1;
+        if j < n {
+            return (j, target);
+        }
+        let j = self.a[..n].iter().rposition(|a| *a > 0.0).unwrap_or(0);
         (j, 0.0)
     }
 
@@ -161,17 +190,23 @@ impl<'a> Engine<'a> {
     /// channel in proportion to their scales.
     #[inline]
     fn member(&self, j: usize, u: f64) -> usize {
-        let (start, end) = self.net.member_range[j];
+        // SAFETY: j < n (from `select`), and `Network::new` checked there is one member
+        // range per channel, each non-empty and within `members`.
+        let (start, end) = unsafe { *self.net.member_range.get_unchecked(j) };
         if end - start == 1 {
             return start;
         }
-        (start..end)
-            .find(|&m| u < self.net.members[m].cumulative)
-            .unwrap_or(end - 1)
+        let members = unsafe { self.net.members.get_unchecked(start..end) };
+        start
+            + members
+                .iter()
+                .position(|m| u < m.cumulative)
+                .unwrap_or(end - start - 1)
     }
 
     fn resum(&mut self) {
-        self.total = self.a.iter().sum();
+        let n = self.a.len() - 1;
+        self.total = self.a[..n].iter().sum();
     }
 
     #[inline]
@@ -266,41 +301,47 @@ impl<'a> Engine<'a> {
     }
 
     /// Apply member m's change of state and refresh the channels that read it.
-    fn fire(&mut self, j: usize) -> Result<(), RunError> {
+    fn fire(&mut self, m: usize) -> Result<(), RunError> {
         let net = self.net;
-        for &(s, d) in &net.members[j].delta {
-            let v = &mut self.x[s as usize];
+        let step = net.steps[m];
+        // SAFETY (this and the reads below): `Network::new` checked every step range
+        // against its table and every index in the tables against the network's sizes
+        // (species < species count, k < reactions, a and b <= species, coef <=
+        // coefficients); `Engine::new` checked the plan has that many species and sized
+        // `x` (species), `a` (reactions + 1), `xf` (species + 1) and `slots`
+        // (coefficients + 1) from them; nothing resizes them. The refresh loop runs ~13
+        // times per event and bounds checks were a fifth of the kernel's instructions.
+        let deltas = unsafe {
+            net.deltas
+                .get_unchecked(step.delta.0 as usize..step.delta.1 as usize)
+        };
+        for &(s, d) in deltas {
+            let v = unsafe { self.x.get_unchecked_mut(s as usize) };
             *v += d;
-            self.xf[s as usize] = *v as f64;
-            if !(0..=MAX_COUNT).contains(v) {
-                return Err(self.bad_count(j, s));
+            let v = *v;
+            unsafe { *self.xf.get_unchecked_mut(s as usize) = v as f64 };
+            if !(0..=MAX_COUNT).contains(&v) {
+                return Err(self.bad_count(m, s));
             }
         }
         if self.events >= net.max_events {
-            let message = format!(
-                "the run reached {} events at t = {} s, the cap set by the ssa setting `max_events`; if it is meant to take that many (a long run near a steady state), raise it (`ssa {{ max_events = 1e10 }}` in the experiment, or `--max-events 1e10` on the command line); if a species grows without bound, the run would never end",
-                net.max_events, self.t
-            );
-            return Err(RunError::event_cap(message, net.max_events));
+            return Err(self.event_cap());
         }
         self.events += 1;
-        let mut change = 0.0;
-        for h in &net.refresh_after[j] {
-            // SAFETY: `Network::new` checked every hot entry against the network's own
-            // sizes (k < reactions, a and b <= species, coef <= coefficients); `Engine::new`
-            // checked the plan has that many species and sized `a` (reactions), `xf`
-            // (species + 1) and `slots` (coefficients + 1) from them; nothing resizes them. This loop runs ~25 times per event and the
-            // bounds checks were a fifth of the kernel's instructions.
-            unsafe {
-                let new = h.scale
-                    * *self.slots.get_unchecked(h.coef as usize)
-                    * (*self.xf.get_unchecked(h.a as usize) * *self.xf.get_unchecked(h.b as usize));
-                let slot = self.a.get_unchecked_mut(h.k as usize);
-                change += new - *slot;
-                *slot = new;
-            }
-        }
-        for &k in &net.refresh_after_general[j] {
+        let hot = unsafe {
+            net.hot
+                .get_unchecked(step.hot.0 as usize..step.hot.1 as usize)
+        };
+        let change = if step.constant {
+            self.refresh_constant(hot)
+        } else {
+            self.refresh_hot(hot)
+        };
+        let general = unsafe {
+            net.general
+                .get_unchecked(step.general.0 as usize..step.general.1 as usize)
+        };
+        for &k in general {
             self.refresh(k as usize)?;
         }
         self.add_to_total(change);
@@ -308,6 +349,67 @@ impl<'a> Engine<'a> {
             self.resum();
         }
         Ok(())
+    }
+
+    /// Refresh packed entries; returns the sum of their changes, added in entry order.
+    #[inline(always)]
+    fn refresh_hot(&mut self, hot: &[Hot]) -> f64 {
+        let mut change = 0.0;
+        for h in hot {
+            // SAFETY: see `fire`.
+            let new = unsafe {
+                h.scale
+                    * *self.slots.get_unchecked(h.coef as usize)
+                    * (*self.xf.get_unchecked(h.a as usize) * *self.xf.get_unchecked(h.b as usize))
+            };
+            change += self.replace(h.k, new);
+        }
+        change
+    }
+
+    /// Store channel k's new bound; returns new - old.
+    #[inline(always)]
+    fn replace(&mut self, k: u32, new: f64) -> f64 {
+        // SAFETY: see `fire`.
+        let slot = unsafe { self.a.get_unchecked_mut(k as usize) };
+        let change = new - *slot;
+        *slot = new;
+        change
+    }
+
+    /// [`Engine::refresh_hot`] for entries whose rate-constant slot is 1.0: the same
+    /// values bit for bit (`scale * 1.0 == scale`), without loading the slot.
+    #[inline(always)]
+    fn refresh_constant(&mut self, hot: &[Hot]) -> f64 {
+        // SAFETY: see `fire`.
+        let value = |xf: &[f64], h: &Hot| unsafe {
+            h.scale * (*xf.get_unchecked(h.a as usize) * *xf.get_unchecked(h.b as usize))
+        };
+        let mut change = 0.0;
+        // Two entries per turn (less loop overhead); the changes are still added one by
+        // one in entry order, so the sum is the same bits.
+        let mut pairs = hot.chunks_exact(2);
+        for pair in &mut pairs {
+            let (h0, h1) = (&pair[0], &pair[1]);
+            let (v0, v1) = (value(&self.xf, h0), value(&self.xf, h1));
+            change += self.replace(h0.k, v0);
+            change += self.replace(h1.k, v1);
+        }
+        if let [h] = pairs.remainder() {
+            change += self.replace(h.k, value(&self.xf, h));
+        }
+        change
+    }
+
+    #[cold]
+    #[inline(never)]
+    fn event_cap(&self) -> RunError {
+        let cap = self.net.max_events;
+        let message = format!(
+            "the run reached {cap} events at t = {} s, the cap set by the ssa setting `max_events`; if it is meant to take that many (a long run near a steady state), raise it (`ssa {{ max_events = 1e10 }}` in the experiment, or `--max-events 1e10` on the command line); if a species grows without bound, the run would never end",
+            self.t
+        );
+        RunError::event_cap(message, cap)
     }
 
     /// Recompute reaction k's bound after a state change, within the current window.

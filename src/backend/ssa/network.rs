@@ -98,6 +98,23 @@ impl Hot {
     }
 }
 
+/// What firing one member does, as index ranges `start..end` into the network's flat
+/// tables; [`Network::new`] checks every range and every index in them once, so the
+/// engine reads them unchecked.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Step {
+    /// Into [`Network::deltas`].
+    pub delta: (u32, u32),
+    /// Into [`Network::hot`], in increasing channel order.
+    pub hot: (u32, u32),
+    /// Every hot entry has a constant rate (`coef == 0`): its propensity is
+    /// `scale * (xf[a] * xf[b])`, bit for bit the general form, since `scale * 1.0` is
+    /// `scale`.
+    pub constant: bool,
+    /// Into [`Network::general`], in increasing channel order.
+    pub general: (u32, u32),
+}
+
 #[derive(Clone, Debug)]
 pub(crate) struct CompiledReaction {
     pub kernel: Kernel,
@@ -131,10 +148,15 @@ pub struct Network {
     pub(crate) reactions: Vec<CompiledReaction>,
     pub(crate) members: Vec<Member>,
     pub(crate) member_range: Vec<(usize, usize)>,
-    /// For member m: the channels to refresh after m fires, packed for the hot loop...
-    pub(crate) refresh_after: Vec<Vec<Hot>>,
+    /// For member m, `steps[m]`: what firing it does, as ranges into the flat tables
+    /// below (one table each, so the hot loop follows no per-member pointer).
+    pub(crate) steps: Vec<Step>,
+    /// Changes of state `(species, change)`.
+    pub(crate) deltas: Vec<(u32, i64)>,
+    /// Channels to refresh, packed for the hot loop...
+    pub(crate) hot: Vec<Hot>,
     /// ... and those that take the general path.
-    pub(crate) refresh_after_general: Vec<Vec<u32>>,
+    pub(crate) general: Vec<u32>,
     /// Distinct time-varying rate constants (bounded once per window, not once per reaction).
     pub(crate) coefficients: Vec<Ex>,
     /// A channel using each rate constant (named in errors about it).
@@ -354,29 +376,16 @@ impl Network {
             .enumerate()
             .map(|(k, r)| Hot::of(k, r, one))
             .collect();
-        for h in hot.iter().flatten() {
-            // The engine's hot loop indexes without bounds checks on the strength of this.
-            assert!(
-                (h.k as usize) < reactions.len()
-                    && h.a <= one
-                    && h.b <= one
-                    && (h.coef as usize) <= coefficients.len(),
-                "hot entry out of range"
-            );
-        }
-        let refresh_after = dependents
-            .iter()
-            .map(|ks| ks.iter().filter_map(|k| hot[*k as usize]).collect())
-            .collect();
-        let refresh_after_general = dependents
-            .iter()
-            .map(|ks| {
-                ks.iter()
-                    .copied()
-                    .filter(|k| hot[*k as usize].is_none())
-                    .collect()
-            })
-            .collect();
+        // The engine picks a member of channel j without bounds checks on this.
+        assert!(
+            member_range.len() == reactions.len()
+                && member_range
+                    .iter()
+                    .all(|&(start, end)| start < end && end <= members.len()),
+            "member ranges out of range"
+        );
+        let tables = StepTables::new(&members, &dependents, &hot);
+        tables.check(net.species.len(), reactions.len(), coefficients.len());
         // The first channel using each rate constant.
         let mut coefficient_owner = vec![None; coefficients.len()];
         for (k, r) in reactions.iter().enumerate() {
@@ -401,8 +410,10 @@ impl Network {
                 .map(super::program::Coefficient::new)
                 .collect(),
             reactions,
-            refresh_after,
-            refresh_after_general,
+            steps: tables.steps,
+            deltas: tables.deltas,
+            hot: tables.hot,
+            general: tables.general,
             coefficients,
             time_varying,
             breakpoints,
@@ -413,6 +424,79 @@ impl Network {
     /// The source reaction named in errors about channel j (its first member).
     pub(crate) fn channel_source(&self, j: usize) -> usize {
         self.members[self.member_range[j].0].source
+    }
+}
+
+/// The per-member steps and the flat tables they point into.
+struct StepTables {
+    steps: Vec<Step>,
+    deltas: Vec<(u32, i64)>,
+    hot: Vec<Hot>,
+    general: Vec<u32>,
+}
+
+impl StepTables {
+    /// `dependents[m]`: the channels member m's changes reach, in increasing order (the
+    /// order their refreshes add to the running total); `hot[k]`: channel k's packed
+    /// entry, if it has one.
+    fn new(members: &[Member], dependents: &[Vec<u32>], hot: &[Option<Hot>]) -> StepTables {
+        let mut t = StepTables {
+            steps: Vec::with_capacity(members.len()),
+            deltas: Vec::new(),
+            hot: Vec::new(),
+            general: Vec::new(),
+        };
+        // Ranges are u32 to keep steps small; a network with 2^32 entries would not fit in
+        // memory anyway.
+        let len = |v: usize| u32::try_from(v).expect("fewer than 2^32 table entries");
+        for (m, ks) in members.iter().zip(dependents) {
+            let d0 = len(t.deltas.len());
+            t.deltas.extend_from_slice(&m.delta);
+            let h0 = len(t.hot.len());
+            t.hot.extend(ks.iter().filter_map(|k| hot[*k as usize]));
+            let g0 = len(t.general.len());
+            let general = ks.iter().copied().filter(|k| hot[*k as usize].is_none());
+            t.general.extend(general);
+            let hot_range = h0 as usize..t.hot.len();
+            t.steps.push(Step {
+                delta: (d0, len(t.deltas.len())),
+                hot: (h0, len(t.hot.len())),
+                constant: t.hot[hot_range].iter().all(|h| h.coef == 0),
+                general: (g0, len(t.general.len())),
+            });
+        }
+        t
+    }
+
+    /// The engine's hot loop indexes without bounds checks on the strength of this.
+    fn check(&self, species: usize, reactions: usize, coefficients: usize) {
+        let one = species as u32;
+        let within = |(a, b): (u32, u32), n: usize| a <= b && b as usize <= n;
+        for s in &self.steps {
+            assert!(
+                within(s.delta, self.deltas.len())
+                    && within(s.hot, self.hot.len())
+                    && within(s.general, self.general.len()),
+                "step range out of range"
+            );
+        }
+        for h in &self.hot {
+            assert!(
+                (h.k as usize) < reactions
+                    && h.a <= one
+                    && h.b <= one
+                    && (h.coef as usize) <= coefficients,
+                "hot entry out of range"
+            );
+        }
+        assert!(
+            self.deltas.iter().all(|(s, _)| (*s as usize) < species),
+            "change of state out of range"
+        );
+        assert!(
+            self.general.iter().all(|k| (*k as usize) < reactions),
+            "general refresh out of range"
+        );
     }
 }
 
