@@ -143,15 +143,17 @@ impl<'a> Engine<'a> {
             // and, rescaled, which member fires: given acceptance, u / p is again uniform.
             // SAFETY: `select` returns a channel index, below `a.len() - 1 == exact.len()`.
             let (a_j, exact) = unsafe { (*self.a.get_unchecked(j), *self.exact.get_unchecked(j)) };
-            let mut u = rest / a_j;
-            if !exact {
+            let m = if exact {
+                // Most channels have one member, and then u is not needed: no division.
+                self.member(j, || rest / a_j)
+            } else {
+                let u = rest / a_j;
                 let p = self.acceptance(j)?;
                 if u >= p {
                     continue;
                 }
-                u /= p;
-            }
-            let m = self.member(j, u);
+                self.member(j, || u / p)
+            };
             self.fire(m)?;
             if checks_stop && self.net.stop.holds(&self.x, self.t) {
                 return Ok(true);
@@ -186,10 +188,11 @@ impl<'a> Engine<'a> {
         (j, 0.0)
     }
 
-    /// Which member of channel j fires, given `u` uniform in [0, 1): members split the
-    /// channel in proportion to their scales.
+    /// Which member of channel j fires, given `u` uniform in [0, 1) (computed only when
+    /// the channel has more than one): members split the channel in proportion to their
+    /// scales.
     #[inline]
-    fn member(&self, j: usize, u: f64) -> usize {
+    fn member(&self, j: usize, u: impl FnOnce() -> f64) -> usize {
         // SAFETY: j < n (from `select`), and `Network::new` checked there is one member
         // range per channel, each non-empty and within `members`.
         let (start, end) = unsafe { *self.net.member_range.get_unchecked(j) };
@@ -197,6 +200,7 @@ impl<'a> Engine<'a> {
             return start;
         }
         let members = unsafe { self.net.members.get_unchecked(start..end) };
+        let u = u();
         start
             + members
                 .iter()
