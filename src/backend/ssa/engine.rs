@@ -130,7 +130,7 @@ impl<'a> Engine<'a> {
             }
             // Not finite: an overflow, or NaN (which a finite sum of checked propensities
             // cannot be; refused rather than drawn from).
-            if !(self.total < f64::INFINITY) {
+            if !self.total.is_finite() {
                 return Err(self.overflowed());
             }
             let t_next = self.t + rng.exponential() / self.total;
@@ -169,6 +169,10 @@ impl<'a> Engine<'a> {
     /// every `target` (NaN and infinities included), so it stops there at the latest. For
     /// the propensities, which are never NaN, `!(target >= a)` is `target < a`.
     #[inline]
+    #[expect(
+        clippy::neg_cmp_op_on_partial_ord,
+        reason = "the scan stops on NaN, which `!(target >= a)` says and `target < a` does not"
+    )]
     fn select(&self, mut target: f64) -> (usize, f64) {
         let mut j = 0;
         loop {
@@ -610,4 +614,50 @@ impl<'a> Engine<'a> {
 /// Every observable in state x at time t.
 fn observe(plan: &Plan, x: &[i64], t: f64) -> Vec<f64> {
     plan.observables.iter().map(|(_, e)| e.eval(x, t)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Engine;
+    use crate::backend::ssa::Network;
+    use crate::rng::Stream;
+
+    fn plan_of(text: &str) -> crate::ir::Plan {
+        let loaded =
+            crate::loader::load_source(std::path::Path::new("t.swarm"), text.into()).unwrap();
+        let checked = crate::check::check(&loaded);
+        let x = crate::experiment::prepare(&checked.model, &Default::default()).unwrap();
+        x.conditions[0].plan.clone()
+    }
+
+    /// After many events, the propensities kept up to date by the packed refresh loops
+    /// (constant-rate and general, one and two entries per turn) equal a fresh evaluation
+    /// of every channel, bit for bit: no dependency is missed and the packed forms round
+    /// as the general one does.
+    #[test]
+    fn refreshed_propensities_equal_fresh_ones_bit_for_bit() {
+        let plan = plan_of(
+            "species X = 60\nspecies Y = 4\nspecies Z = 0\n\
+             reaction a: X + Y -> 2 Y rate 1\nreaction b: Y + X -> Y + Z rate 0.5\n\
+             reaction c: Y -> Z rate 0.5\nreaction d: Z -> X rate 0.2\n\
+             reaction e: X -> Z rate 0.1\nreaction f: 2 Z -> X rate 0.3\n\
+             reaction g: 0 -> X rate 0.7\nreaction h: Z -> 0 propensity 0.05 * Z\n\
+             experiment {\n stop when t >= 20 s\n}\n",
+        );
+        let net = Network::new(&plan);
+        for seed in 0..5 {
+            let mut engine = Engine::new(&plan, &net);
+            let mut rng = Stream::new(seed, 0, 0);
+            engine.at_boundary().unwrap();
+            engine.open_window().unwrap();
+            engine.window(&mut rng).unwrap();
+            assert!(engine.events > 200, "only {} events", engine.events);
+            let kept: Vec<u64> = engine.a.iter().map(|a| a.to_bits()).collect();
+            for k in 0..net.reactions.len() {
+                engine.refresh(k).unwrap();
+            }
+            let fresh: Vec<u64> = engine.a.iter().map(|a| a.to_bits()).collect();
+            assert_eq!(kept, fresh, "seed {seed}");
+        }
+    }
 }
