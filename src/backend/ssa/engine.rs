@@ -620,15 +620,8 @@ fn observe(plan: &Plan, x: &[i64], t: f64) -> Vec<f64> {
 mod tests {
     use super::Engine;
     use crate::backend::ssa::Network;
+    use crate::backend::ssa::network::tests::plan_of;
     use crate::rng::Stream;
-
-    fn plan_of(text: &str) -> crate::ir::Plan {
-        let loaded =
-            crate::loader::load_source(std::path::Path::new("t.swarm"), text.into()).unwrap();
-        let checked = crate::check::check(&loaded);
-        let x = crate::experiment::prepare(&checked.model, &Default::default()).unwrap();
-        x.conditions[0].plan.clone()
-    }
 
     /// After many events, the propensities kept up to date by the packed refresh loops
     /// (constant-rate and general, one and two entries per turn) equal a fresh evaluation

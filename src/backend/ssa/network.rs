@@ -550,7 +550,7 @@ fn breakpoints(plan: &Plan, reactions: &[CompiledReaction], coefficients: &[Ex])
 }
 
 #[cfg(test)]
-mod tests {
+pub(super) mod tests {
     use super::Network;
 
     #[test]
@@ -581,7 +581,8 @@ mod tests {
         assert_eq!(net.members[start + 1].cumulative, 1.0);
     }
 
-    fn plan_of(text: &str) -> crate::ir::Plan {
+    /// The plan of the first condition of a scenario given as text (also the engine's tests').
+    pub(in crate::backend::ssa) fn plan_of(text: &str) -> crate::ir::Plan {
         let loaded =
             crate::loader::load_source(std::path::Path::new("t.swarm"), text.into()).unwrap();
         let checked = crate::check::check(&loaded);
