@@ -33,7 +33,7 @@ impl Checked {
 }
 
 /// Check a loaded scenario; one that chooses imports by a parameter is checked once per
-/// value ([`variants`]), its model the default's, carrying every variant.
+/// value (module `variants`), its model the default's, carrying every variant.
 pub fn check(loaded: &Loaded) -> Checked {
     match variants::choice(loaded) {
         Ok(None) => check_units(&loaded.units),

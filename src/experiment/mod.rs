@@ -85,7 +85,7 @@ pub struct Overrides {
 
 /// Resolve settings and every condition's plan. All lowering errors are returned together.
 /// A scenario that chooses imports by a parameter is prepared variant by variant
-/// ([`variants`]).
+/// (module `variants`).
 pub fn prepare(model: &Model, overrides: &Overrides) -> Result<Experiment, Vec<Diagnostic>> {
     match &model.alternatives {
         Some(alt) => variants::prepare(model, alt, overrides),
