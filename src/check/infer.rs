@@ -1327,20 +1327,22 @@ impl<'a> Inferer<'a> {
                     } else {
                         "combine"
                     };
-                    self.errors.push(
-                        Diagnostic::error(
-                            "SW005",
-                            format!(
-                                "cannot {verb} {} with {} using `{}`",
-                                ia.ty,
-                                ib.ty,
-                                op.symbol()
-                            ),
-                        )
-                        .at(a.span, format!("{}", ia.ty))
-                        .at(b.span, format!("{}", ib.ty))
-                        .help(unit_help(a, da, b, db)),
-                    );
+                    let d = Diagnostic::error(
+                        "SW005",
+                        format!(
+                            "cannot {verb} {} with {} using `{}`",
+                            ia.ty,
+                            ib.ty,
+                            op.symbol()
+                        ),
+                    )
+                    .at(a.span, format!("{}", ia.ty))
+                    .at(b.span, format!("{}", ib.ty));
+                    let d = match self.plain_declaration(a, da, b, db) {
+                        Some(decl) => decl.explain(d),
+                        None => d.help(unit_help(a, da, b, db)),
+                    };
+                    self.errors.push(d);
                     return None;
                 }
                 if ia.zero { db } else { da }
@@ -1399,6 +1401,93 @@ impl<'a> Inferer<'a> {
             return None;
         }
         Some(ic.join(ia, ty).join(ib, ty))
+    }
+}
+
+/// A name, declared as a plain number, used beside a quantity with a unit: the fix is at
+/// the declaration (`param T_max = 10` compared with `t`), so the report points there too.
+struct PlainDeclaration {
+    /// `param`, `let` or `memory`.
+    keyword: &'static str,
+    name: String,
+    value: f64,
+    span: Span,
+    /// The unit the name most likely lacks.
+    wanted: Dim,
+}
+
+impl PlainDeclaration {
+    fn explain(&self, d: Diagnostic) -> Diagnostic {
+        let PlainDeclaration {
+            keyword,
+            name,
+            value,
+            span,
+            wanted,
+        } = self;
+        let fix = match example_unit(*wanted) {
+            Some(u) => format!(", e.g. `{keyword} {name} = {value} {u}`"),
+            None => String::new(),
+        };
+        d.at(
+            *span,
+            format!("`{name}` is declared here as a plain number"),
+        )
+        .help(format!(
+            "give `{name}` a unit of {wanted} where it is declared{fix}"
+        ))
+    }
+}
+
+/// A unit word of dimension `d`, for examples in helps.
+fn example_unit(d: Dim) -> Option<&'static str> {
+    [
+        ("s", Dim::TIME),
+        ("m", Dim::LENGTH),
+        ("/s", Dim::NONE.per(Dim::TIME)),
+    ]
+    .into_iter()
+    .chain([("m/s", Dim::LENGTH.per(Dim::TIME))])
+    .find(|(_, dim)| *dim == d)
+    .map(|(u, _)| u)
+}
+
+impl Inferer<'_> {
+    /// The declaration to mend when one side of a unit mismatch is a bare name whose
+    /// declaration is a plain literal (and the other side has a unit).
+    fn plain_declaration(&self, a: &Expr, da: Dim, b: &Expr, db: Dim) -> Option<PlainDeclaration> {
+        let (plain, wanted) = match (da.is_none(), db.is_none()) {
+            (true, false) => (a, db),
+            (false, true) => (b, da),
+            _ => return None,
+        };
+        let ExprKind::Name(n) = &plain.node else {
+            return None;
+        };
+        if self.locals.iter().any(|(l, _)| l == n) {
+            return None;
+        }
+        let (keyword, value) = match self.m.symbols.get(n.as_str())? {
+            // A value set by `with { ... }` is reported where it is set.
+            Symbol::Param(i) if self.m.params[*i].import_override.is_none() => {
+                ("param", &self.m.params[*i].default)
+            }
+            Symbol::Let(i) if self.m.lets[*i].binders.vars.is_empty() => {
+                ("let", &self.m.lets[*i].value)
+            }
+            Symbol::Memory(k) => ("memory", &self.m.memory[*k].initial),
+            _ => return None,
+        };
+        let ExprKind::Number(v, unit) = value.node else {
+            return None;
+        };
+        unit.is_none().then(|| PlainDeclaration {
+            keyword,
+            name: n.clone(),
+            value: v,
+            span: value.span,
+            wanted,
+        })
     }
 }
 
