@@ -163,7 +163,7 @@ fn kept_runs_are_resumed_only_by_their_own_sweep() {
     assert_eq!(code, 2, "{err}");
     assert!(
         err.contains("from another sweep than this one (the kept runs': seed 1, not 9)")
-            && err.contains("(`swarm run f.swarm --threads 1 --out o --max-events 2000 --resume`)")
+            && err.contains("(`swarm run f.swarm --threads 1 --out o --max-events 2000 --resume`; if it stopped at its cap of 2000 events, a larger --max-events changes no run)")
             && err.contains("pass --force to discard them"),
         "{err}"
     );

@@ -241,8 +241,11 @@ fn earlier(
     );
     Err(match difference {
         Some(d) if opts.resume => format!(
-            "{place} from another sweep than this one (the kept runs': {d}), so they cannot be resumed; resume them with the command that made them (`{}`), or pass --force to discard them",
-            resume_command(&found.command, None)
+            "{place} from another sweep than this one (the kept runs': {d}), so they cannot be resumed; resume them with the command that made them (`{}`{}), or pass --force to discard them",
+            resume_command(&found.command, None),
+            given_cap(&found.command).map_or(String::new(), |cap| format!(
+                "; if it stopped at its cap of {cap} events, a larger --max-events changes no run"
+            ))
         ),
         Some(d) => format!(
             "{place} from an unfinished run of another sweep (the kept runs': {d}); pass --force to discard them"
@@ -357,6 +360,20 @@ fn discard(folder: &Path) -> Result<(), String> {
     }
     std::fs::remove_dir_all(folder)
         .map_err(|e| format!("cannot remove `{}`: {e}", folder.display()))
+}
+
+/// The `--max-events` value `command` gave, if any (as written).
+fn given_cap(command: &[String]) -> Option<&str> {
+    let mut args = command.iter();
+    while let Some(arg) = args.next() {
+        if arg == "--max-events" {
+            return args.next().map(String::as_str);
+        }
+        if let Some(cap) = arg.strip_prefix("--max-events=") {
+            return Some(cap);
+        }
+    }
+    None
 }
 
 /// `command` (a `swarm run` as started, program first) as the shell command that resumes
