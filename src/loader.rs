@@ -75,10 +75,6 @@ fn resolve(importer: &Path, module: &str) -> Vec<PathBuf> {
 
 /// Load `path` from disk. An unreadable root file is reported as a diagnostic with no span.
 pub fn load(path: &Path) -> Result<Loaded, (Loaded, Vec<Diagnostic>)> {
-    let mut loaded = Loaded {
-        roots: project_roots(path),
-        ..Loaded::default()
-    };
     let text = match read_scenario(path) {
         Ok(t) => t,
         Err(e) => {
@@ -86,31 +82,19 @@ pub fn load(path: &Path) -> Result<Loaded, (Loaded, Vec<Diagnostic>)> {
                 "SW010",
                 format!("cannot read scenario `{}`: {e}", path.display()),
             );
+            let loaded = Loaded {
+                roots: project_roots(path),
+                ..Loaded::default()
+            };
             return Err((loaded, vec![d]));
         }
     };
-    let mut errors = Vec::new();
     let name = if path.as_os_str() == "-" {
         "<stdin>".to_string()
     } else {
         path.display().to_string()
     };
-    load_text(
-        &mut loaded,
-        path.to_path_buf(),
-        name,
-        text,
-        vec![],
-        None,
-        None,
-        &mut errors,
-        &mut vec![],
-    );
-    if errors.is_empty() {
-        Ok(loaded)
-    } else {
-        Err((loaded, errors))
-    }
+    load_root(path, name, text)
 }
 
 /// A scenario's text: `-` is standard input; a UTF-8 byte-order mark (which some editors
@@ -136,6 +120,11 @@ pub fn without_bom(text: String) -> String {
 
 /// Load a scenario given as text (tests, `--set` checks); imports resolve from `path`.
 pub fn load_source(path: &Path, text: String) -> Result<Loaded, (Loaded, Vec<Diagnostic>)> {
+    load_root(path, path.display().to_string(), text)
+}
+
+/// Load the root file `path`, shown as `name`, whose text is `text`, and its imports.
+fn load_root(path: &Path, name: String, text: String) -> Result<Loaded, (Loaded, Vec<Diagnostic>)> {
     let mut loaded = Loaded {
         roots: project_roots(path),
         ..Loaded::default()
@@ -144,7 +133,7 @@ pub fn load_source(path: &Path, text: String) -> Result<Loaded, (Loaded, Vec<Dia
     load_text(
         &mut loaded,
         path.to_path_buf(),
-        path.display().to_string(),
+        name,
         text,
         vec![],
         None,

@@ -30,6 +30,61 @@ pub fn check(linted: &Context) -> Vec<Diagnostic> {
     out
 }
 
+/// Where each condition's probabilities are evaluated: times across the run (and around
+/// each breakpoint) and the robot's estimate levels.
+struct Grid {
+    times: Vec<f64>,
+    levels: Vec<f64>,
+}
+
+impl Grid {
+    fn of(horizon: f64, p: &Program) -> Grid {
+        Grid {
+            times: sample_times(horizon, p),
+            levels: estimate_levels(p),
+        }
+    }
+
+    /// The first (t, probability) outside [0, 1], over the times and the robot's own
+    /// estimate (and, if `pairs`, the estimate it heard).
+    fn first_outside(
+        &self,
+        pairs: bool,
+        prob: impl Fn(f64, f64, f64) -> f64,
+    ) -> Option<(f64, f64)> {
+        self.times.iter().find_map(|&t| {
+            self.levels.iter().find_map(|&own| {
+                let heard: &[f64] = if pairs {
+                    &self.levels
+                } else {
+                    std::slice::from_ref(&own)
+                };
+                heard.iter().find_map(|&other| {
+                    let p = prob(own, other, t);
+                    (!(0.0..=1.0 + 1e-12).contains(&p)).then_some((t, p))
+                })
+            })
+        })
+    }
+}
+
+/// Each condition that runs a robot program, with its program and grid.
+fn each_program(
+    x: &crate::experiment::Experiment,
+    mut f: impl FnMut(&crate::experiment::Condition, &Program, &Grid),
+) {
+    for c in &x.conditions {
+        if let Some(p) = c.plan.program() {
+            f(c, p, &Grid::of(c.plan.horizon, p));
+        }
+    }
+}
+
+/// Whether `ex` reads the robot's memory (its range is not known before the run).
+fn reads_memory(ex: &crate::ir::ex::Ex) -> bool {
+    ex.context_slots().iter().any(|&k| k >= MEMORY_SLOTS_FROM)
+}
+
 /// `share C[i] probability p` on robots: p (over the robot's own estimate) must be a
 /// probability, for every condition, time and estimate level. Not clipped by intent.
 fn shares(linted: &Context) -> Vec<Diagnostic> {
@@ -46,15 +101,9 @@ fn shares(linted: &Context) -> Vec<Diagnostic> {
         .collect();
     let mut out: Vec<Diagnostic> = Vec::new();
     let mut reported = std::collections::BTreeSet::new();
-    for c in &x.conditions {
-        let Some(p) = c.plan.program() else {
-            continue;
-        };
-        let times = sample_times(c.plan.horizon, p);
-        let levels = estimate_levels(p);
+    each_program(x, |c, p, grid| {
         for (state, ex) in p.share.iter().enumerate() {
             let Some(ex) = ex else { continue };
-            let reads_memory = ex.context_slots().iter().any(|&k| k >= MEMORY_SLOTS_FROM);
             let name = &p.states[state];
             let Some(entry) = entries.iter().find(|e| {
                 let family = &e.state.name.node;
@@ -65,15 +114,10 @@ fn shares(linted: &Context) -> Vec<Diagnostic> {
             }) else {
                 continue;
             };
-            if reads_memory || reported.contains(&entry.span) {
+            if reads_memory(ex) || reported.contains(&entry.span) {
                 continue;
             }
-            let found = times.iter().find_map(|&t| {
-                levels.iter().find_map(|&own| {
-                    let prob = ex.eval_f(&[own, own], t);
-                    (!(0.0..=1.0 + 1e-12).contains(&prob)).then_some((t, prob))
-                })
-            });
+            let found = grid.first_outside(false, |own, _, t| ex.eval_f(&[own, own], t));
             let Some((t, prob)) = found else { continue };
             reported.insert(entry.span);
             out.push(
@@ -90,7 +134,7 @@ fn shares(linted: &Context) -> Vec<Diagnostic> {
                 .help("robots clamp it to [0, 1]; scale the share probability into [0, 1]"),
             );
         }
-    }
+    });
     out
 }
 
@@ -113,30 +157,15 @@ fn rules(linted: &Context) -> Vec<Diagnostic> {
     };
     let mut out: Vec<Diagnostic> = Vec::new();
     let mut reported = std::collections::BTreeSet::new();
-    for c in &x.conditions {
-        let Some(p) = c.plan.program() else {
-            continue;
-        };
-        let times = sample_times(c.plan.horizon, p);
-        let levels = estimate_levels(p);
+    each_program(x, |c, p, grid| {
         for r in &p.rules {
             // A rate that reads the robot's memory is not checked: its range is not known.
-            let reads_memory = r
-                .rate
-                .context_slots()
-                .iter()
-                .any(|&k| k >= MEMORY_SLOTS_FROM);
             // A `probability p` is clipped to [0, 1] by definition, not by accident.
-            if reported.contains(&r.span) || reads_memory || r.probability {
+            if reported.contains(&r.span) || reads_memory(&r.rate) || r.probability {
                 continue;
             }
-            let found = times.iter().find_map(|&t| {
-                levels.iter().find_map(|&own| {
-                    levels.iter().find_map(|&other| {
-                        let prob = p.scale * r.rate.eval_f(&[own, other], t);
-                        (!(0.0..=1.0 + 1e-12).contains(&prob)).then_some((t, prob))
-                    })
-                })
+            let found = grid.first_outside(true, |own, other, t| {
+                p.scale * r.rate.eval_f(&[own, other], t)
             });
             let Some((t, prob)) = found else {
                 continue;
@@ -157,7 +186,7 @@ fn rules(linted: &Context) -> Vec<Diagnostic> {
                 .help("robots clamp it to [0, 1]; lower the `probability scale` or the rate"),
             );
         }
-    }
+    });
     out
 }
 

@@ -73,22 +73,8 @@ fn rows(
     times: &[f64],
     layers: &[FieldLayer],
 ) -> Result<Vec<Row>, String> {
-    let mut r = csv::ReaderBuilder::new().from_reader(text.as_bytes());
-    let header: Vec<String> = r
-        .headers()
-        .map_err(|e| e.to_string())?
-        .iter()
-        .map(String::from)
-        .collect();
-    let col = |name: &str| {
-        header
-            .iter()
-            .position(|h| h == name)
-            .ok_or_else(|| format!("no `{name}` column"))
-    };
-    let [rep, time, field, max, row, levels] =
-        ["replicate", "time", "field", "max", "row", "levels"].map(col);
-    let (rep, time, field, max, row, levels) = (rep?, time?, field?, max?, row?, levels?);
+    let (mut r, [rep, time, field, max, row, levels]) =
+        super::columns(text, ["replicate", "time", "field", "max", "row", "levels"])?;
     let mut out = vec![];
     for (line, rec) in r.records().enumerate() {
         let rec = rec.map_err(|e| e.to_string())?;

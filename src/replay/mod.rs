@@ -50,3 +50,21 @@ pub fn replay(
         robots: track.robots,
     })
 }
+
+/// A CSV file's reader and the positions of the named columns in its header (in the
+/// order named), or what is missing.
+fn columns<'t, const N: usize>(
+    text: &'t str,
+    names: [&str; N],
+) -> Result<(csv::Reader<&'t [u8]>, [usize; N]), String> {
+    let mut r = csv::ReaderBuilder::new().from_reader(text.as_bytes());
+    let header = r.headers().map_err(|e| e.to_string())?.clone();
+    let mut found = [0; N];
+    for (slot, name) in found.iter_mut().zip(names) {
+        *slot = header
+            .iter()
+            .position(|h| h == name)
+            .ok_or_else(|| format!("no `{name}` column"))?;
+    }
+    Ok((r, found))
+}

@@ -130,32 +130,20 @@ fn rows(
     replicate: usize,
     t: &mut Track,
 ) -> Result<(), Diagnostic> {
-    let mut r = csv::ReaderBuilder::new().from_reader(text.as_bytes());
-    let header: Vec<String> = r
-        .headers()
-        .map_err(|e| bad(dir, "positions.csv", e.to_string()))?
-        .iter()
-        .map(String::from)
-        .collect();
-    let col = |name: &str| {
-        header
-            .iter()
-            .position(|h| h == name)
-            .ok_or_else(|| bad(dir, "positions.csv", format!("no `{name}` column")))
-    };
-    let [rep, time, robot, x, y, heading, state, led] = [
-        "replicate",
-        "time",
-        "robot",
-        "x",
-        "y",
-        "heading",
-        "state",
-        "led",
-    ]
-    .map(col);
-    let (rep, time, robot, x, y, heading, state, led) =
-        (rep?, time?, robot?, x?, y?, heading?, state?, led?);
+    let (mut r, [rep, time, robot, x, y, heading, state, led]) = super::columns(
+        text,
+        [
+            "replicate",
+            "time",
+            "robot",
+            "x",
+            "y",
+            "heading",
+            "state",
+            "led",
+        ],
+    )
+    .map_err(|e| bad(dir, "positions.csv", e))?;
     for rec in r.records() {
         let rec = rec.map_err(|e| bad(dir, "positions.csv", e.to_string()))?;
         let num = |i: usize| {
