@@ -211,21 +211,16 @@ fn merge_refuses_shards_of_an_edited_scenario_or_another_version() {
 fn merge_names_missing_duplicated_and_damaged_shards() {
     let dir = scratch("coverage");
     let file = scenario("tests/validation/immigration_death.swarm");
-    for i in 1..=4 {
+    // Shard i of 4 of a 6-replicate sweep into `s/i`, with `extra` arguments.
+    let shard = |i: u64, extra: &[&str]| {
         let (shard, out) = (format!("{i}/4"), format!("s/{i}"));
-        let (code, _, err) = swarm_in(
-            &dir,
-            &[
-                "run",
-                &file,
-                "--replicates",
-                "6",
-                "--shard",
-                &shard,
-                "--out",
-                &out,
-            ],
-        );
+        let mut args = vec!["run", &file, "--replicates", "6", "--shard", &shard];
+        args.extend(["--out", &out]);
+        args.extend(extra);
+        swarm_in(&dir, &args)
+    };
+    for i in 1..=4 {
+        let (code, _, err) = shard(i, &[]);
         assert_eq!(code, 0, "{err}");
     }
     let (code, _, err) = swarm_in(&dir, &["merge", "m", "s/1", "s/2", "s/4"]);
@@ -252,23 +247,7 @@ fn merge_names_missing_duplicated_and_damaged_shards() {
         err.contains("shard 3/4 (`") && err.contains("does not match the SHA-256"),
         "{err}"
     );
-    let resume = |i: u64| {
-        let (shard, out) = (format!("{i}/4"), format!("s/{i}"));
-        swarm_in(
-            &dir,
-            &[
-                "run",
-                &file,
-                "--replicates",
-                "6",
-                "--shard",
-                &shard,
-                "--out",
-                &out,
-                "--resume",
-            ],
-        )
-    };
+    let resume = |i: u64| shard(i, &["--resume"]);
     let (code, out, err) = resume(2);
     assert_eq!(code, 0, "{err}");
     assert!(
