@@ -6,7 +6,8 @@
 //!
 //! Run with `cargo bench --bench kilobot`. Environment: `KILOBOT_BENCH_MINUTES` simulated
 //! minutes per run (default 5), `KILOBOT_BENCH_ROUNDS` rounds per row (default 3; the table
-//! shows the median and the fastest). Parsing, checking and lowering are outside the timed
+//! shows the median and the fastest), `KILOBOT_BENCH_ROBOTS` only the rows of that swarm size
+//! and `KILOBOT_BENCH_DEFAULTS=1` only the default-physics rows (for callgrind). Parsing, checking and lowering are outside the timed
 //! region; placement and building the rapier world are inside it, as in real use.
 
 mod common;
@@ -49,7 +50,13 @@ fn main() {
         (1000, 2, 1),
         (1000, 1, 4),
     ];
-    for &(robots, substeps, iterations) in &rows {
+    let only_robots = env_or("KILOBOT_BENCH_ROBOTS", 0.0) as u32;
+    let defaults_only = env_or("KILOBOT_BENCH_DEFAULTS", 0.0) == 1.0;
+    let selected = rows.iter().filter(|&&(robots, substeps, iterations)| {
+        (only_robots == 0 || robots == only_robots)
+            && (!defaults_only || (substeps, iterations) == (2, 4))
+    });
+    for &(robots, substeps, iterations) in selected {
         let p = plan(robots, substeps, iterations, minutes);
         let mut rates = Vec::new();
         let mut steps = 0;

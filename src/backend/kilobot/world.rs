@@ -160,14 +160,25 @@ impl World {
             // allow 0.05 mm of penetration rather than rapier's metre-scale default.
             length_unit: 0.01,
             num_solver_iterations: physics.solver_iterations.max(1) as usize,
+            // No continuous collision detection: rapier sweeps only bodies that move a
+            // good part of their size in one step, and a Kilobot moves 0.5 mm (1 cm/s) per
+            // 0.05 s sub-step against a 33 mm body and 1 cm walls, so the sweep never acts
+            // and only costs its per-body test (7 % of the step's instructions).
+            max_ccd_substeps: 0,
             ..IntegrationParameters::default()
         };
+        let mut broad_phase = DefaultBroadPhase::default();
+        // Fatten each tree leaf by 2.5 mm (rapier's cap for a 33 mm disc) instead of
+        // 0.4 mm: a robot then keeps its leaf for about five sub-steps instead of leaving
+        // it every sub-step. Only the candidate pairs change; the contacts, which come from
+        // the narrow phase, do not.
+        broad_phase.adaptive_change_detection_margin = true;
         World {
             bodies,
             colliders,
             pipeline: PhysicsPipeline::new(),
             islands: IslandManager::new(),
-            broad_phase: DefaultBroadPhase::default(),
+            broad_phase,
             narrow_phase: NarrowPhase::new(),
             impulse_joints: ImpulseJointSet::new(),
             multibody_joints: MultibodyJointSet::new(),
