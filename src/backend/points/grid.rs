@@ -17,6 +17,11 @@ const SCAN: usize = 32;
 /// at 10).
 const GATHER_FROM: usize = 4;
 
+/// Points per run of cells read as one fixed-width group on the masked path, and the
+/// most a run may hold on it (see [`Grid::mask_block`]).
+const LANES: usize = 4;
+const SLOTS: usize = 2 * LANES;
+
 /// A point of the last rebuild.
 struct Point {
     x: f64,
@@ -47,6 +52,14 @@ pub struct Grid {
     /// Gather blocks only when the swarm is dense enough that each is asked about several
     /// times per rebuild; otherwise reading the nine runs in place is cheaper.
     gather: bool,
+    /// The same points as `sorted`, as columns (positions and numbers) followed by `LANES`
+    /// padding entries, for the masked path ...
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    ids: Vec<u32>,
+    /// ... taken when the swarm has fewer points than cells (measured with the points
+    /// benchmark: a gain at 0.5 points per cell, a loss at 2).
+    masked: bool,
     /// Every point of the last rebuild: position, cell and whether it can be found.
     points: Vec<Point>,
     /// Each cell's distinct neighbouring cells (itself included) as ranges of consecutive
@@ -86,6 +99,10 @@ impl Grid {
             gathered: vec![0; nx * ny],
             generation: 0,
             gather: points >= GATHER_FROM * nx * ny,
+            xs: vec![],
+            ys: vec![],
+            ids: vec![],
+            masked: points < nx * ny,
             start: vec![0; nx * ny + 1],
             around: vec![],
             fill: vec![],
@@ -145,13 +162,21 @@ impl Grid {
         }
         self.fill.clear();
         self.fill.extend_from_slice(&self.start);
+        let found = self.start[self.start.len() - 1] as usize;
         self.sorted.clear();
-        self.sorted
-            .resize(self.start[self.start.len() - 1] as usize, (0.0, 0.0, 0));
+        self.sorted.resize(found, (0.0, 0.0, 0));
+        for column in [&mut self.xs, &mut self.ys] {
+            column.clear();
+            column.resize(found + LANES, 0.0);
+        }
+        self.ids.clear();
+        self.ids.resize(found + LANES, 0);
         for (i, p) in self.points.iter().enumerate() {
             if p.findable {
                 let c = p.cell as usize;
-                self.sorted[self.fill[c] as usize] = (p.x, p.y, i as u32);
+                let k = self.fill[c] as usize;
+                self.sorted[k] = (p.x, p.y, i as u32);
+                (self.xs[k], self.ys[k], self.ids[k]) = (p.x, p.y, i as u32);
                 self.fill[c] += 1;
             }
         }
@@ -207,16 +232,16 @@ impl Grid {
     }
 
     /// One point chosen uniformly among the findable points within the radius of point
-    /// `me`, other than itself, that `accept` takes, or `None` if there is none. When the 3 x 3 block of
-    /// cells holds few points, an exact scan decides; otherwise by rejection: a uniform
-    /// candidate of the block is kept if it qualifies (uniform over those that do), and
-    /// after `TRIES` misses an exact scan decides. Either way the choice is uniform, at
-    /// O(1) expected cost in dense swarms.
+    /// `me`, other than itself, numbered `from` or above, or `None` if there is none.
+    /// When the 3 x 3 block of cells holds few points, an exact scan decides; otherwise by
+    /// rejection: a uniform candidate of the block is kept if it qualifies (uniform over
+    /// those that do), and after `TRIES` misses an exact scan decides. Either way the
+    /// choice is uniform, at O(1) expected cost in dense swarms.
     pub fn sample_neighbour(
         &mut self,
         me: u32,
         rng: &mut crate::rng::Stream,
-        accept: impl Fn(u32) -> bool,
+        from: u32,
     ) -> Option<u32> {
         if self.radius <= 0.0 {
             return None;
@@ -225,6 +250,11 @@ impl Grid {
             let p = &self.points[me as usize];
             ((p.x, p.y), p.cell as usize)
         };
+        let mut hits = Hits::default();
+        if self.masked && self.mask_block(c, p, me, from, &mut hits) {
+            return self.pick_hit(&hits, rng);
+        }
+        let accept = |j: u32| j >= from;
         let mut near = Near {
             ids: [0; SCAN],
             len: 0,
@@ -245,6 +275,120 @@ impl Grid {
             *len as usize
         };
         self.sample_among(&runs[..len], p, me, rng, accept)
+    }
+
+    /// The exact scan of [`Grid::scan_block`] without its loops over each run's points
+    /// (whose lengths, mostly 0-3 points, no branch predictor guesses): each run of cells
+    /// is read as `LANES` consecutive column entries (twice for a run of more than
+    /// `LANES`), tested all at once, the entries past the run masked off. Bit
+    /// `SLOTS * r + k` of `hits.mask` is the k-th point of the r-th run, at column entry
+    /// `hits.base[r] + k`, so the set bits are `scan_block`'s list in its order. False
+    /// (having drawn nothing) when a run holds more than `SLOTS` points or the block more
+    /// than `SCAN`.
+    // Inlined: its one caller runs it for every listener at every step.
+    #[inline(always)]
+    fn mask_block(&self, c: usize, p: (f64, f64), me: u32, from: u32, hits: &mut Hits) -> bool {
+        let (list, len) = &self.around[c];
+        let columns = self.xs.len();
+        if *len as usize * SLOTS > 64 || self.ys.len() != columns || self.ids.len() != columns {
+            return false;
+        }
+        let r2 = self.radius * self.radius;
+        hits.mask = 0;
+        let mut total = 0;
+        for (r, &(first, last)) in list[..*len as usize].iter().enumerate() {
+            let s = self.start[first as usize] as usize;
+            let n = self.start[last as usize + 1] as usize - s;
+            total += n;
+            // (`s + n + LANES <= columns` holds by construction: the columns end with
+            // `LANES` padding entries. Checked, as `lanes` relies on it.)
+            if n > SLOTS || total > SCAN || s + n + LANES > columns {
+                return false;
+            }
+            hits.base[r] = s as u32;
+            let mut bits = self.lanes(s, p, me, from, r2);
+            if n > LANES {
+                bits |= self.lanes(s + LANES, p, me, from, r2) << LANES;
+            }
+            hits.mask |= u64::from(bits & !(u32::MAX << n)) << (SLOTS * r);
+        }
+        true
+    }
+
+    /// Bit k set if column entry `s + k` (k < `LANES`) is within the radius of `p`, is not
+    /// `me` and is numbered `from` or above: the four distances in two pairs of SSE2 lanes,
+    /// with the same operations in the same order as [`Grid::distance2`] (so the same
+    /// bits), and no branch. The columns must hold entries `s..s + LANES`.
+    #[cfg(target_arch = "x86_64")]
+    #[inline(always)]
+    fn lanes(&self, s: usize, p: (f64, f64), me: u32, from: u32, r2: f64) -> u32 {
+        use std::arch::x86_64::*;
+        debug_assert!(s + LANES <= self.xs.len().min(self.ys.len()).min(self.ids.len()));
+        // SAFETY: SSE2 is part of x86-64's baseline, so its intrinsics can always run; the
+        // loads read entries s..s + LANES, which the caller checked the columns hold.
+        unsafe {
+            let abs = _mm_set1_pd(f64::from_bits(!(1 << 63)));
+            let torus = self.torus;
+            let axis = |p: f64, column: &[f64], k: usize, len: f64| {
+                let v = _mm_loadu_pd(column.as_ptr().add(s + k));
+                let d = _mm_and_pd(_mm_sub_pd(_mm_set1_pd(p), v), abs);
+                // min(len - d, d), as `distance2`'s fold (minpd returns its second operand
+                // unless the first is smaller).
+                if torus {
+                    _mm_min_pd(_mm_sub_pd(_mm_set1_pd(len), d), d)
+                } else {
+                    d
+                }
+            };
+            let near = |k: usize| {
+                let dx = axis(p.0, &self.xs, k, self.width);
+                let dy = axis(p.1, &self.ys, k, self.height);
+                let d2 = _mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy));
+                _mm_movemask_pd(_mm_cmple_pd(d2, _mm_set1_pd(r2))) as u32
+            };
+            let within = near(0) | near(2) << 2;
+            // Unsigned `id < from` as a signed comparison with the sign bits flipped.
+            let flip = |v: u32| (v ^ 1 << 31) as i32;
+            let ids = _mm_loadu_si128(self.ids.as_ptr().add(s).cast());
+            let id = _mm_xor_si128(ids, _mm_set1_epi32(flip(0)));
+            let below = _mm_cmplt_epi32(id, _mm_set1_epi32(flip(from)));
+            let mine = _mm_cmpeq_epi32(ids, _mm_set1_epi32(me as i32));
+            let out = _mm_movemask_ps(_mm_castsi128_ps(_mm_or_si128(below, mine))) as u32;
+            within & !out
+        }
+    }
+
+    /// The same bits as the x86-64 version, one entry at a time.
+    #[cfg(not(target_arch = "x86_64"))]
+    #[inline(always)]
+    fn lanes(&self, s: usize, p: (f64, f64), me: u32, from: u32, r2: f64) -> u32 {
+        let mut bits = 0;
+        for k in 0..LANES {
+            let (x, y, id) = (self.xs[s + k], self.ys[s + k], self.ids[s + k]);
+            let near = self.distance2(p, (x, y)) <= r2;
+            bits |= u32::from(near & (id != me) & (id >= from)) << k;
+        }
+        bits
+    }
+
+    /// [`pick`] over the set bits of a [`Grid::mask_block`] mask: the same draw, the same
+    /// point.
+    fn pick_hit(&self, hits: &Hits, rng: &mut crate::rng::Stream) -> Option<u32> {
+        let n = hits.mask.count_ones();
+        let mut mask = hits.mask;
+        match n {
+            0 => return None,
+            1 => {}
+            n => {
+                for _ in 0..((rng.uniform() * n as f64) as u32).min(n - 1) {
+                    mask &= mask - 1;
+                }
+            }
+        }
+        let bit = mask.trailing_zeros() as usize;
+        self.ids
+            .get(hits.base[bit / SLOTS] as usize + bit % SLOTS)
+            .copied()
     }
 
     /// Into `near`, the findable points within the radius of `p` (other than `me`) in
@@ -361,6 +505,14 @@ impl Grid {
     }
 }
 
+/// The near points of a block, found by [`Grid::mask_block`]: bit `SLOTS * r + k` for the
+/// column entry `base[r] + k`.
+#[derive(Default)]
+struct Hits {
+    mask: u64,
+    base: [u32; 9],
+}
+
 /// At most `SCAN` neighbours, found by [`Grid::scan_block`].
 struct Near {
     ids: [u32; SCAN],
@@ -403,30 +555,42 @@ mod tests {
         points.iter().map(|&(x, y)| (x, y, true))
     }
 
-    /// Sampling is uniform over the qualifying neighbours, on each of its paths (block
-    /// read in place or gathered; exact scan or rejection): every third point cannot be
-    /// found, the even-numbered ones are accepted; each of point 0's qualifying neighbours
-    /// (by brute force) is drawn with frequency 1/k (chi-square over 40,000 draws, 99.9 %
-    /// critical value), and nothing else is ever drawn.
+    /// Sampling is uniform over the qualifying neighbours, on each of its paths (masked
+    /// runs; block read in place or gathered; exact scan or rejection): every third point
+    /// cannot be found, those numbered from a third of the count are accepted; each of
+    /// point 0's qualifying neighbours (by brute force) is drawn with frequency 1/k
+    /// (chi-square over 40,000 draws, 99.9 % critical value), and nothing else is ever
+    /// drawn.
     #[test]
     fn sampled_neighbours_are_uniform_over_those_that_qualify() {
-        // (points, spread of their positions, radius, gathered?, more than SCAN in the
-        // block?)
+        // (points, spread of their positions, radius, of which the last `cluster` are
+        // around point 0; gathered?, more than SCAN in the block?, masked path?)
         let cases = [
-            (300, 1.0, 0.3, true, true),
-            (48, 1.0, 0.33, true, false),
-            (200, 0.3, 0.1, false, true),
-            (45, 0.2, 0.1, false, false),
+            (300, 1.0, 0.3, 0, true, true, false),
+            (48, 1.0, 0.33, 0, true, false, false),
+            (200, 0.3, 0.1, 0, false, true, false),
+            (45, 0.2, 0.1, 0, false, false, false),
+            (40, 1.0, 0.1, 8, false, false, true),
         ];
-        for (case, (count, spread, radius, gathered, dense)) in cases.into_iter().enumerate() {
+        for (case, (count, spread, radius, cluster, gathered, dense, masked)) in
+            cases.into_iter().enumerate()
+        {
             // A stream per case, so that each case's points do not depend on how many
             // draws the sampling of the cases before it took.
             let mut rng = Stream::new(11, 0, case as u64);
             let label = format!("{count} points in {spread} square, radius {radius}");
-            let points: Vec<(f64, f64)> = (0..count)
+            let mut points: Vec<(f64, f64)> = (0..count)
                 .map(|_| (spread * rng.uniform(), spread * rng.uniform()))
                 .collect();
+            for j in count - cluster..count {
+                let angle = j as f64;
+                points[j] = (
+                    points[0].0 + 0.06 * angle.cos(),
+                    points[0].1 + 0.06 * angle.sin(),
+                );
+            }
             let findable = |j: usize| j % 3 != 1;
+            let from = count as u32 / 3;
             let mut g = Grid::new(1.0, 1.0, radius, true, points.len());
             g.rebuild(
                 points
@@ -435,13 +599,16 @@ mod tests {
                     .map(|(j, &(x, y))| (x, y, findable(j))),
             );
             let block: usize = g.block(0).iter().map(|&c| g.run(c).len()).sum();
+            let c = g.points[0].cell as usize;
+            let on_mask =
+                g.masked && g.mask_block(c, points[0], 0, from, &mut super::Hits::default());
             assert_eq!(
-                (g.gather, block > super::SCAN),
-                (gathered, dense),
+                (g.gather, block > super::SCAN, on_mask),
+                (gathered, dense, masked),
                 "{label}"
             );
             let want: Vec<u32> = (1..count)
-                .filter(|&j| findable(j) && j % 2 == 0)
+                .filter(|&j| findable(j) && j as u32 >= from)
                 .filter(|&j| g.distance2(points[0], points[j]) <= radius * radius)
                 .map(|j| j as u32)
                 .collect();
@@ -453,7 +620,7 @@ mod tests {
             let draws = 40_000;
             let mut seen = std::collections::BTreeMap::new();
             for _ in 0..draws {
-                let j = g.sample_neighbour(0, &mut rng, |j| j % 2 == 0).unwrap();
+                let j = g.sample_neighbour(0, &mut rng, from).unwrap();
                 *seen.entry(j).or_insert(0usize) += 1;
             }
             assert_eq!(seen.keys().copied().collect::<Vec<_>>(), want, "{label}");
@@ -466,7 +633,53 @@ mod tests {
                 chi2 < crit,
                 "{label}: chi2 = {chi2:.1} > {crit:.1} (df {df})"
             );
-            assert_eq!(g.sample_neighbour(0, &mut rng, |_| false), None, "{label}");
+            assert_eq!(
+                g.sample_neighbour(0, &mut rng, count as u32),
+                None,
+                "{label}"
+            );
+        }
+    }
+
+    /// The masked path draws exactly what the scan it replaces draws: for every point of
+    /// sparse swarms (torus and box), with and without the `from` filter, the same point
+    /// and the same stream afterwards; and it is the path most points take.
+    #[test]
+    fn masked_sampling_draws_what_the_scan_draws() {
+        let mut rng = Stream::new(5, 0, 0);
+        for (torus, radius, count) in [(true, 0.1, 60), (false, 0.1, 60), (true, 0.15, 30)] {
+            let points: Vec<(f64, f64)> =
+                (0..count).map(|_| (rng.uniform(), rng.uniform())).collect();
+            let mut g = Grid::new(1.0, 1.0, radius, torus, points.len());
+            g.rebuild(
+                points
+                    .iter()
+                    .enumerate()
+                    .map(|(j, &(x, y))| (x, y, j % 3 != 1)),
+            );
+            assert!(g.masked, "torus {torus}, radius {radius}");
+            let (mut on_mask, mut heard) = (0, 0);
+            for i in 0..count as u32 {
+                for from in [0, i + 1] {
+                    let c = g.points[i as usize].cell as usize;
+                    let hits = &mut super::Hits::default();
+                    on_mask += usize::from(g.mask_block(c, points[i as usize], i, from, hits));
+                    let mut draws = [rng.clone(), rng.clone()];
+                    let got: Vec<_> = [true, false]
+                        .into_iter()
+                        .zip(&mut draws)
+                        .map(|(masked, r)| {
+                            g.masked = masked;
+                            (g.sample_neighbour(i, r, from), r.uniform())
+                        })
+                        .collect();
+                    assert_eq!(got[0], got[1], "torus {torus}, point {i}, from {from}");
+                    heard += usize::from(got[0].0.is_some());
+                    rng.uniform();
+                }
+            }
+            assert!(on_mask * 10 >= 2 * count * 9, "{on_mask} of {}", 2 * count);
+            assert!(heard >= count / 2, "{heard} heard");
         }
     }
 
