@@ -1445,9 +1445,9 @@ fn example_unit(d: Dim) -> Option<&'static str> {
         ("s", Dim::TIME),
         ("m", Dim::LENGTH),
         ("/s", Dim::NONE.per(Dim::TIME)),
+        ("m/s", Dim::LENGTH.per(Dim::TIME)),
     ]
     .into_iter()
-    .chain([("m/s", Dim::LENGTH.per(Dim::TIME))])
     .find(|(_, dim)| *dim == d)
     .map(|(u, _)| u)
 }
