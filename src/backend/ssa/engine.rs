@@ -116,22 +116,30 @@ impl<'a> Engine<'a> {
         // A local copy of the generator's state stays in registers through the event loop
         // instead of being stored back after every draw; the draws are the same.
         let mut local = rng.clone();
-        let out = self.window_events(&mut local);
+        let out = if self.net.all_constant_packed {
+            self.window_events::<true>(&mut local)
+        } else {
+            self.window_events::<false>(&mut local)
+        };
         *rng = local;
         out
     }
 
+    /// The event loop. `CONSTANT` is the network's `all_constant_packed`: then every
+    /// channel is exact (no thinning) and every refresh a constant packed entry, so the
+    /// loop compiles without those branches; the draws and values are the same either way.
     #[inline(always)]
-    fn window_events(&mut self, rng: &mut Stream) -> Result<bool, RunError> {
+    fn window_events<const CONSTANT: bool>(&mut self, rng: &mut Stream) -> Result<bool, RunError> {
         let checks_stop = !matches!(self.net.stop, EventStop::Never);
         loop {
-            if self.total <= 0.0 {
+            // Not positive and finite: nothing can fire, or an overflow, or NaN (which a
+            // finite sum of checked propensities cannot be; refused rather than drawn from).
+            // (`total < INFINITY` is false for NaN too: one compare instead of `is_finite`.)
+            if !(self.total > 0.0 && self.total < f64::INFINITY) {
+                if self.total.is_nan() || self.total == f64::INFINITY {
+                    return Err(self.overflowed());
+                }
                 return Ok(false);
-            }
-            // Not finite: an overflow, or NaN (which a finite sum of checked propensities
-            // cannot be; refused rather than drawn from).
-            if !self.total.is_finite() {
-                return Err(self.overflowed());
             }
             let t_next = self.t + rng.exponential() / self.total;
             if t_next >= self.window_end {
@@ -141,9 +149,9 @@ impl<'a> Engine<'a> {
             let (j, rest) = self.select(rng.uniform() * self.total);
             // `rest / a[j]` is uniform in [0, 1) given j. It decides acceptance (thinning)
             // and, rescaled, which member fires: given acceptance, u / p is again uniform.
-            // SAFETY: `select` returns a channel index, below `a.len() - 1 == exact.len()`.
+            // SAFETY: `select` returns a channel index, below `n == exact.len()`.
             let (a_j, exact) = unsafe { (*self.a.get_unchecked(j), *self.exact.get_unchecked(j)) };
-            let m = if exact {
+            let m = if CONSTANT || exact {
                 // Most channels have one member, and then u is not needed: no division.
                 self.member(j, || rest / a_j)
             } else {
@@ -154,7 +162,7 @@ impl<'a> Engine<'a> {
                 }
                 self.member(j, || u / p)
             };
-            self.fire(m)?;
+            self.fire::<CONSTANT>(m)?;
             if checks_stop && self.net.stop.holds(&self.x, self.t) {
                 return Ok(true);
             }
@@ -233,7 +241,8 @@ impl<'a> Engine<'a> {
     fn add_to_total(&mut self, change: f64) {
         let before = self.total;
         self.total += change;
-        if self.total < before * CANCELLATION || !self.total.is_finite() {
+        // Written so that NaN (every comparison false) and infinity resum too.
+        if !(self.total >= before * CANCELLATION && self.total < f64::INFINITY) {
             self.resum();
         }
     }
@@ -308,10 +317,14 @@ impl<'a> Engine<'a> {
         ))
     }
 
-    /// Apply member m's change of state and refresh the channels that read it.
-    fn fire(&mut self, m: usize) -> Result<(), RunError> {
+    /// Apply member m's change of state and refresh the channels that read it. `CONSTANT`:
+    /// see [`Engine::window_events`].
+    #[inline(always)]
+    fn fire<const CONSTANT: bool>(&mut self, m: usize) -> Result<(), RunError> {
         let net = self.net;
-        let step = net.steps[m];
+        // SAFETY: m is a member index (from `member`), and `Network::new` made one step
+        // per member.
+        let step = unsafe { *net.steps.get_unchecked(m) };
         // SAFETY (this and the reads below): `Network::new` checked every step range
         // against its table and every index in the tables against the network's sizes
         // (species < species count, k < reactions, a and b <= species, coef <=
@@ -328,7 +341,8 @@ impl<'a> Engine<'a> {
             *v += d;
             let v = *v;
             unsafe { *self.xf.get_unchecked_mut(s as usize) = v as f64 };
-            if !(0..=MAX_COUNT).contains(&v) {
+            // One unsigned compare for both ends: a negative count is a huge u64.
+            if v as u64 > MAX_COUNT as u64 {
                 return Err(self.bad_count(m, s));
             }
         }
@@ -340,17 +354,19 @@ impl<'a> Engine<'a> {
             net.hot
                 .get_unchecked(step.hot.0 as usize..step.hot.1 as usize)
         };
-        let change = if step.constant {
+        let change = if CONSTANT || step.constant {
             self.refresh_constant(hot)
         } else {
             self.refresh_hot(hot)
         };
-        let general = unsafe {
-            net.general
-                .get_unchecked(step.general.0 as usize..step.general.1 as usize)
-        };
-        for &k in general {
-            self.refresh(k as usize)?;
+        if !CONSTANT {
+            let general = unsafe {
+                net.general
+                    .get_unchecked(step.general.0 as usize..step.general.1 as usize)
+            };
+            for &k in general {
+                self.refresh(k as usize)?;
+            }
         }
         self.add_to_total(change);
         if self.events.is_multiple_of(RESUM_EVERY) {

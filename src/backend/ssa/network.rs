@@ -164,6 +164,10 @@ pub struct Network {
     /// The same, compiled for point evaluation at each thinning candidate.
     pub(crate) coefficient_code: Vec<super::program::Coefficient>,
     pub(crate) time_varying: Vec<u32>,
+    /// Every channel has a constant mass-action rate of order <= 2 other than 2A: every
+    /// refresh is a constant packed entry, no general refresh and no thinning exist, and
+    /// the engine runs its leanest event loop (see `Engine::window_events`).
+    pub(crate) all_constant_packed: bool,
     /// Sorted, unique times in (0, horizon] where the run pauses: rate breakpoints, timed
     /// changes, stop thresholds and the horizon itself.
     pub(crate) breakpoints: Vec<f64>,
@@ -386,6 +390,11 @@ impl Network {
         );
         let tables = StepTables::new(&members, &dependents, &hot);
         tables.check(net.species.len(), reactions.len(), coefficients.len());
+        let all_constant_packed = tables.general.is_empty()
+            && tables.steps.iter().all(|s| s.constant)
+            && reactions
+                .iter()
+                .all(|r| matches!(r.rate, Rate::Constant) && !r.varies_in_time());
         // The first channel using each rate constant.
         let mut coefficient_owner = vec![None; coefficients.len()];
         for (k, r) in reactions.iter().enumerate() {
@@ -416,6 +425,7 @@ impl Network {
             general: tables.general,
             coefficients,
             time_varying,
+            all_constant_packed,
             breakpoints,
             max_events: crate::ir::catalogue::ssa::DEFAULT_MAX_EVENTS as u64,
         }
