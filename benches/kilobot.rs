@@ -111,7 +111,7 @@ fn physics_alone(minutes: f64, rounds: usize, only_robots: u32) {
                     y: 0.1
                         + pitch * ((i / per_row) as f64 + 0.5)
                         + 0.2 * pitch * (rng.uniform() - 0.5),
-                    theta: 6.283185307179586 * rng.uniform(),
+                    theta: std::f64::consts::TAU * rng.uniform(),
                 })
                 .collect();
             let mut world = World::new(side, side, &poses, &Physics::default());
