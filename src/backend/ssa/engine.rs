@@ -149,7 +149,7 @@ impl<'a> Engine<'a> {
             let (j, rest) = self.select(rng.uniform() * self.total);
             // `rest / a[j]` is uniform in [0, 1) given j. It decides acceptance (thinning)
             // and, rescaled, which member fires: given acceptance, u / p is again uniform.
-            // SAFETY: `select` returns a channel index, below `n == exact.len()`.
+            // SAFETY: `select` returns a channel index, below `a.len() - 1 == exact.len()`.
             let (a_j, exact) = unsafe { (*self.a.get_unchecked(j), *self.exact.get_unchecked(j)) };
             let m = if CONSTANT || exact {
                 // Most channels have one member, and then u is not needed: no division.
@@ -638,6 +638,44 @@ mod tests {
     use crate::backend::ssa::Network;
     use crate::backend::ssa::network::tests::plan_of;
     use crate::rng::Stream;
+
+    /// The event loop compiled for constant networks and the general one give the same
+    /// run, event for event: the constant one only leaves out branches it cannot take.
+    #[test]
+    fn the_constant_network_loop_runs_as_the_general_one() {
+        let plan = plan_of(
+            "species X = 60\nspecies Y = 4\nspecies Z = 0\n\
+             reaction a: X + Y -> 2 Y rate 1\nreaction b: Y + X -> Y + Z rate 0.5\n\
+             reaction c: Y -> Z rate 0.5\nreaction d: Z -> X rate 0.2\n\
+             reaction g: 0 -> X rate 0.7\n\
+             experiment {\n stop when t >= 20 s\n}\n",
+        );
+        let net = Network::new(&plan);
+        assert!(
+            net.all_constant_packed,
+            "a constant network of packed entries"
+        );
+        let mut general = net.clone();
+        general.all_constant_packed = false;
+        for seed in 0..5 {
+            let lean = Engine::new(&plan, &net).run(&mut Stream::new(seed, 0, 0));
+            let full = Engine::new(&plan, &general).run(&mut Stream::new(seed, 0, 0));
+            let (lean, full) = (lean.unwrap(), full.unwrap());
+            assert!(lean.events > 100, "only {} events", lean.events);
+            assert_eq!(lean.events, full.events, "seed {seed}");
+            assert_eq!(lean.final_state, full.final_state, "seed {seed}");
+            assert_eq!(
+                lean.stop_time.to_bits(),
+                full.stop_time.to_bits(),
+                "seed {seed}"
+            );
+        }
+        // A network with a general refresh (2A) takes the general loop.
+        let squared = plan_of(
+            "species X = 10\nreaction a: 2 X -> X rate 1\nexperiment {\n stop when t >= 1 s\n}\n",
+        );
+        assert!(!Network::new(&squared).all_constant_packed);
+    }
 
     /// After many events, the propensities kept up to date by the packed refresh loops
     /// (constant-rate and general, one and two entries per turn) equal a fresh evaluation
