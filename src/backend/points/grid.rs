@@ -7,6 +7,12 @@
 //! the *findable* ones are sorted into the cells' runs: on the points back-end these are
 //! the agents with a message out, so a listener's candidates are only those it could
 //! hear, and sampling one wastes no draws on silent neighbours.
+//!
+//! A sparse swarm (fewer points than cells) also copies them into [`BlockLists`], one list
+//! per cell's 3 x 3 block tested with bit masks: the path most listeners of the thesis's
+//! S = 50 take. It lists and draws exactly as the scan of the cells' runs does.
+
+use super::block_lists::{BlockLists, Hits};
 
 /// Up to this many points in the 3 x 3 block, scanning them all is cheaper than
 /// rejection sampling (measured with the points benchmark).
@@ -16,11 +22,6 @@ const SCAN: usize = 32;
 /// cell (measured with the points benchmark: a loss at 0.5 and 2 points per cell, a gain
 /// at 10).
 const GATHER_FROM: usize = 4;
-
-/// Points per run of cells read as one fixed-width group on the masked path, and the
-/// most a run may hold on it (see [`Grid::mask_block`]).
-const LANES: usize = 4;
-const SLOTS: usize = 2 * LANES;
 
 /// A point of the last rebuild.
 struct Point {
@@ -41,7 +42,8 @@ pub struct Grid {
     per_x: f64,
     per_y: f64,
     /// Points sorted by cell (a counting sort): their positions and numbers, and where
-    /// each cell's run starts.
+    /// each cell's run starts (then a bin for the points that cannot be found, and the
+    /// end).
     sorted: Vec<(f64, f64, u32)>,
     start: Vec<u32>,
     /// Per cell: the points of its 3 x 3 block, valid if `gathered` has this rebuild's
@@ -52,14 +54,10 @@ pub struct Grid {
     /// Gather blocks only when the swarm is dense enough that each is asked about several
     /// times per rebuild; otherwise reading the nine runs in place is cheaper.
     gather: bool,
-    /// The same points as `sorted`, as columns (positions and numbers) followed by `LANES`
-    /// padding entries, for the masked path ...
-    xs: Vec<f64>,
-    ys: Vec<f64>,
-    ids: Vec<u32>,
-    /// ... taken when the swarm has fewer points than cells (measured with the points
-    /// benchmark: a gain at 0.5 points per cell, a loss at 2).
-    masked: bool,
+    /// The findable points of each block in one list, for the masked path, kept when the
+    /// swarm has fewer points than cells (measured with the points benchmark: masks were
+    /// a gain at 0.5 points per cell, a loss at 2).
+    lists: Option<BlockLists>,
     /// Every point of the last rebuild: position, cell and whether it can be found.
     points: Vec<Point>,
     /// Each cell's distinct neighbouring cells (itself included) as ranges of consecutive
@@ -99,11 +97,12 @@ impl Grid {
             gathered: vec![0; nx * ny],
             generation: 0,
             gather: points >= GATHER_FROM * nx * ny,
-            xs: vec![],
-            ys: vec![],
-            ids: vec![],
-            masked: points < nx * ny,
-            start: vec![0; nx * ny + 1],
+            lists: if points < nx * ny {
+                BlockLists::new(nx, ny, (width, height), torus, radius)
+            } else {
+                None
+            },
+            start: vec![0; nx * ny + 2],
             around: vec![],
             fill: vec![],
         };
@@ -141,11 +140,13 @@ impl Grid {
     }
 
     /// Takes the points 0, 1, ... (position, and whether it is one of the points that
-    /// can be found: only those are sorted into the cells).
+    /// can be found: only those are sorted into the cells; the others go to the bin
+    /// after the last cell, so that no branch depends on which a point is).
     pub fn rebuild(&mut self, points: impl Iterator<Item = (f64, f64, bool)>) {
         self.generation += 1;
         self.start.iter_mut().for_each(|s| *s = 0);
         self.points.clear();
+        let bin = self.nx * self.ny;
         for (x, y, findable) in points {
             let (cell_x, cell_y) = self.cell(x, y);
             let c = cell_y * self.nx + cell_x;
@@ -155,30 +156,30 @@ impl Grid {
                 cell: c as u32,
                 findable,
             });
-            self.start[c + 1] += u32::from(findable);
+            self.start[pick_cell(findable, c, bin) + 1] += 1;
         }
-        for k in 1..self.start.len() {
-            self.start[k] += self.start[k - 1];
+        let mut total = 0;
+        for s in self.start.iter_mut() {
+            total += *s;
+            *s = total;
         }
         self.fill.clear();
         self.fill.extend_from_slice(&self.start);
-        let found = self.start[self.start.len() - 1] as usize;
         self.sorted.clear();
-        self.sorted.resize(found, (0.0, 0.0, 0));
-        for column in [&mut self.xs, &mut self.ys] {
-            column.clear();
-            column.resize(found + LANES, 0.0);
-        }
-        self.ids.clear();
-        self.ids.resize(found + LANES, 0);
+        self.sorted.resize(self.points.len(), (0.0, 0.0, 0));
         for (i, p) in self.points.iter().enumerate() {
-            if p.findable {
-                let c = p.cell as usize;
-                let k = self.fill[c] as usize;
-                self.sorted[k] = (p.x, p.y, i as u32);
-                (self.xs[k], self.ys[k], self.ids[k]) = (p.x, p.y, i as u32);
-                self.fill[c] += 1;
-            }
+            let c = pick_cell(p.findable, p.cell as usize, bin);
+            let k = self.fill[c] as usize;
+            self.sorted[k] = (p.x, p.y, i as u32);
+            self.fill[c] += 1;
+        }
+        if let Some(lists) = &mut self.lists {
+            let (points, start) = (&self.points, &self.start);
+            lists.rebuild(
+                &self.sorted[..start[bin] as usize],
+                |id| points[id as usize].cell,
+                |c| start[c as usize + 1] - start[c as usize],
+            );
         }
     }
 
@@ -209,8 +210,9 @@ impl Grid {
     /// order: the first n entries of `out`, n returned (`out` is scratch space, grown to
     /// hold every point).
     pub fn neighbours(&self, me: u32, out: &mut Vec<u32>) -> usize {
-        if out.len() < self.sorted.len() {
-            out.resize(self.sorted.len(), 0);
+        let found = self.start[self.nx * self.ny] as usize;
+        if out.len() < found {
+            out.resize(found, 0);
         }
         let p = &self.points[me as usize];
         self.compact_near((p.x, p.y), me, self.block(me), out)
@@ -250,9 +252,11 @@ impl Grid {
             let p = &self.points[me as usize];
             ((p.x, p.y), p.cell as usize)
         };
-        let mut hits = Hits::default();
-        if self.masked && self.mask_block(c, p, me, from, &mut hits) {
-            return self.pick_hit(&hits, rng);
+        if let Some(lists) = &self.lists {
+            let mut hits = Hits::default();
+            if lists.mask(c, p, me, from, &mut hits) {
+                return lists.pick(&hits, rng);
+            }
         }
         let accept = |j: u32| j >= from;
         let mut near = Near {
@@ -275,120 +279,6 @@ impl Grid {
             *len as usize
         };
         self.sample_among(&runs[..len], p, me, rng, accept)
-    }
-
-    /// The exact scan of [`Grid::scan_block`] without its loops over each run's points
-    /// (whose lengths, mostly 0-3 points, no branch predictor guesses): each run of cells
-    /// is read as `LANES` consecutive column entries (twice for a run of more than
-    /// `LANES`), tested all at once, the entries past the run masked off. Bit
-    /// `SLOTS * r + k` of `hits.mask` is the k-th point of the r-th run, at column entry
-    /// `hits.base[r] + k`, so the set bits are `scan_block`'s list in its order. False
-    /// (having drawn nothing) when a run holds more than `SLOTS` points or the block more
-    /// than `SCAN`.
-    // Inlined: its one caller runs it for every listener at every step.
-    #[inline(always)]
-    fn mask_block(&self, c: usize, p: (f64, f64), me: u32, from: u32, hits: &mut Hits) -> bool {
-        let (list, len) = &self.around[c];
-        let columns = self.xs.len();
-        if *len as usize * SLOTS > 64 || self.ys.len() != columns || self.ids.len() != columns {
-            return false;
-        }
-        let r2 = self.radius * self.radius;
-        hits.mask = 0;
-        let mut total = 0;
-        for (r, &(first, last)) in list[..*len as usize].iter().enumerate() {
-            let s = self.start[first as usize] as usize;
-            let n = self.start[last as usize + 1] as usize - s;
-            total += n;
-            // (`s + n + LANES <= columns` holds by construction: the columns end with
-            // `LANES` padding entries. Checked, as `lanes` relies on it.)
-            if n > SLOTS || total > SCAN || s + n + LANES > columns {
-                return false;
-            }
-            hits.base[r] = s as u32;
-            let mut bits = self.lanes(s, p, me, from, r2);
-            if n > LANES {
-                bits |= self.lanes(s + LANES, p, me, from, r2) << LANES;
-            }
-            hits.mask |= u64::from(bits & !(u32::MAX << n)) << (SLOTS * r);
-        }
-        true
-    }
-
-    /// Bit k set if column entry `s + k` (k < `LANES`) is within the radius of `p`, is not
-    /// `me` and is numbered `from` or above: the four distances in two pairs of SSE2 lanes,
-    /// with the same operations in the same order as [`Grid::distance2`] (so the same
-    /// bits), and no branch. The columns must hold entries `s..s + LANES`.
-    #[cfg(target_arch = "x86_64")]
-    #[inline(always)]
-    fn lanes(&self, s: usize, p: (f64, f64), me: u32, from: u32, r2: f64) -> u32 {
-        use std::arch::x86_64::*;
-        debug_assert!(s + LANES <= self.xs.len().min(self.ys.len()).min(self.ids.len()));
-        // SAFETY: SSE2 is part of x86-64's baseline, so its intrinsics can always run; the
-        // loads read entries s..s + LANES, which the caller checked the columns hold.
-        unsafe {
-            let abs = _mm_set1_pd(f64::from_bits(!(1 << 63)));
-            let torus = self.torus;
-            let axis = |p: f64, column: &[f64], k: usize, len: f64| {
-                let v = _mm_loadu_pd(column.as_ptr().add(s + k));
-                let d = _mm_and_pd(_mm_sub_pd(_mm_set1_pd(p), v), abs);
-                // min(len - d, d), as `distance2`'s fold (minpd returns its second operand
-                // unless the first is smaller).
-                if torus {
-                    _mm_min_pd(_mm_sub_pd(_mm_set1_pd(len), d), d)
-                } else {
-                    d
-                }
-            };
-            let near = |k: usize| {
-                let dx = axis(p.0, &self.xs, k, self.width);
-                let dy = axis(p.1, &self.ys, k, self.height);
-                let d2 = _mm_add_pd(_mm_mul_pd(dx, dx), _mm_mul_pd(dy, dy));
-                _mm_movemask_pd(_mm_cmple_pd(d2, _mm_set1_pd(r2))) as u32
-            };
-            let within = near(0) | near(2) << 2;
-            // Unsigned `id < from` as a signed comparison with the sign bits flipped.
-            let flip = |v: u32| (v ^ 1 << 31) as i32;
-            let ids = _mm_loadu_si128(self.ids.as_ptr().add(s).cast());
-            let id = _mm_xor_si128(ids, _mm_set1_epi32(flip(0)));
-            let below = _mm_cmplt_epi32(id, _mm_set1_epi32(flip(from)));
-            let mine = _mm_cmpeq_epi32(ids, _mm_set1_epi32(me as i32));
-            let out = _mm_movemask_ps(_mm_castsi128_ps(_mm_or_si128(below, mine))) as u32;
-            within & !out
-        }
-    }
-
-    /// The same bits as the x86-64 version, one entry at a time.
-    #[cfg(not(target_arch = "x86_64"))]
-    #[inline(always)]
-    fn lanes(&self, s: usize, p: (f64, f64), me: u32, from: u32, r2: f64) -> u32 {
-        let mut bits = 0;
-        for k in 0..LANES {
-            let (x, y, id) = (self.xs[s + k], self.ys[s + k], self.ids[s + k]);
-            let near = self.distance2(p, (x, y)) <= r2;
-            bits |= u32::from(near & (id != me) & (id >= from)) << k;
-        }
-        bits
-    }
-
-    /// [`pick`] over the set bits of a [`Grid::mask_block`] mask: the same draw, the same
-    /// point.
-    fn pick_hit(&self, hits: &Hits, rng: &mut crate::rng::Stream) -> Option<u32> {
-        let n = hits.mask.count_ones();
-        let mut mask = hits.mask;
-        match n {
-            0 => return None,
-            1 => {}
-            n => {
-                for _ in 0..((rng.uniform() * n as f64) as u32).min(n - 1) {
-                    mask &= mask - 1;
-                }
-            }
-        }
-        let bit = mask.trailing_zeros() as usize;
-        self.ids
-            .get(hits.base[bit / SLOTS] as usize + bit % SLOTS)
-            .copied()
     }
 
     /// Into `near`, the findable points within the radius of `p` (other than `me`) in
@@ -505,12 +395,11 @@ impl Grid {
     }
 }
 
-/// The near points of a block, found by [`Grid::mask_block`]: bit `SLOTS * r + k` for the
-/// column entry `base[r] + k`.
-#[derive(Default)]
-struct Hits {
-    mask: u64,
-    base: [u32; 9],
+/// `cell` if the point can be found, else `bin`, with no branch (the kind of point is
+/// unpredictable: a branch on it mispredicted about every other point).
+fn pick_cell(findable: bool, cell: usize, bin: usize) -> usize {
+    let other = usize::from(findable).wrapping_sub(1);
+    cell ^ ((cell ^ bin) & other)
 }
 
 /// At most `SCAN` neighbours, found by [`Grid::scan_block`].
@@ -555,8 +444,8 @@ mod tests {
         points.iter().map(|&(x, y)| (x, y, true))
     }
 
-    /// Sampling is uniform over the qualifying neighbours, on each of its paths (masked
-    /// runs; block read in place or gathered; exact scan or rejection): every third point
+    /// Sampling is uniform over the qualifying neighbours, on each of its paths (block
+    /// lists with masks; block read in place or gathered; exact scan or rejection): every third point
     /// cannot be found, those numbered from a third of the count are accepted; each of
     /// point 0's qualifying neighbours (by brute force) is drawn with frequency 1/k
     /// (chi-square over 40,000 draws, 99.9 % critical value), and nothing else is ever
@@ -569,7 +458,8 @@ mod tests {
             (300, 1.0, 0.3, 0, true, true, false),
             (48, 1.0, 0.33, 0, true, false, false),
             (200, 0.3, 0.1, 0, false, true, false),
-            (45, 0.2, 0.1, 0, false, false, false),
+            (150, 1.0, 0.1, 8, false, false, false),
+            (45, 0.2, 0.1, 0, false, false, true),
             (40, 1.0, 0.1, 8, false, false, true),
         ];
         for (case, (count, spread, radius, cluster, gathered, dense, masked)) in
@@ -600,8 +490,8 @@ mod tests {
             );
             let block: usize = g.block(0).iter().map(|&c| g.run(c).len()).sum();
             let c = g.points[0].cell as usize;
-            let on_mask =
-                g.masked && g.mask_block(c, points[0], 0, from, &mut super::Hits::default());
+            let hits = &mut super::Hits::default();
+            let on_mask = (g.lists.as_ref()).is_some_and(|s| s.mask(c, points[0], 0, from, hits));
             assert_eq!(
                 (g.gather, block > super::SCAN, on_mask),
                 (gathered, dense, masked),
@@ -641,45 +531,77 @@ mod tests {
         }
     }
 
-    /// The masked path draws exactly what the scan it replaces draws: for every point of
-    /// sparse swarms (torus and box), with and without the `from` filter, the same point
-    /// and the same stream afterwards; and it is the path most points take.
+    /// The masked path (block lists) draws exactly what the scan of the cells' runs draws:
+    /// for every point of sparse swarms (torus and box, square and not, and one crowded
+    /// into the edge columns and rows, whose blocks wrap and rotate their bits), with
+    /// and without the `from` filter, the same point and the same stream afterwards; and
+    /// it is the path most points take.
     #[test]
     fn masked_sampling_draws_what_the_scan_draws() {
         let mut rng = Stream::new(5, 0, 0);
-        for (torus, radius, count) in [(true, 0.1, 60), (false, 0.1, 60), (true, 0.15, 30)] {
-            let points: Vec<(f64, f64)> =
-                (0..count).map(|_| (rng.uniform(), rng.uniform())).collect();
-            let mut g = Grid::new(1.0, 1.0, radius, torus, points.len());
+        let cases = [
+            (true, 0.1, 60, (1.0, 1.0), false),
+            (false, 0.1, 60, (1.0, 1.0), false),
+            (true, 0.15, 30, (1.0, 1.0), false),
+            (true, 0.1, 40, (1.0, 0.6), false),
+            (false, 0.1, 40, (0.6, 1.0), false),
+            (true, 0.1, 30, (1.0, 1.0), true),
+            (false, 0.1, 30, (1.0, 1.0), true),
+        ];
+        for (torus, radius, count, (w, h), edges) in cases {
+            let label = format!("torus {torus}, {w} x {h}, radius {radius}, edges {edges}");
+            // Crowded: within 0.1 of a side, both coordinates (on the torus, into the
+            // four corner cells, whose blocks all wrap).
+            let at = |u: f64, len: f64| {
+                if edges {
+                    (u - 0.5) * 0.2 + len
+                } else {
+                    u * len
+                }
+            };
+            let points: Vec<(f64, f64)> = (0..count)
+                .map(|_| (at(rng.uniform(), w) % w, at(rng.uniform(), h) % h))
+                .collect();
+            let mut g = Grid::new(w, h, radius, torus, points.len());
             g.rebuild(
                 points
                     .iter()
                     .enumerate()
                     .map(|(j, &(x, y))| (x, y, j % 3 != 1)),
             );
-            assert!(g.masked, "torus {torus}, radius {radius}");
+            let lists = g.lists.take();
+            assert!(lists.is_some(), "{label}");
             let (mut on_mask, mut heard) = (0, 0);
             for i in 0..count as u32 {
                 for from in [0, i + 1] {
                     let c = g.points[i as usize].cell as usize;
                     let hits = &mut super::Hits::default();
-                    on_mask += usize::from(g.mask_block(c, points[i as usize], i, from, hits));
+                    let p = points[i as usize];
+                    on_mask += usize::from(lists.as_ref().unwrap().mask(c, p, i, from, hits));
                     let mut draws = [rng.clone(), rng.clone()];
-                    let got: Vec<_> = [true, false]
+                    let got: Vec<_> = [false, true]
                         .into_iter()
                         .zip(&mut draws)
                         .map(|(masked, r)| {
-                            g.masked = masked;
-                            (g.sample_neighbour(i, r, from), r.uniform())
+                            if masked {
+                                g.lists = lists.clone();
+                            }
+                            let got = (g.sample_neighbour(i, r, from), r.uniform());
+                            g.lists = None;
+                            got
                         })
                         .collect();
-                    assert_eq!(got[0], got[1], "torus {torus}, point {i}, from {from}");
+                    assert_eq!(got[0], got[1], "{label}, point {i}, from {from}");
                     heard += usize::from(got[0].0.is_some());
                     rng.uniform();
                 }
             }
-            assert!(on_mask * 10 >= 2 * count * 9, "{on_mask} of {}", 2 * count);
-            assert!(heard >= count / 2, "{heard} heard");
+            assert!(
+                on_mask * 10 >= 2 * count * 9,
+                "{label}: {on_mask} of {}",
+                2 * count
+            );
+            assert!(heard >= count / 2, "{label}: {heard} heard");
         }
     }
 

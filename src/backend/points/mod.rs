@@ -8,9 +8,12 @@
 //!   [`setup::PointsSetup`].
 //! - [`setup`]: what one condition runs.
 //! - [`grid`]: neighbours within a radius on the torus.
+//! - [`block_lists`]: the grid's findable points copied into one list per 3 x 3 block,
+//!   for its masked path.
 //! - [`site_cells`]: which sites a point may be inside.
 //! - [`sim`]: one replicate, step by step.
 
+pub mod block_lists;
 pub mod grid;
 pub mod lower;
 pub mod setup;
