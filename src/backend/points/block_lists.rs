@@ -273,6 +273,7 @@ impl BlockLists {
     /// A uniform choice among the hits: the draw of the grid's `pick` (`uniform() * n`,
     /// none for one hit), the hit of that rank found by tables instead of a loop over the
     /// bits before it (whose length no predictor guesses).
+    #[inline(always)]
     pub fn pick(&self, hits: &Hits, rng: &mut Stream) -> Option<u32> {
         let byte = |r: usize| POPCOUNT[(hits.mask >> (8 * r)) as usize & 0xff] as u32;
         let c = [byte(0), byte(1), byte(2), byte(3)];

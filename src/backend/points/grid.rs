@@ -97,7 +97,7 @@ impl Grid {
             gathered: vec![0; nx * ny],
             generation: 0,
             gather: points >= GATHER_FROM * nx * ny,
-            lists: if points < nx * ny {
+            lists: if points < nx * ny && radius > 0.0 {
                 BlockLists::new(nx, ny, (width, height), torus, radius)
             } else {
                 None
@@ -239,12 +239,27 @@ impl Grid {
     /// rejection: a uniform candidate of the block is kept if it qualifies (uniform over
     /// those that do), and after `TRIES` misses an exact scan decides. Either way the
     /// choice is uniform, at O(1) expected cost in dense swarms.
+    // Inlined, with the other paths out of line: its one caller runs it for every
+    // listener at every step, and a sparse swarm mostly takes the block lists.
+    #[inline(always)]
     pub fn sample_neighbour(
         &mut self,
         me: u32,
         rng: &mut crate::rng::Stream,
         from: u32,
     ) -> Option<u32> {
+        if let (Some(lists), Some(p)) = (&self.lists, self.points.get(me as usize)) {
+            let mut hits = Hits::default();
+            if lists.mask(p.cell as usize, (p.x, p.y), me, from, &mut hits) {
+                return lists.pick(&hits, rng);
+            }
+        }
+        self.sample_in_runs(me, rng, from)
+    }
+
+    /// [`Grid::sample_neighbour`] from the cells' runs (or gathered blocks).
+    #[inline(never)]
+    fn sample_in_runs(&mut self, me: u32, rng: &mut crate::rng::Stream, from: u32) -> Option<u32> {
         if self.radius <= 0.0 {
             return None;
         }
@@ -252,12 +267,6 @@ impl Grid {
             let p = &self.points[me as usize];
             ((p.x, p.y), p.cell as usize)
         };
-        if let Some(lists) = &self.lists {
-            let mut hits = Hits::default();
-            if lists.mask(c, p, me, from, &mut hits) {
-                return lists.pick(&hits, rng);
-            }
-        }
         let accept = |j: u32| j >= from;
         let mut near = Near {
             ids: [0; SCAN],
