@@ -220,8 +220,6 @@ fn draw_at(
     select: impl Fn(RuleTrigger) -> bool,
 ) -> Option<Choice> {
     let mut cumulative = 0.0;
-    // Filled at the first rate that reads it (a constant rate, the usual case, does not).
-    let mut context: Option<([f64; CONTEXT], usize)> = None;
     for &k in rules {
         let (k, r) = (k as usize, &p.rules[k as usize]);
         if !select(r.trigger) {
@@ -240,15 +238,7 @@ fn draw_at(
         };
         let rate = match &r.rate {
             Ex::Const(c) => *c,
-            e => {
-                let (context, len) = context.get_or_insert_with(|| {
-                    let mut context = [0.0; CONTEXT];
-                    let len = fill(&mut context, v.memory, v.inputs);
-                    (context, len)
-                });
-                context[..2].copy_from_slice(&estimates);
-                e.eval_f(&context[..*len], v.t)
-            }
+            e => rate_in_context(e, v, estimates),
         };
         cumulative += v.chance(p, r, rate);
         if u < cumulative {
@@ -260,6 +250,17 @@ fn draw_at(
         }
     }
     None
+}
+
+/// A rate that reads the context: evaluated over the estimates, the memory and the
+/// inputs. Out of line, so that a draw among constant rates (the usual case) sets up
+/// no context.
+#[inline(never)]
+fn rate_in_context(e: &Ex, v: &View, estimates: [f64; 2]) -> f64 {
+    let mut context = [0.0; CONTEXT];
+    let len = fill(&mut context, v.memory, v.inputs);
+    context[..2].copy_from_slice(&estimates);
+    e.eval_f(&context[..len], v.t)
 }
 
 /// Copies the memory and the inputs into their context slots; returns the context's

@@ -236,6 +236,8 @@ impl<'a> Sim<'a> {
 
     /// One message chosen uniformly among the neighbours' messages of the last step.
     /// (`higher_only`: DeMaMAS's quirk for latent agents, see the module docs.)
+    // Inlined: it runs for every agent at every step.
+    #[inline(always)]
     fn hear(&mut self, i: usize, higher_only: bool, rng: &mut Stream) -> Option<Message> {
         let from = if higher_only { i as u32 + 1 } else { 0 };
         let j = self.grid.sample_neighbour(i as u32, rng, from)?;
