@@ -1,10 +1,10 @@
 //! The findable points of a sparse [`super::grid::Grid`] copied into one contiguous list
 //! per cell's 3 x 3 block, rebuilt with the grid, so that a listener tests its block's
 //! candidates as one run of column entries, four at a time with bit masks: no loop over
-//! the block's runs of cells (one to six, their lengths unpredictable), and about a third
-//! of the instructions of testing each run on its own. Each findable point is copied into
-//! the nine blocks around its cell (a few hundred copies per step in the thesis's sparse
-//! swarms, fewer than the listeners would test run by run).
+//! the block's runs of cells (one to six, their lengths unpredictable), and 274
+//! instructions per listener instead of 459 on the thesis's S = 50 (BENCHMARKS.md). Each
+//! findable point is copied into the nine blocks around its cell: a few hundred copies
+//! per step in the thesis's sparse swarms, about 100 instructions per agent-step.
 //!
 //! The order: the grid's scan (`Grid::scan_block`) lists a block row by row, rows y - 1,
 //! y, y + 1 (wrapped), each row's cells by increasing number. A list is filled from the

@@ -55,8 +55,9 @@ pub struct Grid {
     /// times per rebuild; otherwise reading the nine runs in place is cheaper.
     gather: bool,
     /// The findable points of each block in one list, for the masked path, kept when the
-    /// swarm has fewer points than cells (measured with the points benchmark: masks were
-    /// a gain at 0.5 points per cell, a loss at 2).
+    /// swarm has fewer points than cells (the threshold of the masked scan of runs they
+    /// replace, measured with the points benchmark: a gain at 0.5 points per cell, a loss
+    /// at 2; not measured again for the lists).
     lists: Option<BlockLists>,
     /// Every point of the last rebuild: position, cell and whether it can be found.
     points: Vec<Point>,
