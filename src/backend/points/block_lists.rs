@@ -275,24 +275,37 @@ impl BlockLists {
     /// bits before it (whose length no predictor guesses).
     #[inline(always)]
     pub fn pick(&self, hits: &Hits, rng: &mut Stream) -> Option<u32> {
-        let byte = |r: usize| POPCOUNT[(hits.mask >> (8 * r)) as usize & 0xff] as u32;
-        let c = [byte(0), byte(1), byte(2), byte(3)];
-        let before = [0, c[0], c[0] + c[1], c[0] + c[1] + c[2]];
-        let n = before[3] + c[3];
-        let rank = match n {
-            0 => return None,
-            1 => 0,
-            n => ((rng.uniform() * n as f64) as u32).min(n - 1),
+        // Hits only among the first 8 entries (lists of up to 8, most of them): one byte.
+        let k = if hits.mask < 0x100 {
+            let bits = hits.mask as usize;
+            let rank = draw_rank(POPCOUNT[bits] as u32, rng)?;
+            SELECT[bits][rank as usize & 7] as u32
+        } else {
+            let byte = |r: usize| POPCOUNT[(hits.mask >> (8 * r)) as usize & 0xff] as u32;
+            let c = [byte(0), byte(1), byte(2), byte(3)];
+            let before = [0, c[0], c[0] + c[1], c[0] + c[1] + c[2]];
+            let rank = draw_rank(before[3] + c[3], rng)?;
+            let r = before[1..]
+                .iter()
+                .map(|&b| usize::from(rank >= b))
+                .sum::<usize>();
+            let bits = (hits.mask >> (8 * r)) as usize & 0xff;
+            8 * r as u32 + SELECT[bits][(rank - before[r]) as usize & 7] as u32
         };
-        let r = before[1..]
-            .iter()
-            .map(|&b| usize::from(rank >= b))
-            .sum::<usize>();
-        let bits = (hits.mask >> (8 * r)) as usize & 0xff;
-        let k = 8 * r as u32 + SELECT[bits][(rank - before[r]) as usize & 7] as u32;
         let e = k + hits.shift;
         let e = if e >= hits.len { e - hits.len } else { e };
         self.ids.get((hits.base + e) as usize).copied()
+    }
+}
+
+/// The rank of the hit drawn among n: the grid's `pick` draw (`uniform() * n`), none for
+/// one hit, `None` for none.
+#[inline(always)]
+fn draw_rank(n: u32, rng: &mut Stream) -> Option<u32> {
+    match n {
+        0 => None,
+        1 => Some(0),
+        n => Some(((rng.uniform() * n as f64) as u32).min(n - 1)),
     }
 }
 
