@@ -639,17 +639,19 @@ mod tests {
     use crate::backend::ssa::network::tests::plan_of;
     use crate::rng::Stream;
 
+    /// Three species and constant mass-action reactions of orders 0-2 (no 2A): every
+    /// refresh is a constant packed entry.
+    const CONSTANT_REACTIONS: &str = "species X = 60\nspecies Y = 4\nspecies Z = 0\n\
+        reaction a: X + Y -> 2 Y rate 1\nreaction b: Y + X -> Y + Z rate 0.5\n\
+        reaction c: Y -> Z rate 0.5\nreaction d: Z -> X rate 0.2\n\
+        reaction g: 0 -> X rate 0.7\n";
+    const STOP_AT_20: &str = "experiment {\n stop when t >= 20 s\n}\n";
+
     /// The event loop compiled for constant networks and the general one give the same
     /// run, event for event: the constant one only leaves out branches it cannot take.
     #[test]
     fn the_constant_network_loop_runs_as_the_general_one() {
-        let plan = plan_of(
-            "species X = 60\nspecies Y = 4\nspecies Z = 0\n\
-             reaction a: X + Y -> 2 Y rate 1\nreaction b: Y + X -> Y + Z rate 0.5\n\
-             reaction c: Y -> Z rate 0.5\nreaction d: Z -> X rate 0.2\n\
-             reaction g: 0 -> X rate 0.7\n\
-             experiment {\n stop when t >= 20 s\n}\n",
-        );
+        let plan = plan_of(&format!("{CONSTANT_REACTIONS}{STOP_AT_20}"));
         let net = Network::new(&plan);
         assert!(
             net.all_constant_packed,
@@ -683,14 +685,12 @@ mod tests {
     /// as the general one does.
     #[test]
     fn refreshed_propensities_equal_fresh_ones_bit_for_bit() {
-        let plan = plan_of(
-            "species X = 60\nspecies Y = 4\nspecies Z = 0\n\
-             reaction a: X + Y -> 2 Y rate 1\nreaction b: Y + X -> Y + Z rate 0.5\n\
-             reaction c: Y -> Z rate 0.5\nreaction d: Z -> X rate 0.2\n\
-             reaction e: X -> Z rate 0.1\nreaction f: 2 Z -> X rate 0.3\n\
-             reaction g: 0 -> X rate 0.7\nreaction h: Z -> 0 propensity 0.05 * Z\n\
-             experiment {\n stop when t >= 20 s\n}\n",
-        );
+        // The constant reactions plus a time-free 2A, an explicit propensity and another
+        // first-order one: packed entries of both kinds and general refreshes.
+        let plan = plan_of(&format!(
+            "{CONSTANT_REACTIONS}reaction e: X -> Z rate 0.1\nreaction f: 2 Z -> X rate 0.3\n\
+             reaction h: Z -> 0 propensity 0.05 * Z\n{STOP_AT_20}"
+        ));
         let net = Network::new(&plan);
         for seed in 0..5 {
             let mut engine = Engine::new(&plan, &net);
