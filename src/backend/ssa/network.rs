@@ -390,11 +390,10 @@ impl Network {
         );
         let tables = StepTables::new(&members, &dependents, &hot);
         tables.check(net.species.len(), reactions.len(), coefficients.len());
-        let all_constant_packed = tables.general.is_empty()
-            && tables.steps.iter().all(|s| s.constant)
-            && reactions
-                .iter()
-                .all(|r| matches!(r.rate, Rate::Constant) && !r.varies_in_time());
+        // Constant rates make every packed entry constant (`coef == 0`) and nothing vary in
+        // time; no general refresh leaves only packed entries.
+        let all_constant_packed =
+            tables.general.is_empty() && reactions.iter().all(|r| matches!(r.rate, Rate::Constant));
         // The first channel using each rate constant.
         let mut coefficient_owner = vec![None; coefficients.len()];
         for (k, r) in reactions.iter().enumerate() {
