@@ -3,6 +3,7 @@
 //! qualitative Fig 4.8 ordering at reduced size.
 
 use crate::common;
+use std::f64::consts::{PI, TAU};
 
 use swarmlang::backend::kilobot::motion::{Drive, Motors, Pose, WheelBias, actual_speeds};
 use swarmlang::backend::kilobot::setup::RuleTrigger;
@@ -197,6 +198,65 @@ fn a_crowded_box_keeps_bodies_apart_and_inside() {
         worst_overlap < 0.001,
         "bodies overlapped by {worst_overlap} m"
     );
+    assert_eq!(
+        world.missed_contacts(),
+        0,
+        "a free robot was found touching another"
+    );
+}
+
+/// A robot that nothing can touch moves outside rapier (world.rs): exactly as rapier moves
+/// it. One robot in an open 4 m arena drives a random pattern of straight runs and turns
+/// for 5 min, once free and once kept in rapier: the tracked poses agree to 1e-9 at every
+/// step (rounding only), and the robot was free at almost every step (not in rapier by
+/// default).
+#[test]
+fn a_free_robot_moves_as_rapier_moves_it() {
+    let start = [Pose {
+        x: 2.0,
+        y: 2.0,
+        theta: 0.3,
+    }];
+    let run = |free_robots: bool| {
+        let physics = Physics {
+            free_robots,
+            ..Physics::default()
+        };
+        let mut world = World::new(4.0, 4.0, &start, &physics);
+        let mut rng = Stream::new(4, 0, 0);
+        let bias = WheelBias {
+            left: 0.0004,
+            right: -0.0002,
+        };
+        let mut motors = Motors::Forward;
+        let (mut poses, mut free_steps, mut out) = (Vec::new(), 0, Vec::new());
+        for step in 0..3000 {
+            if step % 25 == 0 {
+                motors = [
+                    Motors::Forward,
+                    Motors::TurnLeft,
+                    Motors::TurnRight,
+                    Motors::Stop,
+                ][(rng.uniform() * 4.0) as usize % 4];
+            }
+            world.step(&[actual_speeds(motors, bias, Drive::default())]);
+            free_steps += world.free_robots();
+            world.poses(&mut out);
+            poses.push(out[0]);
+        }
+        (poses, free_steps)
+    };
+    let (free, free_steps) = run(true);
+    let (rapier, rapier_free_steps) = run(false);
+    assert_eq!(rapier_free_steps, 0);
+    assert!(free_steps > 2900, "free at {free_steps} of 3000 steps");
+    let moved = (free[2999].x - 2.0).hypot(free[2999].y - 2.0);
+    assert!(moved > 0.05, "the robot moved {moved} m");
+    for (step, (a, b)) in free.iter().zip(&rapier).enumerate() {
+        let d = (a.x - b.x).hypot(a.y - b.y);
+        let turn = ((a.theta - b.theta + PI).rem_euclid(TAU) - PI).abs();
+        assert!(d < 1e-9 && turn < 1e-9, "step {step}: {a:?} vs {b:?}");
+    }
 }
 
 /// MSD of scenarios/ch3/fig3_8.swarm at 30, 60, 120 and 180 s for a sub-step count, 24

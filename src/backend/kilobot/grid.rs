@@ -75,16 +75,16 @@ impl Grid {
         out
     }
 
-    /// As [`Self::neighbours`], appending to `out` (which is cleared first).
-    pub fn neighbours_into(
+    /// Call `f(j, squared distance)` for every other point j strictly closer than `radius`
+    /// to point `i` (in cell order; `radius` must not exceed the cell size).
+    pub fn for_each_within(
         &self,
         points: &[(f64, f64)],
         i: usize,
         radius: f64,
-        out: &mut Vec<u32>,
+        mut f: impl FnMut(usize, f64),
     ) {
         debug_assert!(radius <= self.cell);
-        out.clear();
         let c = self.cells[i] as i64;
         let (cell_x, cell_y) = (c % self.nx, c / self.nx);
         let (px, py) = points[i];
@@ -94,11 +94,24 @@ impl Grid {
             let b = self.starts[(row + (cell_x + 1).min(self.nx - 1)) as usize + 1] as usize;
             for &j in &self.order[a..b] {
                 let (qx, qy) = points[j as usize];
-                if j as usize != i && (qx - px).powi(2) + (qy - py).powi(2) < radius * radius {
-                    out.push(j);
+                let d2 = (qx - px).powi(2) + (qy - py).powi(2);
+                if j as usize != i && d2 < radius * radius {
+                    f(j as usize, d2);
                 }
             }
         }
+    }
+
+    /// As [`Self::neighbours`], appending to `out` (which is cleared first).
+    pub fn neighbours_into(
+        &self,
+        points: &[(f64, f64)],
+        i: usize,
+        radius: f64,
+        out: &mut Vec<u32>,
+    ) {
+        out.clear();
+        self.for_each_within(points, i, radius, |j, _| out.push(j as u32));
         out.sort_unstable();
     }
 }

@@ -146,7 +146,9 @@ impl Raster {
     /// The cell under point (x, y), clamped to the grid.
     pub fn cell_of(&self, x: f64, y: f64) -> (usize, usize) {
         let c = self.cells_per_metre;
-        let clamp = |v: f64, n: usize| (v * c).floor().clamp(0.0, (n - 1) as f64) as usize;
+        // Clamped first, then truncated: the floor of a value in [0, n - 1] without a libm
+        // call (NaN clamps to NaN and casts to 0, as before).
+        let clamp = |v: f64, n: usize| (v * c).clamp(0.0, (n - 1) as f64) as usize;
         (clamp(x, self.nx), clamp(y, self.ny))
     }
 }

@@ -15,9 +15,18 @@
 //!   0.1 s to reach 1 cm/s from rest (the ARGoS "full speed one step later"), a turn rate
 //!   is reached within a sub-step, and a pushed robot resists with at most 0.001 N.
 //! - **Walls.** The arena [0, W] x [0, H] is closed by four 1 cm boxes outside it.
+//! - **Free robots.** A robot that nothing can touch during the next control step (no other
+//!   robot's disc and no wall within [`ENGAGE_MARGIN`] of its own) is taken out of rapier and
+//!   moved here exactly as rapier moves a body with no contacts: the same capped drive
+//!   impulses, then the solver's linearised position update, once per solver iteration. Only
+//!   robots near something stay in rapier, whose step costs by the body (most robots of a
+//!   thesis swarm are alone most of the time). Which robots are free is decided at the start
+//!   of each control step from the current poses and a bound on how far any disc can move in
+//!   the step; when that bound exceeds the margin, every robot stays in rapier.
 
+use super::grid::Grid;
 use super::motion::{AXLE, Pose};
-use super::raster::WallBox;
+use super::raster::{Raster, WallBox, arena_boxes};
 use crate::ir::catalogue::kilobot::default_of;
 use rapier2d_f64::prelude::*;
 
@@ -37,6 +46,19 @@ pub const MAX_FORCE: f64 = 0.001;
 pub const MAX_TORQUE: f64 = 0.001;
 /// Walls are 1 cm boxes: the arena's lie outside it, internal ones centred on their segment.
 pub const WALL_THICKNESS: f64 = 0.01;
+/// A robot stays in rapier while a wall is within this distance of its disc (1 cm, ten times
+/// what a disc driving at 1 cm/s covers in a 0.1 s control step), or while its disc's reach
+/// in the step exceeds it.
+pub const ENGAGE_MARGIN: f64 = 0.01;
+/// A disc's reach in a control step is this many times the farthest its speeds at the step's
+/// start and its commanded ones take it (contacts can push an engaged robot faster than it
+/// drives), plus [`ENGAGE_SLACK`]; two robots whose reaches may meet both stay in rapier.
+const ENGAGE_SAFETY: f64 = 2.0;
+/// Added to each disc's reach, m (0.5 mm: rapier's contact tolerances are 0.05 mm).
+const ENGAGE_SLACK: f64 = 0.0005;
+/// The finest wall-nearness raster, cells per metre (1 cm cells), and its largest size.
+const NEAR_WALL_CELLS_PER_METRE: f64 = 100.0;
+const NEAR_WALL_MAX_CELLS: f64 = 4_000_000.0;
 
 /// A straight wall inside the arena (`wall from (x, y) to (x, y)`), its ends in m: a box
 /// [`WALL_THICKNESS`] thick along the segment.
@@ -76,6 +98,9 @@ pub struct Physics {
     /// Robots collide with each other (`kilobot { collisions = 0 }`: they pass through
     /// each other and still collide with walls, thesis Fig 6.9).
     pub robot_collisions: bool,
+    /// Move robots that nothing can touch outside rapier (see the module docs). Not a
+    /// scenario setting: always on in runs; off only to check that it changes nothing.
+    pub free_robots: bool,
 }
 
 impl Physics {
@@ -87,6 +112,7 @@ impl Physics {
             substeps: value("substeps") as u32,
             solver_iterations: value("solver_iterations") as u32,
             robot_collisions: value("collisions") == 1.0,
+            free_robots: true,
         }
     }
 }
@@ -118,6 +144,85 @@ pub struct World {
     params: IntegrationParameters,
     robots: Vec<RigidBodyHandle>,
     substeps: u32,
+    /// `Some` while robot i is free (its rapier body disabled), with its motion.
+    free: Vec<Option<FreeBody>>,
+    /// Cells where a disc centre is within [`ENGAGE_MARGIN`] of a wall's contact.
+    near_wall: Raster,
+    robot_collisions: bool,
+    free_robots: bool,
+    /// Whether a control step was taken (see [`World::choose_free`]).
+    stepped: bool,
+    /// Scratch of [`World::step`]: disc centres and which robots must stay in rapier.
+    centres: Vec<(f64, f64)>,
+    reach: Vec<f64>,
+    engaged: Vec<bool>,
+    /// Free robots found touching something at a step's start (a margin too small for what
+    /// happened in the step): zero unless the free-robot bound is wrong; see
+    /// [`World::missed_contacts`].
+    missed_contacts: u64,
+}
+
+/// A free robot's motion (see the module docs): rapier's state of its body, kept here while
+/// the body is disabled.
+#[derive(Clone, Copy, Debug)]
+struct FreeBody {
+    translation: Vector,
+    rotation: Rotation,
+    linvel: Vector,
+    angvel: f64,
+}
+
+/// The capped drive impulses (linear, angular) that bring a body at `linvel`, `angvel`,
+/// heading `rotation`, towards wheel speeds (left, right) within one sub-step, as in
+/// [`World::step`]; `max_impulse` and `max_angular` are the caps times the sub-step.
+fn drive_impulses(
+    rotation: &Rotation,
+    linvel: Vector,
+    angvel: f64,
+    (left, right): (f64, f64),
+    max_impulse: f64,
+    max_angular: f64,
+) -> (Vector, f64) {
+    let v = (left + right) / 2.0;
+    let omega = (right - left) / AXLE;
+    let want = Vector::new(rotation.re, rotation.im) * v;
+    let impulse = ((want - linvel) * MASS).clamp_length_max(max_impulse);
+    let torque = ((omega - angvel) * moment_of_inertia()).clamp(-max_angular, max_angular);
+    (impulse, torque)
+}
+
+impl FreeBody {
+    /// One sub-step of length `h` as rapier takes it for a body without contacts: the drive
+    /// impulses change the velocities at once, then each of the `iterations` solver
+    /// iterations moves the pose by `h / iterations`, its rotation linearised and
+    /// renormalised (rapier's `integrate_linearized`). The velocities do not change between
+    /// iterations, so the iterations are taken at once: `iterations` turns by the complex
+    /// number 1 + i dang are one turn by their power (normalising once gives the same
+    /// direction), and the translation moves by `linvel h`.
+    fn substep(&mut self, wheels: (f64, f64), h: f64, iterations: usize) {
+        let (impulse, torque) = drive_impulses(
+            &self.rotation,
+            self.linvel,
+            self.angvel,
+            wheels,
+            MAX_FORCE * h,
+            MAX_TORQUE * h,
+        );
+        self.linvel += impulse * (1.0 / MASS);
+        self.angvel += torque * (1.0 / moment_of_inertia());
+        if self.angvel != 0.0 {
+            let dang = self.angvel * (h / iterations as f64);
+            let (mut re, mut im) = (1.0, 0.0);
+            for _ in 0..iterations {
+                (re, im) = (re - dang * im, im + dang * re);
+            }
+            let r = self.rotation;
+            self.rotation =
+                Rotation::from_cos_sin_unchecked(r.re * re - r.im * im, r.re * im + r.im * re)
+                    .normalize();
+        }
+        self.translation += self.linvel * h;
+    }
 }
 
 /// Control steps per second, as in ARGoS.
@@ -149,10 +254,11 @@ impl World {
         for b in boxes {
             add_box(&mut bodies, &mut colliders, b, physics);
         }
-        let robots = poses
+        let robots: Vec<RigidBodyHandle> = poses
             .iter()
             .map(|p| add_robot(&mut bodies, &mut colliders, *p, physics))
             .collect();
+        let near_wall = near_wall_raster(width, height, walls, boxes);
         let substeps = physics.substeps.max(1);
         let params = IntegrationParameters {
             dt: CONTROL_STEP / substeps as f64,
@@ -185,9 +291,30 @@ impl World {
             soft_bodies: SoftBodySet::new(),
             ccd: CCDSolver::new(),
             params,
+            free: vec![None; robots.len()],
+            centres: Vec::with_capacity(robots.len()),
+            reach: Vec::with_capacity(robots.len()),
+            engaged: Vec::with_capacity(robots.len()),
             robots,
             substeps,
+            near_wall,
+            robot_collisions: physics.robot_collisions,
+            free_robots: physics.free_robots,
+            stepped: false,
+            missed_contacts: 0,
         }
+    }
+
+    /// Free robots found touching another robot at a step's start since the world was
+    /// built: a robot left out of rapier should never be, so this counts failures of the
+    /// free-robot bound (the tests check it stays 0).
+    pub fn missed_contacts(&self) -> u64 {
+        self.missed_contacts
+    }
+
+    /// How many robots are free (moved outside rapier) in the current step.
+    pub fn free_robots(&self) -> usize {
+        self.free.iter().filter(|f| f.is_some()).count()
     }
 
     pub fn len(&self) -> usize {
@@ -201,21 +328,25 @@ impl World {
     /// Advance one control step with each robot's actual wheel speeds (left, right), m/s.
     pub fn step(&mut self, wheels: &[(f64, f64)]) {
         assert_eq!(wheels.len(), self.robots.len(), "one wheel pair per robot");
+        self.choose_free(wheels);
         let h = self.params.dt;
-        let max_impulse = (MAX_FORCE) * h;
-        let max_angular = (MAX_TORQUE) * h;
-        let inertia = moment_of_inertia();
+        let (max_impulse, max_angular) = (MAX_FORCE * h, MAX_TORQUE * h);
+        let iterations = self.params.num_solver_iterations;
         for _ in 0..self.substeps {
-            for (handle, &(left, right)) in self.robots.iter().zip(wheels) {
+            for ((handle, &w), free) in self.robots.iter().zip(wheels).zip(&mut self.free) {
+                if let Some(free) = free {
+                    free.substep(w, h, iterations);
+                    continue;
+                }
                 let body = &mut self.bodies[*handle];
-                let v = (left + right) / 2.0;
-                let omega = (right - left) / AXLE;
-                let rot = body.rotation();
-                let want = Vector::new(rot.re, rot.im) * v;
-                let dv = want - body.linvel();
-                let impulse = (dv * MASS).clamp_length_max(max_impulse);
-                let dw = omega - body.angvel();
-                let torque = (dw * inertia).clamp(-max_angular, max_angular);
+                let (impulse, torque) = drive_impulses(
+                    body.rotation(),
+                    body.linvel(),
+                    body.angvel(),
+                    w,
+                    max_impulse,
+                    max_angular,
+                );
                 body.apply_impulse(impulse, true);
                 body.apply_torque_impulse(torque, true);
             }
@@ -237,14 +368,124 @@ impl World {
         }
     }
 
+    /// Decide which robots move outside rapier this control step (see the module docs) and
+    /// hand robots between rapier and [`FreeBody`] accordingly.
+    fn choose_free(&mut self, wheels: &[(f64, f64)]) {
+        // rapier computes a new body's mass properties in its first step, so the drive
+        // impulses before it do nothing: every robot takes the first control step in
+        // rapier, standing still as it always has.
+        if !self.stepped {
+            self.stepped = true;
+            return;
+        }
+        self.centres.clear();
+        self.reach.clear();
+        for (i, &(left, right)) in wheels.iter().enumerate() {
+            let (translation, rotation, linvel, angvel) = self.state(i);
+            self.centres.push((
+                translation.x + ECCENTRICITY * rotation.re,
+                translation.y + ECCENTRICITY * rotation.im,
+            ));
+            // The disc centre moves at most |v| + |omega| e, at the step's start and at the
+            // commanded speeds, towards which the drive moves the body through the step.
+            let now = linvel.length() + angvel.abs() * ECCENTRICITY;
+            let commanded =
+                ((left + right) / 2.0).abs() + ((right - left) / AXLE).abs() * ECCENTRICITY;
+            self.reach
+                .push(ENGAGE_SAFETY * now.max(commanded) * CONTROL_STEP + ENGAGE_SLACK);
+        }
+        // A disc that may move farther than the margin (or a NaN speed) keeps every robot
+        // in rapier this step: the wall raster and the pair query assume the margin.
+        let all = !self.free_robots || self.reach.iter().any(|r| r.is_nan() || *r > ENGAGE_MARGIN);
+        self.engaged.clear();
+        for &(x, y) in &self.centres {
+            let (i, j) = self.near_wall.cell_of(x, y);
+            self.engaged.push(all || self.near_wall.is_wall(i, j));
+        }
+        if self.robot_collisions && !all {
+            self.engage_near_robots();
+        }
+        for i in 0..self.robots.len() {
+            match (self.engaged[i], self.free[i].is_some()) {
+                (true, true) => self.engage(i),
+                (false, false) => self.release(i),
+                _ => {}
+            }
+        }
+    }
+
+    /// Mark the robots whose disc another robot's may reach in this step (discs i and j
+    /// closer than 2 R + reach_i + reach_j, every reach within [`ENGAGE_MARGIN`]), and count
+    /// free robots found already touching.
+    fn engage_near_robots(&mut self) {
+        let query = 2.0 * BODY_RADIUS + 2.0 * ENGAGE_MARGIN;
+        let grid = Grid::new(&self.centres, query);
+        for i in 0..self.centres.len() {
+            if self.engaged[i] && self.free[i].is_none() {
+                continue;
+            }
+            let (mut near, mut touching) = (false, false);
+            let reach = &self.reach;
+            grid.for_each_within(&self.centres, i, query, |j, d2| {
+                let limit = 2.0 * BODY_RADIUS + reach[i] + reach[j];
+                near |= d2 < limit * limit;
+                touching |= d2 < (2.0 * BODY_RADIUS).powi(2);
+            });
+            self.engaged[i] |= near;
+            if touching && self.free[i].is_some() {
+                self.missed_contacts += 1;
+            }
+        }
+    }
+
+    /// Robot i's translation, rotation, linear and angular velocity, wherever it is kept.
+    fn state(&self, i: usize) -> (Vector, Rotation, Vector, f64) {
+        match &self.free[i] {
+            Some(f) => (f.translation, f.rotation, f.linvel, f.angvel),
+            None => {
+                let body = &self.bodies[self.robots[i]];
+                (
+                    body.translation(),
+                    *body.rotation(),
+                    body.linvel(),
+                    body.angvel(),
+                )
+            }
+        }
+    }
+
+    /// Put free robot i back into rapier with its current motion.
+    fn engage(&mut self, i: usize) {
+        let Some(f) = self.free[i].take() else {
+            return;
+        };
+        let body = &mut self.bodies[self.robots[i]];
+        body.set_enabled(true);
+        body.set_translation(f.translation, true);
+        body.set_rotation(f.rotation, true);
+        body.set_linvel(f.linvel, true);
+        body.set_angvel(f.angvel, true);
+    }
+
+    /// Take robot i out of rapier, keeping its motion in a [`FreeBody`].
+    fn release(&mut self, i: usize) {
+        let body = &mut self.bodies[self.robots[i]];
+        self.free[i] = Some(FreeBody {
+            translation: body.translation(),
+            rotation: *body.rotation(),
+            linvel: body.linvel(),
+            angvel: body.angvel(),
+        });
+        body.set_enabled(false);
+    }
+
     /// The tracked pose (origin and heading) of robot `i`.
     pub fn pose(&self, i: usize) -> Pose {
-        let body = &self.bodies[self.robots[i]];
-        let p = body.translation();
+        let (p, rotation, _, _) = self.state(i);
         Pose {
             x: p.x,
             y: p.y,
-            theta: body.rotation().angle(),
+            theta: rotation.angle(),
         }
     }
 
@@ -252,6 +493,24 @@ impl World {
         out.clear();
         out.extend((0..self.robots.len()).map(|i| self.pose(i)));
     }
+}
+
+/// The raster of the cells where a disc centre lies within [`ENGAGE_MARGIN`] of touching a
+/// wall (the arena's, internal `wall`s and wall boxes). A cell is marked when its centre is
+/// within that reach plus half its diagonal, so every point of an unmarked cell is clear.
+/// Cells are 1 cm where the arena is up to 400 m^2, coarser beyond (still clear, more
+/// robots kept in rapier).
+fn near_wall_raster(width: f64, height: f64, walls: &[Wall], boxes: &[WallBox]) -> Raster {
+    let area = (width * height).max(1e-12);
+    let cells_per_metre = NEAR_WALL_CELLS_PER_METRE.min((NEAR_WALL_MAX_CELLS / area).sqrt());
+    let half_diagonal = std::f64::consts::FRAC_1_SQRT_2 / cells_per_metre;
+    let all: Vec<WallBox> = arena_boxes(width, height)
+        .into_iter()
+        .chain(walls.iter().map(WallBox::of_wall))
+        .chain(boxes.iter().copied())
+        .collect();
+    let reach = BODY_RADIUS + ENGAGE_MARGIN + half_diagonal;
+    Raster::new(width, height, cells_per_metre, &all, reach)
 }
 
 /// The centre of robot `p`'s disc.
