@@ -15,14 +15,19 @@
 //!   0.1 s to reach 1 cm/s from rest (the ARGoS "full speed one step later"), a turn rate
 //!   is reached within a sub-step, and a pushed robot resists with at most 0.001 N.
 //! - **Walls.** The arena [0, W] x [0, H] is closed by four 1 cm boxes outside it.
-//! - **Free robots.** A robot that nothing can touch during the next control step (no other
-//!   robot's disc and no wall within [`ENGAGE_MARGIN`] of its own) is taken out of rapier and
-//!   moved here exactly as rapier moves a body with no contacts: the same capped drive
-//!   impulses, then the solver's linearised position update, once per solver iteration. Only
-//!   robots near something stay in rapier, whose step costs by the body (most robots of a
-//!   thesis swarm are alone most of the time). Which robots are free is decided at the start
-//!   of each control step from the current poses and a bound on how far any disc can move in
-//!   the step; when that bound exceeds the margin, every robot stays in rapier.
+//! - **Free robots.** rapier's step costs by the body, and most robots of a thesis swarm
+//!   touch nothing most of the time. At the start of each control step every robot gets a
+//!   reach: twice the farthest its disc can move in the step at its current and commanded
+//!   speeds, plus 0.5 mm. A robot whose disc no other robot's can reach (centres at least
+//!   2 R + both reaches apart) and that is at least [`ENGAGE_MARGIN`] from every wall is
+//!   *free*: its rapier body is disabled and it moves here exactly as rapier moves a body
+//!   without contacts (the same capped drive impulses, then the pose update of rapier's
+//!   solver iterations; `a_free_robot_moves_as_rapier_moves_it` checks the poses agree to
+//!   1e-9). Every contact goes through rapier. When a reach exceeds the margin, every robot
+//!   stays in rapier for the step; [`World::missed_contacts`] counts free robots ever found
+//!   touching another (the tests check it stays 0). The first control step is taken in
+//!   rapier, which sets a body's mass at its first step (so the robots stand still in it,
+//!   as they always have).
 
 use super::grid::Grid;
 use super::motion::{AXLE, Pose};
