@@ -259,6 +259,48 @@ fn a_free_robot_moves_as_rapier_moves_it() {
     }
 }
 
+/// Free robots need a disc's reach in a step to fit in the 1 cm margin: two robots far
+/// apart in an open arena are free at 1 cm/s, and both stay in rapier at 10 cm/s (a reach
+/// of 2 cm), as does a robot driving along a wall.
+#[test]
+fn fast_robots_and_robots_by_a_wall_stay_in_rapier() {
+    let poses = [
+        Pose {
+            x: 1.0,
+            y: 1.0,
+            theta: 0.0,
+        },
+        Pose {
+            x: 2.0,
+            y: 2.0,
+            theta: 1.0,
+        },
+        Pose {
+            x: 1.5,
+            y: 0.02,
+            theta: 0.0,
+        },
+    ];
+    let mut world = World::new(3.0, 3.0, &poses, &Physics::default());
+    for _ in 0..3 {
+        world.step(&[(0.01, 0.01); 3]);
+    }
+    assert_eq!(
+        world.free_robots(),
+        2,
+        "the two in the open are free at 1 cm/s"
+    );
+    world.step(&[(0.1, 0.1); 3]);
+    assert_eq!(
+        world.free_robots(),
+        0,
+        "at 10 cm/s every robot stays in rapier"
+    );
+    let mut out = Vec::new();
+    world.poses(&mut out);
+    assert!(out.iter().all(|p| p.x.is_finite() && p.y.is_finite()));
+}
+
 /// MSD of scenarios/ch3/fig3_8.swarm at 30, 60, 120 and 180 s for a sub-step count, 24
 /// replicates. The sub-step count is a literal in the file, so every count runs the same
 /// random streams (paired runs): differences come from the physics alone.
