@@ -261,7 +261,7 @@ fn a_free_robot_moves_as_rapier_moves_it() {
 
 /// Free robots need a disc's reach in a step to fit in the 1 cm margin: two robots far
 /// apart in an open arena are free at 1 cm/s, and both stay in rapier at 10 cm/s (a reach
-/// of 2 cm), as does a robot driving along a wall.
+/// of 2 cm), as does a robot driving along a wall; a NaN wheel speed keeps them all there.
 #[test]
 fn fast_robots_and_robots_by_a_wall_stay_in_rapier() {
     let poses = [
@@ -296,9 +296,101 @@ fn fast_robots_and_robots_by_a_wall_stay_in_rapier() {
         0,
         "at 10 cm/s every robot stays in rapier"
     );
+    for _ in 0..3 {
+        world.step(&[(0.01, 0.01); 3]);
+    }
+    world.step(&[(f64::NAN, 0.01), (0.01, 0.01), (0.01, 0.01)]);
+    assert_eq!(
+        world.free_robots(),
+        0,
+        "a NaN speed keeps every robot in rapier"
+    );
     let mut out = Vec::new();
     world.poses(&mut out);
-    assert!(out.iter().all(|p| p.x.is_finite() && p.y.is_finite()));
+    assert!(out[1..].iter().all(|p| p.x.is_finite() && p.y.is_finite()));
+}
+
+/// In an arena too large to raster (its area overflows to infinity; the language caps a
+/// side at 1e6 m, the `World` API does not) the wall check cannot run, so no robot is free.
+#[test]
+fn an_arena_too_large_to_raster_frees_no_robot() {
+    let start = [Pose {
+        x: 1.0,
+        y: 1.0,
+        theta: 0.0,
+    }];
+    let mut world = World::new(1e200, 1e200, &start, &Physics::default());
+    for _ in 0..5 {
+        world.step(&[(0.01, 0.01)]);
+        assert_eq!(world.free_robots(), 0);
+    }
+    let middle = [Pose {
+        x: 5e5,
+        y: 5e5,
+        theta: 0.0,
+    }];
+    let mut wide = World::new(1e6, 1e6, &middle, &Physics::default());
+    for _ in 0..5 {
+        wide.step(&[(0.01, 0.01)]);
+    }
+    assert_eq!(wide.free_robots(), 1, "a 1e6 m arena still frees its robot");
+}
+
+/// A robot pushed during a step moves faster than its own speeds say: robot A drives at
+/// 2-4 cm/s into B, at rest 1-5 mm ahead, and C rests 1.1-1.5 mm beyond B. C must be in
+/// rapier before B reaches it: no free robot is ever found touching another, and the worst
+/// overlap is rapier's own (the same run with every robot kept in rapier).
+#[test]
+fn a_robot_pushed_into_a_resting_one_meets_it_in_rapier() {
+    let diameter = 2.0 * BODY_RADIUS;
+    let run = |speed: f64, gap_ab: f64, gap_bc: f64, free_robots: bool| {
+        let centre_a = 1.0;
+        let centre_b = centre_a + diameter + gap_ab;
+        let centre_c = centre_b + diameter + gap_bc;
+        // Facing +x, an origin lies one eccentricity behind its disc centre.
+        let poses: Vec<Pose> = [centre_a, centre_b, centre_c]
+            .iter()
+            .map(|c| Pose {
+                x: c - 0.0092,
+                y: 1.0,
+                theta: 0.0,
+            })
+            .collect();
+        let physics = Physics {
+            free_robots,
+            ..Physics::default()
+        };
+        let mut world = World::new(3.0, 2.0, &poses, &physics);
+        let mut out = Vec::new();
+        let mut worst: f64 = 0.0;
+        for _ in 0..30 {
+            world.step(&[(speed, speed), (0.0, 0.0), (0.0, 0.0)]);
+            world.poses(&mut out);
+            for i in 0..3 {
+                for j in i + 1..3 {
+                    let (a, b) = (disc_centre(out[i]), disc_centre(out[j]));
+                    worst = worst.max(diameter - (a.0 - b.0).hypot(a.1 - b.1));
+                }
+            }
+        }
+        let moved_c = disc_centre(out[2]).0 - centre_c;
+        (world.missed_contacts(), worst, moved_c)
+    };
+    for speed in [0.02, 0.03, 0.04] {
+        for gap_ab in [0.001, 0.002, 0.003, 0.004, 0.005] {
+            for gap_bc in [0.0011, 0.0012, 0.0013, 0.0014, 0.0015] {
+                let case = format!("{speed} m/s, gaps {gap_ab} and {gap_bc} m");
+                let (missed, worst, moved_c) = run(speed, gap_ab, gap_bc, true);
+                let (_, rapier_worst, _) = run(speed, gap_ab, gap_bc, false);
+                assert!(moved_c > 0.002, "{case}: C was pushed {moved_c} m");
+                assert_eq!(missed, 0, "{case}: a free robot was found touching another");
+                assert!(
+                    worst <= rapier_worst + 1e-4,
+                    "{case}: worst overlap {worst} m against rapier's {rapier_worst} m"
+                );
+            }
+        }
+    }
 }
 
 /// MSD of scenarios/ch3/fig3_8.swarm at 30, 60, 120 and 180 s for a sub-step count, 24

@@ -19,7 +19,8 @@
 //!   touch nothing most of the time. At the start of each control step every robot gets a
 //!   reach: twice the farthest its disc can move in the step at its current and commanded
 //!   speeds, plus 0.5 mm. A robot whose disc no other robot's can reach (centres at least
-//!   2 R + both reaches apart) and that is at least [`ENGAGE_MARGIN`] from every wall is
+//!   2 R + its reach + the widest reach apart: a robot at rest can be pushed by the fastest)
+//!   and that is at least [`ENGAGE_MARGIN`] from every wall is
 //!   *free*: its rapier body is disabled and it moves here exactly as rapier moves a body
 //!   without contacts (the same capped drive impulses, then the pose update of rapier's
 //!   solver iterations; `a_free_robot_moves_as_rapier_moves_it` checks the poses agree to
@@ -151,8 +152,9 @@ pub struct World {
     substeps: u32,
     /// `Some` while robot i is free (its rapier body disabled), with its motion.
     free: Vec<Option<FreeBody>>,
-    /// Cells where a disc centre is within [`ENGAGE_MARGIN`] of a wall's contact.
-    near_wall: Raster,
+    /// Cells where a disc centre is within [`ENGAGE_MARGIN`] of a wall's contact; `None`
+    /// for an arena too large to raster (then no robot is free).
+    near_wall: Option<Raster>,
     robot_collisions: bool,
     free_robots: bool,
     /// Whether a control step was taken (see [`World::choose_free`]).
@@ -391,21 +393,33 @@ impl World {
                 translation.x + ECCENTRICITY * rotation.re,
                 translation.y + ECCENTRICITY * rotation.im,
             ));
-            // The disc centre moves at most |v| + |omega| e, at the step's start and at the
-            // commanded speeds, towards which the drive moves the body through the step.
-            let now = linvel.length() + angvel.abs() * ECCENTRICITY;
-            let commanded =
-                ((left + right) / 2.0).abs() + ((right - left) / AXLE).abs() * ECCENTRICITY;
-            self.reach
-                .push(ENGAGE_SAFETY * now.max(commanded) * CONTROL_STEP + ENGAGE_SLACK);
+            // The disc centre moves at most |v| + |omega| e; through the step the drive moves
+            // each speed from its value at the start towards the commanded one.
+            let linear = linvel.length().max(((left + right) / 2.0).abs());
+            let angular = angvel.abs().max(((right - left) / AXLE).abs());
+            let reach = ENGAGE_SAFETY * (linear + angular * ECCENTRICITY) * CONTROL_STEP;
+            // `max` drops a NaN: a speed that is not finite keeps every robot in rapier.
+            let finite = [linvel.x, linvel.y, angvel, left, right]
+                .iter()
+                .all(|v| v.is_finite());
+            self.reach.push(if finite {
+                reach + ENGAGE_SLACK
+            } else {
+                f64::NAN
+            });
         }
         // A disc that may move farther than the margin (or a NaN speed) keeps every robot
         // in rapier this step: the wall raster and the pair query assume the margin.
-        let all = !self.free_robots || self.reach.iter().any(|r| r.is_nan() || *r > ENGAGE_MARGIN);
+        let all = !self.free_robots
+            || self.near_wall.is_none()
+            || self.reach.iter().any(|r| r.is_nan() || *r > ENGAGE_MARGIN);
         self.engaged.clear();
         for &(x, y) in &self.centres {
-            let (i, j) = self.near_wall.cell_of(x, y);
-            self.engaged.push(all || self.near_wall.is_wall(i, j));
+            let near_wall = self.near_wall.as_ref().is_none_or(|raster| {
+                let (i, j) = raster.cell_of(x, y);
+                raster.is_wall(i, j)
+            });
+            self.engaged.push(all || near_wall);
         }
         if self.robot_collisions && !all {
             self.engage_near_robots();
@@ -419,10 +433,13 @@ impl World {
         }
     }
 
-    /// Mark the robots whose disc another robot's may reach in this step (discs i and j
-    /// closer than 2 R + reach_i + reach_j, every reach within [`ENGAGE_MARGIN`]), and count
-    /// free robots found already touching.
+    /// Mark the robots whose disc another robot's may reach in this step, and count free
+    /// robots found already touching. Robot j may be pushed by a faster one during the step,
+    /// so it may move as far as the widest reach, not only its own: discs i and j are near
+    /// when closer than 2 R + reach_i + the widest reach (every reach is within
+    /// [`ENGAGE_MARGIN`]).
     fn engage_near_robots(&mut self) {
+        let widest = self.reach.iter().fold(0.0f64, |m, r| m.max(*r));
         let query = 2.0 * BODY_RADIUS + 2.0 * ENGAGE_MARGIN;
         let grid = Grid::new(&self.centres, query);
         for i in 0..self.centres.len() {
@@ -430,9 +447,8 @@ impl World {
                 continue;
             }
             let (mut near, mut touching) = (false, false);
-            let reach = &self.reach;
-            grid.for_each_within(&self.centres, i, query, |j, d2| {
-                let limit = 2.0 * BODY_RADIUS + reach[i] + reach[j];
+            let limit = 2.0 * BODY_RADIUS + self.reach[i] + widest;
+            grid.for_each_within(&self.centres, i, query, |_, d2| {
                 near |= d2 < limit * limit;
                 touching |= d2 < (2.0 * BODY_RADIUS).powi(2);
             });
@@ -504,10 +520,14 @@ impl World {
 /// wall (the arena's, internal `wall`s and wall boxes). A cell is marked when its centre is
 /// within that reach plus half its diagonal, so every point of an unmarked cell is clear.
 /// Cells are 1 cm where the arena is up to 400 m^2, coarser beyond (still clear, more
-/// robots kept in rapier).
-fn near_wall_raster(width: f64, height: f64, walls: &[Wall], boxes: &[WallBox]) -> Raster {
+/// robots kept in rapier); `None` where the area is infinite.
+fn near_wall_raster(width: f64, height: f64, walls: &[Wall], boxes: &[WallBox]) -> Option<Raster> {
     let area = (width * height).max(1e-12);
     let cells_per_metre = NEAR_WALL_CELLS_PER_METRE.min((NEAR_WALL_MAX_CELLS / area).sqrt());
+    // An infinite area gives 0 cells per metre, and a raster that marks nothing.
+    if !(cells_per_metre > 0.0 && cells_per_metre.is_finite()) {
+        return None;
+    }
     let half_diagonal = std::f64::consts::FRAC_1_SQRT_2 / cells_per_metre;
     let all: Vec<WallBox> = arena_boxes(width, height)
         .into_iter()
@@ -515,7 +535,7 @@ fn near_wall_raster(width: f64, height: f64, walls: &[Wall], boxes: &[WallBox]) 
         .chain(boxes.iter().copied())
         .collect();
     let reach = BODY_RADIUS + ENGAGE_MARGIN + half_diagonal;
-    Raster::new(width, height, cells_per_metre, &all, reach)
+    Some(Raster::new(width, height, cells_per_metre, &all, reach))
 }
 
 /// The centre of robot `p`'s disc.
