@@ -414,12 +414,12 @@ impl World {
             || self.near_wall.is_none()
             || self.reach.iter().any(|r| r.is_nan() || *r > ENGAGE_MARGIN);
         self.engaged.clear();
-        for &(x, y) in &self.centres {
-            let near_wall = self.near_wall.as_ref().is_none_or(|raster| {
+        match (&self.near_wall, all) {
+            (Some(raster), false) => self.engaged.extend(self.centres.iter().map(|&(x, y)| {
                 let (i, j) = raster.cell_of(x, y);
                 raster.is_wall(i, j)
-            });
-            self.engaged.push(all || near_wall);
+            })),
+            _ => self.engaged.resize(self.centres.len(), true),
         }
         if self.robot_collisions && !all {
             self.engage_near_robots();
