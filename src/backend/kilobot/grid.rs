@@ -17,6 +17,26 @@ impl Grid {
     /// Bin `points` into cells of side at least `radius` (> 0). Sparse swarms in large
     /// arenas get wider cells so the grid stays near a few cells per point.
     pub fn new(points: &[(f64, f64)], radius: f64) -> Grid {
+        let mut grid = Grid::empty();
+        grid.rebuild(points, radius);
+        grid
+    }
+
+    /// A grid of no points, whose buffers [`Self::rebuild`] fills.
+    pub fn empty() -> Grid {
+        Grid {
+            cell: 1.0,
+            nx: 1,
+            ny: 1,
+            cells: Vec::new(),
+            order: Vec::new(),
+            starts: vec![0, 0],
+        }
+    }
+
+    /// As [`Self::new`], reusing this grid's buffers (a simulation rebuilds its grids every
+    /// control step; allocating them afresh was a tenth of a Kilobot step's instructions).
+    pub fn rebuild(&mut self, points: &[(f64, f64)], radius: f64) {
         assert!(radius > 0.0, "a grid needs a positive cell size");
         let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
         for &(x, y) in points {
@@ -43,28 +63,30 @@ impl Grid {
             let cell_y = (((y - y0) / cell) as i64).clamp(0, ny - 1);
             (cell_y * nx + cell_x) as u32
         };
-        let cells: Vec<u32> = points.iter().map(|p| cell_of(*p)).collect();
-        let mut starts = vec![0u32; (nx * ny) as usize + 1];
-        for &c in &cells {
+        (self.cell, self.nx, self.ny) = (cell, nx, ny);
+        self.cells.clear();
+        self.cells.extend(points.iter().map(|p| cell_of(*p)));
+        let starts = &mut self.starts;
+        starts.clear();
+        starts.resize((nx * ny) as usize + 1, 0);
+        for &c in &self.cells {
             starts[c as usize + 1] += 1;
         }
         for k in 1..starts.len() {
             starts[k] += starts[k - 1];
         }
-        let mut fill = starts.clone();
-        let mut order = vec![0u32; points.len()];
-        for (i, &c) in cells.iter().enumerate() {
-            order[fill[c as usize] as usize] = i as u32;
-            fill[c as usize] += 1;
+        // Each point goes to its cell's next free slot; `starts[c]` serves as that cursor
+        // and ends at cell c + 1's start, so shifting back by one cell restores it.
+        self.order.clear();
+        self.order.resize(points.len(), 0);
+        for (i, &c) in self.cells.iter().enumerate() {
+            self.order[starts[c as usize] as usize] = i as u32;
+            starts[c as usize] += 1;
         }
-        Grid {
-            cell,
-            nx,
-            ny,
-            cells,
-            order,
-            starts,
+        for k in (1..starts.len()).rev() {
+            starts[k] = starts[k - 1];
         }
+        starts[0] = 0;
     }
 
     /// Indices of the points strictly closer than `radius` to point `i` (itself excluded),
@@ -139,6 +161,28 @@ mod tests {
                 })
                 .collect();
             assert_eq!(grid.neighbours(&points, i, r), brute, "point {i}");
+        }
+    }
+
+    /// A grid rebuilt in place over point sets of other sizes and spreads answers as a
+    /// fresh one does.
+    #[test]
+    fn a_rebuilt_grid_answers_as_a_fresh_one() {
+        let mut rng = Stream::new(7, 0, 0);
+        let mut grid = Grid::empty();
+        for (n, side) in [(300, 2.0), (5, 0.3), (0, 1.0), (120, 40.0), (400, 1.0)] {
+            let points: Vec<(f64, f64)> = (0..n)
+                .map(|_| (rng.uniform() * side, rng.uniform() * side - 0.5))
+                .collect();
+            grid.rebuild(&points, 0.1);
+            let fresh = Grid::new(&points, 0.1);
+            assert_eq!(grid.starts, fresh.starts, "{n} points");
+            for i in 0..points.len() {
+                assert_eq!(
+                    grid.neighbours(&points, i, 0.1),
+                    fresh.neighbours(&points, i, 0.1)
+                );
+            }
         }
     }
 

@@ -167,6 +167,39 @@ struct Sim<'a> {
     columns: Vec<(usize, Column)>,
     /// Some rule is taken on another robot's message (else no infrared exchange runs).
     listens: bool,
+    /// The messages each robot received in the current step, and the exchange's buffers,
+    /// kept from step to step.
+    inbox: Inbox,
+    ir_scratch: IrScratch,
+}
+
+/// The messages each robot received in one step: robot i's are
+/// `messages[start[i]..start[i + 1]]`, in sender order.
+#[derive(Default)]
+struct Inbox {
+    messages: Vec<Message>,
+    start: Vec<u32>,
+}
+
+impl Inbox {
+    /// No messages for any of `robots` robots.
+    fn clear(&mut self, robots: usize) {
+        self.messages.clear();
+        self.start.clear();
+        self.start.resize(robots + 1, 0);
+    }
+
+    fn of(&self, i: usize) -> &[Message] {
+        &self.messages[self.start[i] as usize..self.start[i + 1] as usize]
+    }
+}
+
+/// The infrared exchange's inputs and buffers, reused from step to step.
+#[derive(Default)]
+struct IrScratch {
+    origins: Vec<(f64, f64)>,
+    attempting: Vec<bool>,
+    exchange: ir::Exchange,
 }
 
 impl<'a> Sim<'a> {
@@ -256,6 +289,8 @@ impl<'a> Sim<'a> {
             env,
             columns,
             listens: program.is_some_and(|p| p.listens()),
+            inbox: Inbox::default(),
+            ir_scratch: IrScratch::default(),
         })
     }
 
@@ -277,8 +312,10 @@ impl<'a> Sim<'a> {
             self.world.step(&wheels);
             self.world.poses(&mut self.poses);
             self.ark_cycle();
-            let inbox = self.infrared(rng);
+            let mut inbox = std::mem::take(&mut self.inbox);
+            self.infrared(&mut inbox, rng);
             self.control(&inbox, rng);
+            self.inbox = inbox;
             self.deposits_on_rules();
             self.record_samples();
             if self.stopped() {
@@ -305,46 +342,56 @@ impl<'a> Sim<'a> {
         }
     }
 
-    /// Messages that went out this step, per receiver.
-    fn infrared(&mut self, rng: &mut Stream) -> Vec<Vec<Message>> {
+    /// Messages that went out this step, per receiver, into `inbox`.
+    fn infrared(&mut self, inbox: &mut Inbox, rng: &mut Stream) {
+        inbox.clear(self.robots.len());
         if !self.listens {
             // No rule reads another robot's message: the exchange (its losses draw random
             // numbers) would change nothing.
             self.robots.iter_mut().for_each(|r| r.tx = None);
-            return vec![Vec::new(); self.robots.len()];
+            return;
         }
-        let origins: Vec<(f64, f64)> = self.poses.iter().map(|p| (p.x, p.y)).collect();
-        let attempting: Vec<bool> = self.robots.iter().map(|r| r.tx.is_some()).collect();
-        if !attempting.iter().any(|a| *a) {
-            return vec![Vec::new(); self.robots.len()];
+        let scratch = &mut self.ir_scratch;
+        scratch.origins.clear();
+        scratch
+            .origins
+            .extend(self.poses.iter().map(|p| (p.x, p.y)));
+        scratch.attempting.clear();
+        scratch
+            .attempting
+            .extend(self.robots.iter().map(|r| r.tx.is_some()));
+        if !scratch.attempting.iter().any(|a| *a) {
+            return;
         }
-        let ex = ir::exchange(
-            &origins,
-            &attempting,
+        scratch.exchange.run(
+            &scratch.origins,
+            &scratch.attempting,
             self.setup.ir_range,
             self.setup.ir_drop,
             ir::MAX_RX,
             rng,
         );
-        let messages: Vec<Option<Message>> = self.robots.iter().map(|r| r.tx).collect();
-        for (r, sent) in self.robots.iter_mut().zip(&ex.sent) {
-            if *sent {
+        let ex = &scratch.exchange;
+        inbox.messages.clear();
+        inbox.start.clear();
+        inbox.start.push(0);
+        for i in 0..self.robots.len() {
+            let senders = ex.inbox(i);
+            let robots = &self.robots;
+            inbox
+                .messages
+                .extend(senders.iter().filter_map(|&s| robots[s as usize].tx));
+            inbox.start.push(inbox.messages.len() as u32);
+        }
+        for (i, r) in self.robots.iter_mut().enumerate() {
+            if ex.sent(i) {
                 r.tx = None;
             }
         }
-        ex.inbox
-            .iter()
-            .map(|senders| {
-                senders
-                    .iter()
-                    .filter_map(|&s| messages[s as usize])
-                    .collect()
-            })
-            .collect()
     }
 
     /// The ARK and every controller.
-    fn control(&mut self, inbox: &[Vec<Message>], rng: &mut Stream) {
+    fn control(&mut self, inbox: &Inbox, rng: &mut Stream) {
         let setup = self.setup;
         let ctx = Context {
             program: setup.program.as_ref(),
@@ -375,7 +422,7 @@ impl<'a> Sim<'a> {
             let before = robot.state;
             // At most 4 packets per step, the ARK's first.
             let room = ir::MAX_RX - usize::from(message.is_some());
-            robot.step(&ctx, message, inbox[i].iter().take(room).copied(), rng);
+            robot.step(&ctx, message, inbox.of(i).iter().take(room).copied(), rng);
             if robot.state != before {
                 self.counts[before as usize] -= 1;
                 self.counts[robot.state as usize] += 1;

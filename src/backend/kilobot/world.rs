@@ -163,6 +163,7 @@ pub struct World {
     centres: Vec<(f64, f64)>,
     reach: Vec<f64>,
     engaged: Vec<bool>,
+    grid: Grid,
     /// Free robots found touching something at a step's start (a margin too small for what
     /// happened in the step): zero unless the free-robot bound is wrong; see
     /// [`World::missed_contacts`].
@@ -302,6 +303,7 @@ impl World {
             centres: Vec::with_capacity(robots.len()),
             reach: Vec::with_capacity(robots.len()),
             engaged: Vec::with_capacity(robots.len()),
+            grid: Grid::empty(),
             robots,
             substeps,
             near_wall,
@@ -441,7 +443,8 @@ impl World {
     fn engage_near_robots(&mut self) {
         let widest = self.reach.iter().fold(0.0f64, |m, r| m.max(*r));
         let query = 2.0 * BODY_RADIUS + 2.0 * ENGAGE_MARGIN;
-        let grid = Grid::new(&self.centres, query);
+        self.grid.rebuild(&self.centres, query);
+        let grid = &self.grid;
         for i in 0..self.centres.len() {
             if self.engaged[i] && self.free[i].is_none() {
                 continue;
