@@ -1,7 +1,7 @@
 //! A uniform grid over the plane for neighbour queries: points are binned into square cells
 //! at least as wide as the query radius, so all neighbours within the radius lie in the
 //! 3 x 3 block around a point's cell. Flat layout (a counting sort of the points by cell),
-//! rebuilt each step without per-cell allocation.
+//! rebuilt in place each step (its buffers are kept) without per-cell allocation.
 
 pub struct Grid {
     cell: f64,
@@ -34,8 +34,9 @@ impl Grid {
         }
     }
 
-    /// As [`Self::new`], reusing this grid's buffers (a simulation rebuilds its grids every
-    /// control step; allocating them afresh was a tenth of a Kilobot step's instructions).
+    /// As [`Self::new`], reusing this grid's buffers: a simulation rebuilds its grids every
+    /// control step, and allocating them (with the infrared exchange's buffers) afresh each
+    /// time was 6-10 % of a Kilobot step's instructions.
     pub fn rebuild(&mut self, points: &[(f64, f64)], radius: f64) {
         assert!(radius > 0.0, "a grid needs a positive cell size");
         let (mut x0, mut y0, mut x1, mut y1) = (f64::MAX, f64::MAX, f64::MIN, f64::MIN);
