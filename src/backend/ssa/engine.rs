@@ -50,6 +50,15 @@ pub struct Engine<'a> {
     samples: Series<Vec<f64>>,
 }
 
+/// `0 < v < infinity` (false for NaN), in one subtraction and one compare: the positive
+/// finite floats are exactly the bit patterns 1 ..= the largest finite float's. Written
+/// out because the compiler turned `v > 0.0 && v < f64::INFINITY` into a 19-instruction
+/// classification of the bits in the event loop.
+#[inline(always)]
+fn positive_and_finite(v: f64) -> bool {
+    v.to_bits().wrapping_sub(1) < f64::MAX.to_bits()
+}
+
 impl<'a> Engine<'a> {
     /// An engine for `plan` on the network compiled from it. Panics if the network was
     /// compiled for a plan with another species count: the hot loop's unchecked reads
@@ -134,8 +143,7 @@ impl<'a> Engine<'a> {
         loop {
             // Not positive and finite: nothing can fire, or an overflow, or NaN (which a
             // finite sum of checked propensities cannot be; refused rather than drawn from).
-            // (`total < INFINITY` is false for NaN too: one compare instead of `is_finite`.)
-            if !(self.total > 0.0 && self.total < f64::INFINITY) {
+            if !positive_and_finite(self.total) {
                 if self.total.is_nan() || self.total == f64::INFINITY {
                     return Err(self.overflowed());
                 }
@@ -646,6 +654,38 @@ mod tests {
         reaction c: Y -> Z rate 0.5\nreaction d: Z -> X rate 0.2\n\
         reaction g: 0 -> X rate 0.7\n";
     const STOP_AT_20: &str = "experiment {\n stop when t >= 20 s\n}\n";
+
+    /// The event loop's bit test says what `0 < v < infinity` says, for the edge values and
+    /// for random bit patterns (every sign, exponent and NaN payload).
+    #[test]
+    fn the_bit_test_is_positive_and_finite() {
+        let edges = [
+            0.0,
+            -0.0,
+            f64::MIN_POSITIVE,
+            f64::MIN_POSITIVE / 4.0,
+            f64::from_bits(1),
+            f64::MAX,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NAN,
+            -f64::NAN,
+            -1.0,
+            1.0,
+            -f64::from_bits(1),
+        ];
+        use rand::Rng;
+        let mut rng = Stream::new(3, 0, 0);
+        let random = (0..100_000).map(|_| f64::from_bits(rng.next_u64()));
+        for v in edges.into_iter().chain(random) {
+            assert_eq!(
+                super::positive_and_finite(v),
+                v > 0.0 && v < f64::INFINITY,
+                "{v:e} ({:#x})",
+                v.to_bits()
+            );
+        }
+    }
 
     /// The event loop compiled for constant networks and the general one give the same
     /// run, event for event: the constant one only leaves out branches it cannot take.
