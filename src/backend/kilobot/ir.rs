@@ -108,20 +108,6 @@ impl Exchange {
     }
 }
 
-/// One step's exchange in fresh buffers (see [`Exchange::run`]).
-pub fn exchange(
-    origins: &[(f64, f64)],
-    attempting: &[bool],
-    range: f64,
-    drop: f64,
-    max_rx: usize,
-    rng: &mut Stream,
-) -> Exchange {
-    let mut ex = Exchange::default();
-    ex.run(origins, attempting, range, drop, max_rx, rng);
-    ex
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -129,13 +115,20 @@ mod tests {
     /// The range the tests place robots against, m (the `ir_range` default, 10 cm).
     const RANGE: f64 = 0.1;
 
+    /// One step's exchange at [`RANGE`] with at most [`MAX_RX`] packets, in fresh buffers.
+    fn once(origins: &[(f64, f64)], attempting: &[bool], drop: f64, rng: &mut Stream) -> Exchange {
+        let mut ex = Exchange::default();
+        ex.run(origins, attempting, RANGE, drop, MAX_RX, rng);
+        ex
+    }
+
     #[test]
     fn two_robots_in_range_each_get_through_half_the_time() {
         let mut rng = Stream::new(11, 0, 0);
         let origins = [(0.0, 0.0), (0.05, 0.0)];
         let trials = 20_000;
         let sent = (0..trials)
-            .filter(|_| exchange(&origins, &[true, true], RANGE, 0.0, MAX_RX, &mut rng).sent(0))
+            .filter(|_| once(&origins, &[true, true], 0.0, &mut rng).sent(0))
             .count();
         // Binomial(20000, 1/2): sd = 70.7; allow 4 sd.
         assert!((sent as f64 - 10_000.0).abs() < 283.0, "{sent}");
@@ -154,7 +147,7 @@ mod tests {
         let mut attempting = vec![true; origins.len()];
         attempting[0] = false;
         for _ in 0..200 {
-            let x = exchange(&origins, &attempting, RANGE, 0.0, MAX_RX, &mut rng);
+            let x = once(&origins, &attempting, 0.0, &mut rng);
             assert!(x.inbox(0).len() <= MAX_RX);
             assert!(
                 !x.inbox(0).contains(&9),
@@ -176,7 +169,7 @@ mod tests {
                 .collect();
             let attempting: Vec<bool> = (0..n).map(|_| place.uniform() < 0.6).collect();
             reused.run(&origins, &attempting, RANGE, 0.1, MAX_RX, &mut reused_rng);
-            let fresh = exchange(&origins, &attempting, RANGE, 0.1, MAX_RX, &mut fresh_rng);
+            let fresh = once(&origins, &attempting, 0.1, &mut fresh_rng);
             for i in 0..n {
                 assert_eq!(reused.sent(i), fresh.sent(i), "{n} robots, robot {i}");
                 assert_eq!(reused.inbox(i), fresh.inbox(i), "{n} robots, robot {i}");
@@ -192,7 +185,7 @@ mod tests {
         let trials = 20_000;
         let got = (0..trials)
             .filter(|_| {
-                !exchange(&origins, &[true, false], RANGE, 0.25, MAX_RX, &mut rng)
+                !once(&origins, &[true, false], 0.25, &mut rng)
                     .inbox(1)
                     .is_empty()
             })
