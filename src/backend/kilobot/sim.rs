@@ -189,6 +189,13 @@ impl Inbox {
         self.start.resize(robots + 1, 0);
     }
 
+    /// Give robot i, the next after those already given, these messages (after
+    /// [`Self::clear`], which left every robot none).
+    fn push(&mut self, i: usize, messages: impl Iterator<Item = Message>) {
+        self.messages.extend(messages);
+        self.start[i + 1] = self.messages.len() as u32;
+    }
+
     fn of(&self, i: usize) -> &[Message] {
         &self.messages[self.start[i] as usize..self.start[i + 1] as usize]
     }
@@ -371,17 +378,10 @@ impl<'a> Sim<'a> {
             ir::MAX_RX,
             rng,
         );
-        let ex = &scratch.exchange;
-        inbox.messages.clear();
-        inbox.start.clear();
-        inbox.start.push(0);
-        for i in 0..self.robots.len() {
-            let senders = ex.inbox(i);
-            let robots = &self.robots;
-            inbox
-                .messages
-                .extend(senders.iter().filter_map(|&s| robots[s as usize].tx));
-            inbox.start.push(inbox.messages.len() as u32);
+        let (ex, robots) = (&scratch.exchange, &self.robots);
+        for i in 0..robots.len() {
+            let senders = ex.inbox(i).iter();
+            inbox.push(i, senders.filter_map(|&s| robots[s as usize].tx));
         }
         for (i, r) in self.robots.iter_mut().enumerate() {
             if ex.sent(i) {
