@@ -34,6 +34,7 @@ use super::grid::Grid;
 use super::motion::{AXLE, Pose};
 use super::raster::{Raster, WallBox, arena_boxes};
 use crate::ir::catalogue::kilobot::default_of;
+use rapier2d_f64::geometry::BvhOptimizationStrategy;
 use rapier2d_f64::prelude::*;
 
 /// A Kilobot is 33 mm across.
@@ -281,7 +282,16 @@ impl World {
             max_ccd_substeps: 0,
             ..IntegrationParameters::default()
         };
-        let mut broad_phase = DefaultBroadPhase::default();
+        // No incremental optimisation of the broad phase's tree. rapier's optimiser rebuilds
+        // subtrees whenever a sixteenth of the leaves moved, which a wandering swarm does
+        // every sub-step, and here the tree keeps its quality anyway: free robots leave it
+        // and come back by SAH insertion all the time. Off, a Fig 4.8 run costs 4-5 % fewer
+        // instructions and 13 % less time, and the Fig 3.8, 4.8 and 6.7 runs write the same
+        // files byte for byte (the optimiser reshapes the tree, not the leaves' boxes, so
+        // the same pairs are found; BENCHMARKS.md). Before free robots it was the other
+        // way round: the tree decayed over a long run.
+        let mut broad_phase =
+            DefaultBroadPhase::with_optimization_strategy(BvhOptimizationStrategy::None);
         // Fatten each tree leaf by 2.5 mm (rapier's cap for a 33 mm disc) instead of
         // 0.4 mm: a robot then keeps its leaf for about five sub-steps instead of leaving
         // it every sub-step. Only the candidate pairs change; the contacts, which come from
