@@ -289,7 +289,9 @@ impl World {
         // instructions and 13 % less time, and the Fig 3.8, 4.8 and 6.7 runs write the same
         // files byte for byte (the optimiser reshapes the tree, not the leaves' boxes, so
         // the same pairs are found; BENCHMARKS.md). Before free robots it was the other
-        // way round: the tree decayed over a long run.
+        // way round (the tree decayed, +7.8 % over 10 min at 200 robots), so a run in which
+        // no robot is ever free (a swarm packed tight, an arena too large for the wall
+        // raster) may still pay a little for this.
         let mut broad_phase =
             DefaultBroadPhase::with_optimization_strategy(BvhOptimizationStrategy::None);
         // Fatten each tree leaf by 2.5 mm (rapier's cap for a 33 mm disc) instead of
