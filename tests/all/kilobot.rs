@@ -205,6 +205,60 @@ fn a_crowded_box_keeps_bodies_apart_and_inside() {
     );
 }
 
+/// Near a wall, a robot's own reach decides whether it stays in rapier (world.rs): one
+/// driving along a wall 4 mm from it (its reach in a step is about 2.5 mm) is free, one a
+/// little farther out driving into the wall is taken into rapier before it touches, stopped
+/// by the wall, and never found touching it while free.
+#[test]
+fn near_a_wall_a_robot_is_free_until_its_reach_meets_the_wall() {
+    let gap = 0.004;
+    // The disc centre is 9.2 mm ahead of the origin, so heading along x it is level with it.
+    let along = Pose {
+        x: 0.5,
+        y: BODY_RADIUS + gap,
+        theta: 0.0,
+    };
+    let into = Pose {
+        x: 0.3,
+        y: 0.05,
+        theta: -PI / 2.0,
+    };
+    let mut world = World::new(1.0, 1.0, &[along, into], &Physics::default());
+    let forward = actual_speeds(Motors::Forward, WheelBias::default(), Drive::default());
+    let mut out = Vec::new();
+    let (mut free_along, mut engaged_into_near_wall) = (0, 0);
+    for _ in 0..100 {
+        world.step(&[forward, forward]);
+        world.poses(&mut out);
+        let wall_gap = |p: Pose| disc_centre(p).1 - BODY_RADIUS;
+        // Robot 0 stays 4 mm from the wall (it drives straight along it).
+        assert!((wall_gap(out[0]) - gap).abs() < 1e-6, "{:?}", out[0]);
+        free_along += usize::from(world.is_free(0));
+        if !world.is_free(1) && wall_gap(out[1]) < 0.003 {
+            engaged_into_near_wall += 1;
+        }
+        assert!(
+            wall_gap(out[1]) > -0.001,
+            "robot 1 went into the wall: {:?}",
+            out[1]
+        );
+    }
+    assert!(
+        free_along >= 99,
+        "the robot along the wall was free at {free_along} of 100 steps"
+    );
+    assert!(
+        engaged_into_near_wall > 10,
+        "robot 1 was in rapier near the wall at {engaged_into_near_wall} steps"
+    );
+    assert!(world.is_free(0) && !world.is_free(1));
+    assert_eq!(
+        world.missed_contacts(),
+        0,
+        "a free robot was found touching a wall"
+    );
+}
+
 /// A robot that nothing can touch moves outside rapier (world.rs): exactly as rapier moves
 /// it. One robot in an open 4 m arena drives a random pattern of straight runs and turns
 /// for 5 min, once free and once kept in rapier: the tracked poses agree to 1e-9 at every
@@ -261,7 +315,8 @@ fn a_free_robot_moves_as_rapier_moves_it() {
 
 /// Free robots need a disc's reach in a step to fit in the 1 cm margin: two robots far
 /// apart in an open arena are free at 1 cm/s, and both stay in rapier at 10 cm/s (a reach
-/// of 2 cm), as does a robot driving along a wall; a NaN wheel speed keeps them all there.
+/// of 2 cm), as does a robot driving along a wall 2 mm from it (within its 2.5 mm reach at
+/// 1 cm/s); a NaN wheel speed keeps them all there.
 #[test]
 fn fast_robots_and_robots_by_a_wall_stay_in_rapier() {
     let poses = [
@@ -277,7 +332,7 @@ fn fast_robots_and_robots_by_a_wall_stay_in_rapier() {
         },
         Pose {
             x: 1.5,
-            y: 0.02,
+            y: BODY_RADIUS + 0.002,
             theta: 0.0,
         },
     ];

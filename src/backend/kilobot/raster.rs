@@ -26,16 +26,39 @@ impl WallBox {
         }
     }
 
-    /// Point (x, y) in the box's own frame.
-    fn local(&self, (x, y): (f64, f64)) -> (f64, f64) {
-        let (s, c) = self.yaw.sin_cos();
-        let (dx, dy) = (x - self.centre.0, y - self.centre.1);
-        (c * dx + s * dy, -s * dx + c * dy)
+    /// Distance from the point to the box (0 inside).
+    pub fn distance_to(&self, p: (f64, f64)) -> f64 {
+        BoxFrame::of(self).distance_to(p)
+    }
+}
+
+/// A [`WallBox`] with its turn's cosine and sine worked out, for distance queries in a loop.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct BoxFrame {
+    centre: (f64, f64),
+    half: (f64, f64),
+    cos: f64,
+    sin: f64,
+}
+
+impl BoxFrame {
+    pub fn of(b: &WallBox) -> BoxFrame {
+        let (sin, cos) = b.yaw.sin_cos();
+        BoxFrame {
+            centre: b.centre,
+            half: b.half,
+            cos,
+            sin,
+        }
     }
 
     /// Distance from the point to the box (0 inside).
-    pub fn distance_to(&self, p: (f64, f64)) -> f64 {
-        let (lx, ly) = self.local(p);
+    pub fn distance_to(&self, (x, y): (f64, f64)) -> f64 {
+        let (dx, dy) = (x - self.centre.0, y - self.centre.1);
+        let (lx, ly) = (
+            self.cos * dx + self.sin * dy,
+            -self.sin * dx + self.cos * dy,
+        );
         let ex = (lx.abs() - self.half.0).max(0.0);
         let ey = (ly.abs() - self.half.1).max(0.0);
         ex.hypot(ey)
@@ -120,6 +143,7 @@ impl Raster {
     /// Mark the cells whose centres lie within `inflation` of the box (only the cells of
     /// its axis-aligned bounding box are visited).
     fn mark(&mut self, b: &WallBox, inflation: f64) {
+        let frame = BoxFrame::of(b);
         let (s, c) = b.yaw.sin_cos();
         let reach_x = c.abs() * b.half.0 + s.abs() * b.half.1 + inflation;
         let reach_y = s.abs() * b.half.0 + c.abs() * b.half.1 + inflation;
@@ -132,7 +156,7 @@ impl Raster {
         for j in range(b.centre.1, reach_y, self.ny) {
             for i in range(b.centre.0, reach_x, self.nx) {
                 let centre = ((i as f64 + 0.5) * h, (j as f64 + 0.5) * h);
-                if b.distance_to(centre) <= inflation {
+                if frame.distance_to(centre) <= inflation {
                     self.wall[j * self.nx + i] = true;
                 }
             }

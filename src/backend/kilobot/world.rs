@@ -20,19 +20,18 @@
 //!   reach: twice the farthest its disc can move in the step at its current and commanded
 //!   speeds, plus 0.5 mm. A robot whose disc no other robot's can reach (centres at least
 //!   2 R + its reach + the widest reach apart: a robot at rest can be pushed by the fastest)
-//!   and that is at least [`ENGAGE_MARGIN`] from every wall is
-//!   *free*: its rapier body is disabled and it moves here exactly as rapier moves a body
-//!   without contacts (the same capped drive impulses, then the pose update of rapier's
-//!   solver iterations; `a_free_robot_moves_as_rapier_moves_it` checks the poses agree to
-//!   1e-9). Every contact goes through rapier. When a reach exceeds the margin, every robot
-//!   stays in rapier for the step; [`World::missed_contacts`] counts free robots ever found
-//!   touching another (the tests check it stays 0). The first control step is taken in
-//!   rapier, which sets a body's mass at its first step (so the robots stand still in it,
-//!   as they always have).
+//!   and whose reach meets no wall is *free*: its rapier body is disabled and it moves here
+//!   exactly as rapier moves a body without contacts (the same capped drive impulses, then
+//!   the pose update of rapier's solver iterations; `a_free_robot_moves_as_rapier_moves_it`
+//!   checks the poses agree to 1e-9). Every contact goes through rapier. When a reach
+//!   exceeds the margin, every robot stays in rapier for the step; [`World::missed_contacts`]
+//!   counts free robots ever found touching another robot or a wall (the tests check it
+//!   stays 0). The first control step is taken in rapier, which sets a body's mass at its
+//!   first step (so the robots stand still in it, as they always have).
 
 use super::grid::Grid;
 use super::motion::{AXLE, Pose};
-use super::raster::{Raster, WallBox, arena_boxes};
+use super::raster::{BoxFrame, Raster, WallBox, arena_boxes};
 use crate::ir::catalogue::kilobot::default_of;
 use rapier2d_f64::geometry::BvhOptimizationStrategy;
 use rapier2d_f64::prelude::*;
@@ -53,9 +52,10 @@ pub const MAX_FORCE: f64 = 0.001;
 pub const MAX_TORQUE: f64 = 0.001;
 /// Walls are 1 cm boxes: the arena's lie outside it, internal ones centred on their segment.
 pub const WALL_THICKNESS: f64 = 0.01;
-/// A robot stays in rapier while a wall is within this distance of its disc (1 cm, ten times
-/// what a disc driving at 1 cm/s covers in a 0.1 s control step), or while its disc's reach
-/// in the step exceeds it.
+/// The largest reach a free robot may have (1 cm, ten times what a disc driving at 1 cm/s
+/// covers in a 0.1 s control step): a step in which a disc's reach exceeds it keeps every
+/// robot in rapier, and the wall raster marks the band this wide along the walls in which
+/// discs are measured against the walls.
 pub const ENGAGE_MARGIN: f64 = 0.01;
 /// A disc's reach in a control step is this many times the farthest its speeds at the step's
 /// start and its commanded ones take it (contacts can push an engaged robot faster than it
@@ -66,6 +66,9 @@ const ENGAGE_SLACK: f64 = 0.0005;
 /// The finest wall-nearness raster, cells per metre (1 cm cells), and its largest size.
 const NEAR_WALL_CELLS_PER_METRE: f64 = 100.0;
 const NEAR_WALL_MAX_CELLS: f64 = 4_000_000.0;
+/// Up to this many wall boxes (the arena's four included), a disc in a near-wall cell is
+/// measured against each; with more, every disc in such a cell stays in rapier.
+const MAX_MEASURED_WALLS: usize = 32;
 
 /// A straight wall inside the arena (`wall from (x, y) to (x, y)`), its ends in m: a box
 /// [`WALL_THICKNESS`] thick along the segment.
@@ -153,9 +156,9 @@ pub struct World {
     substeps: u32,
     /// `Some` while robot i is free (its rapier body disabled), with its motion.
     free: Vec<Option<FreeBody>>,
-    /// Cells where a disc centre is within [`ENGAGE_MARGIN`] of a wall's contact; `None`
-    /// for an arena too large to raster (then no robot is free).
-    near_wall: Option<Raster>,
+    /// Which discs are near a wall; `None` for an arena too large to raster (then no robot
+    /// is free).
+    near_wall: Option<NearWalls>,
     robot_collisions: bool,
     free_robots: bool,
     /// Whether a control step was taken (see [`World::choose_free`]).
@@ -267,7 +270,7 @@ impl World {
             .iter()
             .map(|p| add_robot(&mut bodies, &mut colliders, *p, physics))
             .collect();
-        let near_wall = near_wall_raster(width, height, walls, boxes);
+        let near_wall = NearWalls::new(width, height, walls, boxes);
         let substeps = physics.substeps.max(1);
         let params = IntegrationParameters {
             dt: CONTROL_STEP / substeps as f64,
@@ -326,8 +329,8 @@ impl World {
         }
     }
 
-    /// Free robots found touching another robot at a step's start since the world was
-    /// built: a robot left out of rapier should never be, so this counts failures of the
+    /// Free robots found touching another robot or a wall at a step's start since the world
+    /// was built: a robot left out of rapier should never be, so this counts failures of the
     /// free-robot bound (the tests check it stays 0).
     pub fn missed_contacts(&self) -> u64 {
         self.missed_contacts
@@ -336,6 +339,11 @@ impl World {
     /// How many robots are free (moved outside rapier) in the current step.
     pub fn free_robots(&self) -> usize {
         self.free.iter().filter(|f| f.is_some()).count()
+    }
+
+    /// Whether robot `i` is free (moved outside rapier) in the current step.
+    pub fn is_free(&self, i: usize) -> bool {
+        self.free[i].is_some()
     }
 
     pub fn len(&self) -> usize {
@@ -429,10 +437,15 @@ impl World {
             || self.reach.iter().any(|r| r.is_nan() || *r > ENGAGE_MARGIN);
         self.engaged.clear();
         match (&self.near_wall, all) {
-            (Some(raster), false) => self.engaged.extend(self.centres.iter().map(|&(x, y)| {
-                let (i, j) = raster.cell_of(x, y);
-                raster.is_wall(i, j)
-            })),
+            (Some(walls), false) => {
+                for (i, (&centre, &reach)) in self.centres.iter().zip(&self.reach).enumerate() {
+                    let (near, touching) = walls.near(centre, reach);
+                    self.engaged.push(near);
+                    if touching && self.free[i].is_some() {
+                        self.missed_contacts += 1;
+                    }
+                }
+            }
             _ => self.engaged.resize(self.centres.len(), true),
         }
         if self.robot_collisions && !all {
@@ -531,12 +544,55 @@ impl World {
     }
 }
 
+/// Which disc centres are near a wall. The raster marks the cells whose centre lies within
+/// the disc's radius plus [`ENGAGE_MARGIN`] (and half a cell's diagonal) of a wall box, so a
+/// disc outside a marked cell cannot reach a wall in a step whose reaches are within the
+/// margin; a disc in a marked cell is measured against every box, so only discs whose own
+/// reach meets a wall stay in rapier for it, the rule robot pairs have (in a Fig 4.8 run the
+/// band holds 7.5 % of the robot-steps, 1.5 % with no wall within reach).
+struct NearWalls {
+    raster: Raster,
+    /// Every wall box, or `None` past [`MAX_MEASURED_WALLS`] (then a marked cell is near).
+    boxes: Option<Vec<BoxFrame>>,
+}
+
+impl NearWalls {
+    fn new(width: f64, height: f64, walls: &[Wall], boxes: &[WallBox]) -> Option<NearWalls> {
+        let all: Vec<WallBox> = arena_boxes(width, height)
+            .into_iter()
+            .chain(walls.iter().map(WallBox::of_wall))
+            .chain(boxes.iter().copied())
+            .collect();
+        let raster = near_wall_raster(width, height, &all)?;
+        let boxes =
+            (all.len() <= MAX_MEASURED_WALLS).then(|| all.iter().map(BoxFrame::of).collect());
+        Some(NearWalls { raster, boxes })
+    }
+
+    /// Whether a disc centred at `centre` whose reach in the step is `reach` (at most
+    /// [`ENGAGE_MARGIN`]) may meet a wall, and whether it overlaps one already.
+    fn near(&self, centre: (f64, f64), reach: f64) -> (bool, bool) {
+        let (i, j) = self.raster.cell_of(centre.0, centre.1);
+        if !self.raster.is_wall(i, j) {
+            return (false, false);
+        }
+        let Some(boxes) = &self.boxes else {
+            return (true, false);
+        };
+        let nearest = boxes
+            .iter()
+            .map(|b| b.distance_to(centre))
+            .fold(f64::INFINITY, f64::min);
+        (nearest < BODY_RADIUS + reach, nearest < BODY_RADIUS)
+    }
+}
+
 /// The raster of the cells where a disc centre lies within [`ENGAGE_MARGIN`] of touching a
 /// wall (the arena's, internal `wall`s and wall boxes). A cell is marked when its centre is
 /// within that reach plus half its diagonal, so every point of an unmarked cell is clear.
 /// Cells are 1 cm where the arena is up to 400 m^2, coarser beyond (still clear, more
 /// robots kept in rapier); `None` where the area is infinite.
-fn near_wall_raster(width: f64, height: f64, walls: &[Wall], boxes: &[WallBox]) -> Option<Raster> {
+fn near_wall_raster(width: f64, height: f64, all: &[WallBox]) -> Option<Raster> {
     let area = (width * height).max(1e-12);
     let cells_per_metre = NEAR_WALL_CELLS_PER_METRE.min((NEAR_WALL_MAX_CELLS / area).sqrt());
     // An infinite area gives 0 cells per metre, and a raster that marks nothing.
@@ -544,13 +600,8 @@ fn near_wall_raster(width: f64, height: f64, walls: &[Wall], boxes: &[WallBox]) 
         return None;
     }
     let half_diagonal = std::f64::consts::FRAC_1_SQRT_2 / cells_per_metre;
-    let all: Vec<WallBox> = arena_boxes(width, height)
-        .into_iter()
-        .chain(walls.iter().map(WallBox::of_wall))
-        .chain(boxes.iter().copied())
-        .collect();
     let reach = BODY_RADIUS + ENGAGE_MARGIN + half_diagonal;
-    Some(Raster::new(width, height, cells_per_metre, &all, reach))
+    Some(Raster::new(width, height, cells_per_metre, all, reach))
 }
 
 /// The centre of robot `p`'s disc.
