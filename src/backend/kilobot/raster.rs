@@ -144,7 +144,7 @@ impl Raster {
     /// its axis-aligned bounding box are visited).
     fn mark(&mut self, b: &WallBox, inflation: f64) {
         let frame = BoxFrame::of(b);
-        let (s, c) = b.yaw.sin_cos();
+        let (s, c) = (frame.sin, frame.cos);
         let reach_x = c.abs() * b.half.0 + s.abs() * b.half.1 + inflation;
         let reach_y = s.abs() * b.half.0 + c.abs() * b.half.1 + inflation;
         let h = 1.0 / self.cells_per_metre;
