@@ -41,6 +41,37 @@ pub struct Ark {
     last_discovery: Vec<f64>,
     last_gps: Vec<f64>,
     in_sites: Vec<usize>,
+    /// The sites robots can encounter this step (see [`Ark::see_sites`]): a compact copy,
+    /// because every robot is tested against every site every step.
+    visible: Vec<VisibleSite>,
+}
+
+/// A site that has appeared, as the encounter test reads it.
+#[derive(Clone, Copy, Debug)]
+struct VisibleSite {
+    index: usize,
+    x: f64,
+    y: f64,
+    shape: SiteShape,
+}
+
+#[derive(Clone, Copy, Debug)]
+enum SiteShape {
+    /// The squared radius.
+    Disc(f64),
+    /// Half width and half height.
+    Rectangle(f64, f64),
+}
+
+impl VisibleSite {
+    /// Strictly inside, as `SiteSpec::contains(dx, dy, true)`.
+    fn contains(&self, x: f64, y: f64) -> bool {
+        let (dx, dy) = (x - self.x, y - self.y);
+        match self.shape {
+            SiteShape::Disc(r2) => dx * dx + dy * dy < r2,
+            SiteShape::Rectangle(hw, hh) => dx.abs() < hw && dy.abs() < hh,
+        }
+    }
 }
 
 impl Ark {
@@ -52,6 +83,7 @@ impl Ark {
             last_discovery: vec![f64::NEG_INFINITY; robots],
             last_gps: vec![f64::NEG_INFINITY; robots],
             in_sites: Vec::new(),
+            visible: Vec::new(),
         }
     }
 
@@ -64,24 +96,37 @@ impl Ark {
         (v / self.cell).ceil() as i32 - 1
     }
 
-    /// The message (if any) the ARK sends robot `i` at time `t`.
+    /// Take the sites as they are at this step (before the step's [`Ark::message`] calls):
+    /// those that have appeared give encounters.
+    pub fn see_sites(&mut self, sites: &Sites) {
+        self.visible.clear();
+        for (index, s) in sites.specs.iter().enumerate() {
+            if !sites.visible(index) {
+                continue;
+            }
+            let shape = match s.half {
+                Some((hw, hh)) => SiteShape::Rectangle(hw, hh),
+                None => SiteShape::Disc(s.radius * s.radius),
+            };
+            let (x, y) = (s.x, s.y);
+            self.visible.push(VisibleSite { index, x, y, shape });
+        }
+    }
+
+    /// The message (if any) the ARK sends robot `i` at time `t`, with the sites of the
+    /// last [`Ark::see_sites`].
     pub fn message(
         &mut self,
         i: usize,
         pose: Pose,
         led_red: bool,
         t: f64,
-        sites: &Sites,
         rng: &mut Stream,
     ) -> Option<ArkMessage> {
         self.in_sites.clear();
-        for (k, s) in sites.specs.iter().enumerate() {
-            if !sites.visible(k) {
-                continue;
-            }
-            let (dx, dy) = (pose.x - s.x, pose.y - s.y);
-            if s.contains(dx, dy, true) {
-                self.in_sites.push(k);
+        for s in &self.visible {
+            if s.contains(pose.x, pose.y) {
+                self.in_sites.push(s.index);
             }
         }
         if !self.in_sites.is_empty() {

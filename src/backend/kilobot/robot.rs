@@ -100,6 +100,9 @@ pub struct Context<'a> {
     /// This step runs a ch. 6 ARK cycle: every robot gets the ARK's message (its
     /// ARK-cycle inputs are fresh), which `on ark message` rules hear.
     pub ark_cycle: bool,
+    /// The program has `when` or `on ark message` rules (see [`Robot::step`]): read once
+    /// per control step instead of scanning the rules for every robot.
+    pub step_rules: bool,
 }
 
 impl Robot {
@@ -180,7 +183,7 @@ impl Robot {
         let gps = self.receive(ctx, ark, inbox, rng);
         if let Some(p) = ctx.program {
             self.refresh_clocks(ctx);
-            if p.rules.iter().any(|r| r.trigger.is_step()) {
+            if ctx.step_rules {
                 self.step_rules(p, ctx, rng);
             }
             if ctx.ticks > self.last_update + p.update_ticks {

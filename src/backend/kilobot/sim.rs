@@ -404,14 +404,18 @@ impl<'a> Sim<'a> {
             quantum: setup.probability_quantum,
             sensors: &setup.sensors,
             ark_cycle: self.env.is_some() && self.step.is_multiple_of(setup.env.ark_steps),
+            step_rules: setup
+                .program
+                .as_ref()
+                .is_some_and(|p| p.rules.iter().any(|r| r.trigger.is_step())),
         };
+        self.ark.see_sites(&self.sites);
         for (i, robot) in self.robots.iter_mut().enumerate() {
             let message = self.ark.message(
                 i,
                 self.poses[i],
                 robot.led == crate::ir::program::RED,
                 self.t,
-                &self.sites,
                 rng,
             );
             if !setup.sensors.is_empty() {
