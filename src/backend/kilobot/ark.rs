@@ -16,7 +16,6 @@
 //!   overhead controller sends one packet per t_msg (0.05 s: 60 ARK messages/s shared by
 //!   the swarm). With t_msg = 0 the 1 s floor remains, as in the thesis's loop function.
 
-use super::motion::Pose;
 use crate::agents::sites::Sites;
 use crate::rng::Stream;
 
@@ -115,17 +114,19 @@ impl Ark {
 
     /// The message (if any) the ARK sends robot `i` at time `t`, with the sites of the
     /// last [`Ark::see_sites`].
+    /// `theta` gives the robot's heading, read only for a GPS message.
     pub fn message(
         &mut self,
         i: usize,
-        pose: Pose,
+        (x, y): (f64, f64),
+        theta: impl FnOnce() -> f64,
         led_red: bool,
         t: f64,
         rng: &mut Stream,
     ) -> Option<ArkMessage> {
         self.in_sites.clear();
         for s in &self.visible {
-            if s.contains(pose.x, pose.y) {
+            if s.contains(x, y) {
                 self.in_sites.push(s.index);
             }
         }
@@ -142,10 +143,10 @@ impl Ark {
         }
         if led_red && t - self.last_gps[i] > self.min_gap {
             self.last_gps[i] = t;
-            let degrees = pose.theta.to_degrees().rem_euclid(360.0);
+            let degrees = theta().to_degrees().rem_euclid(360.0);
             return Some(ArkMessage::Gps {
-                column: self.cell_of(pose.x),
-                row: self.cell_of(pose.y),
+                column: self.cell_of(x),
+                row: self.cell_of(y),
                 heading: ((degrees / HEADING_STEP_DEGREES) as i32).min(HEADING_CODES - 1),
             });
         }

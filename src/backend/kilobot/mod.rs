@@ -6,7 +6,8 @@
 //!   settings become a [`setup::Setup`];
 //! - [`setup`]: what one condition runs, incl. the robot program compiled from the
 //!   scenario's behaviour;
-//! - [`world`]: rigid discs, walls and the ARGoS-style capped velocity drive;
+//! - [`world`]: rigid discs, walls and the ARGoS-style capped velocity drive; [`poses`]:
+//!   the tracked poses it hands on after each step;
 //! - [`motion`]: the thesis's motor-to-wheel mapping and the wheel-bias noise of eq 3.1;
 //! - [`ir`]: one step of infrared messaging over a uniform [`grid`];
 //! - [`ark`]: encounters, discovery and GPS messages, and the message-rate limit;
@@ -31,6 +32,7 @@ pub mod lower_env;
 pub mod lower_motion;
 pub mod motion;
 pub mod placement;
+pub mod poses;
 pub mod raster;
 pub mod robot;
 pub mod sense;

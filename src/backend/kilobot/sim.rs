@@ -18,6 +18,7 @@ use super::env::{Column, DepositWhen, Env};
 use super::ir;
 use super::motion::{Motors, Pose, WheelBias, actual_speeds};
 use super::placement::concentric_polygons;
+use super::poses::Poses;
 use super::robot::{Context, Message, Robot};
 use super::sensors;
 use super::setup::{Placement, Setup, SiteSpec};
@@ -154,7 +155,7 @@ struct Sim<'a> {
     ark: Ark,
     robots: Vec<Robot>,
     start: Vec<Pose>,
-    poses: Vec<Pose>,
+    poses: Poses,
     counts: Vec<i64>,
     step: u64,
     t: f64,
@@ -282,8 +283,8 @@ impl<'a> Sim<'a> {
                 setup.gps_cells,
             ),
             robots,
-            start: poses.clone(),
-            poses,
+            poses: Poses::from_poses(&poses),
+            start: poses,
             counts,
             step: 0,
             t: 0.0,
@@ -317,7 +318,7 @@ impl<'a> Sim<'a> {
             self.sites.advance(self.t);
             self.drive(&mut wheels, rng);
             self.world.step(&wheels);
-            self.world.poses(&mut self.poses);
+            self.world.tracked_into(&mut self.poses);
             self.ark_cycle();
             let mut inbox = std::mem::take(&mut self.inbox);
             self.infrared(&mut inbox, rng);
@@ -360,9 +361,7 @@ impl<'a> Sim<'a> {
         }
         let scratch = &mut self.ir_scratch;
         scratch.origins.clear();
-        scratch
-            .origins
-            .extend(self.poses.iter().map(|p| (p.x, p.y)));
+        scratch.origins.extend(self.poses.positions());
         scratch.attempting.clear();
         scratch
             .attempting
@@ -411,16 +410,18 @@ impl<'a> Sim<'a> {
         };
         self.ark.see_sites(&self.sites);
         for (i, robot) in self.robots.iter_mut().enumerate() {
+            let poses = &self.poses;
             let message = self.ark.message(
                 i,
-                self.poses[i],
+                poses.position(i),
+                || poses.theta(i),
                 robot.led == crate::ir::program::RED,
                 self.t,
                 rng,
             );
             if !setup.sensors.is_empty() {
                 let ark = self.env.as_ref().map_or(&[][..], |e| e.ark_inputs(i));
-                let seen = (self.poses[i], ark);
+                let seen = (self.poses.pose(i), ark);
                 sensors::world_inputs(&setup.sensors, seen, &self.sites, &mut robot.inputs);
             }
             let before = robot.state;
@@ -447,7 +448,7 @@ impl<'a> Sim<'a> {
         }
         env.refresh_sites(&self.sites);
         for (i, robot) in self.robots.iter_mut().enumerate() {
-            let pose = self.poses[i];
+            let pose = self.poses.pose(i);
             env.items(i, pose);
             env.sense(i, pose, robot.led);
             let seen = (pose, env.ark_inputs(i));
@@ -469,12 +470,12 @@ impl<'a> Sim<'a> {
         let Some(env) = self.env.as_mut() else {
             return;
         };
-        for (robot, pose) in self.robots.iter().zip(&self.poses) {
+        for (robot, (x, y)) in self.robots.iter().zip(self.poses.positions()) {
             for d in &self.setup.env.deposits {
                 if let DepositWhen::On(rules) = &d.when {
                     let times = robot.took.iter().filter(|r| rules.contains(r)).count();
                     for _ in 0..times {
-                        env.deposit(d.field, (pose.x, pose.y), d.amount);
+                        env.deposit(d.field, (x, y), d.amount);
                     }
                 }
             }
@@ -501,11 +502,11 @@ impl<'a> Sim<'a> {
             return 0.0;
         };
         let mut n = 0;
-        for (robot, pose) in self.robots.iter().zip(&self.poses) {
+        for (robot, pose) in self.robots.iter().zip(self.poses.iter()) {
             let mut context = [0.0; CONTEXT];
             let len = decide::fill(&mut context, &robot.memory, &robot.inputs);
             let counts = cond.eval_f(&context[..len], self.t) != 0.0;
-            if env.path_of(*rule, *pose, counts) == Some(k) {
+            if env.path_of(*rule, pose, counts) == Some(k) {
                 n += 1;
             }
         }
@@ -555,9 +556,9 @@ impl<'a> Sim<'a> {
     fn msd(&self) -> f64 {
         let n = self.poses.len().max(1) as f64;
         self.poses
-            .iter()
+            .positions()
             .zip(&self.start)
-            .map(|(p, s)| (p.x - s.x).powi(2) + (p.y - s.y).powi(2))
+            .map(|((x, y), s)| (x - s.x).powi(2) + (y - s.y).powi(2))
             .sum::<f64>()
             / n
     }
@@ -582,7 +583,7 @@ impl<'a> Sim<'a> {
 }
 
 /// The swarm as the tracks record it.
-fn tracked(poses: &[Pose], robots: &[Robot]) -> Vec<TrackedRobot> {
+fn tracked(poses: &Poses, robots: &[Robot]) -> Vec<TrackedRobot> {
     poses
         .iter()
         .zip(robots)

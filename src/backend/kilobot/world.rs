@@ -31,6 +31,7 @@
 
 use super::grid::Grid;
 use super::motion::{AXLE, Pose};
+use super::poses::Poses;
 use super::raster::{BoxFrame, Raster, WallBox, arena_boxes};
 use crate::ir::catalogue::kilobot::default_of;
 use rapier2d_f64::geometry::BvhOptimizationStrategy;
@@ -541,6 +542,16 @@ impl World {
     pub fn poses(&self, out: &mut Vec<Pose>) {
         out.clear();
         out.extend((0..self.robots.len()).map(|i| self.pose(i)));
+    }
+
+    /// Every robot's tracked pose into `out`, the heading left as a rotation until asked
+    /// for (see [`Poses`]): the same angles as [`World::poses`].
+    pub fn tracked_into(&self, out: &mut Poses) {
+        out.clear();
+        for i in 0..self.robots.len() {
+            let (p, rotation, _, _) = self.state(i);
+            out.push(p.x, p.y, (rotation.re, rotation.im));
+        }
     }
 }
 
