@@ -168,6 +168,8 @@ pub struct World {
     centres: Vec<(f64, f64)>,
     reach: Vec<f64>,
     engaged: Vec<bool>,
+    /// The robots in rapier this step, in robot order.
+    in_rapier: Vec<u32>,
     grid: Grid,
     /// Free robots found touching something at a step's start (a margin too small for what
     /// happened in the step): zero unless the free-robot bound is wrong; see
@@ -319,6 +321,7 @@ impl World {
             centres: Vec::with_capacity(robots.len()),
             reach: Vec::with_capacity(robots.len()),
             engaged: Vec::with_capacity(robots.len()),
+            in_rapier: Vec::with_capacity(robots.len()),
             grid: Grid::empty(),
             robots,
             substeps,
@@ -362,13 +365,19 @@ impl World {
         let h = self.params.dt;
         let (max_impulse, max_angular) = (MAX_FORCE * h, MAX_TORQUE * h);
         let iterations = self.params.num_solver_iterations;
+        // A free robot meets nothing in the step (that is what makes it free), so its
+        // sub-steps are taken at once, apart from rapier's.
+        self.in_rapier.clear();
+        for (i, (&w, free)) in wheels.iter().zip(&mut self.free).enumerate() {
+            match free {
+                Some(free) => (0..self.substeps).for_each(|_| free.substep(w, h, iterations)),
+                None => self.in_rapier.push(i as u32),
+            }
+        }
         for _ in 0..self.substeps {
-            for ((handle, &w), free) in self.robots.iter().zip(wheels).zip(&mut self.free) {
-                if let Some(free) = free {
-                    free.substep(w, h, iterations);
-                    continue;
-                }
-                let body = &mut self.bodies[*handle];
+            for &i in &self.in_rapier {
+                let (handle, w) = (self.robots[i as usize], wheels[i as usize]);
+                let body = &mut self.bodies[handle];
                 let (impulse, torque) = drive_impulses(
                     body.rotation(),
                     body.linvel(),
