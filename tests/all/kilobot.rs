@@ -6,6 +6,7 @@ use crate::common;
 use std::f64::consts::{PI, TAU};
 
 use swarmlang::backend::kilobot::motion::{Drive, Motors, Pose, WheelBias, actual_speeds};
+use swarmlang::backend::kilobot::poses::Poses;
 use swarmlang::backend::kilobot::setup::RuleTrigger;
 use swarmlang::backend::kilobot::world::{BODY_RADIUS, Physics, World, disc_centre};
 use swarmlang::experiment;
@@ -264,6 +265,69 @@ fn near_a_wall_a_robot_is_free_until_its_reach_meets_the_wall() {
 /// for 5 min, once free and once kept in rapier: the tracked poses agree to 1e-9 at every
 /// step (rounding only), and the robot was free at almost every step (not in rapier by
 /// default).
+/// The tracked poses the simulation reads (headings kept as rotations, the angle computed
+/// when read) are the world's poses bit for bit, free robots and robots in contact alike.
+#[test]
+fn tracked_poses_are_the_worlds_poses_bit_for_bit() {
+    // Three robots: two driven into each other (in rapier), one alone (free).
+    let start = [
+        Pose {
+            x: 0.5,
+            y: 0.5,
+            theta: 0.0,
+        },
+        Pose {
+            x: 0.56,
+            y: 0.5,
+            theta: PI,
+        },
+        Pose {
+            x: 1.5,
+            y: 1.5,
+            theta: 1.0,
+        },
+    ];
+    let mut world = World::new(2.0, 2.0, &start, &Physics::default());
+    let bias = WheelBias {
+        left: 0.0003,
+        right: -0.0001,
+    };
+    let (mut exact, mut tracked) = (Vec::new(), Poses::default());
+    let (mut turned, mut alone_free, mut pair_in_rapier) = (0, 0, 0);
+    for step in 0..600 {
+        let motors = if step % 100 < 70 {
+            Motors::Forward
+        } else {
+            Motors::TurnLeft
+        };
+        world.step(&[actual_speeds(motors, bias, Drive::default()); 3]);
+        world.poses(&mut exact);
+        world.tracked_into(&mut tracked);
+        assert_eq!(tracked.len(), exact.len());
+        for (i, p) in exact.iter().enumerate() {
+            assert_eq!(tracked.position(i), (p.x, p.y), "step {step}, robot {i}");
+            assert_eq!(
+                tracked.theta(i).to_bits(),
+                p.theta.to_bits(),
+                "step {step}, robot {i}"
+            );
+            assert_eq!(tracked.pose(i), *p);
+        }
+        turned += usize::from(exact[2].theta != start[2].theta);
+        alone_free += usize::from(world.is_free(2));
+        pair_in_rapier += usize::from(!world.is_free(0));
+    }
+    assert!(
+        alone_free > 500,
+        "the lone robot free at {alone_free} of 600 steps"
+    );
+    assert!(
+        pair_in_rapier > 50,
+        "the pair in rapier at {pair_in_rapier} steps"
+    );
+    assert!(turned > 500, "the headings changed ({turned} steps)");
+}
+
 #[test]
 fn a_free_robot_moves_as_rapier_moves_it() {
     let start = [Pose {
