@@ -100,8 +100,8 @@ pub struct Context<'a> {
     /// This step runs a ch. 6 ARK cycle: every robot gets the ARK's message (its
     /// ARK-cycle inputs are fresh), which `on ark message` rules hear.
     pub ark_cycle: bool,
-    /// The program has `when` or `on ark message` rules (see [`Robot::step`]): read once
-    /// per control step instead of scanning the rules for every robot.
+    /// The program has `when` or `on ark message` rules (see [`Robot::step`]): found once
+    /// per run instead of by scanning the rules in every robot's step.
     pub step_rules: bool,
 }
 

@@ -168,6 +168,8 @@ struct Sim<'a> {
     columns: Vec<(usize, Column)>,
     /// Some rule is taken on another robot's message (else no infrared exchange runs).
     listens: bool,
+    /// The program has `when` or `on ark message` rules (see [`Context::step_rules`]).
+    step_rules: bool,
     /// The messages each robot received in the current step, and the exchange's buffers,
     /// kept from step to step.
     inbox: Inbox,
@@ -297,6 +299,7 @@ impl<'a> Sim<'a> {
             env,
             columns,
             listens: program.is_some_and(|p| p.listens()),
+            step_rules: program.is_some_and(|p| p.rules.iter().any(|r| r.trigger.is_step())),
             inbox: Inbox::default(),
             ir_scratch: IrScratch::default(),
         })
@@ -403,10 +406,7 @@ impl<'a> Sim<'a> {
             quantum: setup.probability_quantum,
             sensors: &setup.sensors,
             ark_cycle: self.env.is_some() && self.step.is_multiple_of(setup.env.ark_steps),
-            step_rules: setup
-                .program
-                .as_ref()
-                .is_some_and(|p| p.rules.iter().any(|r| r.trigger.is_step())),
+            step_rules: self.step_rules,
         };
         self.ark.see_sites(&self.sites);
         for (i, robot) in self.robots.iter_mut().enumerate() {
