@@ -647,13 +647,16 @@ fn fig4_2_reduced_direct_comparison_suffers_from_noise() {
 }
 
 /// Fig 4.2's two strategies at reduced size (50 robots in 1 m x 1 m, n = 3, kappa = 0.9,
-/// sigma^2 = 2, 40 min limit, 30 runs each): under noise the step r_step(t) (tau0 = 10
+/// sigma^2 = 2, 40 min limit, 60 runs each): under noise the step r_step(t) (tau0 = 10
 /// min) is more accurate than direct comparison (one-sided: Fisher's exact test, p < 0.01,
-/// in the step's favour). Here 28 of 30 against 10 of 30. (At this size, unlike the
-/// thesis's 200 robots, the step too loses accuracy at sigma^2 = 4: 55 % against 45 %.)
+/// in the step's favour). Here 49 of 60 against 27 of 60 (p = 5e-5). The step is correct
+/// in about 80 % of runs at this size (95, 93 and 99 of 120 at 1, 4 and 2 solver
+/// iterations, another seed) and direct comparison in about 40 %: 60 runs each make a p
+/// above 0.01 unlikely, 30 did not (22 of 30 against 13 gave p = 0.035). (At this size, unlike the thesis's 200 robots, the step too loses accuracy
+/// at sigma^2 = 4: 55 % against 45 %.)
 #[test]
 fn fig4_2_reduced_step_beats_direct_comparison_under_noise() {
-    let runs = 30;
+    let runs = 60;
     let step = SmallCdci {
         schedule: 2,
         n: 3,

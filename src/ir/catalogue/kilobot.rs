@@ -192,7 +192,7 @@ pub const SETTINGS: &[Setting] = &[
     Setting {
         name: "solver_iterations",
         dim: Dim::NONE,
-        default: 4.0,
+        default: 1.0,
         min: 1.0,
         max: 64.0,
         integer: true,
