@@ -603,7 +603,7 @@ fn robot_rules_are_the_ssa_reactions() {
 
 /// Fig 4.8 at reduced size (50 robots in 1 m x 1 m, options of radius 12.5 cm on a 25 cm
 /// polygon, tau0 = 10 min, 40 min limit, 30 runs per strategy): the step strategy is more
-/// accurate than constant r = 100 (two-proportion z > 2; about 95 % against 50 % here),
+/// accurate than constant r = 100 (two-proportion z > 2; 26 against 15 of 30 here),
 /// decides correctly in at least 80 % of runs, and never before tau0.
 #[test]
 fn fig4_8_reduced_step_beats_constant_high_interaction() {
@@ -677,8 +677,8 @@ fn fig4_2_reduced_step_beats_direct_comparison_under_noise() {
 /// min limit, 30 runs each): a step at tau0 = 0, before the options are discovered,
 /// decides faster but less accurately than one at tau0 = 10 min, after the exploration
 /// (Fisher's exact test of the correct shares and Welch's test of the decision times, both
-/// p < 0.01 in the claimed direction). Here 13 of 30 correct, deciding after 4.5 min on
-/// average, against 28 of 30 after 14 min.
+/// p < 0.01 in the claimed direction). Here 11 of 30 correct, deciding after 6.1 min on
+/// average, against 26 of 30 after 14.8 min.
 #[test]
 fn fig4_9_reduced_an_early_step_decides_faster_but_less_accurately() {
     let runs = 30;
