@@ -652,8 +652,9 @@ fn fig4_2_reduced_direct_comparison_suffers_from_noise() {
 /// in the step's favour). Here 49 of 60 against 27 of 60 (p = 5e-5). The step is correct
 /// in about 80 % of runs at this size (95, 93 and 99 of 120 at 1, 4 and 2 solver
 /// iterations, another seed) and direct comparison in about 40 %: 60 runs each make a p
-/// above 0.01 unlikely, 30 did not (22 of 30 against 13 gave p = 0.035). (At this size, unlike the thesis's 200 robots, the step too loses accuracy
-/// at sigma^2 = 4: 55 % against 45 %.)
+/// above 0.01 unlikely, 30 did not (22 of 30 against 13 gave p = 0.035). (At this size,
+/// unlike the thesis's 200 robots, the step too loses accuracy at sigma^2 = 4: 55 % against
+/// 45 %, measured at 4 solver iterations.)
 #[test]
 fn fig4_2_reduced_step_beats_direct_comparison_under_noise() {
     let runs = 60;
