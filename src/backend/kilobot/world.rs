@@ -15,6 +15,9 @@
 //!   0.1 s to reach 1 cm/s from rest (the ARGoS "full speed one step later"), a turn rate
 //!   is reached within a sub-step, and a pushed robot resists with at most 0.001 N.
 //! - **Walls.** The arena [0, W] x [0, H] is closed by four 1 cm boxes outside it.
+//! - **Steps.** `substeps` rapier steps per 0.1 s control step, each of `solver_iterations`
+//!   solver iterations: 2 and 1 by default, the cheapest setting whose Fig 3.8 MSD, disc
+//!   overlaps and Fig 4.8 decisions match finer ones within noise (BENCHMARKS.md).
 //! - **Free robots.** rapier's step costs by the body, and most robots of a thesis swarm
 //!   touch nothing most of the time. At the start of each control step every robot gets a
 //!   reach: twice the farthest its disc can move in the step at its current and commanded
