@@ -515,12 +515,14 @@ fn a_robot_pushed_into_a_resting_one_meets_it_in_rapier() {
 /// MSD of scenarios/ch3/fig3_8.swarm at 30, 60, 120 and 180 s for a sub-step count, 24
 /// replicates. The sub-step count is a literal in the file, so every count runs the same
 /// random streams (paired runs): differences come from the physics alone.
-fn fig3_8_msd(substeps: u32) -> Vec<Vec<f64>> {
+fn fig3_8_msd(substeps: u32, solver_iterations: u32) -> Vec<Vec<f64>> {
     let text = std::fs::read_to_string(common::root().join("scenarios/ch3/fig3_8.swarm")).unwrap();
     let text = text
         .replace(
             "kilobot { friction = mu }",
-            &format!("kilobot {{ friction = mu, substeps = {substeps} }}"),
+            &format!(
+                "kilobot {{ friction = mu, substeps = {substeps}, solver_iterations = {solver_iterations} }}"
+            ),
         )
         .replace("replicates 20", "replicates 24")
         .replace("sample every 1 s", "sample every 30 s");
@@ -539,14 +541,16 @@ fn fig3_8_msd(substeps: u32) -> Vec<Vec<f64>> {
         .collect()
 }
 
-/// The default sub-stepping (2 per 0.1 s step) was chosen by this comparison: its Fig 3.8
-/// MSD stays within 8 % of 10 sub-steps (ARGoS's 0.01 s) at every time, where 1 sub-step
-/// falls 10 % short in the first minute (BENCHMARKS.md).
+/// The default physics (2 sub-steps of 1 solver iteration per 0.1 s step) was chosen by
+/// this comparison: its Fig 3.8 MSD stays within 8 % of 10 sub-steps (ARGoS's 0.01 s) of
+/// rapier's default 4 iterations at every time, where 1 sub-step falls 10 % short in the
+/// first minute (BENCHMARKS.md).
 #[test]
 fn default_substeps_reproduce_the_fine_fig_3_8_msd() {
-    let fine = fig3_8_msd(10);
-    let default = fig3_8_msd(Physics::default().substeps);
-    assert_eq!(Physics::default().substeps, 2);
+    let fine = fig3_8_msd(10, 4);
+    let physics = Physics::default();
+    let default = fig3_8_msd(physics.substeps, physics.solver_iterations);
+    assert_eq!((physics.substeps, physics.solver_iterations), (2, 1));
     for (k, t) in [30, 60, 120, 180].iter().enumerate() {
         let mean = |runs: &[Vec<f64>]| runs.iter().map(|r| r[k]).sum::<f64>() / runs.len() as f64;
         let (a, b) = (mean(&default), mean(&fine));
