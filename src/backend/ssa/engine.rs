@@ -181,28 +181,35 @@ impl<'a> Engine<'a> {
     /// is left of `target` within it. Rounding can leave `target` just past the end; the
     /// last channel with a positive bound is then chosen.
     ///
-    /// The scan has no index check: `a` ends in a NaN, and `!(target >= NaN)` holds for
-    /// every `target` (NaN and infinities included), so it stops there at the latest. For
-    /// the propensities, which are never NaN, `!(target >= a)` is `target < a`.
+    /// The scan adds up the bounds and compares the running sum with `target`, rather than
+    /// subtracting each bound from `target`: the sums do not depend on `target`, so the
+    /// processor computes them while the running total (and with it `target`) is still
+    /// being refreshed, and only the compares wait for it. Subtracting put the whole scan
+    /// after the refresh on the event's critical path.
+    ///
+    /// The scan has no index check: `a` ends in a NaN, and `!(target >= sum + NaN)` holds
+    /// for every `target` (NaN and infinities included), so it stops there at the latest.
+    /// For the propensities, which are never NaN, `!(target >= next)` is `target < next`.
     #[inline]
     #[expect(
         clippy::neg_cmp_op_on_partial_ord,
-        reason = "the scan stops on NaN, which `!(target >= a)` says and `target < a` does not"
+        reason = "the scan stops on NaN, which `!(target >= next)` says and `target < next` does not"
     )]
-    fn select(&self, mut target: f64) -> (usize, f64) {
+    fn select(&self, target: f64) -> (usize, f64) {
         let mut j = 0;
+        let mut below = 0.0;
         loop {
             // SAFETY: j only grows past an entry that is not the sentinel, so j <= n.
-            let a = unsafe { *self.a.get_unchecked(j) };
-            if !(target >= a) {
+            let next = below + unsafe { *self.a.get_unchecked(j) };
+            if !(target >= next) {
                 break;
             }
-            target -= a;
+            below = next;
             j += 1;
         }
         let n = self.a.len() - 1;
         if j < n {
-            return (j, target);
+            return (j, target - below);
         }
         let j = self.a[..n].iter().rposition(|a| *a > 0.0).unwrap_or(0);
         (j, 0.0)
