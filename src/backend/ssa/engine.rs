@@ -9,7 +9,9 @@
 //! inexact reaction is accepted with probability a(t)/bound (Lewis-Shedler thinning), which
 //! is exact; a rejected candidate leaves the bounds valid, so nothing is recomputed.
 
-use super::network::{Hot, Network, Rate};
+mod lane_loop;
+
+use super::network::{Hot, Network, Rate, Step};
 use super::program::EventStop;
 use crate::ir::bounds::bounds;
 use crate::ir::time_grid::{Rounding, Series};
@@ -125,7 +127,10 @@ impl<'a> Engine<'a> {
         // A local copy of the generator's state stays in registers through the event loop
         // instead of being stored back after every draw; the draws are the same.
         let mut local = rng.clone();
-        let out = if self.net.all_constant_packed {
+        let net = self.net;
+        let out = if let Some(tables) = &net.lanes {
+            self.window_lanes(tables, &mut local)
+        } else if net.all_constant_packed {
             self.window_events::<true>(&mut local)
         } else {
             self.window_events::<false>(&mut local)
@@ -337,34 +342,8 @@ impl<'a> Engine<'a> {
     #[inline(always)]
     fn fire<const CONSTANT: bool>(&mut self, m: usize) -> Result<(), RunError> {
         let net = self.net;
-        // SAFETY: m is a member index (from `member`), and `Network::new` made one step
-        // per member.
-        let step = unsafe { *net.steps.get_unchecked(m) };
-        // SAFETY (this and the reads below): `Network::new` checked every step range
-        // against its table and every index in the tables against the network's sizes
-        // (species < species count, k < reactions, a and b <= species, coef <=
-        // coefficients); `Engine::new` checked the plan has that many species and sized
-        // `x` (species), `a` (reactions + 1), `xf` (species + 1) and `slots`
-        // (coefficients + 1) from them; nothing resizes them. The refresh loop runs ~13
-        // times per event and bounds checks were a fifth of the kernel's instructions.
-        let deltas = unsafe {
-            net.deltas
-                .get_unchecked(step.delta.0 as usize..step.delta.1 as usize)
-        };
-        for &(s, d) in deltas {
-            let v = unsafe { self.x.get_unchecked_mut(s as usize) };
-            *v += d;
-            let v = *v;
-            unsafe { *self.xf.get_unchecked_mut(s as usize) = v as f64 };
-            // One unsigned compare for both ends: a negative count is a huge u64.
-            if v as u64 > MAX_COUNT as u64 {
-                return Err(self.bad_count(m, s));
-            }
-        }
-        if self.events >= net.max_events {
-            return Err(self.event_cap());
-        }
-        self.events += 1;
+        let step = self.change_counts::<true>(m)?;
+        // SAFETY (the reads below): see `change_counts`.
         let hot = unsafe {
             net.hot
                 .get_unchecked(step.hot.0 as usize..step.hot.1 as usize)
@@ -388,6 +367,45 @@ impl<'a> Engine<'a> {
             self.resum();
         }
         Ok(())
+    }
+
+    /// Apply member m's change to the counts (and, if `FLOATS`, to their float copies),
+    /// count the event and return the member's step. Errors if a count leaves
+    /// `0..=MAX_COUNT` or the run reaches its event cap.
+    #[inline(always)]
+    fn change_counts<const FLOATS: bool>(&mut self, m: usize) -> Result<Step, RunError> {
+        let net = self.net;
+        // SAFETY: m is a member index (from `member`), and `Network::new` made one step
+        // per member.
+        let step = unsafe { *net.steps.get_unchecked(m) };
+        // SAFETY (this and the reads below): `Network::new` checked every step range
+        // against its table and every index in the tables against the network's sizes
+        // (species < species count, k < reactions, a and b <= species, coef <=
+        // coefficients); `Engine::new` checked the plan has that many species and sized
+        // `x` (species), `a` (reactions + 1), `xf` (species + 1) and `slots`
+        // (coefficients + 1) from them; nothing resizes them. The refresh loop runs ~13
+        // times per event and bounds checks were a fifth of the kernel's instructions.
+        let deltas = unsafe {
+            net.deltas
+                .get_unchecked(step.delta.0 as usize..step.delta.1 as usize)
+        };
+        for &(s, d) in deltas {
+            let v = unsafe { self.x.get_unchecked_mut(s as usize) };
+            *v += d;
+            let v = *v;
+            if FLOATS {
+                unsafe { *self.xf.get_unchecked_mut(s as usize) = v as f64 };
+            }
+            // One unsigned compare for both ends: a negative count is a huge u64.
+            if v as u64 > MAX_COUNT as u64 {
+                return Err(self.bad_count(m, s));
+            }
+        }
+        if self.events >= net.max_events {
+            return Err(self.event_cap());
+        }
+        self.events += 1;
+        Ok(step)
     }
 
     /// Refresh packed entries; returns the sum of their changes, added in entry order.
@@ -699,11 +717,13 @@ mod tests {
     #[test]
     fn the_constant_network_loop_runs_as_the_general_one() {
         let plan = plan_of(&format!("{CONSTANT_REACTIONS}{STOP_AT_20}"));
-        let net = Network::new(&plan);
+        let mut net = Network::new(&plan);
         assert!(
             net.all_constant_packed,
             "a constant network of packed entries"
         );
+        // The scalar loops (the lane loop is compared with them in distribution below).
+        net.lanes = None;
         let mut general = net.clone();
         general.all_constant_packed = false;
         for seed in 0..5 {
@@ -724,6 +744,87 @@ mod tests {
             "species X = 10\nreaction a: 2 X -> X rate 1\nexperiment {\n stop when t >= 1 s\n}\n",
         );
         assert!(!Network::new(&squared).all_constant_packed);
+        assert!(Network::new(&squared).lanes.is_none());
+    }
+
+    /// The lane loop runs the same model as the scalar one: over 4,000 replicates each, the
+    /// mean event count and the mean final count of every species agree within 4.5
+    /// standard errors of their difference (a false alarm about once in 150,000 per
+    /// quantity). The draws differ (another summation order), so the runs do not.
+    #[test]
+    fn the_lane_loop_runs_the_scalar_loops_model() {
+        let plan = plan_of(&format!("{CONSTANT_REACTIONS}{STOP_AT_20}"));
+        let lanes = Network::new(&plan);
+        assert!(
+            lanes.lanes.is_some(),
+            "a small constant network takes the lane loop"
+        );
+        let mut scalar = lanes.clone();
+        scalar.lanes = None;
+        let n = 4000;
+        let sample = |net: &Network, stream: u64| -> Vec<Vec<f64>> {
+            (0..n)
+                .map(|k| {
+                    let r = Engine::new(&plan, net)
+                        .run(&mut Stream::new(7, stream, k))
+                        .unwrap();
+                    let mut v: Vec<f64> = r.final_state.iter().map(|x| *x as f64).collect();
+                    v.push(r.events as f64);
+                    v
+                })
+                .collect()
+        };
+        let (a, b) = (sample(&lanes, 1), sample(&scalar, 2));
+        let moments = |s: &[Vec<f64>], q: usize| {
+            let mean = s.iter().map(|v| v[q]).sum::<f64>() / n as f64;
+            let var = s.iter().map(|v| (v[q] - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+            (mean, var)
+        };
+        for q in 0..a[0].len() {
+            let ((ma, va), (mb, vb)) = (moments(&a, q), moments(&b, q));
+            let z = (ma - mb) / ((va + vb) / n as f64).sqrt();
+            assert!(
+                z.abs() < 4.5,
+                "quantity {q}: {ma} against {mb} (z = {z:.2})"
+            );
+        }
+    }
+
+    /// The lane loop gives the same run, bit for bit, with its AVX2 vectors and with its
+    /// portable ones; and after a window its propensities are a fresh evaluation's.
+    #[test]
+    fn the_lane_loop_is_the_same_on_every_processor_and_hands_back_fresh_propensities() {
+        let plan = plan_of(&format!("{CONSTANT_REACTIONS}{STOP_AT_20}"));
+        let net = Network::new(&plan);
+        let mut portable = net.clone();
+        portable.lanes.as_mut().unwrap().avx2 = false;
+        for seed in 0..5 {
+            let a = Engine::new(&plan, &net)
+                .run(&mut Stream::new(seed, 0, 0))
+                .unwrap();
+            let b = Engine::new(&plan, &portable)
+                .run(&mut Stream::new(seed, 0, 0))
+                .unwrap();
+            assert!(a.events > 100, "only {} events", a.events);
+            assert_eq!(a.events, b.events, "seed {seed}");
+            assert_eq!(a.final_state, b.final_state, "seed {seed}");
+            assert_eq!(a.stop_time.to_bits(), b.stop_time.to_bits(), "seed {seed}");
+
+            let mut engine = Engine::new(&plan, &net);
+            let mut rng = Stream::new(seed, 0, 0);
+            engine.at_boundary().unwrap();
+            engine.open_window().unwrap();
+            engine.window(&mut rng).unwrap();
+            assert!(engine.events > 100, "only {} events", engine.events);
+            let kept: Vec<u64> = engine.a.iter().map(|a| a.to_bits()).collect();
+            let floats: Vec<f64> = engine.x.iter().map(|x| *x as f64).chain([1.0]).collect();
+            assert_eq!(engine.xf, floats, "seed {seed}");
+            for k in 0..net.reactions.len() {
+                engine.refresh(k).unwrap();
+            }
+            let fresh: Vec<u64> = engine.a.iter().map(|a| a.to_bits()).collect();
+            assert_eq!(kept, fresh, "seed {seed}");
+        }
     }
 
     /// After many events, the propensities kept up to date by the packed refresh loops

@@ -1,9 +1,11 @@
 //! The `ssa` back-end: exact stochastic simulation of a lowered reaction set.
 //! [`Network`] compiles the reaction set once per condition (the back-end's world);
-//! [`Engine`] runs one replicate.
+//! [`Engine`] runs one replicate; `lanes` holds the vector tables and type of its loop for
+//! small constant networks.
 //! May import: foundation, front end, `ir`, `check`, `lower`, `agents`; not a sibling.
 
 mod engine;
+mod lanes;
 mod network;
 pub mod program;
 

@@ -168,6 +168,9 @@ pub struct Network {
     /// refresh is a constant packed entry, no general refresh and no thinning exist, and
     /// the engine runs its leanest event loop (see `Engine::window_events`).
     pub(crate) all_constant_packed: bool,
+    /// The tables of the lane event loop, for a constant network of at most
+    /// [`super::lanes::MAX_CHANNELS`] channels (see [`super::lanes`]).
+    pub(crate) lanes: Option<super::lanes::LaneTables>,
     /// Sorted, unique times in (0, horizon] where the run pauses: rate breakpoints, timed
     /// changes, stop thresholds and the horizon itself.
     pub(crate) breakpoints: Vec<f64>,
@@ -394,6 +397,11 @@ impl Network {
         // time; no general refresh leaves only packed entries.
         let all_constant_packed =
             tables.general.is_empty() && reactions.iter().all(|r| matches!(r.rate, Rate::Constant));
+        let lanes = if all_constant_packed {
+            super::lanes::LaneTables::new(&hot, &members, net.species.len())
+        } else {
+            None
+        };
         // The first channel using each rate constant.
         let mut coefficient_owner = vec![None; coefficients.len()];
         for (k, r) in reactions.iter().enumerate() {
@@ -425,6 +433,7 @@ impl Network {
             coefficients,
             time_varying,
             all_constant_packed,
+            lanes,
             breakpoints,
             max_events: crate::ir::catalogue::ssa::DEFAULT_MAX_EVENTS as u64,
         }
