@@ -9,7 +9,7 @@
 //! direct method's refresh each new propensity goes through a chain of loads and stores
 //! (the member's dependents, their entries, the counts, the old value), and the selection
 //! then loads what was just stored; recomputing all of a small network's propensities in
-//! registers costs fewer cycles than that chain (on CDCI's 28 channels, about a fifth of
+//! registers costs fewer cycles than that chain (on CDCI's 28 channels, about a seventh of
 //! an event; see BENCHMARKS.md). The selection stays the engine's scan of the running sum.
 //! It is the same direct method, so the model is unchanged; the total is summed in
 //! another order than the scalar loop's running total, so the draws differ from it.
