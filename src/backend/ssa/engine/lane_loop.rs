@@ -161,7 +161,9 @@ fn row_sum<V: Lanes, const R: usize>(p: &[V; R]) -> V {
     acc[0]
 }
 
-/// [`Engine::select`] over the stored rows: the channel whose running sum first passes
+/// [`Engine::select`] over the stored rows (a copy of its scan: one function shared by
+/// both measured 6 % slower here, so change both together): the channel whose running
+/// sum first passes
 /// `target`, and what is left of `target` within it. Rounding can leave `target` past
 /// every sum (the scan then runs through the zero padding into the sentinel): the last
 /// channel with a positive propensity is chosen.
