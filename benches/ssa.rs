@@ -13,7 +13,10 @@
 //! Every row runs whole replicates, one seeded stream each, on one thread, and divides the
 //! wall time by the number of events fired. Setup (parsing, checking, lowering,
 //! `Network::new`) is done once per row, outside the timed region; `Engine::new(..).run`
-//! (a new engine per replicate) is inside it, as in real use.
+//! (a new engine per replicate) is inside it, as in real use. The rows' rounds run in
+//! turn (round 1 of every row, then round 2, ...), so a change of the machine's speed
+//! during the run falls on every row alike; each ratio line gives the ratio of the
+//! medians and the median and range of the ratios of rounds run side by side.
 
 use std::hint::black_box;
 use std::path::Path;
@@ -356,7 +359,20 @@ fn main() {
         Budget::Replicates(_) => Budget::Replicates(1),
     };
 
-    let mut rows: Vec<Row> = Vec::new();
+    // Every row is a job that runs one round at a time; the rounds of all rows are run in
+    // turn (round 1 of every row, then round 2, ...), so that a drift of the machine's speed
+    // during the run (a shared host) falls on every row alike, and the per-round ratios
+    // below compare rounds run side by side.
+    struct Job<'a> {
+        label: &'static str,
+        note: &'static str,
+        /// One round from replicate `first` on.
+        round: Box<dyn FnMut(u64, Budget) -> Round + 'a>,
+        rounds: Vec<Round>,
+        /// The first replicate of the next round.
+        next: u64,
+    }
+    let mut jobs: Vec<Job> = Vec::new();
 
     let swarm_cases: [(&str, u32, &str); 8] = [
         ("swarmlang const  t>=2", 0, "t >= 2 s"),
@@ -386,16 +402,13 @@ fn main() {
         }
         let plan = plan_for(schedule, stop);
         let net = Network::new(&plan);
-        swarm_round(&plan, &net, 1_000_000, warm);
-        let mut first = 0;
-        let rs: Vec<Round> = (0..rounds)
-            .map(|_| {
-                let r = swarm_round(&plan, &net, first, budget);
-                first += r.replicates;
-                r
-            })
-            .collect();
-        rows.push(summarise(label, rs, "exact count"));
+        jobs.push(Job {
+            label,
+            note: "exact count",
+            round: Box::new(move |first, budget| swarm_round(&plan, &net, first, budget)),
+            rounds: Vec::new(),
+            next: 0,
+        });
     }
 
     let rebop_cases = [
@@ -413,22 +426,43 @@ fn main() {
         if !label.contains(&filter) {
             continue;
         }
-        rebop_round(stop, 1_000_000, warm);
-        let mut first = 0;
-        let rs: Vec<Round> = (0..rounds)
-            .map(|_| {
-                let (mut r, finals) = rebop_round(stop, first, budget);
-                r.events = rebop_count(stop, first, &finals);
-                first += r.replicates;
-                r
-            })
-            .collect();
         let note = match stop {
             RebopStop::Time(_) => "exact count (counted replay)",
             RebopStop::QuorumEvery { .. } => "exact count; quorum checked every 0.01 s",
         };
-        rows.push(summarise(label, rs, note));
+        jobs.push(Job {
+            label,
+            note,
+            round: Box::new(move |first, budget| {
+                let (mut r, finals) = rebop_round(stop, first, budget);
+                r.events = rebop_count(stop, first, &finals);
+                r
+            }),
+            rounds: Vec::new(),
+            next: 0,
+        });
     }
+
+    // A warm-up round per row (replicates of its own, not counted), then the rounds in
+    // turn, each row's rounds on replicates 0, 1, 2, ...
+    for job in &mut jobs {
+        (job.round)(1_000_000, warm);
+    }
+    for _ in 0..rounds {
+        for job in &mut jobs {
+            let r = (job.round)(job.next, budget);
+            job.next += r.replicates;
+            job.rounds.push(r);
+        }
+    }
+    let per_round: Vec<(&str, Vec<f64>)> = jobs
+        .iter()
+        .map(|j| (j.label, j.rounds.iter().map(Round::ns_per_event).collect()))
+        .collect();
+    let rows: Vec<Row> = jobs
+        .into_iter()
+        .map(|j| summarise(j.label, j.rounds, j.note))
+        .collect();
 
     let each = match budget {
         Budget::Time(d) => format!("{:.1} s", d.as_secs_f64()),
@@ -456,9 +490,26 @@ fn main() {
     }
 
     let get = |l: &str| rows.iter().find(|r| r.label == l).map(|r| r.median);
+    let rounds_of = |l: &str| {
+        per_round
+            .iter()
+            .find(|(label, _)| *label == l)
+            .map(|(_, v)| v)
+    };
+    // The ratio of the medians, then the median and range of the ratios of rounds run
+    // side by side (round i of one row against round i of the other).
     let ratio = |what: &str, a: &str, b: &str| {
-        if let (Some(x), Some(y)) = (get(a), get(b)) {
-            println!("{what:<52} {:>6.2}x   ({x:.1} / {y:.1} ns)", x / y);
+        if let (Some(x), Some(y), Some(ra), Some(rb)) = (get(a), get(b), rounds_of(a), rounds_of(b))
+        {
+            let mut paired: Vec<f64> = ra.iter().zip(rb).map(|(p, q)| p / q).collect();
+            paired.sort_by(f64::total_cmp);
+            println!(
+                "{what:<52} {:>6.2}x   ({x:.1} / {y:.1} ns); rounds side by side: {:.2}x ({:.2}-{:.2}x)",
+                x / y,
+                paired[paired.len() / 2],
+                paired[0],
+                paired[paired.len() - 1]
+            );
         }
     };
     println!("\nratios of median ns/event");
