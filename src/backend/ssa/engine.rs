@@ -52,6 +52,31 @@ pub struct Engine<'a> {
     samples: Series<Vec<f64>>,
 }
 
+/// Which of the members `members[start..end]` of a channel fires, given `u` uniform in
+/// [0, 1) (computed only when there is more than one): members split the channel in
+/// proportion to their scales, `cumulative` giving a member's cumulative share. The
+/// scalar loop and the lane loop each call it over their own member table.
+///
+/// Safety: `start < end <= members.len()`.
+#[inline(always)]
+pub(super) unsafe fn pick_member<M>(
+    members: &[M],
+    (start, end): (usize, usize),
+    cumulative: impl Fn(&M) -> f64,
+    u: impl FnOnce() -> f64,
+) -> usize {
+    if end - start == 1 {
+        return start;
+    }
+    let members = unsafe { members.get_unchecked(start..end) };
+    let u = u();
+    start
+        + members
+            .iter()
+            .position(|m| u < cumulative(m))
+            .unwrap_or(end - start - 1)
+}
+
 /// `0 < v < infinity` (false for NaN), in one subtraction and one compare: the positive
 /// finite floats are exactly the bit patterns 1 ..= the largest finite float's. Written
 /// out because the compiler turned `v > 0.0 && v < f64::INFINITY` into a 19-instruction
@@ -227,17 +252,10 @@ impl<'a> Engine<'a> {
     fn member(&self, j: usize, u: impl FnOnce() -> f64) -> usize {
         // SAFETY: j < n (from `select`), and `Network::new` checked there is one member
         // range per channel, each non-empty and within `members`.
-        let (start, end) = unsafe { *self.net.member_range.get_unchecked(j) };
-        if end - start == 1 {
-            return start;
+        unsafe {
+            let range = *self.net.member_range.get_unchecked(j);
+            pick_member(&self.net.members, range, |m| m.cumulative, u)
         }
-        let members = unsafe { self.net.members.get_unchecked(start..end) };
-        let u = u();
-        start
-            + members
-                .iter()
-                .position(|m| u < m.cumulative)
-                .unwrap_or(end - start - 1)
     }
 
     fn resum(&mut self) {
@@ -389,7 +407,24 @@ impl<'a> Engine<'a> {
             net.deltas
                 .get_unchecked(step.delta.0 as usize..step.delta.1 as usize)
         };
-        for &(s, d) in deltas {
+        unsafe { self.apply_counts::<FLOATS>(m, deltas.iter().copied())? };
+        Ok(step)
+    }
+
+    /// Add member m's `changes` (species, change) to the counts (and, if `FLOATS`, to
+    /// their float copies) and count the event. Errors if a count leaves `0..=MAX_COUNT`
+    /// (naming the member and the species) or the run reaches its event cap (checked
+    /// before the event counts). The scalar and the lane loop each call it with the
+    /// changes from their own tables.
+    ///
+    /// Safety: every species in `changes` is below the network's species count.
+    #[inline(always)]
+    pub(super) unsafe fn apply_counts<const FLOATS: bool>(
+        &mut self,
+        m: usize,
+        changes: impl IntoIterator<Item = (u32, i64)>,
+    ) -> Result<(), RunError> {
+        for (s, d) in changes {
             let v = unsafe { self.x.get_unchecked_mut(s as usize) };
             *v += d;
             let v = *v;
@@ -401,11 +436,11 @@ impl<'a> Engine<'a> {
                 return Err(self.bad_count(m, s));
             }
         }
-        if self.events >= net.max_events {
+        if self.events >= self.net.max_events {
             return Err(self.event_cap());
         }
         self.events += 1;
-        Ok(step)
+        Ok(())
     }
 
     /// Refresh packed entries; returns the sum of their changes, added in entry order.
@@ -754,13 +789,7 @@ mod tests {
     #[test]
     fn the_lane_loop_runs_the_scalar_loops_model() {
         let plan = plan_of(&format!("{CONSTANT_REACTIONS}{STOP_AT_20}"));
-        let lanes = Network::new(&plan);
-        assert!(
-            lanes.lanes.is_some(),
-            "a small constant network takes the lane loop"
-        );
-        let mut scalar = lanes.clone();
-        scalar.lanes = None;
+        let (lanes, scalar) = lane_and_scalar(&plan);
         let n = 4000;
         let sample = |net: &Network, stream: u64| -> Vec<Vec<f64>> {
             (0..n)
@@ -787,6 +816,52 @@ mod tests {
                 z.abs() < 4.5,
                 "quantity {q}: {ma} against {mb} (z = {z:.2})"
             );
+        }
+    }
+
+    /// The plan's network as compiled (which must take the lane loop) and the same network
+    /// made to run the scalar loop.
+    fn lane_and_scalar(plan: &crate::ir::Plan) -> (Network, Network) {
+        let lanes = Network::new(plan);
+        assert!(
+            lanes.lanes.is_some(),
+            "a small constant network takes the lane loop"
+        );
+        let mut scalar = lanes.clone();
+        scalar.lanes = None;
+        (lanes, scalar)
+    }
+
+    /// A count past `MAX_COUNT` stops the run with the error that names the species and
+    /// the reaction, in the lane loop as in the scalar loop, at the same event. (Initial
+    /// counts and coefficients are bounded far below it, so the count is set in the
+    /// engine.)
+    #[test]
+    fn both_loops_stop_a_count_past_the_largest_exact_count_naming_it() {
+        let plan = plan_of(&format!(
+            "species X = 0\nspecies Y = 1\nreaction birth: Y -> Y + X rate 1\n{STOP_AT_20}"
+        ));
+        let (lanes, scalar) = lane_and_scalar(&plan);
+        for net in [&lanes, &scalar] {
+            let mut engine = Engine::new(&plan, net);
+            engine.at_boundary().unwrap();
+            engine.x[0] = super::MAX_COUNT - 2;
+            engine.xf[0] = engine.x[0] as f64;
+            engine.open_window().unwrap();
+            let message = engine
+                .window(&mut Stream::new(1, 0, 0))
+                .unwrap_err()
+                .message;
+            assert!(
+                message.contains("the count of X passed") && message.contains("`birth`"),
+                "{message}"
+            );
+            assert_eq!(
+                engine.x[0],
+                super::MAX_COUNT + 1,
+                "stopped at the event past it"
+            );
+            assert_eq!(engine.events, 2, "the two events before it counted");
         }
     }
 

@@ -46,18 +46,44 @@ pub(crate) struct LaneTables {
     /// Member m's change of each lane's first and second factor: row r at `m * rows + r`.
     pub first_change: Vec<[f64; 4]>,
     pub second_change: Vec<[f64; 4]>,
+    /// Channel k's members: `members[member_range[k].0 as usize..member_range[k].1 as usize]`.
+    pub member_range: Vec<(u32, u32)>,
+    /// Per member, what the loop needs when it fires, in one place.
+    pub members: Vec<LaneMember>,
     /// The processor has AVX2 (checked once, when the network is compiled).
     pub avx2: bool,
+}
+
+/// A member as the lane loop reads it: its share of the channel and its count changes.
+/// Why a table of its own: the engine's member and step tables hold more than the loop
+/// needs (names, change ranges), so one member's choice and changes took several
+/// dependent loads; here they are one small record.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct LaneMember {
+    /// Cumulative share of the channel's scale up to and including this member.
+    pub cumulative: f64,
+    /// The member's first two count changes (species, change), padded with `(0, 0)`.
+    pub changes: [(u32, i64); 2],
+    /// It changes more than two species: the loop then takes the engine's general update.
+    pub more: bool,
 }
 
 impl LaneTables {
     /// Tables for channels whose packed entries are `hot` (one per channel, in channel
     /// order), or `None` when the network is not one the lane loop takes: a channel without
     /// a constant packed entry, more than [`MAX_CHANNELS`] channels or too many members.
-    pub(crate) fn new(hot: &[Option<Hot>], members: &[Member], species: usize) -> Option<Self> {
+    pub(crate) fn new(
+        hot: &[Option<Hot>],
+        members: &[Member],
+        member_range: &[(usize, usize)],
+        species: usize,
+    ) -> Option<Self> {
         let channels = hot.len();
+        debug_assert_eq!(member_range.len(), channels);
         let constant = hot.iter().all(|h| matches!(h, Some(h) if h.coef == 0));
-        if channels == 0 || channels > MAX_CHANNELS || members.len() > MAX_MEMBERS || !constant {
+        // (With no species there is no count to pad the member changes with.)
+        let small = channels <= MAX_CHANNELS && members.len() <= MAX_MEMBERS;
+        if channels == 0 || species == 0 || !small || !constant {
             return None;
         }
         let rows = channels.div_ceil(4);
@@ -70,6 +96,11 @@ impl LaneTables {
             second: vec![[one; 4]; rows],
             first_change: vec![[0.0; 4]; members.len() * rows],
             second_change: vec![[0.0; 4]; members.len() * rows],
+            member_range: member_range
+                .iter()
+                .map(|&(start, end)| (start as u32, end as u32))
+                .collect(),
+            members: members.iter().map(LaneMember::of).collect(),
             avx2: has_avx2(),
         };
         for (k, h) in hot.iter().enumerate() {
@@ -92,6 +123,20 @@ impl LaneTables {
             }
         }
         Some(t)
+    }
+}
+
+impl LaneMember {
+    fn of(member: &Member) -> Self {
+        let mut changes = [(0, 0); 2];
+        for (slot, &change) in changes.iter_mut().zip(&member.delta) {
+            *slot = change;
+        }
+        LaneMember {
+            cumulative: member.cumulative,
+            changes,
+            more: member.delta.len() > 2,
+        }
     }
 }
 

@@ -398,7 +398,7 @@ impl Network {
         let all_constant_packed =
             tables.general.is_empty() && reactions.iter().all(|r| matches!(r.rate, Rate::Constant));
         let lanes = if all_constant_packed {
-            super::lanes::LaneTables::new(&hot, &members, net.species.len())
+            super::lanes::LaneTables::new(&hot, &members, &member_range, net.species.len())
         } else {
             None
         };
