@@ -133,7 +133,7 @@ fn initial_counts(lw: &mut Lowerer) -> Vec<i64> {
                     Diagnostic::error(
                         "SW008",
                         format!(
-                            "the initial count of {} is {v}; counts are whole numbers >= 0",
+                            "the initial count of {} is {v}; counts are whole numbers from 0 to below 1e15",
                             display_name(&s.name.node, &tuple)
                         ),
                     )
